@@ -1,0 +1,112 @@
+/* The adapter API: what a solver calls to become a component of a coupled run.
+ *
+ * In the spirit of preCICE's participant API. A component
+ *
+ *   FsiInitialize(&argc, &argv, FSI_ROLE_SOLID, "my-solid", help);   // MPI, PETSc, case file
+ *   FsiParticipantCreate(PETSC_COMM_WORLD, &p);
+ *   FsiParticipantSetInterface(p, n, gids, coords);                   // nodes this rank owns
+ *   FsiParticipantAddField(p, "force", 3, FSI_FIELD_READ);
+ *   FsiParticipantAddField(p, "displacement", 3, FSI_FIELD_WRITE);
+ *   FsiParticipantSetUp(p);                                           // handshake, intercommunicators
+ *   FsiCheckOptionsLeft("solid_");                                    // typos in the case are errors
+ *   FsiParticipantWriteField(p, "displacement", d0);                  // initial interface data
+ *   FsiParticipantInitialize(p);
+ *   for (;;) {
+ *     FsiAction a; FsiStepInfo s;
+ *     FsiParticipantNextAction(p, &a, &s);
+ *     if (a == FSI_ACTION_BEGIN_STEP) save the state at t_n;
+ *     if (a == FSI_ACTION_ITERATE)    { FsiParticipantReadField(...); solve from t_n; FsiParticipantWriteField(...); }
+ *     if (a == FSI_ACTION_ACCEPT)     advance the state to t_{n+1}, write output;
+ *     if (a == FSI_ACTION_FINISH)     break;
+ *   }
+ *   FsiParticipantSummaryAdd(p, "max_displacement_m", dmax);
+ *   FsiParticipantDestroy(&p);
+ *   FsiFinalize();
+ *
+ * Interface nodes are identified by a global id (unique within the component) and their coordinates;
+ * each node is owned by exactly one rank of the component. The coupler matches the nodes of different
+ * components by coordinates. Field values are stored node by node, `ncomp` values per node, in the
+ * order in which this rank declared its nodes. SI units: forces in newtons, displacements in metres.
+ *
+ * Without a coupler in the MPI job (a scene of one component, e.g. a rigid wall), the same loop runs:
+ * FsiParticipantNextAction() then drives the time loop itself from the case keys `time_dt` and
+ * `time_steps` (one ITERATE per step), and FsiParticipantDestroy() writes summary.json.
+ *
+ * All functions are collective on the component's communicator unless said otherwise.
+ */
+#pragma once
+#include <petscsys.h>
+
+#define FSI_PROTOCOL_VERSION 1
+#define FSI_MAX_FIELDS 8
+#define FSI_NAME_LEN 64
+
+typedef enum { FSI_ROLE_COUPLER = 0, FSI_ROLE_FLUID, FSI_ROLE_SOLID, FSI_ROLE_MESHMOTION, FSI_NUM_ROLES } FsiRole;
+extern const char *const FsiRoleNames[]; /* "coupler", "fluid", "solid", "meshmotion" */
+
+typedef enum { FSI_FIELD_READ = 0, FSI_FIELD_WRITE } FsiFieldDirection;
+
+typedef enum {
+  FSI_ACTION_BEGIN_STEP = 0, /* a new step: keep the state at t_n */
+  FSI_ACTION_ITERATE,        /* solve the step from the state at t_n with the fields just received */
+  FSI_ACTION_ACCEPT,         /* the coupled step converged: advance to t_{n+1}, write output */
+  FSI_ACTION_FINISH          /* the run is over */
+} FsiAction;
+
+typedef struct {
+  PetscInt  step;      /* index n of the step from t_n to t_{n+1}, from 0 */
+  PetscReal time;      /* t_n */
+  PetscReal dt;        /* t_{n+1} - t_n */
+  PetscInt  iteration; /* block iteration k within the step, from 0 */
+} FsiStepInfo;
+
+typedef struct _p_FsiParticipant *FsiParticipant;
+
+/* Process start-up for every executable of the framework: splits MPI_COMM_WORLD by MPI_APPNUM,
+   sets PETSC_COMM_WORLD to this component's communicator, initialises PETSc, reads the case file
+   (the first argument not starting with '-') with PetscOptionsInsertFileYAML, then lets the command
+   line override it. Installs the one-line error reporting: `error: <name>: <what> (<where>)`. */
+PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[]);
+PetscErrorCode FsiFinalize(void);
+/* Called by main() when a PetscCall chain failed: tells the coupler (so that the whole job stops and
+   summary.json says why), then ends the MPI job with a non-zero exit code. Never returns. */
+void FsiAbort(PetscErrorCode ierr);
+
+/* The case file's path (NULL when none was given), this component's role and name. Not collective. */
+const char *FsiCaseFile(void);
+FsiRole     FsiGetRole(void);
+const char *FsiGetName(void);
+/* The output folder (case key `output`, option -output), created if missing. */
+PetscErrorCode FsiGetOutputDir(char dir[], size_t len);
+/* Tell the error reporting which step is running, so that messages name it. Not collective. */
+void FsiSetCurrentStep(PetscInt step);
+PetscInt FsiGetCurrentStep(void);
+
+/* Reports every option under `prefix` (e.g. "fluid_") that nothing has queried, as an error naming
+   the key and the case file. Call it after all objects were set up from options. */
+PetscErrorCode FsiCheckOptionsLeft(const char prefix[]);
+
+PetscErrorCode FsiParticipantCreate(MPI_Comm comm, FsiParticipant *p);
+PetscErrorCode FsiParticipantSetInterface(FsiParticipant p, PetscInt n, const PetscInt gids[], const PetscReal coords[]);
+PetscErrorCode FsiParticipantAddField(FsiParticipant p, const char name[], PetscInt ncomp, FsiFieldDirection dir);
+PetscErrorCode FsiParticipantSetUp(FsiParticipant p);
+PetscErrorCode FsiParticipantInitialize(FsiParticipant p);
+PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, FsiStepInfo *info);
+PetscErrorCode FsiParticipantReadField(FsiParticipant p, const char name[], PetscReal values[]);
+PetscErrorCode FsiParticipantWriteField(FsiParticipant p, const char name[], const PetscReal values[]);
+/* Tell the coupler this component cannot go on (NaN, divergence, bad input); the whole job stops with
+   `reason` in summary.json. Never returns normally: it ends the process with a non-zero exit code. */
+PetscErrorCode FsiParticipantAbort(FsiParticipant p, const char reason[]);
+/* Adds a figure to the run's summary.json (flat key -> number). Values from rank 0 count. */
+PetscErrorCode FsiParticipantSummaryAdd(FsiParticipant p, const char key[], PetscReal value);
+PetscErrorCode FsiParticipantDestroy(FsiParticipant *p);
+
+/* PETSC_TRUE when a coupler runs this job (otherwise the participant drives its own time loop). */
+PetscErrorCode FsiParticipantIsCoupled(FsiParticipant p, PetscBool *coupled);
+/* The direct intercommunicator to another component (fluid <-> meshmotion), MPI_COMM_NULL if that
+   role is not in the job. Use FsiWaitAll() on its requests so that waiting does not spin. */
+PetscErrorCode FsiParticipantGetPeerComm(FsiParticipant p, FsiRole peer, MPI_Comm *inter);
+
+/* Waits for MPI requests by polling with a back-off sleep (never a spin in MPI_Wait), while watching
+   for an abort from the coupler. `what` names the wait in the timeout message. Not collective. */
+PetscErrorCode FsiWaitAll(FsiParticipant p, int n, MPI_Request reqs[], const char what[]);
