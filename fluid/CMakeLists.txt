@@ -1,0 +1,15 @@
+# fsi-fluid: main.c is the executable; every other .c file here is the physics, in libfsifluid so that
+# tests can call it directly.
+file(GLOB FSI_fluid_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+list(REMOVE_ITEM FSI_fluid_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
+if(FSI_fluid_SOURCES)
+  add_library(fsifluid STATIC ${FSI_fluid_SOURCES})
+  target_include_directories(fsifluid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fsifluid PUBLIC fsicommon)
+else()
+  add_library(fsifluid INTERFACE)
+  target_include_directories(fsifluid INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fsifluid INTERFACE fsicommon)
+endif()
+add_executable(fsi-fluid main.c)
+target_link_libraries(fsi-fluid PRIVATE fsifluid)

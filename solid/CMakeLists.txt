@@ -1,0 +1,15 @@
+# fsi-solid: main.c is the executable; every other .c file here is the physics, in libfsisolid so that
+# tests can call it directly.
+file(GLOB FSI_solid_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+list(REMOVE_ITEM FSI_solid_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
+if(FSI_solid_SOURCES)
+  add_library(fsisolid STATIC ${FSI_solid_SOURCES})
+  target_include_directories(fsisolid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fsisolid PUBLIC fsicommon)
+else()
+  add_library(fsisolid INTERFACE)
+  target_include_directories(fsisolid INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fsisolid INTERFACE fsicommon)
+endif()
+add_executable(fsi-solid main.c)
+target_link_libraries(fsi-solid PRIVATE fsisolid)
