@@ -1,0 +1,2 @@
+#include "fsiparticipant.h"
+const char *const FsiRoleNames[] = {"coupler", "fluid", "solid", "meshmotion"};
