@@ -37,6 +37,11 @@
 #pragma once
 #include <petscsys.h>
 
+/* PETSc 3.18 (Debian 12) predates PETSC_SUCCESS; newer PETSc defines it. */
+#if PETSC_VERSION_LT(3, 19, 0)
+  #define PETSC_SUCCESS 0
+#endif
+
 #define FSI_PROTOCOL_VERSION 1
 #define FSI_MAX_FIELDS 8
 #define FSI_NAME_LEN 64

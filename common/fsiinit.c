@@ -1,0 +1,332 @@
+/* Process start-up and shutdown, case loading, and the one-line error reporting shared by every
+ * executable of the framework. */
+#include "fsiprotocol.h"
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static struct {
+  FsiRole      role;
+  char         name[FSI_NAME_LEN];
+  char         casefile[PETSC_MAX_PATH_LEN];
+  PetscBool    have_case;
+  PetscInt     step;
+  PetscBool    finished, reported, quiet_exit;
+  FsiProcInfo *table;
+  int          world_size;
+  char         last_error[FSI_REASON_LEN];
+  void (*abort_hook)(const char *, int, void *);
+  void *abort_ctx;
+} fsi = {.step = -1};
+
+const char *FsiCaseFile(void)
+{
+  return fsi.have_case ? fsi.casefile : NULL;
+}
+FsiRole FsiGetRole(void)
+{
+  return fsi.role;
+}
+const char *FsiGetName(void)
+{
+  return fsi.name;
+}
+void FsiSetCurrentStep(PetscInt step)
+{
+  fsi.step = step;
+}
+PetscInt FsiGetCurrentStep(void)
+{
+  return fsi.step;
+}
+void FsiMarkReported(const char *line)
+{
+  fsi.reported = PETSC_TRUE;
+  if (line) snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
+}
+PetscBool FsiErrorWasReported(void)
+{
+  return fsi.reported;
+}
+const char *FsiLastErrorLine(void)
+{
+  return fsi.last_error;
+}
+void FsiSetAbortHook(void (*hook)(const char *, int, void *), void *ctx)
+{
+  fsi.abort_hook = hook;
+  fsi.abort_ctx  = ctx;
+}
+
+PetscErrorCode FsiGetProcTable(const FsiProcInfo **table, int *size)
+{
+  PetscFunctionBeginUser;
+  *table = fsi.table;
+  *size  = fsi.world_size;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static void FsiWhere(char where[], size_t len)
+{
+  if (fsi.step >= 0) snprintf(where, len, "step %" PetscInt_FMT, fsi.step);
+  else snprintf(where, len, "setup");
+}
+
+/* Prints `error: <name>: <what> (<where>)` once per process; remembers the line for summary.json. */
+static void FsiReport(const char *what, const char *extra_where)
+{
+  char where[256], line[FSI_REASON_LEN], clean[FSI_REASON_LEN];
+  if (fsi.reported) return;
+  fsi.reported = PETSC_TRUE;
+  FsiWhere(where, sizeof where);
+  /* PETSc messages may span lines: keep the report on one */
+  snprintf(clean, sizeof clean, "%s", what);
+  for (char *c = clean; *c; c++)
+    if (*c == '\n' || *c == '\r') *c = ' ';
+  for (size_t n = strlen(clean); n > 0 && clean[n - 1] == ' '; n--) clean[n - 1] = 0;
+  if (extra_where && extra_where[0]) snprintf(line, sizeof line, "error: %s: %s (%s, %s)", fsi.name, clean, where, extra_where);
+  else snprintf(line, sizeof line, "error: %s: %s (%s)", fsi.name, clean, where);
+  snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
+  fprintf(stderr, "%s\n", line);
+  fflush(stderr);
+}
+
+static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+{
+  int         rank = 0, size = 1;
+  const char *text = NULL;
+  char        loc[256] = "";
+  if (p != PETSC_ERROR_INITIAL || fsi.reported) return n;
+  if (comm != MPI_COMM_NULL) {
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+  }
+  if (!mess || !mess[0]) {
+    PetscErrorMessage(n, &text, NULL);
+    mess = text ? text : "unknown error";
+  }
+  /* a collective error is seen by every rank: one of them speaks */
+  if (size > 1 && rank != 0) {
+    fsi.reported = PETSC_TRUE;
+    snprintf(fsi.last_error, sizeof fsi.last_error, "error: %s: %s", fsi.name, mess);
+    return n;
+  }
+  if (n != PETSC_ERR_USER_INPUT && n != PETSC_ERR_ARG_OUTOFRANGE && n != PETSC_ERR_FILE_OPEN && n != PETSC_ERR_ARG_WRONG) snprintf(loc, sizeof loc, "%s() in %s:%d", fun, file, line);
+  FsiReport(mess, loc);
+  return n;
+}
+
+/* A fatal signal: say which component died in which step, then die with the signal. SIGTERM is how
+   mpirun stops the survivors when another process died: they stay quiet. */
+static void FsiSignal(int sig)
+{
+  char msg[256];
+  if (sig != SIGTERM && !fsi.reported) {
+    char where[64];
+    FsiWhere(where, sizeof where);
+    int n = snprintf(msg, sizeof msg, "error: %s: killed by signal %d (%s) (%s)\n", fsi.name, sig, strsignal(sig), where);
+    if (write(STDERR_FILENO, msg, (size_t)n) < 0) {}
+    fsi.reported = PETSC_TRUE;
+  }
+  if (fsi.abort_hook) fsi.abort_hook(sig == SIGTERM ? "the MPI job was terminated because another process died" : msg, sig, fsi.abort_ctx);
+  fsi.quiet_exit = PETSC_TRUE;
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static void FsiAtExit(void)
+{
+  if (!fsi.finished && !fsi.quiet_exit && !fsi.reported) {
+    char where[64];
+    FsiWhere(where, sizeof where);
+    fprintf(stderr, "error: %s: exited without finishing the run (%s)\n", fsi.name, where);
+  }
+}
+
+static PetscErrorCode FsiFindCaseFile(int argc, char **argv)
+{
+  PetscFunctionBeginUser;
+  fsi.have_case = PETSC_FALSE;
+  for (int i = 1; i < argc; i++) {
+    const char *a   = argv[i];
+    size_t      len = strlen(a);
+    PetscBool   yaml = (len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"));
+    if ((i == 1 && a[0] != '-') || (a[0] != '-' && yaml)) {
+      snprintf(fsi.casefile, sizeof fsi.casefile, "%s", a);
+      fsi.have_case = PETSC_TRUE;
+      break;
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[])
+{
+  int       flag = 0, *appnum_attr = NULL, appnum = 0, wrank, initialized;
+  MPI_Comm  comm;
+  FsiProcInfo me;
+
+  fsi.role = role;
+  snprintf(fsi.name, sizeof fsi.name, "%s", name);
+  atexit(FsiAtExit);
+  MPI_Initialized(&initialized);
+  if (!initialized && MPI_Init(argc, argv) != MPI_SUCCESS) {
+    fprintf(stderr, "error: %s: MPI_Init failed (setup)\n", name);
+    exit(1);
+  }
+  MPI_Comm_rank(MPI_COMM_WORLD, &wrank);
+  MPI_Comm_size(MPI_COMM_WORLD, &fsi.world_size);
+  MPI_Comm_get_attr(MPI_COMM_WORLD, MPI_APPNUM, &appnum_attr, &flag);
+  if (flag && appnum_attr) appnum = *appnum_attr;
+  /* each executable of an MPMD job computes on its own communicator, never on MPI_COMM_WORLD */
+  MPI_Comm_split(MPI_COMM_WORLD, appnum, wrank, &comm);
+  PETSC_COMM_WORLD = comm;
+  me.appnum = appnum;
+  me.role   = role;
+  fsi.table = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
+  MPI_Allgather(&me, 2, MPI_INT, fsi.table, 2, MPI_INT, MPI_COMM_WORLD);
+
+  PetscCall(PetscInitialize(argc, argv, NULL, help));
+  PetscCall(PetscPushErrorHandler(FsiErrorHandler, NULL));
+  signal(SIGSEGV, FsiSignal);
+  signal(SIGBUS, FsiSignal);
+  signal(SIGFPE, FsiSignal);
+  signal(SIGILL, FsiSignal);
+  signal(SIGABRT, FsiSignal);
+  signal(SIGTERM, FsiSignal);
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiFindCaseFile(*argc, *argv));
+  if (fsi.have_case) {
+    FILE *f = fopen(fsi.casefile, "r");
+    PetscCheck(f, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "cannot open case file %s: %s", fsi.casefile, strerror(errno));
+    fclose(f);
+    PetscCall(PetscOptionsInsertFileYAML(PETSC_COMM_WORLD, NULL, fsi.casefile, PETSC_TRUE));
+    /* the command line overrides the case file */
+    PetscCall(PetscOptionsInsertArgs(NULL, *argc - 1, *argv + 1));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiFinalize(void)
+{
+  PetscFunctionBeginUser;
+  fsi.finished = PETSC_TRUE;
+  free(fsi.table);
+  fsi.table = NULL;
+  PetscCall(PetscFinalize());
+  MPI_Finalize();
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void FsiAbort(PetscErrorCode ierr)
+{
+  if (!fsi.reported) FsiReport("the run stopped on an error", NULL);
+  if (fsi.abort_hook) fsi.abort_hook(fsi.last_error, 0, fsi.abort_ctx);
+  fsi.quiet_exit = PETSC_TRUE;
+  /* MPI_Abort takes the whole MPMD job down, so that no process waits for this one */
+  MPI_Abort(MPI_COMM_WORLD, ierr ? (int)ierr : 1);
+  exit(1);
+}
+
+PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
+{
+  PetscInt n;
+  char   **names, **values;
+  size_t   plen;
+  char     bad[4096] = "";
+  int      nbad      = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrlen(prefix, &plen));
+  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscBool match;
+    PetscCall(PetscStrncmp(names[i], prefix, plen, &match));
+    if (!match) continue;
+    /* viewer and monitor options are queried only when a solve happens: never flag those */
+    if (strstr(names[i], "_view") || strstr(names[i], "monitor") || strstr(names[i], "converged_reason")) continue;
+    if (nbad++ < 8) {
+      size_t l = strlen(bad);
+      snprintf(bad + l, sizeof bad - l, "%s%s", nbad > 1 ? ", " : "", names[i]);
+    }
+  }
+  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s in %s: no part of %s uses %s", nbad > 1 ? "s" : "", bad, fsi.have_case ? fsi.casefile : "the options", fsi.name, nbad > 1 ? "them" : "it");
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FsiMkdirP(const char dir[])
+{
+  char   path[PETSC_MAX_PATH_LEN];
+  size_t len;
+
+  PetscFunctionBeginUser;
+  snprintf(path, sizeof path, "%s", dir);
+  len = strlen(path);
+  for (size_t i = 1; i <= len; i++) {
+    if (path[i] == '/' || path[i] == 0) {
+      char c  = path[i];
+      path[i] = 0;
+      if (mkdir(path, 0775) && errno != EEXIST) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot create output folder %s: %s", path, strerror(errno));
+      path[i] = c;
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiGetOutputDir(char dir[], size_t len)
+{
+  PetscBool set;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-output", dir, len, &set));
+  if (!set) snprintf(dir, len, "out/%s", fsi.name);
+  PetscCall(FsiMkdirP(dir));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiGetTimeout(PetscReal *seconds)
+{
+  PetscFunctionBeginUser;
+  *seconds = 1800;
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_timeout", seconds, NULL));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static void FsiJSONString(FILE *f, const char *s)
+{
+  fputc('"', f);
+  for (; s && *s; s++) {
+    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
+    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
+    else fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps, PetscReal wall_seconds, const char *extra_json)
+{
+  char  path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 8];
+  FILE *f;
+
+  PetscFunctionBeginUser;
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  f = fopen(tmp, "w");
+  PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s: %s", tmp, strerror(errno));
+  fprintf(f, "{\n  \"status\": \"%s\",\n  \"steps\": %" PetscInt_FMT ",\n  \"wall_seconds\": %.6g", status, steps, (double)wall_seconds);
+  if (reason && reason[0]) {
+    fprintf(f, ",\n  \"reason\": ");
+    FsiJSONString(f, reason);
+  }
+  if (extra_json && extra_json[0]) fprintf(f, ",\n%s", extra_json);
+  fprintf(f, "\n}\n");
+  PetscCheck(!fclose(f), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write %s", tmp);
+  PetscCheck(!rename(tmp, path), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot rename %s: %s", tmp, strerror(errno));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}

@@ -1,0 +1,45 @@
+/* Waiting without burning a core: a coupled run has 4 to 5 processes on 2 cores, and Open MPI's
+ * blocking receive busy-polls. Every wait of the framework tests its requests, then sleeps, with the
+ * sleep growing from a few microseconds (quick answers stay quick) to a few milliseconds (a long wait
+ * costs almost nothing). A timeout catches a peer that hangs; an abort message ends the wait. */
+#include "fsiprotocol.h"
+#include <time.h>
+
+#define FSI_SLEEP_MIN_NS 2000L
+#define FSI_SLEEP_MAX_NS 5000000L
+
+PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[], PetscBool *aborted, FsiCommandMsg *abort_msg)
+{
+  long      sleep_ns = FSI_SLEEP_MIN_NS;
+  double    t0       = MPI_Wtime();
+  PetscReal timeout;
+  int       iter = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiGetTimeout(&timeout));
+  if (aborted) *aborted = PETSC_FALSE;
+  for (;;) {
+    int done = 0;
+    PetscCallMPI(MPI_Testall(n, reqs, &done, MPI_STATUSES_IGNORE));
+    if (done) break;
+    for (int w = 0; w < nwatch && aborted; w++) {
+      int        flag = 0;
+      MPI_Status st;
+      if (watch[w] == MPI_COMM_NULL) continue;
+      PetscCallMPI(MPI_Iprobe(MPI_ANY_SOURCE, FSI_TAG_ABORT, watch[w], &flag, &st));
+      if (flag) {
+        PetscCallMPI(MPI_Recv(abort_msg, (int)sizeof(FsiCommandMsg), MPI_BYTE, st.MPI_SOURCE, FSI_TAG_ABORT, watch[w], MPI_STATUS_IGNORE));
+        *aborted = PETSC_TRUE;
+        /* the pending requests are left behind: the process is about to end */
+        PetscFunctionReturn(PETSC_SUCCESS);
+      }
+    }
+    PetscCheck(MPI_Wtime() - t0 < timeout, PETSC_COMM_SELF, PETSC_ERR_LIB, "no answer after %g s while waiting for %s: a peer hangs (raise -cpl_timeout if it is only slow)", (double)timeout, what);
+    {
+      struct timespec ts = {0, sleep_ns};
+      nanosleep(&ts, NULL);
+    }
+    if (++iter > 4 && sleep_ns < FSI_SLEEP_MAX_NS) sleep_ns = sleep_ns * 2 > FSI_SLEEP_MAX_NS ? FSI_SLEEP_MAX_NS : sleep_ns * 2;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
