@@ -1,0 +1,57 @@
+/* A periodic flow waveform given by a Fourier series, normalised by its mean:
+ *
+ *   q(t) = 1 + sum_{k=1}^{N} [ a_k cos(2 pi k t / T) + b_k sin(2 pi k t / T) ],   Q(t) = Q_mean q(t).
+ *
+ * The file format is the one of data/ica-flow-fourier.txt: lines starting with '#' are comments, one
+ * of them may declare the period ("# Period T = 0.951 s"; "period: 951 ms" works too), every other
+ * non-blank line holds three numbers "k a_k b_k" (k = 1, 2, ... in order; spaces, tabs or commas between;
+ * anything after a '#' ignored). A line "0 1 0" is accepted (the mean of a normalised waveform is 1 by
+ * definition), any other mode 0 is an error.
+ *
+ * FsiWaveform is a plain context struct (no allocation, no destroy): copy it, pass it by pointer to the
+ * pointwise functions, send it with MPI_BYTE.
+ */
+#pragma once
+#include <petscsys.h>
+
+#if !defined(PETSC_SUCCESS) /* PETSc < 3.19 */
+  #define PETSC_SUCCESS 0
+#endif
+
+#define FSI_WAVEFORM_MAX_MODES 128
+
+typedef struct {
+  PetscInt  nmodes;                            /* N: modes kept (the file may hold more) */
+  PetscReal period;                            /* T in seconds */
+  PetscReal a[FSI_WAVEFORM_MAX_MODES + 1];     /* a[k], k = 1..N; a[0] = 1 (the normalised mean) */
+  PetscReal b[FSI_WAVEFORM_MAX_MODES + 1];     /* b[k], k = 1..N; b[0] = 0 */
+} FsiWaveform;
+
+/* FsiWaveformLoad - read a normalised Fourier waveform file. Collective on comm: rank 0 reads, the
+ * others receive; an error is raised on every rank with the same one-line message.
+ *
+ * Input:
+ *   comm             - communicator of the ranks that need the waveform
+ *   path             - file name
+ *   nmodes_requested - number of modes to keep (0 gives a steady q = 1); PETSC_DETERMINE (or
+ *                      PETSC_DEFAULT) keeps every mode of the file. More than the file holds is an error.
+ *   period_override  - > 0: the period T in seconds, which takes precedence over the file's;
+ *                      0: take T from the file's "Period T = ... s" comment (an error if there is none).
+ * Output:
+ *   w                - the waveform
+ */
+PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w);
+
+/* FsiWaveformSetCoefficients - a waveform from arrays a[0..nmodes-1], b[0..nmodes-1] holding modes
+ * k = 1..nmodes (note the shift: a[k-1] is a_k). Not collective. */
+PetscErrorCode FsiWaveformSetCoefficients(PetscInt nmodes, const PetscReal a[], const PetscReal b[], PetscReal period, FsiWaveform *w);
+
+/* FsiWaveformEval - q(t), the normalised flow rate at time t (any real t; the series is periodic).
+ * Not collective. */
+PetscErrorCode FsiWaveformEval(const FsiWaveform *w, PetscReal t, PetscReal *q);
+
+/* FsiWaveformEvalDerivative - dq/dt at time t, in 1/s. Not collective. */
+PetscErrorCode FsiWaveformEvalDerivative(const FsiWaveform *w, PetscReal t, PetscReal *dqdt);
+
+/* FsiWaveformView - one line: modes, period, minimum and maximum of q over a period (sampled). */
+PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer);
