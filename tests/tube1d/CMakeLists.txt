@@ -1,0 +1,28 @@
+# The 1D elastic tube: reference components that prove the coupler (issue 2, "Proof").
+#   libtube1d          pure numerics (tube1d.c) and CSV output (tube1dio.c), PETSc only, no MPI use
+#   tube1d-unit        serial ctest of the numerics (no coupler)
+#   tube1d-monolithic  one process, Newton on fluid and tube law together: the reference solution
+#   tube1d-fluid       role fluid: reads "area", writes "pressure"; 1 or more ranks
+#   tube1d-solid       role solid: reads "pressure", writes "area" (tube law, pointwise)
+#   tube1d-solid-newton  the same law solved by Newton, a second swappable solid
+add_library(tube1d STATIC tube1d.c tube1dio.c)
+target_include_directories(tube1d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tube1d PUBLIC PkgConfig::PETSC MPI::MPI_C m)
+
+add_executable(tube1d-unit unit.c)
+target_link_libraries(tube1d-unit PRIVATE tube1d)
+add_test(NAME tube1d-unit COMMAND tube1d-unit)
+set_tests_properties(tube1d-unit PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "all checks passed")
+
+if(EXISTS ${CMAKE_SOURCE_DIR}/tests/tube1d/fluid.c)
+  add_executable(tube1d-monolithic monolithic.c)
+  target_link_libraries(tube1d-monolithic PRIVATE tube1d fsicommon)
+  add_executable(tube1d-fluid fluid.c)
+  target_link_libraries(tube1d-fluid PRIVATE tube1d fsicommon)
+  add_library(tube1dsolid STATIC solidcomponent.c)
+  target_link_libraries(tube1dsolid PUBLIC tube1d fsicommon)
+  add_executable(tube1d-solid solid.c)
+  target_link_libraries(tube1d-solid PRIVATE tube1dsolid)
+  add_executable(tube1d-solid-newton solid-newton.c)
+  target_link_libraries(tube1d-solid-newton PRIVATE tube1dsolid)
+endif()
