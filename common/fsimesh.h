@@ -22,6 +22,10 @@
 #pragma once
 #include <petscdmplex.h>
 
+#if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
+  #define PETSC_SUCCESS 0
+#endif
+
 #define FSI_MESH_MAX_CELL_VERTICES 8
 
 /* Reads `file` on rank 0 of `comm`, checks that each of the `ngroups` physical groups exists (error

@@ -1,0 +1,51 @@
+/* Field output shared by the solvers: HDF5 files with an XDMF index that ParaView opens, and CSV
+ * time series.
+ *
+ *   FsiOutput out;
+ *   FsiOutputCreate(dm, "out/solid", "solid", &out);   // writes out/solid/solid-mesh.h5
+ *   FsiOutputBeginStep(out, step, time);
+ *   FsiOutputAddNodalField(out, "displacement", 3, u);  // one value set per local vertex
+ *   FsiOutputAddCellField(out, "stress", 6, s);         // one value set per local cell
+ *   FsiOutputEndStep(out);                              // out/solid/solid-000010.h5, solid.xdmf
+ *   FsiOutputDestroy(&out);
+ *
+ * Files: `<name>-mesh.h5` (/coordinates [nv,3], /connectivity [nc,nen] in VTK/XDMF vertex order,
+ * /vertex_gid, /cell_gid), one `<name>-<step>.h5` per output step (one dataset per field, [n,ncomp],
+ * rows in the order of the mesh file's rows), and `<name>.xdmf`, a temporal collection of all steps
+ * written so far. Rows of the mesh file: owned vertices rank by rank (global vertex numbering of
+ * DMPlex), cells rank by rank.
+ *
+ * Every file is written under a temporary name and renamed when complete, so an error never leaves
+ * a half-written file behind; the XDMF index is rewritten (the same way) after each step.
+ * All functions are collective on the DM's communicator. Meshes of one cell type (tetrahedra or
+ * hexahedra, or triangles/quadrilaterals for a surface DM).
+ */
+#pragma once
+#include <petscdmplex.h>
+
+#if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
+  #define PETSC_SUCCESS 0
+#endif
+
+typedef struct _p_FsiOutput *FsiOutput;
+
+PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOutput *out);
+PetscErrorCode FsiOutputBeginStep(FsiOutput out, PetscInt step, PetscReal time);
+/* values: ncomp per local vertex (point v at (v - vStart) * ncomp); only owned vertices are written.
+   ncomp 1 is a scalar, 3 a vector, 6 a symmetric tensor (xx yy zz xy yz xz), 9 a tensor. */
+PetscErrorCode FsiOutputAddNodalField(FsiOutput out, const char field[], PetscInt ncomp, const PetscReal values[]);
+/* values: ncomp per local cell (cell c at (c - cStart) * ncomp). */
+PetscErrorCode FsiOutputAddCellField(FsiOutput out, const char field[], PetscInt ncomp, const PetscReal values[]);
+PetscErrorCode FsiOutputEndStep(FsiOutput out);
+PetscErrorCode FsiOutputDestroy(FsiOutput *out);
+
+/* A CSV time series: a header line, then one line per FsiCsvWriteRow (values from rank 0, "%.10g").
+   Lines are written whole and flushed, so after an error the file ends with the last complete row.
+   Collective on comm (rank 0 writes). */
+typedef struct _p_FsiCsv *FsiCsv;
+PetscErrorCode FsiCsvCreate(MPI_Comm comm, const char path[], PetscInt ncols, const char *const columns[], FsiCsv *csv);
+PetscErrorCode FsiCsvWriteRow(FsiCsv csv, const PetscReal values[]);
+PetscErrorCode FsiCsvDestroy(FsiCsv *csv);
+
+/* Renames `tmp` to `path` on rank 0 after all ranks reached this point. Collective. */
+PetscErrorCode FsiOutputCommitFile(MPI_Comm comm, const char tmp[], const char path[]);
