@@ -25,10 +25,10 @@ enum {
   FSI_TAG_SETUP,
   FSI_TAG_NODES,
   FSI_TAG_CMD,
-  FSI_TAG_FIELD,
   FSI_TAG_ABORT,
   FSI_TAG_SUMMARY,
-  FSI_TAG_INTERCOMM = 7200 /* + pair index */
+  FSI_TAG_INTERCOMM = 7200, /* + pair index */
+  FSI_TAG_FIELD     = 7300  /* + field index */
 };
 
 typedef enum { FSI_CMD_READY = 0, FSI_CMD_BEGIN_STEP, FSI_CMD_ITERATE, FSI_CMD_ACCEPT, FSI_CMD_FINISH, FSI_CMD_ABORT } FsiCommand;

@@ -1,0 +1,79 @@
+/* fsi-coupler: the time loop and the block (Dirichlet-Neumann) iterations of a coupled run.
+ *
+ * Layers, as in preCICE: the exchange with the components (cplexchange.c: handshake, node matching,
+ * scatter and gather of interface fields) under the coupling scheme (cplscheme.c: steps,
+ * iterations, convergence, output) which calls an acceleration (cplaccel*.c) that sees only the
+ * coupling data: vectors x_k (what went into the iteration) and x~_k (what came out). */
+#pragma once
+#include "fsiprotocol.h"
+
+/* ---- acceleration ---------------------------------------------------------------------------- */
+typedef struct _p_CplAccel *CplAccel;
+struct _p_CplAccel {
+  PetscInt  n;           /* length of the accelerated vector */
+  PetscReal relaxation;  /* constant factor / initial factor, -cpl_accel_relaxation */
+  char      type[64];
+  void     *data;
+  PetscErrorCode (*setup)(CplAccel);
+  /* x: in x_k, out x_{k+1}; xt: x~_k = H(x_k); k: iteration within the step */
+  PetscErrorCode (*apply)(CplAccel, PetscInt k, PetscReal x[], const PetscReal xt[]);
+  PetscErrorCode (*end_step)(CplAccel);  /* the step converged */
+  PetscErrorCode (*destroy)(CplAccel);
+};
+
+PetscErrorCode CplAccelRegisterAll(void);
+PetscErrorCode CplAccelRegister(const char name[], PetscErrorCode (*create)(CplAccel));
+/* Creates the acceleration named by -cpl_accel_type (default iqnils) for vectors of length n. */
+PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc);
+PetscErrorCode CplAccelApply(CplAccel acc, PetscInt k, PetscReal x[], const PetscReal xt[]);
+PetscErrorCode CplAccelEndStep(CplAccel acc);
+PetscErrorCode CplAccelDestroy(CplAccel *acc);
+
+PetscErrorCode CplAccelCreate_Constant(CplAccel);
+PetscErrorCode CplAccelCreate_Aitken(CplAccel);
+PetscErrorCode CplAccelCreate_IQNILS(CplAccel);
+
+/* ---- exchange with the components ------------------------------------------------------------ */
+typedef struct {
+  PetscBool   present;
+  int         appnum, leader, nranks;
+  FsiHelloMsg hello;
+  MPI_Comm    inter;
+  PetscInt   *rank_n, *rank_off; /* nodes per rank, offsets into the component order */
+  PetscInt    n;                 /* interface nodes of the component */
+  PetscInt   *to_canonical;      /* component order -> canonical node index */
+  PetscReal  *buf;               /* packing buffer, n * 9 values */
+} CplComponent;
+
+typedef struct {
+  char       name[FSI_NAME_LEN];
+  PetscInt   ncomp;
+  FsiRole    writer;
+  PetscBool  readers[FSI_NUM_ROLES];
+  PetscReal *values, *prev; /* canonical order, N * ncomp */
+  PetscReal  rtol, atol, res_abs, res_rel;
+  PetscBool  accelerated; /* written by the solid (the Dirichlet data of the flow side) */
+} CplField;
+
+typedef struct {
+  CplComponent comp[FSI_NUM_ROLES];
+  CplField     fields[FSI_MAX_FIELDS];
+  int          nfields;
+  PetscInt     N;             /* canonical interface nodes */
+  PetscReal   *coords;        /* 3 N */
+  long long   *gids;          /* canonical node -> gid in the first component with nodes */
+  char         outdir[PETSC_MAX_PATH_LEN];
+} CplExchange;
+
+PetscErrorCode CplExchangeSetUp(CplExchange *ex);
+/* Sends the command to every rank of component `role`, then, for ITERATE, its read fields. */
+PetscErrorCode CplExchangeSendCommand(CplExchange *ex, FsiRole role, const FsiCommandMsg *cmd);
+/* Receives the fields that component `role` writes (after an iteration or at initialisation). */
+PetscErrorCode CplExchangeReceiveWritten(CplExchange *ex, FsiRole role, const char what[]);
+/* Waits on requests while watching every component for an abort. */
+PetscErrorCode CplWait(CplExchange *ex, int n, MPI_Request reqs[], const char what[]);
+PetscErrorCode CplExchangeReceiveSummaries(CplExchange *ex, char **json);
+PetscErrorCode CplExchangeDestroy(CplExchange *ex);
+
+/* ---- the coupling scheme --------------------------------------------------------------------- */
+PetscErrorCode CplRun(void);

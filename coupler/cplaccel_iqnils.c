@@ -1,0 +1,158 @@
+/* IQN-ILS: interface quasi-Newton with an inverse Jacobian from a least-squares model
+ * (Degroote, Bathe & Vierendeels 2009).
+ *
+ * With r_k = x~_k - x_k, the columns V = [r_k - r_{k-1}, ...] and W = [x~_k - x~_{k-1}, ...] (newest
+ * first, from this step and the `reuse` steps before it),
+ *     c = argmin |V c + r_k|,     x_{k+1} = x~_k + W c,
+ * and x_{k+1} = x_k + omega r_k while there is no column yet (the very first iteration).
+ * The least-squares problem is solved by a modified Gram-Schmidt QR of V that drops a column whose
+ * part orthogonal to the newer ones is below `filter` times its own norm (preCICE's QR2 filter), so
+ * that near-dependent columns never make the model singular.
+ * Options: -cpl_accel_max_columns (50), -cpl_accel_reuse (8 steps), -cpl_accel_filter (1e-3),
+ * -cpl_accel_relaxation (the first iteration's factor). */
+#include "coupler.h"
+#include <math.h>
+
+typedef struct {
+  PetscInt   max_cols, reuse, ncols, step;
+  PetscReal  filter;
+  PetscReal *V, *W;    /* n x max_cols, column j at V + j n, newest at j = 0 */
+  PetscInt  *col_step; /* the step each column came from */
+  PetscReal *r_prev, *xt_prev, *r, *Q, *R, *rhs, *c;
+  PetscBool  have_prev;
+} CplIQNILS;
+
+static void CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
+{
+  for (PetscInt m = j; m + 1 < q->ncols; m++) {
+    PetscArraycpy(q->V + m * a->n, q->V + (m + 1) * a->n, a->n);
+    PetscArraycpy(q->W + m * a->n, q->W + (m + 1) * a->n, a->n);
+    q->col_step[m] = q->col_step[m + 1];
+  }
+  q->ncols--;
+}
+
+static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[], const PetscReal xt[])
+{
+  CplIQNILS *q = (CplIQNILS *)a->data;
+  PetscInt   n = a->n, m;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < n; i++) q->r[i] = xt[i] - x[i];
+  if (k > 0 && q->have_prev) {
+    /* a new column pair, newest first; the oldest goes when the model is full */
+    if (q->ncols == q->max_cols) q->ncols--;
+    for (m = q->ncols; m > 0; m--) {
+      PetscCall(PetscArraycpy(q->V + m * n, q->V + (m - 1) * n, n));
+      PetscCall(PetscArraycpy(q->W + m * n, q->W + (m - 1) * n, n));
+      q->col_step[m] = q->col_step[m - 1];
+    }
+    for (PetscInt i = 0; i < n; i++) {
+      q->V[i] = q->r[i] - q->r_prev[i];
+      q->W[i] = xt[i] - q->xt_prev[i];
+    }
+    q->col_step[0] = q->step;
+    q->ncols++;
+  }
+  PetscCall(PetscArraycpy(q->r_prev, q->r, n));
+  PetscCall(PetscArraycpy(q->xt_prev, xt, n));
+  q->have_prev = PETSC_TRUE;
+
+  /* QR of V by modified Gram-Schmidt with the filter */
+  m = 0;
+  for (PetscInt j = 0; j < q->ncols;) {
+    PetscReal *qj = q->Q + m * n, norm0 = 0, norm = 0;
+    PetscCall(PetscArraycpy(qj, q->V + j * n, n));
+    for (PetscInt i = 0; i < n; i++) norm0 += qj[i] * qj[i];
+    norm0 = PetscSqrtReal(norm0);
+    for (PetscInt l = 0; l < m; l++) {
+      PetscReal *ql = q->Q + l * n, d = 0;
+      for (PetscInt i = 0; i < n; i++) d += ql[i] * qj[i];
+      for (PetscInt i = 0; i < n; i++) qj[i] -= d * ql[i];
+      q->R[l * q->max_cols + m] = d;
+    }
+    for (PetscInt i = 0; i < n; i++) norm += qj[i] * qj[i];
+    norm = PetscSqrtReal(norm);
+    if (norm0 == 0 || norm < q->filter * norm0) {
+      CplIQNILSDeleteColumn(a, q, j);
+      continue;
+    }
+    for (PetscInt i = 0; i < n; i++) qj[i] /= norm;
+    q->R[m * q->max_cols + m] = norm;
+    m++;
+    j++;
+  }
+
+  if (!q->ncols) {
+    for (PetscInt i = 0; i < n; i++) x[i] += a->relaxation * q->r[i];
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  /* c = R^-1 Q^T (-r) */
+  for (PetscInt l = 0; l < q->ncols; l++) {
+    PetscReal *ql = q->Q + l * n, d = 0;
+    for (PetscInt i = 0; i < n; i++) d -= ql[i] * q->r[i];
+    q->rhs[l] = d;
+  }
+  for (PetscInt l = q->ncols - 1; l >= 0; l--) {
+    PetscReal s = q->rhs[l];
+    for (PetscInt j = l + 1; j < q->ncols; j++) s -= q->R[l * q->max_cols + j] * q->c[j];
+    q->c[l] = s / q->R[l * q->max_cols + l];
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal s = xt[i];
+    for (PetscInt j = 0; j < q->ncols; j++) s += q->W[j * n + i] * q->c[j];
+    x[i] = s;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode CplAccelEndStep_IQNILS(CplAccel a)
+{
+  CplIQNILS *q = (CplIQNILS *)a->data;
+
+  PetscFunctionBeginUser;
+  /* keep the columns of the last `reuse` steps for the next one */
+  for (PetscInt j = q->ncols - 1; j >= 0; j--)
+    if (q->col_step[j] <= q->step - q->reuse) CplIQNILSDeleteColumn(a, q, j);
+  q->step++;
+  q->have_prev = PETSC_FALSE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode CplAccelDestroy_IQNILS(CplAccel a)
+{
+  CplIQNILS *q = (CplIQNILS *)a->data;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscFree3(q->V, q->W, q->Q));
+  PetscCall(PetscFree4(q->r_prev, q->xt_prev, q->r, q->col_step));
+  PetscCall(PetscFree3(q->R, q->rhs, q->c));
+  PetscCall(PetscFree(a->data));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CplAccelCreate_IQNILS(CplAccel a)
+{
+  CplIQNILS  *q;
+  const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&q));
+  q->max_cols = 50;
+  q->reuse    = 8;
+  q->filter   = 1e-3;
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_max_columns", &q->max_cols, NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_reuse", &q->reuse, NULL));
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_filter", &q->filter, NULL));
+  PetscCheck(q->max_cols >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_max_columns = %" PetscInt_FMT " in %s must be at least 1", q->max_cols, cf);
+  PetscCheck(q->reuse >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_reuse = %" PetscInt_FMT " in %s must not be negative", q->reuse, cf);
+  PetscCheck(q->filter >= 0 && q->filter < 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_filter = %g in %s must lie in [0, 1)", (double)q->filter, cf);
+  PetscCall(PetscMalloc3(a->n * q->max_cols, &q->V, a->n * q->max_cols, &q->W, a->n * q->max_cols, &q->Q));
+  PetscCall(PetscMalloc4(a->n, &q->r_prev, a->n, &q->xt_prev, a->n, &q->r, q->max_cols, &q->col_step));
+  PetscCall(PetscCalloc3(q->max_cols * q->max_cols, &q->R, q->max_cols, &q->rhs, q->max_cols, &q->c));
+  a->data     = q;
+  a->apply    = CplAccelApply_IQNILS;
+  a->end_step = CplAccelEndStep_IQNILS;
+  a->destroy  = CplAccelDestroy_IQNILS;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}

@@ -1,0 +1,262 @@
+/* The coupling scheme: the time loop and serial Dirichlet-Neumann block iterations.
+ *
+ *   BEGIN_STEP(n, t_n, dt) to all components
+ *   x_0 = predictor from the accepted values of earlier steps
+ *   k = 0, 1, ...: the flow side (meshmotion, fluid) solves with x_k and writes the force f_k,
+ *                  the solid solves with f_k and writes x~_k;
+ *                  converged when every exchanged field's change is below its tolerance,
+ *                  otherwise x_{k+1} = acceleration(x_k, x~_k)
+ *   ACCEPT to all; CSV row and a progress line.
+ * The accelerated data x are the fields the solid writes (the displacement, or the tube's area). */
+#include "coupler.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef enum { CPL_PREDICTOR_CONSTANT, CPL_PREDICTOR_LINEAR, CPL_PREDICTOR_QUADRATIC } CplPredictor;
+static const char *const CplPredictorNames[] = {"constant", "linear", "quadratic", "CplPredictor", "CPL_PREDICTOR_", NULL};
+
+static struct {
+  CplExchange ex;
+  PetscInt    steps_done, its_total, its_max;
+  double      t0;
+  char        accel[64];
+  PetscBool   active;
+} cpl;
+
+static void CplSummaryExtra(char buf[], size_t len)
+{
+  snprintf(buf, len, "  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": %" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"", cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
+}
+
+/* The run is failing (an error here, an abort from a component, or a signal): summary.json says so. */
+static void CplAbortHook(const char *reason, int sig, void *ctx)
+{
+  char extra[512];
+  if (!cpl.active || !cpl.ex.outdir[0]) return;
+  cpl.active = PETSC_FALSE;
+  CplSummaryExtra(extra, sizeof extra);
+  (void)FsiWriteSummaryJSON(cpl.ex.outdir, "failed", reason, cpl.steps_done, MPI_Wtime() - cpl.t0, extra);
+}
+
+static PetscErrorCode CplBroadcast(FsiCommand command, PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
+{
+  FsiCommandMsg cmd;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(&cmd, sizeof cmd));
+  cmd.command   = command;
+  cmd.step      = (int)step;
+  cmd.time      = t;
+  cmd.dt        = dt;
+  cmd.iteration = (int)k;
+  for (int r = 1; r < FSI_NUM_ROLES; r++)
+    if (cpl.ex.comp[r].present) PetscCall(CplExchangeSendCommand(&cpl.ex, (FsiRole)r, &cmd));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* One block iteration: the flow side with x_k, then the solid with its force. */
+static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
+{
+  static const FsiRole order[] = {FSI_ROLE_MESHMOTION, FSI_ROLE_FLUID};
+  FsiCommandMsg        cmd;
+  char                 what[64];
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(&cmd, sizeof cmd));
+  cmd.command   = FSI_CMD_ITERATE;
+  cmd.step      = (int)step;
+  cmd.time      = t;
+  cmd.dt        = dt;
+  cmd.iteration = (int)k;
+  snprintf(what, sizeof what, "step %" PetscInt_FMT ", iteration %" PetscInt_FMT, step, k);
+  for (int i = 0; i < 2; i++)
+    if (cpl.ex.comp[order[i]].present) PetscCall(CplExchangeSendCommand(&cpl.ex, order[i], &cmd));
+  for (int i = 0; i < 2; i++)
+    if (cpl.ex.comp[order[i]].present) PetscCall(CplExchangeReceiveWritten(&cpl.ex, order[i], what));
+  PetscCall(CplExchangeSendCommand(&cpl.ex, FSI_ROLE_SOLID, &cmd));
+  PetscCall(CplExchangeReceiveWritten(&cpl.ex, FSI_ROLE_SOLID, what));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static void CplFormatSeconds(double s, char buf[], size_t len)
+{
+  if (s < 100) snprintf(buf, len, "%.2g s", s);
+  else if (s < 6000) snprintf(buf, len, "%.1f min", s / 60);
+  else snprintf(buf, len, "%.1f h", s / 3600);
+}
+
+PetscErrorCode CplRun(void)
+{
+  CplExchange *ex = &cpl.ex;
+  CplAccel     acc;
+  PetscReal    dt = 0, rtol = 1e-5, atol = 0;
+  PetscInt     nsteps = 0, max_its = 50, min_its = 1, n = 0;
+  PetscBool    set, quiet = PETSC_FALSE;
+  CplPredictor predictor = CPL_PREDICTOR_LINEAR;
+  PetscReal   *x, *xt, *hist[3];
+  PetscInt     nhist = 0;
+  FILE        *csv;
+  char         path[PETSC_MAX_PATH_LEN + 32], *components_json, extra[1024], *all_json;
+  const char  *cf = FsiCaseFile() ? FsiCaseFile() : "the case";
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMemzero(ex, sizeof *ex));
+  cpl.t0 = MPI_Wtime();
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &set));
+  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the time step is missing: key time: {dt: ...} in %s", cf);
+  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive", (double)dt, cf);
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &nsteps, &set));
+  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the number of steps is missing: key time: {steps: ...} in %s", cf);
+  PetscCheck(nsteps >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_steps = %" PetscInt_FMT " in %s must not be negative", nsteps, cf);
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_max_iterations", &max_its, NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_min_iterations", &min_its, NULL));
+  PetscCheck(max_its >= 1 && min_its >= 1 && min_its <= max_its, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_min_iterations = %" PetscInt_FMT " and cpl_max_iterations = %" PetscInt_FMT " in %s: need 1 <= min <= max", min_its, max_its, cf);
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_rtol", &rtol, NULL));
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_atol", &atol, NULL));
+  PetscCheck(rtol > 0 || atol > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_rtol = %g and cpl_atol = %g in %s: at least one must be positive", (double)rtol, (double)atol, cf);
+  PetscCall(PetscOptionsGetEnum(NULL, NULL, "-cpl_predictor", CplPredictorNames, (PetscEnum *)&predictor, NULL));
+  PetscCall(PetscOptionsGetBool(NULL, NULL, "-cpl_quiet", &quiet, NULL));
+  PetscCall(FsiGetOutputDir(ex->outdir, sizeof ex->outdir));
+  cpl.active = PETSC_TRUE;
+  FsiSetAbortHook(CplAbortHook, NULL);
+
+  PetscCall(CplExchangeSetUp(ex));
+  for (int g = 0; g < ex->nfields; g++) {
+    CplField *f = &ex->fields[g];
+    char      key[128];
+    f->rtol = rtol;
+    f->atol = atol;
+    snprintf(key, sizeof key, "-cpl_%s_rtol", f->name);
+    PetscCall(PetscOptionsGetReal(NULL, NULL, key, &f->rtol, NULL));
+    snprintf(key, sizeof key, "-cpl_%s_atol", f->name);
+    PetscCall(PetscOptionsGetReal(NULL, NULL, key, &f->atol, NULL));
+    if (f->accelerated) n += ex->N * f->ncomp;
+  }
+  PetscCall(CplAccelCreate(n, &acc));
+  PetscCall(PetscStrncpy(cpl.accel, acc->type, sizeof cpl.accel));
+  PetscCall(FsiCheckOptionsLeft("cpl_"));
+  PetscCall(PetscMalloc5(n, &x, n, &xt, n, &hist[0], n, &hist[1], n, &hist[2]));
+
+  snprintf(path, sizeof path, "%s/coupling.csv", ex->outdir);
+  csv = fopen(path, "w");
+  PetscCheck(csv, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+  fprintf(csv, "step,time,iterations");
+  for (int g = 0; g < ex->nfields; g++) fprintf(csv, ",%s_residual_rel,%s_residual_abs", ex->fields[g].name, ex->fields[g].name);
+  fprintf(csv, ",wall_step_s\n");
+  if (!quiet) PetscCall(PetscPrintf(PETSC_COMM_SELF, "coupler: %" PetscInt_FMT " steps of %g s, %" PetscInt_FMT " interface nodes, acceleration %s, tolerance %g; output in %s\n", nsteps, (double)dt, ex->N, acc->type, (double)rtol, ex->outdir));
+
+  /* the accepted interface data of step -1 are the solid's initial values */
+  {
+    PetscInt o = 0;
+    for (int g = 0; g < ex->nfields; g++)
+      if (ex->fields[g].accelerated) {
+        PetscCall(PetscArraycpy(hist[0] + o, ex->fields[g].values, ex->N * ex->fields[g].ncomp));
+        o += ex->N * ex->fields[g].ncomp;
+      }
+    nhist = 1;
+  }
+
+  for (PetscInt step = 0; step < nsteps; step++) {
+    PetscReal t = (PetscReal)step * dt;
+    double    ts = MPI_Wtime();
+    PetscInt  k, used = PetscMin(nhist, (PetscInt)predictor + 1);
+    PetscBool converged = PETSC_FALSE;
+
+    FsiSetCurrentStep(step);
+    PetscCall(CplBroadcast(FSI_CMD_BEGIN_STEP, step, t, dt, 0));
+    for (PetscInt i = 0; i < n; i++) {
+      if (used == 1) x[i] = hist[0][i];
+      else if (used == 2) x[i] = 2 * hist[0][i] - hist[1][i];
+      else x[i] = 3 * hist[0][i] - 3 * hist[1][i] + hist[2][i];
+    }
+    for (k = 0; k < max_its; k++) {
+      PetscInt o = 0;
+      for (int g = 0; g < ex->nfields; g++)
+        if (ex->fields[g].accelerated) {
+          PetscCall(PetscArraycpy(ex->fields[g].values, x + o, ex->N * ex->fields[g].ncomp));
+          o += ex->N * ex->fields[g].ncomp;
+        }
+      PetscCall(CplIterate(step, t, dt, k));
+      converged = PETSC_TRUE;
+      o         = 0;
+      for (int g = 0; g < ex->nfields; g++) {
+        CplField *f = &ex->fields[g];
+        PetscReal d2 = 0, v2 = 0;
+        for (PetscInt i = 0; i < ex->N * f->ncomp; i++) {
+          d2 += PetscSqr(f->values[i] - f->prev[i]);
+          v2 += PetscSqr(f->values[i]);
+        }
+        f->res_abs = PetscSqrtReal(d2);
+        f->res_rel = v2 > 0 ? PetscSqrtReal(d2 / v2) : (d2 > 0 ? PETSC_INFINITY : 0);
+        if (!((f->rtol > 0 && f->res_rel < f->rtol) || (f->atol > 0 && f->res_abs < f->atol))) converged = PETSC_FALSE;
+        if (f->accelerated) {
+          PetscCall(PetscArraycpy(xt + o, f->values, ex->N * f->ncomp));
+          o += ex->N * f->ncomp;
+        }
+      }
+      if (converged && k + 1 >= min_its) break;
+      if (k + 1 == max_its) break;
+      PetscCall(CplAccelApply(acc, k, x, xt));
+      for (PetscInt i = 0; i < n; i++) PetscCheck(isfinite((double)x[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "the %s acceleration produced a non-finite interface value at iteration %" PetscInt_FMT ": the block iterations diverge", acc->type, k);
+    }
+    if (!converged) {
+      char res[256] = "";
+      for (int g = 0; g < ex->nfields; g++) {
+        size_t l = strlen(res);
+        snprintf(res + l, sizeof res - l, "%s%s %.3g", g ? ", " : "", ex->fields[g].name, (double)ex->fields[g].res_rel);
+      }
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "the block iterations did not converge in %" PetscInt_FMT " iterations with acceleration %s at t = %g s (relative residuals %s; tolerance %g)", max_its, acc->type, (double)(t + dt), res, (double)rtol);
+    }
+    k = PetscMin(k + 1, max_its);
+    PetscCall(CplAccelEndStep(acc));
+    PetscCall(CplBroadcast(FSI_CMD_ACCEPT, step, t, dt, k));
+    /* history for the predictor: the solid's output of the converged iteration */
+    {
+      PetscReal *tmp = hist[2];
+      hist[2]        = hist[1];
+      hist[1]        = hist[0];
+      hist[0]        = tmp;
+      PetscCall(PetscArraycpy(hist[0], xt, n));
+      nhist = PetscMin(nhist + 1, 3);
+    }
+    cpl.steps_done = step + 1;
+    cpl.its_total += k;
+    cpl.its_max = PetscMax(cpl.its_max, k);
+    {
+      double wall = MPI_Wtime() - ts, left = (MPI_Wtime() - cpl.t0) / (double)(step + 1) * (double)(nsteps - step - 1);
+      char   a[32], b[32], res[256] = "";
+      fprintf(csv, "%" PetscInt_FMT ",%.10g,%" PetscInt_FMT, step, (double)(t + dt), k);
+      for (int g = 0; g < ex->nfields; g++) {
+        size_t l = strlen(res);
+        fprintf(csv, ",%.6e,%.6e", (double)ex->fields[g].res_rel, (double)ex->fields[g].res_abs);
+        snprintf(res + l, sizeof res - l, " %s %.2e", ex->fields[g].name, (double)ex->fields[g].res_rel);
+      }
+      fprintf(csv, ",%.6g\n", wall);
+      fflush(csv);
+      CplFormatSeconds(wall, a, sizeof a);
+      CplFormatSeconds(left, b, sizeof b);
+      if (!quiet) PetscCall(PetscPrintf(PETSC_COMM_SELF, "coupler: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  iterations %2" PetscInt_FMT "  residual%s  %s/step, %s left\n", step + 1, nsteps, (double)(t + dt), k, res, a, b));
+    }
+  }
+  fclose(csv);
+  FsiSetCurrentStep(-1);
+  PetscCall(CplBroadcast(FSI_CMD_FINISH, nsteps, nsteps * dt, dt, 0));
+  PetscCall(CplExchangeReceiveSummaries(ex, &components_json));
+  CplSummaryExtra(extra, sizeof extra);
+  {
+    size_t l1 = strlen(extra), l2 = strlen(components_json);
+    PetscCall(PetscMalloc1(l1 + l2 + 4, &all_json));
+    snprintf(all_json, l1 + l2 + 4, "%s%s%s", extra, l2 ? ",\n" : "", components_json);
+  }
+  cpl.active = PETSC_FALSE;
+  PetscCall(FsiWriteSummaryJSON(ex->outdir, "ok", NULL, nsteps, MPI_Wtime() - cpl.t0, all_json));
+  if (!quiet) PetscCall(PetscPrintf(PETSC_COMM_SELF, "coupler: done, %" PetscInt_FMT " steps, %.3g coupling iterations per step (at most %" PetscInt_FMT "), %.3g s; summary in %s/summary.json\n", nsteps, nsteps ? (double)cpl.its_total / (double)nsteps : 0.0, cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
+  PetscCall(PetscFree(all_json));
+  PetscCall(PetscFree(components_json));
+  PetscCall(PetscFree5(x, xt, hist[0], hist[1], hist[2]));
+  PetscCall(CplAccelDestroy(&acc));
+  PetscCall(CplExchangeDestroy(ex));
+  FsiSetAbortHook(NULL, NULL);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
