@@ -228,8 +228,9 @@ void FsiAbort(PetscErrorCode ierr)
   if (!fsi.reported) FsiReport("the run stopped on an error", NULL);
   if (fsi.abort_hook) fsi.abort_hook(fsi.last_error, 0, fsi.abort_ctx);
   fsi.quiet_exit = PETSC_TRUE;
+  if (fsi.world_size <= 1) exit(1);
   /* MPI_Abort takes the whole MPMD job down, so that no process waits for this one */
-  MPI_Abort(MPI_COMM_WORLD, ierr ? (int)ierr : 1);
+  MPI_Abort(MPI_COMM_WORLD, 1);
   exit(1);
 }
 
@@ -287,6 +288,18 @@ PetscErrorCode FsiGetOutputDir(char dir[], size_t len)
   PetscCall(PetscOptionsGetString(NULL, NULL, "-output", dir, len, &set));
   if (!set) snprintf(dir, len, "out/%s", fsi.name);
   PetscCall(FsiMkdirP(dir));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len)
+{
+  PetscFunctionBeginUser;
+  if (path[0] == '/' || !fsi.have_case) snprintf(out, len, "%s", path);
+  else {
+    const char *slash = strrchr(fsi.casefile, '/');
+    if (!slash) snprintf(out, len, "%s", path);
+    else snprintf(out, len, "%.*s/%s", (int)(slash - fsi.casefile), fsi.casefile, path);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -83,6 +83,9 @@ FsiRole     FsiGetRole(void);
 const char *FsiGetName(void);
 /* The output folder (case key `output`, option -output), created if missing. */
 PetscErrorCode FsiGetOutputDir(char dir[], size_t len);
+/* A file named in the case (a key ending in `mesh` or `file`): relative paths are relative to the
+   case file's folder, so that a case runs from any working directory. Not collective. */
+PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len);
 /* Tell the error reporting which step is running, so that messages name it. Not collective. */
 void FsiSetCurrentStep(PetscInt step);
 PetscInt FsiGetCurrentStep(void);
