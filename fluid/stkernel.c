@@ -361,34 +361,47 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
       if (exact) StTauDerivative(ctx, &g, &f, &s, dtau, dlsic);
       if (!lsic) memset(dlsic, 0, sizeof(dlsic));
 
+      /* Per trial node A (columns): index, and e_A = tau_LSIC G_A + div u d(tau_LSIC)/dU_A */
+      int    col[2 * ST_MAX_NODES];
+      double eA[2 * ST_MAX_NODES][3];
+      for (int A = 0; A < g.nst; A++) {
+        col[A] = StIndex(nen, A, 0);
+        for (int k = 0; k < 3; k++) eA[A][k] = tl * g.G[A][k] + f.divu * dlsic[A][k];
+      }
       for (int B = 0; B < g.nst; B++) {
+        /* Per test node B (rows), everything already multiplied by dQ. The momentum block is
+           val_ik = delta_ik (wB adv_A + mu G_B.G_A) + N_A M_ik + mu G_Ai G_Bk + a_i dtau_Ak + b_i e_Ak. */
         const double *GB = g.G[B];
-        double        Grm = GB[0] * rm[0] + GB[1] * rm[1] + GB[2] * rm[2], LtG[3];
-        for (int k = 0; k < 3; k++) LtG[k] = f.L[0][k] * GB[0] + f.L[1][k] * GB[1] + f.L[2][k] * GB[2];
+        const double  wB = dQ * rho * (g.N[B] + tau * adv[B]); /* Galerkin + SUPG weight of d(acc) */
+        double        M[3][3], a[3], b[3], muG[3], pc[3], gq[3], cN, cT, cL[3], cR, cP[3];
+        for (int i = 0; i < 3; i++) {
+          for (int k = 0; k < 3; k++) M[i][k] = wB * f.L[i][k] + dQ * tau * GB[k] * rm[i];
+          a[i]   = dQ * adv[B] * rm[i];
+          b[i]   = dQ * rho * GB[i];
+          muG[i] = dQ * mu * GB[i];
+          pc[i]  = dQ * tau * adv[B];
+          gq[i]  = dQ * GB[i];
+          cP[i]  = dQ * tau / rho * GB[i];
+          cL[i]  = dQ * tau * (f.L[0][i] * GB[0] + f.L[1][i] * GB[1] + f.L[2][i] * GB[2]);
+        }
+        cN = dQ * g.N[B];
+        cT = dQ * tau;
+        cR = dQ / rho * (GB[0] * rm[0] + GB[1] * rm[1] + GB[2] * rm[2]);
+        double *Jm[3], *Jc = &J[StIndex(nen, B, 3) * n];
+        for (int i = 0; i < 3; i++) Jm[i] = &J[StIndex(nen, B, i) * n];
         for (int A = 0; A < g.nst; A++) {
-          const double *GA = g.G[A];
-          const double  GG = GB[0] * GA[0] + GB[1] * GA[1] + GB[2] * GA[2];
-          const double  wB = rho * (g.N[B] + tau * adv[B]); /* Galerkin + SUPG weight of d(acc) */
-          /* momentum rows */
+          const double *GA = g.G[A], *dA = dtau[A], NA = g.N[A];
+          const double  diag = wB * adv[A] + (muG[0] * GA[0] + muG[1] * GA[1] + muG[2] * GA[2]);
+          const int     cA   = col[A];
           for (int i = 0; i < 3; i++) {
-            double *Jrow = &J[StIndex(nen, B, i) * n];
-            for (int k = 0; k < 3; k++) {
-              double val = wB * ((i == k ? adv[A] : 0.0) + f.L[i][k] * g.N[A]);
-              val += mu * ((i == k ? GG : 0.0) + GB[k] * GA[i]);
-              val += tau * g.N[A] * GB[k] * rm[i];
-              val += dtau[A][k] * adv[B] * rm[i];
-              val += tl * rho * GB[i] * GA[k] + dlsic[A][k] * rho * GB[i] * f.divu;
-              Jrow[StIndex(nen, A, k)] += dQ * val;
-            }
-            Jrow[StIndex(nen, A, 3)] += dQ * (-g.N[A] * GB[i] + tau * adv[B] * GA[i]);
+            double *Jrow = Jm[i] + cA;
+            for (int k = 0; k < 3; k++)
+              Jrow[k] += NA * M[i][k] + muG[k] * GA[i] + a[i] * dA[k] + b[i] * eA[A][k];
+            Jrow[i] += diag;
+            Jrow[3] += pc[i] * GA[i] - NA * gq[i];
           }
-          /* continuity row */
-          double *Jrow = &J[StIndex(nen, B, 3) * n];
-          for (int k = 0; k < 3; k++) {
-            double val = g.N[B] * GA[k] + tau * (GB[k] * adv[A] + g.N[A] * LtG[k]) + dtau[A][k] / rho * Grm;
-            Jrow[StIndex(nen, A, k)] += dQ * val;
-          }
-          Jrow[StIndex(nen, A, 3)] += dQ * tau / rho * GG;
+          for (int k = 0; k < 3; k++) Jc[cA + k] += cN * GA[k] + cT * GB[k] * adv[A] + NA * cL[k] + dA[k] * cR;
+          Jc[cA + 3] += cP[0] * GA[0] + cP[1] * GA[1] + cP[2] * GA[2];
         }
       }
     }
