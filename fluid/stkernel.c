@@ -10,13 +10,13 @@
 
 /* Geometry and shape functions at one space-time quadrature point. Space-time node A = l nen + a. */
 typedef struct {
-  int    nen, nst;
-  double Ns[ST_MAX_NODES];        /* spatial shape functions */
-  double gs[ST_MAX_NODES][3];     /* their spatial gradients at this time */
-  double N[2 * ST_MAX_NODES];     /* space-time shape functions N_a T_l */
-  double G[2 * ST_MAX_NODES][3];  /* their spatial gradients T_l grad N_a */
-  double D[2 * ST_MAX_NODES];     /* their partial time derivatives at fixed x */
-  double weight;                  /* dQ */
+  int nen, nst;
+  double Ns[ST_MAX_NODES];       /* spatial shape functions */
+  double gs[ST_MAX_NODES][3];    /* their spatial gradients at this time */
+  double N[2 * ST_MAX_NODES];    /* space-time shape functions N_a T_l */
+  double G[2 * ST_MAX_NODES][3]; /* their spatial gradients T_l grad N_a */
+  double D[2 * ST_MAX_NODES];    /* their partial time derivatives at fixed x */
+  double weight;                 /* dQ */
   double xi[3], theta, x[3], t, v[3];
   double h_vol;
 } StGeometry;
@@ -29,9 +29,9 @@ typedef struct {
 /* Stabilisation at one point, with what the exact Jacobian needs. */
 typedef struct {
   double S, inv3, tau, tau_lsic, h, tau12, tau3;
-  int    fallback;
-  double sigma[3];                /* sum_A sgn(D_A + u.G_A) G_A: dS/dU_{A,k} = N_A sigma_k */
-  double c[3];                    /* dH/dm, with H = sum_a |r.g_a| and m = grad|u| */
+  int fallback;
+  double sigma[3]; /* sum_A sgn(D_A + u.G_A) G_A: dS/dU_{A,k} = N_A sigma_k */
+  double c[3];     /* dH/dm, with H = sum_a |r.g_a| and m = grad|u| */
   double speed, H;
 } StTau;
 
@@ -40,8 +40,10 @@ static const double st_gauss = 0.57735026918962576451; /* 1/sqrt(3) */
 int StElementNumNodes(StElementType type)
 {
   switch (type) {
-  case ST_TET4: return 4;
-  case ST_HEX8: return 8;
+  case ST_TET4:
+    return 4;
+  case ST_HEX8:
+    return 8;
   }
   return 0;
 }
@@ -49,8 +51,10 @@ int StElementNumNodes(StElementType type)
 static int StNumSpatialPoints(StElementType type)
 {
   switch (type) {
-  case ST_TET4: return 4;
-  case ST_HEX8: return 8;
+  case ST_TET4:
+    return 4;
+  case ST_HEX8:
+    return 8;
   }
   return 0;
 }
@@ -63,9 +67,12 @@ int StElementNumQuadraturePoints(StElementType type)
 const char *StErrorString(int code)
 {
   switch (code) {
-  case ST_SUCCESS: return "success";
-  case ST_ERR_INVERTED: return "inverted or degenerate space-time element (det F <= 0 at a quadrature point)";
-  case ST_ERR_ARGUMENT: return "bad argument (element type, NULL array, rho <= 0, mu < 0 or dt <= 0)";
+  case ST_SUCCESS:
+    return "success";
+  case ST_ERR_INVERTED:
+    return "inverted or degenerate space-time element (det F <= 0 at a quadrature point)";
+  case ST_ERR_ARGUMENT:
+    return "bad argument (element type, NULL array, rho <= 0, mu < 0 or dt <= 0)";
   }
   return "unknown error code";
 }
@@ -132,12 +139,12 @@ static double StInvert3(const double F[3][3], double Finv[3][3])
 }
 
 /* Geometry at spatial point qs and time point qt (qt = -1: the spatial element at t_n, weight dOmega). */
-static int StGeometrySetUp(StElementType type, const double xn[][3], const double xn1[][3], double dt, int qs,
-                           int qt, StGeometry *g)
+static int StGeometrySetUp(StElementType type, const double xn[][3], const double xn1[][3], double dt, int qs, int qt,
+                           StGeometry *g)
 {
   const int nen = StElementNumNodes(type);
-  double    dNref[ST_MAX_NODES][3], F[3][3] = {{0}}, Finv[3][3], w;
-  double    T[2], dT[2] = {-0.5, 0.5};
+  double dNref[ST_MAX_NODES][3], F[3][3] = {{0}}, Finv[3][3], w;
+  double T[2], dT[2]                     = {-0.5, 0.5};
 
   g->nen = nen;
   g->nst = 2 * nen;
@@ -164,7 +171,7 @@ static int StGeometrySetUp(StElementType type, const double xn[][3], const doubl
       for (int k = 0; k < 3; k++) g->gs[a][j] += dNref[a][k] * Finv[k][j];
     }
   {
-    double V  = det * (type == ST_TET4 ? 1.0 / 6.0 : 8.0);
+    double V = det * (type == ST_TET4 ? 1.0 / 6.0 : 8.0);
     g->h_vol = (type == ST_TET4) ? cbrt(6.0 * sqrt(2.0) * V) : cbrt(V);
   }
   if (qt < 0) { /* the spatial element at t_n, for the jump term */
@@ -174,7 +181,7 @@ static int StGeometrySetUp(StElementType type, const double xn[][3], const doubl
   g->weight = w * det * 0.5 * dt; /* 2-point Gauss in theta has unit weights */
   for (int l = 0; l < 2; l++)
     for (int a = 0; a < nen; a++) {
-      int    A  = l * nen + a;
+      int A     = l * nen + a;
       double vg = 0.0;
       g->N[A]   = g->Ns[a] * T[l];
       for (int j = 0; j < 3; j++) {
@@ -211,7 +218,7 @@ static void StFieldsEvaluate(const StGeometry *g, const double U[], StFields *f)
 static void StTauEvaluate(const StContext *ctx, const StGeometry *g, const StFields *f, StTau *s)
 {
   const double nu = ctx->mu / ctx->rho;
-  double       m[3], mnorm = 0.0;
+  double m[3], mnorm = 0.0;
 
   s->S = 0.0;
   for (int j = 0; j < 3; j++) s->sigma[j] = 0.0;
@@ -264,21 +271,20 @@ static void StTauDerivative(const StContext *ctx, const StGeometry *g, const StF
 {
   const double nu   = ctx->mu / ctx->rho;
   const double tau3 = s->tau * s->tau * s->tau;
-  double       Lc[3];
+  double Lc[3];
   for (int k = 0; k < 3; k++) Lc[k] = f->L[k][0] * s->c[0] + f->L[k][1] * s->c[1] + f->L[k][2] * s->c[2];
   for (int A = 0; A < g->nst; A++) {
     double cG = s->c[0] * g->G[A][0] + s->c[1] * g->G[A][1] + s->c[2] * g->G[A][2];
     for (int k = 0; k < 3; k++) {
-      double dS = g->N[A] * s->sigma[k];
-      double dH = s->fallback ? 0.0 : (g->N[A] * Lc[k] + f->u[k] * cG) / s->speed;
+      double dS   = g->N[A] * s->sigma[k];
+      double dH   = s->fallback ? 0.0 : (g->N[A] * Lc[k] + f->u[k] * cG) / s->speed;
       dtau[A][k]  = -tau3 * (s->S * dS + s->inv3 * 2.0 * nu * s->H * dH);
       dlsic[A][k] = dtau[A][k] * s->speed * s->speed + 2.0 * s->tau * f->u[k] * g->N[A];
     }
   }
 }
 
-static int StCheckArguments(const StContext *ctx, StElementType type, const void *xn, const void *xn1,
-                            const void *U)
+static int StCheckArguments(const StContext *ctx, StElementType type, const void *xn, const void *xn1, const void *U)
 {
   if (!ctx || !xn || !xn1 || !U) return ST_ERR_ARGUMENT;
   if (StElementNumNodes(type) == 0) return ST_ERR_ARGUMENT;
@@ -294,7 +300,7 @@ static int StJumpTerm(const StContext *ctx, StElementType type, const double xn[
   const int nen = StElementNumNodes(type), n = 8 * nen;
   for (int qs = 0; qs < StNumSpatialPoints(type); qs++) {
     StGeometry g;
-    int        err = StGeometrySetUp(type, xn, xn, ctx->dt, qs, -1, &g);
+    int err = StGeometrySetUp(type, xn, xn, ctx->dt, qs, -1, &g);
     if (err) return err;
     const double w = ctx->rho * g.weight;
     if (R) {
@@ -317,17 +323,17 @@ static int StJumpTerm(const StContext *ctx, StElementType type, const double xn[
 static int StVolumeTerms(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
                          const double U[], const double U_tau[], double R[], double J[])
 {
-  const int    nen = StElementNumNodes(type), n = 8 * nen;
+  const int nen = StElementNumNodes(type), n = 8 * nen;
   const double rho = ctx->rho, mu = ctx->mu;
-  const int    lsic = ctx->include_lsic != 0, exact = J && !ctx->freeze_tau_in_jacobian;
+  const int lsic = ctx->include_lsic != 0, exact = J && !ctx->freeze_tau_in_jacobian;
 
   for (int qt = 0; qt < 2; qt++)
     for (int qs = 0; qs < StNumSpatialPoints(type); qs++) {
       StGeometry g;
-      StFields   f, ft;
-      StTau      s;
-      double     rm[3], acc[3], adv[2 * ST_MAX_NODES];
-      int        err = StGeometrySetUp(type, xn, xn1, ctx->dt, qs, qt, &g);
+      StFields f, ft;
+      StTau s;
+      double rm[3], acc[3], adv[2 * ST_MAX_NODES];
+      int err = StGeometrySetUp(type, xn, xn1, ctx->dt, qs, qt, &g);
       if (err) return err;
       StFieldsEvaluate(&g, U, &f);
       if (U_tau != U) StFieldsEvaluate(&g, U_tau, &ft);
@@ -337,8 +343,7 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
         acc[i] = f.dudt[i] + f.L[i][0] * f.u[0] + f.L[i][1] * f.u[1] + f.L[i][2] * f.u[2];
         rm[i]  = rho * acc[i] + f.gp[i];
       }
-      for (int A = 0; A < g.nst; A++)
-        adv[A] = g.D[A] + f.u[0] * g.G[A][0] + f.u[1] * g.G[A][1] + f.u[2] * g.G[A][2];
+      for (int A = 0; A < g.nst; A++) adv[A] = g.D[A] + f.u[0] * g.G[A][0] + f.u[1] * g.G[A][1] + f.u[2] * g.G[A][2];
 
       if (R) {
         for (int B = 0; B < g.nst; B++) {
@@ -349,8 +354,7 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
             R[StIndex(nen, B, i)] += dQ * (rho * g.N[B] * acc[i] + mu * visc - f.p * GB[i] + tau * adv[B] * rm[i] +
                                            tl * rho * GB[i] * f.divu);
           }
-          R[StIndex(nen, B, 3)] +=
-            dQ * (g.N[B] * f.divu + tau / rho * (GB[0] * rm[0] + GB[1] * rm[1] + GB[2] * rm[2]));
+          R[StIndex(nen, B, 3)] += dQ * (g.N[B] * f.divu + tau / rho * (GB[0] * rm[0] + GB[1] * rm[1] + GB[2] * rm[2]));
         }
       }
       if (!J) continue;
@@ -362,7 +366,7 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
       if (!lsic) memset(dlsic, 0, sizeof(dlsic));
 
       /* Per trial node A (columns): index, and e_A = tau_LSIC G_A + div u d(tau_LSIC)/dU_A */
-      int    col[2 * ST_MAX_NODES];
+      int col[2 * ST_MAX_NODES];
       double eA[2 * ST_MAX_NODES][3];
       for (int A = 0; A < g.nst; A++) {
         col[A] = StIndex(nen, A, 0);
@@ -372,8 +376,8 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
         /* Per test node B (rows), everything already multiplied by dQ. The momentum block is
            val_ik = delta_ik (wB adv_A + mu G_B.G_A) + N_A M_ik + mu G_Ai G_Bk + a_i dtau_Ak + b_i e_Ak. */
         const double *GB = g.G[B];
-        const double  wB = dQ * rho * (g.N[B] + tau * adv[B]); /* Galerkin + SUPG weight of d(acc) */
-        double        M[3][3], a[3], b[3], muG[3], pc[3], gq[3], cN, cT, cL[3], cR, cP[3];
+        const double wB  = dQ * rho * (g.N[B] + tau * adv[B]); /* Galerkin + SUPG weight of d(acc) */
+        double M[3][3], a[3], b[3], muG[3], pc[3], gq[3], cN, cT, cL[3], cR, cP[3];
         for (int i = 0; i < 3; i++) {
           for (int k = 0; k < 3; k++) M[i][k] = wB * f.L[i][k] + dQ * tau * GB[k] * rm[i];
           a[i]   = dQ * adv[B] * rm[i];
@@ -391,12 +395,11 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
         for (int i = 0; i < 3; i++) Jm[i] = &J[StIndex(nen, B, i) * n];
         for (int A = 0; A < g.nst; A++) {
           const double *GA = g.G[A], *dA = dtau[A], NA = g.N[A];
-          const double  diag = wB * adv[A] + (muG[0] * GA[0] + muG[1] * GA[1] + muG[2] * GA[2]);
-          const int     cA   = col[A];
+          const double diag = wB * adv[A] + (muG[0] * GA[0] + muG[1] * GA[1] + muG[2] * GA[2]);
+          const int cA      = col[A];
           for (int i = 0; i < 3; i++) {
             double *Jrow = Jm[i] + cA;
-            for (int k = 0; k < 3; k++)
-              Jrow[k] += NA * M[i][k] + muG[k] * GA[i] + a[i] * dA[k] + b[i] * eA[A][k];
+            for (int k = 0; k < 3; k++) Jrow[k] += NA * M[i][k] + muG[k] * GA[i] + a[i] * dA[k] + b[i] * eA[A][k];
             Jrow[i] += diag;
             Jrow[3] += pc[i] * GA[i] - NA * gq[i];
           }
@@ -408,9 +411,8 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
   return ST_SUCCESS;
 }
 
-int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const double xn[][3],
-                               const double xn1[][3], const double U[], const double U_tau[],
-                               const double u_prev[], double R[])
+int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                               const double U[], const double U_tau[], const double u_prev[], double R[])
 {
   int err = StCheckArguments(ctx, type, xn, xn1, U);
   if (err) return err;
@@ -462,9 +464,9 @@ int StElementPointData(const StContext *ctx, StElementType type, const double xn
   const int nqs = StNumSpatialPoints(type);
   for (int qt = 0; qt < 2; qt++)
     for (int qs = 0; qs < nqs; qs++) {
-      StGeometry   g;
-      StFields     f;
-      StTau        s;
+      StGeometry g;
+      StFields f;
+      StTau s;
       StPointData *d = &data[qt * nqs + qs];
       err            = StGeometrySetUp(type, xn, xn1, ctx->dt, qs, qt, &g);
       if (err) return err;

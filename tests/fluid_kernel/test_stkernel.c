@@ -56,7 +56,7 @@ static double TetVolume(const double x[][3])
 static double HexVolume(const double x[][3])
 {
   const double gp[3] = {-sqrt(0.6), 0.0, sqrt(0.6)}, gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
-  double       V     = 0.0;
+  double V = 0.0;
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
       for (int k = 0; k < 3; k++) {
@@ -94,7 +94,7 @@ static void Interpolate(int nen, const double xn[][3], const double xn1[][3], do
 static void RandomElement(StElementType type, double h, double amp, const double c[3], double x[][3])
 {
   static const double tet[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  int                 nen       = StElementNumNodes(type);
+  int nen                       = StElementNumNodes(type);
   for (int a = 0; a < nen; a++)
     for (int i = 0; i < 3; i++) {
       double r = (type == ST_TET4) ? tet[a][i] : hex_bits[a][i];
@@ -107,8 +107,8 @@ static void RandomElement(StElementType type, double h, double amp, const double
 #define PATCH_INTERIOR 13
 typedef struct {
   StElementType type;
-  int           nel, nen;
-  int           conn[48][8];
+  int nel, nen;
+  int conn[48][8];
 } Patch;
 
 static void PatchCreate(StElementType type, Patch *P)
@@ -121,7 +121,8 @@ static void PatchCreate(StElementType type, Patch *P)
     for (int Jj = 0; Jj < 2; Jj++)
       for (int I = 0; I < 2; I++) {
         int corner[8];
-        for (int a = 0; a < 8; a++) corner[a] = (I + hex_bits[a][0]) + 3 * (Jj + hex_bits[a][1]) + 9 * (K + hex_bits[a][2]);
+        for (int a = 0; a < 8; a++)
+          corner[a] = (I + hex_bits[a][0]) + 3 * (Jj + hex_bits[a][1]) + 9 * (K + hex_bits[a][2]);
         if (type == ST_HEX8) {
           memcpy(P->conn[P->nel++], corner, sizeof(corner));
           continue;
@@ -184,8 +185,8 @@ static void PatchNodes(double h, double amp, double amp_interior, double X[][3])
   for (int k = 0; k < 3; k++)
     for (int j = 0; j < 3; j++)
       for (int i = 0; i < 3; i++) {
-        int    n   = i + 3 * j + 9 * k;
-        double a   = (n == PATCH_INTERIOR) ? amp_interior : amp;
+        int n       = i + 3 * j + 9 * k;
+        double a    = (n == PATCH_INTERIOR) ? amp_interior : amp;
         double g[3] = {i, j, k};
         for (int d = 0; d < 3; d++) X[n][d] = h * (g[d] + a * Random());
       }
@@ -245,26 +246,25 @@ static int TestJacobian(void)
 {
   typedef struct {
     const char *name;
-    double      rho, mu, dt, h, uscale, pscale, motion;
+    double rho, mu, dt, h, uscale, pscale, motion;
   } Regime;
   const Regime regimes[] = {
-    {"unit scales, Re_h ~ 20", 1.3, 0.07, 0.3, 1.0, 1.0, 2.0, 0.25},
-    {"blood: rho 1000, mu 4e-3, h 0.5 mm, dt 1 ms, 0.4 m/s, 10 kPa", 1000.0, 4.0e-3, 1.0e-3, 5.0e-4, 0.4, 1.0e4,
-     0.2},
-    {"viscous: Stokes-dominated tau", 1.0, 5.0, 0.5, 0.1, 0.2, 1.0, 0.15},
+      {"unit scales, Re_h ~ 20", 1.3, 0.07, 0.3, 1.0, 1.0, 2.0, 0.25},
+      {"blood: rho 1000, mu 4e-3, h 0.5 mm, dt 1 ms, 0.4 m/s, 10 kPa", 1000.0, 4.0e-3, 1.0e-3, 5.0e-4, 0.4, 1.0e4, 0.2},
+      {"viscous: Stokes-dominated tau", 1.0, 5.0, 0.5, 0.1, 0.2, 1.0, 0.15},
   };
   double worst_exact = 0.0, worst_frozen = 0.0, min_gap = HUGE_VAL, worst_rj = 0.0;
   printf("(a) Jacobian vs central differences of R, random states on distorted moving elements\n");
   for (int t = 0; t < 2; t++) {
     StElementType type = t ? ST_HEX8 : ST_TET4;
-    const int     nen = StElementNumNodes(type), n = 8 * nen;
+    const int nen = StElementNumNodes(type), n = 8 * nen;
     for (size_t r = 0; r < sizeof(regimes) / sizeof(regimes[0]); r++)
       for (int lsic = 0; lsic < 2; lsic++)
         for (int trial = 0; trial < 3; trial++) {
           const Regime *g = &regimes[r];
-          StContext     ctx = {g->rho, g->mu, g->dt, lsic, 0};
-          double        xn[8][3], xn1[8][3], c0[3] = {0.1, -0.2, 0.3}, U[64], up[24], Rp[64], Rm[64];
-          double        J[64 * 64], Jf[64 * 64], Jfd[64 * 64], Jfdl[64 * 64], Up[64], Um[64];
+          StContext ctx   = {g->rho, g->mu, g->dt, lsic, 0};
+          double xn[8][3], xn1[8][3], c0[3] = {0.1, -0.2, 0.3}, U[64], up[24], Rp[64], Rm[64];
+          double J[64 * 64], Jf[64 * 64], Jfd[64 * 64], Jfdl[64 * 64], Up[64], Um[64];
           RandomElement(type, g->h, 0.2, c0, xn);
           double shift[3] = {g->motion * g->h * Random(), g->motion * g->h * Random(), g->motion * g->h * Random()};
           for (int a = 0; a < nen; a++)
@@ -273,7 +273,8 @@ static int TestJacobian(void)
           for (int j = 0; j < 3 * nen; j++) up[j] = g->uscale * Random();
           int err = StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, NULL, NULL, J);
           ctx.freeze_tau_in_jacobian = 1;
-          err = err ? err : StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, NULL, NULL, Jf);
+          err                        = err ? err
+                                           : StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, NULL, NULL, Jf);
           if (!err) { /* the residual that comes with the Jacobian is StElementResidual's */
             double R1[64], R2[64], d = 0.0, m = 0.0;
             err = StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, R1, Jfd);
@@ -300,13 +301,13 @@ static int TestJacobian(void)
             for (int i = 0; i < n; i++) Jfdl[i * n + j] = (Rp[i] - Rm[i]) / (2.0 * step);
           }
           double e_exact = BlockDifference(n, J, Jfd), e_frozen = BlockDifference(n, Jf, Jfdl);
-          double gap     = BlockDifference(n, Jf, Jfd); /* how much the tau derivatives matter */
-          worst_exact    = fmax(worst_exact, e_exact);
-          worst_frozen   = fmax(worst_frozen, e_frozen);
-          min_gap        = fmin(min_gap, gap);
+          double gap   = BlockDifference(n, Jf, Jfd); /* how much the tau derivatives matter */
+          worst_exact  = fmax(worst_exact, e_exact);
+          worst_frozen = fmax(worst_frozen, e_frozen);
+          min_gap      = fmin(min_gap, gap);
           if (trial == 0)
-            printf("  %s, %-58s lsic %d: exact %.1e, frozen %.1e, |frozen - exact| %.1e\n", TypeName(type),
-                   g->name, lsic, e_exact, e_frozen, gap);
+            printf("  %s, %-58s lsic %d: exact %.1e, frozen %.1e, |frozen - exact| %.1e\n", TypeName(type), g->name,
+                   lsic, e_exact, e_frozen, gap);
         }
   }
   CheckLess("worst blockwise rel. error, exact Jacobian vs FD of R", worst_exact, 1e-6);
@@ -324,11 +325,11 @@ static int TestGcl(void)
   printf("(b) uniform flow on an arbitrarily moving patch (27 nodes, interior node %d)\n", PATCH_INTERIOR);
   for (int t = 0; t < 2; t++) {
     StElementType type = t ? ST_HEX8 : ST_TET4;
-    Patch         P;
-    double        Xn[PATCH_NODES][3], Xn1[PATCH_NODES][3], Ug[8 * PATCH_NODES], up[3 * PATCH_NODES];
-    double        Rg[8 * PATCH_NODES], Rmax[8 * PATCH_NODES], U0[3] = {0.7, -0.3, 0.45}, p0 = 1.3e4, h = 1e-3;
-    StContext     ctx = {1000.0, 4.0e-3, 2.0e-3, 1, 0};
-    char          what[160];
+    Patch P;
+    double Xn[PATCH_NODES][3], Xn1[PATCH_NODES][3], Ug[8 * PATCH_NODES], up[3 * PATCH_NODES];
+    double Rg[8 * PATCH_NODES], Rmax[8 * PATCH_NODES], U0[3] = {0.7, -0.3, 0.45}, p0 = 1.3e4, h = 1e-3;
+    StContext ctx = {1000.0, 4.0e-3, 2.0e-3, 1, 0};
+    char what[160];
     PatchCreate(type, &P);
     PatchNodes(h, 0.15, 0.3, Xn);
     PatchMove(h, 0.15, (const double(*)[3])Xn, Xn1);
@@ -403,16 +404,17 @@ static int TestGcl(void)
     /* A steady linear field u = A x + b sampled at the moving nodes: du/dt at fixed x must vanish although
        the nodal values change in time; grad u must be A. */
     const double Am[3][3] = {{0.3, -1.2, 0.5}, {0.8, 0.1, -0.4}, {-0.6, 0.9, 0.2}}, b[3] = {0.2, -0.1, 0.3};
-    double       dudt = 0.0, dtheta = 0.0, gerr = 0.0;
+    double dudt = 0.0, dtheta = 0.0, gerr = 0.0;
     for (int e = 0; e < P.nel; e++) {
-      double      xn[8][3], xn1[8][3], U[64];
+      double xn[8][3], xn1[8][3], U[64];
       StPointData d[ST_MAX_QPOINTS];
       PatchGather(&P, e, (const double(*)[3])Xn, xn);
       PatchGather(&P, e, (const double(*)[3])Xn1, xn1);
       for (int a = 0; a < P.nen; a++)
         for (int i = 0; i < 3; i++) {
-          U[8 * a + i]     = b[i] + Am[i][0] * xn[a][0] * 1e3 + Am[i][1] * xn[a][1] * 1e3 + Am[i][2] * xn[a][2] * 1e3;
-          U[8 * a + 4 + i] = b[i] + Am[i][0] * xn1[a][0] * 1e3 + Am[i][1] * xn1[a][1] * 1e3 + Am[i][2] * xn1[a][2] * 1e3;
+          U[8 * a + i] = b[i] + Am[i][0] * xn[a][0] * 1e3 + Am[i][1] * xn[a][1] * 1e3 + Am[i][2] * xn[a][2] * 1e3;
+          U[8 * a + 4 + i] =
+              b[i] + Am[i][0] * xn1[a][0] * 1e3 + Am[i][1] * xn1[a][1] * 1e3 + Am[i][2] * xn1[a][2] * 1e3;
           U[8 * a + 3] = U[8 * a + 7] = p0;
         }
       StElementPointData(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, d);
@@ -444,16 +446,17 @@ static int TestGcl(void)
 static int TestHydrostatic(void)
 {
   const double g[3] = {1.5e3, -2.0e3, 0.8e3}, p0 = 1.2e4;
-  StContext    ctx  = {1000.0, 4.0e-3, 1.0e-3, 1, 0};
-  char         what[160];
+  StContext ctx = {1000.0, 4.0e-3, 1.0e-3, 1, 0};
+  char what[160];
   printf("(c) zero velocity, p = p0 + g.x: the residual is the integral of grad p\n");
   for (int t = 0; t < 2; t++) {
     StElementType type = t ? ST_HEX8 : ST_TET4;
-    Patch         P;
-    double        X[PATCH_NODES][3], Ug[8 * PATCH_NODES], up[3 * PATCH_NODES] = {0};
-    double        Rg[8 * PATCH_NODES], Rmax[8 * PATCH_NODES], h = 1e-3;
+    Patch P;
+    double X[PATCH_NODES][3], Ug[8 * PATCH_NODES], up[3 * PATCH_NODES] = {0};
+    double Rg[8 * PATCH_NODES], Rmax[8 * PATCH_NODES], h               = 1e-3;
     PatchCreate(type, &P);
-    if (type == ST_TET4) PatchNodes(h, 0.12, 0.3, X);
+    if (type == ST_TET4)
+      PatchNodes(h, 0.12, 0.3, X);
     else { /* an affinely sheared uniform patch: every hexahedron the same parallelepiped */
       PatchNodes(h, 0.0, 0.0, X);
       for (int n = 0; n < PATCH_NODES; n++) {
@@ -476,7 +479,7 @@ static int TestHydrostatic(void)
     double intN = 0.0, err = 0.0;
     for (int e = 0; e < P.nel; e++) {
       double x[8][3];
-      int    has = 0;
+      int has = 0;
       for (int a = 0; a < P.nen; a++) has |= P.conn[e][a] == PATCH_INTERIOR;
       if (!has) continue;
       PatchGather(&P, e, (const double(*)[3])X, x);
@@ -484,7 +487,7 @@ static int TestHydrostatic(void)
     }
     for (int c = 0; c < 3; c++) {
       double sum = Rg[8 * PATCH_INTERIOR + c] + Rg[8 * PATCH_INTERIOR + 4 + c], want = g[c] * ctx.dt * intN;
-      err        = fmax(err, fabs(sum - want) / fabs(want));
+      err = fmax(err, fabs(sum - want) / fabs(want));
     }
     printf("  %s: interior node, sum over both levels of the momentum rows = %.6e %.6e %.6e N s\n", TypeName(type),
            Rg[8 * PATCH_INTERIOR] + Rg[8 * PATCH_INTERIOR + 4], Rg[8 * PATCH_INTERIOR + 1] + Rg[8 * PATCH_INTERIOR + 5],
@@ -513,7 +516,7 @@ static int TestHydrostatic(void)
     for (int a = 0; a < 4; a++)
       for (int c = 0; c < 3; c++) want[a][c] = -g[c] * V / 4.0;
     for (int f = 0; f < 4; f++) { /* face opposite node f, outward normal */
-      int    v[3], k = 0;
+      int v[3], k = 0;
       double e1[3], e2[3], nA[3], centre[3] = {0, 0, 0};
       for (int a = 0; a < 4; a++)
         if (a != f) v[k++] = a;
@@ -535,7 +538,7 @@ static int TestHydrostatic(void)
     /* nA is the area vector (|nA| = area), so int phi_m p n dA = nA/12 * sum_j p_j (1 + delta_mj) */
     for (int a = 0; a < 4; a++)
       for (int c = 0; c < 3; c++) {
-        err    = fmax(err, fabs(F[3 * a + c] - want[a][c]));
+        err   = fmax(err, fabs(F[3 * a + c] - want[a][c]));
         fmax_ = fmax(fmax_, fabs(want[a][c]));
       }
     printf("  tet at rest: F_0 = (%.6e, %.6e, %.6e) N, surface integral (%.6e, %.6e, %.6e) N\n", F[0], F[1], F[2],
@@ -562,7 +565,7 @@ static int TestHydrostatic(void)
       double x[4][3];
       Interpolate(4, (const double(*)[3])xn, (const double(*)[3])xn1, ss[q], x);
       for (int f = 0; f < 4; f++) {
-        int    v[3], k = 0;
+        int v[3], k = 0;
         double e1[3], e2[3], nA[3], centre[3];
         for (int a = 0; a < 4; a++)
           if (a != f) v[k++] = a;
@@ -599,23 +602,23 @@ static int TestHydrostatic(void)
 static int TestTau(void)
 {
   const double dt = 0.4, nu = 0.01;
-  StContext    ctx = {1.0, nu, dt, 1, 0};
+  StContext ctx = {1.0, nu, dt, 1, 0};
   printf("(d) tau on the unit cube [0,1]^3 and the unit tetrahedron, fixed, u = (1 + y, 0, 0), dt = %.2f, nu = %.2f\n",
          dt, nu);
   for (int t = 0; t < 2; t++) {
-    StElementType       type = t ? ST_HEX8 : ST_TET4;
+    StElementType type            = t ? ST_HEX8 : ST_TET4;
     static const double tet[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    const int           nen = StElementNumNodes(type);
-    double              x[8][3], U[64], e12 = 0.0, eh = 0.0, esupg = 0.0, elsic = 0.0;
-    StPointData         d[ST_MAX_QPOINTS];
-    char                what[160];
+    const int nen                 = StElementNumNodes(type);
+    double x[8][3], U[64], e12 = 0.0, eh = 0.0, esupg = 0.0, elsic = 0.0;
+    StPointData d[ST_MAX_QPOINTS];
+    char what[160];
     for (int a = 0; a < nen; a++)
       for (int i = 0; i < 3; i++) x[a][i] = t ? hex_bits[a][i] : tet[a][i];
     for (int a = 0; a < nen; a++)
       for (int l = 0; l < 2; l++) {
         U[8 * a + 4 * l + 0] = 1.0 + x[a][1];
         U[8 * a + 4 * l + 1] = U[8 * a + 4 * l + 2] = 0.0;
-        U[8 * a + 4 * l + 3] = 0.0;
+        U[8 * a + 4 * l + 3]                        = 0.0;
       }
     StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x, U, d);
     for (int q = 0; q < StElementNumQuadraturePoints(type); q++) {
@@ -625,7 +628,8 @@ static int TestTau(void)
         S = fabs(c * T0 - px / dt) + 1.0 / dt + c + fabs((1.0 - px) / dt - c * T1);
       else {
         double N0 = 1.0 - px - py - pz, N1 = px, N2 = py, N3 = pz;
-        S = N0 / dt + c * T0 + fabs(N0 / dt - c * T1) + fabs(-N1 / dt + c * T0) + N1 / dt + c * T1 + 2.0 * (N2 + N3) / dt;
+        S = N0 / dt + c * T0 + fabs(N0 / dt - c * T1) + fabs(-N1 / dt + c * T0) + N1 / dt + c * T1 +
+            2.0 * (N2 + N3) / dt;
       }
       double tau12 = 1.0 / S, tau3 = 1.0 / (4.0 * nu), supg = 1.0 / sqrt(S * S + 1.0 / (tau3 * tau3));
       e12   = fmax(e12, fabs(d[q].tau_sugn12 - tau12) / tau12);
@@ -659,7 +663,7 @@ static int TestTau(void)
     double v[3] = {0.3, -0.2, 0.5}, x1[8][3], eg = 0.0;
     for (int a = 0; a < nen; a++)
       for (int i = 0; i < 3; i++) {
-        x1[a][i] = x[a][i] + v[i] * dt;
+        x1[a][i]     = x[a][i] + v[i] * dt;
         U[8 * a + i] = U[8 * a + 4 + i] = v[i];
       }
     StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x1, U, d);
@@ -676,7 +680,7 @@ static int TestTau(void)
 
 static double SlabVolume(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3])
 {
-  double      U[64] = {0}, V = 0.0;
+  double U[64] = {0}, V = 0.0;
   StPointData d[ST_MAX_QPOINTS];
   if (StElementPointData(ctx, type, xn, xn1, U, d)) return NAN;
   for (int q = 0; q < StElementNumQuadraturePoints(type); q++) V += d[q].weight;
@@ -686,12 +690,12 @@ static double SlabVolume(const StContext *ctx, StElementType type, const double 
 static int TestVolume(void)
 {
   StContext ctx = {1000.0, 4.0e-3, 1.0e-3, 0, 0};
-  char      what[160];
+  char what[160];
   printf("(e) space-time volume of a moving element: int V(t) dt (V cubic in t for linear node motion)\n");
   for (int t = 0; t < 2; t++) {
     StElementType type = t ? ST_HEX8 : ST_TET4;
-    const int     nen  = StElementNumNodes(type);
-    double        worst = 0.0, trap = 0.0;
+    const int nen      = StElementNumNodes(type);
+    double worst = 0.0, trap = 0.0;
     for (int trial = 0; trial < 20; trial++) {
       double xn[8][3], xn1[8][3], xm[8][3], c0[3] = {0.01, 0.0, -0.02};
       RandomElement(type, 1e-3, 0.2, c0, xn);
@@ -700,9 +704,9 @@ static int TestVolume(void)
       Interpolate(nen, (const double(*)[3])xn, (const double(*)[3])xn1, 0.5, xm);
       double V0 = ElementVolume(type, (const double(*)[3])xn), V1 = ElementVolume(type, (const double(*)[3])xn1);
       double Vm = ElementVolume(type, (const double(*)[3])xm), simpson = ctx.dt / 6.0 * (V0 + 4.0 * Vm + V1);
-      double Q  = SlabVolume(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1);
-      worst     = fmax(worst, fabs(Q - simpson) / simpson);
-      trap      = fmax(trap, fabs(0.5 * ctx.dt * (V0 + V1) - simpson) / simpson);
+      double Q = SlabVolume(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1);
+      worst    = fmax(worst, fabs(Q - simpson) / simpson);
+      trap     = fmax(trap, fabs(0.5 * ctx.dt * (V0 + V1) - simpson) / simpson);
     }
     printf("  %s: 20 random motions; dt (V_n + V_n+1)/2 is off by up to %.2e relative (not exact)\n", TypeName(type),
            trap);
@@ -715,7 +719,7 @@ static int TestVolume(void)
     for (int a = 0; a < nen; a++)
       for (int i = 0; i < 3; i++) xn1[a][i] = (1.0 + s) * xn[a][i];
     double Vn = ElementVolume(type, (const double(*)[3])xn), exact = Vn * ctx.dt * (pow(1.0 + s, 4) - 1.0) / (4.0 * s);
-    double Q  = SlabVolume(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1);
+    double Q = SlabVolume(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1);
     snprintf(what, sizeof(what), "%s: 40%% self-similar growth vs V_n dt ((1+s)^4 - 1)/(4s), rel.", TypeName(type));
     CheckLess(what, fabs(Q - exact) / exact, 1e-13);
   }
@@ -727,7 +731,8 @@ static int TestVolume(void)
     xn1[2][0] += 0.2e-3;
     xn1[2][1] += 0.3e-3;
     double V0 = TetVolume((const double(*)[3])xn), V1 = TetVolume((const double(*)[3])xn1);
-    double Q  = SlabVolume(&ctx, ST_TET4, (const double(*)[3])xn, (const double(*)[3])xn1), tr = 0.5 * ctx.dt * (V0 + V1);
+    double Q  = SlabVolume(&ctx, ST_TET4, (const double(*)[3])xn, (const double(*)[3])xn1),
+           tr = 0.5 * ctx.dt * (V0 + V1);
     CheckLess("tet, one node moving: sum of dQ vs dt (V_n + V_n+1)/2, rel.", fabs(Q - tr) / tr, 1e-13);
   }
   /* An inverted element is refused. */
@@ -751,11 +756,16 @@ int main(int argc, char **argv)
     fprintf(stderr, "usage: %s jacobian|gcl|hydrostatic|tau|volume\n", argv[0]);
     return 2;
   }
-  if (!strcmp(argv[1], "jacobian")) TestJacobian();
-  else if (!strcmp(argv[1], "gcl")) TestGcl();
-  else if (!strcmp(argv[1], "hydrostatic")) TestHydrostatic();
-  else if (!strcmp(argv[1], "tau")) TestTau();
-  else if (!strcmp(argv[1], "volume")) TestVolume();
+  if (!strcmp(argv[1], "jacobian"))
+    TestJacobian();
+  else if (!strcmp(argv[1], "gcl"))
+    TestGcl();
+  else if (!strcmp(argv[1], "hydrostatic"))
+    TestHydrostatic();
+  else if (!strcmp(argv[1], "tau"))
+    TestTau();
+  else if (!strcmp(argv[1], "volume"))
+    TestVolume();
   else {
     fprintf(stderr, "error: test-stkernel: unknown test '%s'\n", argv[1]);
     return 2;
