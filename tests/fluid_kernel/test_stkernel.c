@@ -1,6 +1,6 @@
 /* Tests of the DSD/SST space-time element kernels (fluid/stkernel.h).
 
-   test-stkernel jacobian | gcl | hydrostatic | tau | volume
+   test-stkernel jacobian | gcl | hydrostatic | tau | volume | newton
 
    Each prints its measured figures and exits non-zero on failure. Geometry, volumes, surface integrals and
    the closed-form tau values are computed here independently of the kernel. */
@@ -750,10 +750,139 @@ static int TestVolume(void)
   return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------- */
+/* (f) Newton on an assembled patch: quadratic convergence with the exact Jacobian                     */
+
+/* Solve A x = b in place (dense, partial pivoting); returns 0 or -1 if singular. */
+static int DenseSolve(int n, double *A, double *b)
+{
+  for (int k = 0; k < n; k++) {
+    int piv = k;
+    for (int i = k + 1; i < n; i++)
+      if (fabs(A[i * n + k]) > fabs(A[piv * n + k])) piv = i;
+    if (A[piv * n + k] == 0.0) return -1;
+    if (piv != k) {
+      for (int j = 0; j < n; j++) {
+        double t       = A[k * n + j];
+        A[k * n + j]   = A[piv * n + j];
+        A[piv * n + j] = t;
+      }
+      double t = b[k];
+      b[k]     = b[piv];
+      b[piv]   = t;
+    }
+    for (int i = k + 1; i < n; i++) {
+      double f = A[i * n + k] / A[k * n + k];
+      for (int j = k; j < n; j++) A[i * n + j] -= f * A[k * n + j];
+      b[i] -= f * b[k];
+    }
+  }
+  for (int k = n - 1; k >= 0; k--) {
+    for (int j = k + 1; j < n; j++) b[k] -= A[k * n + j] * b[j];
+    b[k] /= A[k * n + k];
+  }
+  return 0;
+}
+
+/* Moving tetrahedral patch; velocity prescribed on the boundary nodes (a rotating, shearing flow plus the
+   mesh velocity), the pressure of node 0 fixed at both levels (the rest of the 2D constant-pressure null
+   space); unknowns: the interior node's velocity and all other pressures. Newton from a zero guess. */
+static double PatchNewton(int freeze, int verbose, int *iterations, double *factor)
+{
+  StContext ctx = {1000.0, 4.0e-3, 2.0e-3, 1, freeze};
+  Patch P;
+  double Xn[PATCH_NODES][3], Xn1[PATCH_NODES][3], Ug[8 * PATCH_NODES] = {0}, up[3 * PATCH_NODES], h = 1e-3;
+  int free_dof[8 * PATCH_NODES], nf = 0;
+  double rate = 0.0, prev = 0.0, prev2 = 0.0, norm0 = 0.0;
+  rng_state = 424242ULL;
+  PatchCreate(ST_TET4, &P);
+  PatchNodes(h, 0.1, 0.2, Xn);
+  PatchMove(h, 0.05, (const double(*)[3])Xn, Xn1);
+  for (int n = 0; n < PATCH_NODES; n++) {
+    for (int l = 0; l < 2; l++) {
+      const double *X       = l ? Xn1[n] : Xn[n];
+      double y[3]           = {X[0] / h - 1, X[1] / h - 1, X[2] / h - 1};
+      Ug[8 * n + 4 * l + 0] = 0.3 - 0.4 * y[1] + 0.1 * y[2] * y[2] + 0.05 * l;
+      Ug[8 * n + 4 * l + 1] = 0.4 * y[0] + 0.1 * y[2];
+      Ug[8 * n + 4 * l + 2] = -0.2 + 0.15 * y[0] * y[1];
+      if (n == PATCH_INTERIOR)
+        for (int c = 0; c < 3; c++) Ug[8 * n + 4 * l + c] = 0.0;
+    }
+    for (int c = 0; c < 3; c++) up[3 * n + c] = Ug[8 * n + c];
+  }
+  for (int n = 0; n < PATCH_NODES; n++)
+    for (int k = 0; k < 8; k++) {
+      int is_p = (k % 4) == 3;
+      if ((n == PATCH_INTERIOR && !is_p) || (is_p && n != 0)) free_dof[nf++] = 8 * n + k;
+    }
+  *iterations = 0;
+  *factor     = 0.0;
+  for (int it = 0; it < 12; it++) {
+    static double Jg[8 * PATCH_NODES * 8 * PATCH_NODES];
+    double Rg[8 * PATCH_NODES] = {0}, A[216 * 216], b[216], norm = 0.0;
+    memset(Jg, 0, sizeof(Jg));
+    for (int e = 0; e < P.nel; e++) {
+      double xn[8][3], xn1[8][3], U[64], upe[24], R[64], J[64 * 64];
+      PatchGather(&P, e, (const double(*)[3])Xn, xn);
+      PatchGather(&P, e, (const double(*)[3])Xn1, xn1);
+      for (int a = 0; a < P.nen; a++) {
+        memcpy(&U[8 * a], &Ug[8 * P.conn[e][a]], 8 * sizeof(double));
+        memcpy(&upe[3 * a], &up[3 * P.conn[e][a]], 3 * sizeof(double));
+      }
+      if (StElementJacobian(&ctx, ST_TET4, (const double(*)[3])xn, (const double(*)[3])xn1, U, upe, R, J)) return NAN;
+      for (int a = 0; a < P.nen; a++)
+        for (int i = 0; i < 8; i++) {
+          int gi = 8 * P.conn[e][a] + i;
+          Rg[gi] += R[8 * a + i];
+          for (int bb = 0; bb < P.nen; bb++)
+            for (int j = 0; j < 8; j++)
+              Jg[gi * 8 * PATCH_NODES + 8 * P.conn[e][bb] + j] += J[(8 * a + i) * 32 + 8 * bb + j];
+        }
+    }
+    for (int i = 0; i < nf; i++) {
+      b[i] = -Rg[free_dof[i]];
+      norm += b[i] * b[i];
+      for (int j = 0; j < nf; j++) A[i * nf + j] = Jg[free_dof[i] * 8 * PATCH_NODES + free_dof[j]];
+    }
+    norm = sqrt(norm);
+    if (verbose) printf("    iteration %2d  |R| = %.3e\n", it, norm);
+    if (it == 0) norm0 = norm;
+    if (norm < 1e-13 * norm0) break; /* round-off level: |R| ~ 1e-16 of the element terms */
+    if (it >= 2) { /* observed order log(|R_k|/|R_k-1|) / log(|R_k-1|/|R_k-2|), the worst of the steps */
+      double order = log(norm / prev) / log(prev / prev2);
+      rate         = (it == 2) ? order : fmin(rate, order);
+    }
+    if (it >= 1) *factor = fmax(*factor, norm / prev);
+    prev2 = prev;
+    prev  = norm;
+    if (DenseSolve(nf, A, b)) return NAN;
+    for (int i = 0; i < nf; i++) Ug[free_dof[i]] += b[i];
+    *iterations = it + 1;
+  }
+  return rate;
+}
+
+static int TestNewton(void)
+{
+  int its_exact, its_frozen;
+  double f_exact, f_frozen;
+  printf("(f) Newton on an assembled moving tetrahedral patch (Re_h ~ 100, Dirichlet velocity on the boundary)\n");
+  printf("  exact Jacobian:\n");
+  double order_exact = PatchNewton(0, 1, &its_exact, &f_exact);
+  printf("  frozen tau:\n");
+  double order_frozen = PatchNewton(1, 1, &its_frozen, &f_frozen);
+  printf("  to |R| < 1e-13 |R_0|: exact %d iterations (worst observed order %.2f), frozen tau %d iterations "
+         "(worst order %.2f, worst factor |R_k|/|R_k-1| %.1e)\n",
+         its_exact, order_exact, its_frozen, order_frozen, f_frozen);
+  Check(order_exact > 1.7, "exact Jacobian: worst observed order of convergence (2 expected)", order_exact, 1.7);
+  Check(its_frozen < 12 && f_frozen < 0.2, "frozen tau: converges linearly, worst factor", f_frozen, 0.2);
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   if (argc != 2) {
-    fprintf(stderr, "usage: %s jacobian|gcl|hydrostatic|tau|volume\n", argv[0]);
+    fprintf(stderr, "usage: %s jacobian|gcl|hydrostatic|tau|volume|newton\n", argv[0]);
     return 2;
   }
   if (!strcmp(argv[1], "jacobian"))
@@ -766,6 +895,8 @@ int main(int argc, char **argv)
     TestTau();
   else if (!strcmp(argv[1], "volume"))
     TestVolume();
+  else if (!strcmp(argv[1], "newton"))
+    TestNewton();
   else {
     fprintf(stderr, "error: test-stkernel: unknown test '%s'\n", argv[1]);
     return 2;
