@@ -57,7 +57,7 @@ int main(int argc, char **argv)
     TestCheckLE(&tally, "peak q = 2.189 (header)", PetscAbsReal(qmax - 2.189), 5e-4);
     /* The 20-mode series peaks at t = 0.10817 s (q = 2.18934; found also by an independent evaluation
      * at 1 us steps), 0.3 ms before the header's 0.1085: the header's time is approximate (the peak is
-     * flat, q is within 1e-4 of its maximum over +-0.5 ms). We check it to 0.5 ms. */
+     * flat: q(0.1085) is 5.5e-5 below the maximum). We check it to 0.5 ms. */
     TestCheckLE(&tally, "peak at t = 0.1085 s (header, approximate)", PetscAbsReal(tmax - 0.1085), 5e-4);
     TestCheckLE(&tally, "peak at t = 0.10817 s (independent evaluation)", PetscAbsReal(tmax - 0.10817), 1e-4);
     TestCheckLE(&tally, "minimum q = 0.403 (header)", PetscAbsReal(qmin - 0.403), 5e-4);
