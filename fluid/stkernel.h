@@ -19,7 +19,9 @@
 
    Quadrature: tetrahedra 4-point (degree 2) rule, hexahedra 2x2x2 Gauss, times 2-point Gauss in theta
    (8 and 16 points). For linear motion this integrates the space-time volume exactly (det F is cubic in
-   theta), see tests/fluid_kernel. Nodes must be positively oriented (det F > 0 at every point).
+   theta), and int_Q grad N_a dQ exactly (the discrete geometric conservation), see tests/fluid_kernel. It is
+   not exact for the cubic convective term or for the rational tau-weighted terms (the usual compromise). Nodes must be
+   positively oriented (det F > 0 at every point).
 
    Unknowns (layout of U, R and the rows/columns of J)
    ---------------------------------------------------
@@ -51,7 +53,8 @@
      tau_SUGN12 = (sum over the 2 nen space-time nodes A of |dN_A/dt + u . grad N_A|)^-1
      tau_SUGN3  = h_RGN^2 / (4 nu),  h_RGN = 2 (sum_a |r . grad N_a|)^-1,  r = grad|u| / |grad|u||
      tau_SUPG   = tau_PSPG = (tau_SUGN12^-2 + tau_SUGN3^-2)^-1/2
-     tau_LSIC   = tau_SUPG |u|^2 (a viscosity, m^2/s; Tezduyar & Osawa 2000)
+     tau_LSIC   = tau_SUPG |u|^2 (a viscosity, m^2/s). The seed gives no tau_LSIC; this is our choice, a
+                  form used with SUPG/PSPG in Tezduyar's group: it vanishes at rest and is O(|u| h) at high Re.
    The factor 2 in h_RGN follows DESIGN.md (Tezduyar 2003); with it h_RGN is the element length in the
    direction r. Fallback: where r is undefined (|u| = 0, or |grad|u|| h_vol <= 1e-10 |u|, e.g. a uniform
    flow), h_RGN = h_vol, the element length from the volume V = det F |K| at that point: V^(1/3) for
