@@ -12,12 +12,13 @@
  * Q^{n+1}, so the fluid can impose p^{n+1} = p0 + (dp/dQ) (Q^{n+1} - Q0) as an outlet traction inside
  * its Newton iteration and stay stable for any R.
  *
- * Default: trapezoidal. It is second order and A-stable, and it does not damp the pulse: a
- * sinusoid's amplitude is kept to O((w dt)^2), whereas backward Euler loses O(w dt R_d C / (1 + (w R_d C)^2))
- * of it per period (first order). Backward Euler is the choice when dt is not small against R_d C
- * (trapezoidal is not L-stable: its amplification tends to -1 as dt / (R_d C) grows, so a jump in Q,
- * e.g. a start-up from rest, leaves a slowly decaying sawtooth) or when a first-order fluid scheme
- * makes second order pointless.
+ * Default: trapezoidal. It is second order and A-stable, and it hardly damps the pulse: on a sinusoidal
+ * flow its pressure error is ~(w dt)^2 / 12 of the amplitude (5e-6 at 800 steps per period), against
+ * ~w dt / 2 for backward Euler (4e-3 at 800 steps, 10% at 25; tests/fluid_analytic/test_windkessel.c).
+ * Backward Euler is the choice when dt is not small against R_d C: trapezoidal is not L-stable (its
+ * amplification tends to -1 as dt / (R_d C) grows), so a jump in Q, e.g. a start-up from rest, leaves
+ * an error that changes sign every step and decays slowly; backward Euler approaches monotonically.
+ * It is also enough when the fluid's own time error is first order.
  *
  * The step function is pure: it reads the state at t_n and returns the state at t_{n+1} without changing
  * the former, so a coupling iteration can call it again and again and keep the result only when the step

@@ -31,7 +31,7 @@ typedef struct {
   int  count;
 } TestErrorCapture;
 
-static PetscErrorCode TestCaptureErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+static inline PetscErrorCode TestCaptureErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
   TestErrorCapture *cap = (TestErrorCapture *)ctx;
   if (p == PETSC_ERROR_INITIAL) {
