@@ -1,12 +1,13 @@
-static const char help[] = "tube1d-fluid: the flow in the 1D elastic tube, role fluid.\n"
-                           "Reads the field \"area\" (1 component per cell), writes \"pressure\"; one interface node per cell\n"
-                           "(global id = cell index, coordinates (0, 0, z_centre)), the cells split over the ranks.\n"
-                           "Without a coupler it runs alone with a rigid wall (a = a0).\n"
-                           "Case keys: fluid: {cells, length, density, u0, u_amplitude, frequency, stabilization, newton_max_it,\n"
-                           "newton_stol}; the outlet's wave speed comes from solid: {E, a0, p0, r0}.\n"
-                           "Output: <output>/tube1d-fluid.csv and tube1d-fluid-fields.csv (rank 0).\n"
-                           "Test switch: -fluid_die_at_step N -fluid_die_mode exit|abort|segv [-fluid_die_rank R].\n"
-                           "Usage: [mpirun -np 2] tube1d-fluid CASE.yaml [options]\n";
+static const char help[] =
+    "tube1d-fluid: the flow in the 1D elastic tube, role fluid.\n"
+    "Reads the field \"area\" (1 component per cell), writes \"pressure\"; one interface node per cell\n"
+    "(global id = cell index, coordinates (0, 0, z_centre)), the cells split over the ranks.\n"
+    "Without a coupler it runs alone with a rigid wall (a = a0).\n"
+    "Case keys: fluid: {cells, length, density, u0, u_amplitude, frequency, stabilization, newton_max_it,\n"
+    "newton_stol}; the outlet's wave speed comes from solid: {E, a0, p0, r0}.\n"
+    "Output: <output>/tube1d-fluid.csv and tube1d-fluid-fields.csv (rank 0).\n"
+    "Test switch: -fluid_die_at_step N -fluid_die_mode exit|abort|segv [-fluid_die_rank R].\n"
+    "Usage: [mpirun -np 2] tube1d-fluid CASE.yaml [options]\n";
 
 #include "tube1dcomponent.h"
 
@@ -14,10 +15,10 @@ static const char help[] = "tube1d-fluid: the flow in the 1D elastic tube, role 
    in and their pressure out (nonblocking collectives, waited for without spinning). */
 typedef struct {
   FsiParticipant fp;
-  MPI_Comm       comm;
-  PetscMPIInt    rank, size;
-  PetscMPIInt   *counts, *displs; /* rank 0: cells per rank and offsets */
-  PetscInt       nlocal;
+  MPI_Comm comm;
+  PetscMPIInt rank, size;
+  PetscMPIInt *counts, *displs; /* rank 0: cells per rank and offsets */
+  PetscInt nlocal;
 } FluidLayout;
 
 static PetscErrorCode FluidGatherArea(FluidLayout *l, const PetscReal a_local[], PetscReal a[])
@@ -25,7 +26,8 @@ static PetscErrorCode FluidGatherArea(FluidLayout *l, const PetscReal a_local[],
   MPI_Request req;
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Igatherv(a_local, (PetscMPIInt)l->nlocal, MPIU_REAL, a, l->counts, l->displs, MPIU_REAL, 0, l->comm, &req));
+  PetscCallMPI(
+      MPI_Igatherv(a_local, (PetscMPIInt)l->nlocal, MPIU_REAL, a, l->counts, l->displs, MPIU_REAL, 0, l->comm, &req));
   PetscCall(FsiWaitAll(l->fp, 1, &req, "the fluid's ranks to gather the area"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -35,7 +37,8 @@ static PetscErrorCode FluidScatterPressure(FluidLayout *l, const PetscReal p[], 
   MPI_Request req;
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Iscatterv(p, l->counts, l->displs, MPIU_REAL, p_local, (PetscMPIInt)l->nlocal, MPIU_REAL, 0, l->comm, &req));
+  PetscCallMPI(
+      MPI_Iscatterv(p, l->counts, l->displs, MPIU_REAL, p_local, (PetscMPIInt)l->nlocal, MPIU_REAL, 0, l->comm, &req));
   PetscCall(FsiWaitAll(l->fp, 1, &req, "rank 0 of the fluid to solve the tube"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -43,14 +46,14 @@ static PetscErrorCode FluidScatterPressure(FluidLayout *l, const PetscReal p[], 
 static PetscErrorCode FluidRun(void)
 {
   Tube1dParams par;
-  Tube1dDie    die;
-  FluidLayout  l = {.comm = PETSC_COMM_WORLD};
-  Tube1dState  old, cur;
-  Tube1dCSV    csv = {NULL, NULL};
-  PetscInt     start, *gids, steps = 0, solves = 0, newton = 0, step_solves = 0, step_newton = 0, max_solves = 0;
-  PetscReal   *coords, *a_local, *p_local, pmax = PETSC_MIN_REAL, pmin = PETSC_MAX_REAL, amax = PETSC_MIN_REAL;
-  PetscBool    coupled;
-  char         dir[PETSC_MAX_PATH_LEN];
+  Tube1dDie die;
+  FluidLayout l = {.comm = PETSC_COMM_WORLD};
+  Tube1dState old, cur;
+  Tube1dCSV csv = {NULL, NULL};
+  PetscInt start, *gids, steps = 0, solves = 0, newton = 0, step_solves = 0, step_newton = 0, max_solves = 0;
+  PetscReal *coords, *a_local, *p_local, pmax = PETSC_MIN_REAL, pmin = PETSC_MAX_REAL, amax = PETSC_MIN_REAL;
+  PetscBool coupled;
+  char dir[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(l.comm, &l.rank));
@@ -87,7 +90,7 @@ static PetscErrorCode FluidRun(void)
   PetscCall(FsiParticipantWriteField(l.fp, "pressure", p_local));
   PetscCall(FsiParticipantInitialize(l.fp));
   for (;;) {
-    FsiAction   action;
+    FsiAction action;
     FsiStepInfo info;
 
     PetscCall(FsiParticipantNextAction(l.fp, &action, &info));
@@ -114,7 +117,7 @@ static PetscErrorCode FluidRun(void)
       steps++;
       if (!l.rank) {
         PetscCall(Tube1dStateCopy(&cur, &old));
-        PetscCall(Tube1dCSVWriteStep(&csv, &par, info.step + 1, info.time + info.dt, &old, step_solves, step_newton));
+        PetscCall(Tube1dCSVWriteStep(&csv, &par, info.step, info.time + info.dt, &old, step_solves, step_newton));
         solves += step_solves;
         newton += step_newton;
         max_solves = PetscMax(max_solves, step_solves);
@@ -135,7 +138,8 @@ static PetscErrorCode FluidRun(void)
     PetscCall(FsiParticipantSummaryAdd(l.fp, "tube1d_pressure_min", pmin));
     PetscCall(FsiParticipantSummaryAdd(l.fp, "tube1d_fluid_solves_per_step_mean", (PetscReal)solves / steps));
     PetscCall(FsiParticipantSummaryAdd(l.fp, "tube1d_fluid_solves_per_step_max", (PetscReal)max_solves));
-    PetscCall(FsiParticipantSummaryAdd(l.fp, "tube1d_fluid_newton_per_solve_mean", solves ? (PetscReal)newton / solves : 0));
+    PetscCall(
+        FsiParticipantSummaryAdd(l.fp, "tube1d_fluid_newton_per_solve_mean", solves ? (PetscReal)newton / solves : 0));
     PetscCall(FsiParticipantSummaryAdd(l.fp, "tube1d_fluid_ranks", (PetscReal)l.size));
   }
   PetscCall(FsiParticipantDestroy(&l.fp));

@@ -1,22 +1,23 @@
-static const char help[] = "tube1d-monolithic: the 1D elastic tube in one process, Newton on the fluid equations and the tube\n"
-                           "law together (the same discrete equations as tube1d-fluid + tube1d-solid): the reference\n"
-                           "solution of the coupled runs.\n"
-                           "Reads the same case keys: fluid: {...}, solid: {...}, time: {dt, steps}.\n"
-                           "Output: <output>/tube1d-monolithic.csv and tube1d-monolithic-fields.csv, summary.json.\n"
-                           "Usage: tube1d-monolithic CASE.yaml [-output DIR] [options]\n";
+static const char help[] =
+    "tube1d-monolithic: the 1D elastic tube in one process, Newton on the fluid equations and the tube\n"
+    "law together (the same discrete equations as tube1d-fluid + tube1d-solid): the reference\n"
+    "solution of the coupled runs.\n"
+    "Reads the same case keys: fluid: {...}, solid: {...}, time: {dt, steps}.\n"
+    "Output: <output>/tube1d-monolithic.csv and tube1d-monolithic-fields.csv, summary.json.\n"
+    "Usage: tube1d-monolithic CASE.yaml [-output DIR] [options]\n";
 
 #include "tube1dcomponent.h"
 
 static PetscErrorCode MonolithicRun(void)
 {
-  Tube1dParams   par;
+  Tube1dParams par;
   FsiParticipant fp;
-  Tube1dState    old, cur;
-  Tube1dCSV      csv = {NULL, NULL};
-  PetscBool      coupled;
-  PetscInt       steps = 0, newton = 0, newton_max = 0;
-  PetscReal      pmax = PETSC_MIN_REAL, pmin = PETSC_MAX_REAL, amax = PETSC_MIN_REAL;
-  char           dir[PETSC_MAX_PATH_LEN];
+  Tube1dState old, cur;
+  Tube1dCSV csv = {NULL, NULL};
+  PetscBool coupled;
+  PetscInt steps = 0, newton = 0, newton_max = 0;
+  PetscReal pmax = PETSC_MIN_REAL, pmin = PETSC_MAX_REAL, amax = PETSC_MIN_REAL;
+  char dir[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
   PetscCall(Tube1dParamsSetDefaults(&par));
@@ -27,7 +28,8 @@ static PetscErrorCode MonolithicRun(void)
   PetscCall(FsiParticipantSetInterface(fp, 0, NULL, NULL));
   PetscCall(FsiParticipantSetUp(fp));
   PetscCall(FsiParticipantIsCoupled(fp, &coupled));
-  PetscCheck(!coupled, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "tube1d-monolithic runs alone: start it without a coupler");
+  PetscCheck(!coupled, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "tube1d-monolithic runs alone: start it without a coupler");
   PetscCall(FsiCheckOptionsLeft("fluid_"));
   PetscCall(FsiCheckOptionsLeft("solid_"));
   PetscCall(Tube1dStateCreate(&par, &old));
@@ -36,8 +38,8 @@ static PetscErrorCode MonolithicRun(void)
   PetscCall(Tube1dCSVOpen(dir, "tube1d-monolithic", &csv));
   PetscCall(FsiParticipantInitialize(fp));
   for (;;) {
-    FsiAction        action;
-    FsiStepInfo      info;
+    FsiAction action;
+    FsiStepInfo info;
     Tube1dNewtonInfo newton_info;
 
     PetscCall(FsiParticipantNextAction(fp, &action, &info));
@@ -50,7 +52,7 @@ static PetscErrorCode MonolithicRun(void)
     if (action == FSI_ACTION_ACCEPT) {
       steps++;
       PetscCall(Tube1dStateCopy(&cur, &old));
-      PetscCall(Tube1dCSVWriteStep(&csv, &par, info.step + 1, info.time + info.dt, &old, 1, newton_info.iterations));
+      PetscCall(Tube1dCSVWriteStep(&csv, &par, info.step, info.time + info.dt, &old, 1, newton_info.iterations));
       for (PetscInt i = 0; i < par.cells; i++) {
         pmax = PetscMax(pmax, old.p[i]);
         pmin = PetscMin(pmin, old.p[i]);

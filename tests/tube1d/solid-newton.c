@@ -1,9 +1,10 @@
-static const char help[] = "tube1d-solid-newton: the wall of the 1D elastic tube, role solid.\n"
-                           "Reads the field \"pressure\", writes \"area\": the tube law a = a0 ((p0 - 2c^2)/(p - 2c^2))^2, c^2 = E/(2 r0),\n"
-                           "solved for a by Newton on the inverse law p = 2c^2 - (2c^2 - p0) sqrt(a0/a) (a swappable second solid).\n"
-                           "Case keys: solid: {E, a0, p0, r0}; the nodes are the fluid's cells (fluid: {cells, length}).\n"
-                           "Test switch: -solid_die_at_step N -solid_die_mode exit|abort|segv [-solid_die_rank R].\n"
-                           "Usage: tube1d-solid-newton CASE.yaml [options]\n";
+static const char help[] =
+    "tube1d-solid-newton: the wall of the 1D elastic tube, role solid.\n"
+    "Reads the field \"pressure\", writes \"area\": the tube law a = a0 ((p0 - 2c^2)/(p - 2c^2))^2, c^2 = E/(2 r0),\n"
+    "solved for a by Newton on the inverse law p = 2c^2 - (2c^2 - p0) sqrt(a0/a) (a swappable second solid).\n"
+    "Case keys: solid: {E, a0, p0, r0}; the nodes are the fluid's cells (fluid: {cells, length}).\n"
+    "Test switch: -solid_die_at_step N -solid_die_mode exit|abort|segv [-solid_die_rank R].\n"
+    "Usage: tube1d-solid-newton CASE.yaml [options]\n";
 
 #include "tube1dcomponent.h"
 

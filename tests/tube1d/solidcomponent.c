@@ -5,12 +5,12 @@
 
 PetscErrorCode Tube1dSolidRun(PetscBool newton)
 {
-  Tube1dParams   par;
-  Tube1dDie      die;
+  Tube1dParams par;
+  Tube1dDie die;
   FsiParticipant fp;
-  PetscInt       start, n, *gids, steps = 0, newton_max = 0;
-  PetscReal     *coords, *p, *a, amax = PETSC_MIN_REAL, amin = PETSC_MAX_REAL;
-  PetscBool      coupled;
+  PetscInt start, n, *gids, steps = 0, newton_max = 0;
+  PetscReal *coords, *p, *a, amax = PETSC_MIN_REAL, amin = PETSC_MAX_REAL;
+  PetscBool coupled;
 
   PetscFunctionBeginUser;
   PetscCall(Tube1dParamsSetDefaults(&par));
@@ -33,7 +33,7 @@ PetscErrorCode Tube1dSolidRun(PetscBool newton)
   PetscCall(FsiParticipantWriteField(fp, "area", a));
   PetscCall(FsiParticipantInitialize(fp));
   for (;;) {
-    FsiAction   action;
+    FsiAction action;
     FsiStepInfo info;
 
     PetscCall(FsiParticipantNextAction(fp, &action, &info));
@@ -42,14 +42,17 @@ PetscErrorCode Tube1dSolidRun(PetscBool newton)
       if (info.iteration == 0) PetscCall(Tube1dDieCheck(&die, PETSC_COMM_WORLD, info.step));
       /* alone (no coupler) the wall feels its reference pressure */
       if (coupled) PetscCall(FsiParticipantReadField(fp, "pressure", p));
-      for (PetscInt i = 0; i < n; i++) PetscCheck(!PetscIsInfOrNanReal(p[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "received pressure %g at node %" PetscInt_FMT, (double)p[i], start + i);
+      for (PetscInt i = 0; i < n; i++)
+        PetscCheck(!PetscIsInfOrNanReal(p[i]), PETSC_COMM_SELF, PETSC_ERR_FP,
+                   "received pressure %g at node %" PetscInt_FMT, (double)p[i], start + i);
       if (newton) {
         PetscInt it;
 
         for (PetscInt i = 0; i < n; i++) a[i] = par.a0; /* the same guess every time: a pure function of p */
         PetscCall(Tube1dAreaFromPressureNewton(&par, n, p, a, &it));
         newton_max = PetscMax(newton_max, it);
-      } else PetscCall(Tube1dAreaFromPressure(&par, n, p, a, NULL));
+      } else
+        PetscCall(Tube1dAreaFromPressure(&par, n, p, a, NULL));
       PetscCall(FsiParticipantWriteField(fp, "area", a));
     }
     if (action == FSI_ACTION_ACCEPT) {

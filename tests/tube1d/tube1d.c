@@ -26,15 +26,23 @@ PetscErrorCode Tube1dParamsSetFromOptions(MPI_Comm comm, Tube1dParams *par)
 {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, NULL, "1D elastic tube: fluid", NULL);
-  PetscCall(PetscOptionsInt("-fluid_cells", "Number of cells along the tube (the interface nodes)", NULL, par->cells, &par->cells, NULL));
+  PetscCall(PetscOptionsInt("-fluid_cells", "Number of cells along the tube (the interface nodes)", NULL, par->cells,
+                            &par->cells, NULL));
   PetscCall(PetscOptionsReal("-fluid_length", "Tube length L", NULL, par->length, &par->length, NULL));
   PetscCall(PetscOptionsReal("-fluid_density", "Fluid density rho", NULL, par->density, &par->density, NULL));
-  PetscCall(PetscOptionsReal("-fluid_u0", "Mean inlet velocity, and the initial velocity", NULL, par->u0, &par->u0, NULL));
-  PetscCall(PetscOptionsReal("-fluid_u_amplitude", "Amplitude A of u_in(t) = u0 + A sin(2 pi f t)", NULL, par->u_amplitude, &par->u_amplitude, NULL));
-  PetscCall(PetscOptionsReal("-fluid_frequency", "Frequency f of the inlet velocity", NULL, par->frequency, &par->frequency, NULL));
-  PetscCall(PetscOptionsReal("-fluid_stabilization", "Pressure-stabilisation coefficient alpha in the continuity equation", NULL, par->stabilization, &par->stabilization, NULL));
-  PetscCall(PetscOptionsInt("-fluid_newton_max_it", "Most Newton iterations per solve", NULL, par->newton_max_it, &par->newton_max_it, NULL));
-  PetscCall(PetscOptionsReal("-fluid_newton_stol", "Newton stops when |update| <= stol (1 + |x|) (max norms)", NULL, par->newton_stol, &par->newton_stol, NULL));
+  PetscCall(
+      PetscOptionsReal("-fluid_u0", "Mean inlet velocity, and the initial velocity", NULL, par->u0, &par->u0, NULL));
+  PetscCall(PetscOptionsReal("-fluid_u_amplitude", "Amplitude A of u_in(t) = u0 + A sin(2 pi f t)", NULL,
+                             par->u_amplitude, &par->u_amplitude, NULL));
+  PetscCall(PetscOptionsReal("-fluid_frequency", "Frequency f of the inlet velocity", NULL, par->frequency,
+                             &par->frequency, NULL));
+  PetscCall(PetscOptionsReal("-fluid_stabilization",
+                             "Pressure-stabilisation coefficient alpha in the continuity equation", NULL,
+                             par->stabilization, &par->stabilization, NULL));
+  PetscCall(PetscOptionsInt("-fluid_newton_max_it", "Most Newton iterations per solve", NULL, par->newton_max_it,
+                            &par->newton_max_it, NULL));
+  PetscCall(PetscOptionsReal("-fluid_newton_stol", "Newton stops when |update| <= stol (1 + |x|) (max norms)", NULL,
+                             par->newton_stol, &par->newton_stol, NULL));
   PetscOptionsEnd();
   PetscOptionsBegin(comm, NULL, "1D elastic tube: wall", NULL);
   PetscCall(PetscOptionsReal("-solid_E", "Young's modulus E (c^2 = E/(2 r0))", NULL, par->E, &par->E, NULL));
@@ -43,23 +51,34 @@ PetscErrorCode Tube1dParamsSetFromOptions(MPI_Comm comm, Tube1dParams *par)
   PetscCall(PetscOptionsReal("-solid_r0", "Reference radius r0", NULL, par->r0, &par->r0, NULL));
   PetscOptionsEnd();
 
-  PetscCheck(par->cells >= 4, comm, PETSC_ERR_USER_INPUT, "fluid: cells = %" PetscInt_FMT ": the tube needs at least 4 cells", par->cells);
+  PetscCheck(par->cells >= 4, comm, PETSC_ERR_USER_INPUT,
+             "fluid: cells = %" PetscInt_FMT ": the tube needs at least 4 cells", par->cells);
   PetscCheck(par->length > 0, comm, PETSC_ERR_USER_INPUT, "fluid: length = %g must be positive", (double)par->length);
-  PetscCheck(par->density > 0, comm, PETSC_ERR_USER_INPUT, "fluid: density = %g must be positive", (double)par->density);
-  PetscCheck(par->stabilization >= 0, comm, PETSC_ERR_USER_INPUT, "fluid: stabilization = %g must not be negative", (double)par->stabilization);
-  PetscCheck(par->newton_max_it >= 1 && par->newton_max_it <= TUBE1D_MAX_NEWTON, comm, PETSC_ERR_USER_INPUT, "fluid: newton_max_it = %" PetscInt_FMT " must be in 1..%d", par->newton_max_it, TUBE1D_MAX_NEWTON);
-  PetscCheck(par->newton_stol > 0, comm, PETSC_ERR_USER_INPUT, "fluid: newton_stol = %g must be positive", (double)par->newton_stol);
+  PetscCheck(par->density > 0, comm, PETSC_ERR_USER_INPUT, "fluid: density = %g must be positive",
+             (double)par->density);
+  PetscCheck(par->stabilization >= 0, comm, PETSC_ERR_USER_INPUT, "fluid: stabilization = %g must not be negative",
+             (double)par->stabilization);
+  PetscCheck(par->newton_max_it >= 1 && par->newton_max_it <= TUBE1D_MAX_NEWTON, comm, PETSC_ERR_USER_INPUT,
+             "fluid: newton_max_it = %" PetscInt_FMT " must be in 1..%d", par->newton_max_it, TUBE1D_MAX_NEWTON);
+  PetscCheck(par->newton_stol > 0, comm, PETSC_ERR_USER_INPUT, "fluid: newton_stol = %g must be positive",
+             (double)par->newton_stol);
   PetscCheck(par->E > 0, comm, PETSC_ERR_USER_INPUT, "solid: E = %g must be positive", (double)par->E);
   PetscCheck(par->a0 > 0, comm, PETSC_ERR_USER_INPUT, "solid: a0 = %g must be positive", (double)par->a0);
   PetscCheck(par->r0 > 0, comm, PETSC_ERR_USER_INPUT, "solid: r0 = %g must be positive", (double)par->r0);
-  PetscCheck(par->p0 < 2 * Tube1dWaveSpeed2(par), comm, PETSC_ERR_USER_INPUT, "solid: p0 = %g must be below 2 c^2 = E/r0 = %g", (double)par->p0, (double)(2 * Tube1dWaveSpeed2(par)));
+  PetscCheck(par->p0 < 2 * Tube1dWaveSpeed2(par), comm, PETSC_ERR_USER_INPUT,
+             "solid: p0 = %g must be below 2 c^2 = E/r0 = %g", (double)par->p0, (double)(2 * Tube1dWaveSpeed2(par)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode Tube1dParamsView(const Tube1dParams *par, FILE *fp)
 {
   PetscFunctionBeginUser;
-  PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp, "tube: N = %" PetscInt_FMT ", L = %g, rho = %g, u_in = %g + %g sin(2 pi %g t), alpha = %g; wall: E = %g, a0 = %g, p0 = %g, r0 = %g, c^2 = %g\n", par->cells, (double)par->length, (double)par->density, (double)par->u0, (double)par->u_amplitude, (double)par->frequency, (double)par->stabilization, (double)par->E, (double)par->a0, (double)par->p0, (double)par->r0, (double)Tube1dWaveSpeed2(par)));
+  PetscCall(PetscFPrintf(PETSC_COMM_SELF, fp,
+                         "tube: N = %" PetscInt_FMT ", L = %g, rho = %g, u_in = %g + %g sin(2 pi %g t), alpha = %g; "
+                                                    "wall: E = %g, a0 = %g, p0 = %g, r0 = %g, c^2 = %g\n",
+                         par->cells, (double)par->length, (double)par->density, (double)par->u0,
+                         (double)par->u_amplitude, (double)par->frequency, (double)par->stabilization, (double)par->E,
+                         (double)par->a0, (double)par->p0, (double)par->r0, (double)Tube1dWaveSpeed2(par)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -84,7 +103,8 @@ PetscErrorCode Tube1dStateCreate(const Tube1dParams *par, Tube1dState *s)
 PetscErrorCode Tube1dStateCopy(const Tube1dState *from, Tube1dState *to)
 {
   PetscFunctionBeginUser;
-  PetscCheck(from->n == to->n, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "states of %" PetscInt_FMT " and %" PetscInt_FMT " cells", from->n, to->n);
+  PetscCheck(from->n == to->n, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+             "states of %" PetscInt_FMT " and %" PetscInt_FMT " cells", from->n, to->n);
   PetscCall(PetscArraycpy(to->u, from->u, from->n));
   PetscCall(PetscArraycpy(to->p, from->p, from->n));
   PetscCall(PetscArraycpy(to->a, from->a, from->n));
@@ -99,7 +119,8 @@ PetscErrorCode Tube1dStateDestroy(Tube1dState *s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Tube1dAreaFromPressure(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[], PetscReal dadp[])
+PetscErrorCode Tube1dAreaFromPressure(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[],
+                                      PetscReal dadp[])
 {
   const PetscReal twoc2 = 2 * Tube1dWaveSpeed2(par);
 
@@ -107,7 +128,9 @@ PetscErrorCode Tube1dAreaFromPressure(const Tube1dParams *par, PetscInt n, const
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal q = (twoc2 - par->p0) / (twoc2 - p[i]);
 
-    PetscCheck(p[i] < twoc2 && PetscIsNormalReal(q), PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "tube law: pressure %g at node %" PetscInt_FMT " is not below 2 c^2 = %g: the tube has no area there", (double)p[i], i, (double)twoc2);
+    PetscCheck(p[i] < twoc2 && PetscIsNormalReal(q), PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+               "tube law: pressure %g at node %" PetscInt_FMT " is not below 2 c^2 = %g: the tube has no area there",
+               (double)p[i], i, (double)twoc2);
     a[i] = par->a0 * q * q;
     if (dadp) dadp[i] = 2 * a[i] / (twoc2 - p[i]);
   }
@@ -120,35 +143,42 @@ PetscErrorCode Tube1dPressureFromArea(const Tube1dParams *par, PetscInt n, const
 
   PetscFunctionBeginUser;
   for (PetscInt i = 0; i < n; i++) {
-    PetscCheck(a[i] > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "tube law: area %g at node %" PetscInt_FMT " is not positive", (double)a[i], i);
+    PetscCheck(a[i] > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+               "tube law: area %g at node %" PetscInt_FMT " is not positive", (double)a[i], i);
     p[i] = twoc2 - (twoc2 - par->p0) * PetscSqrtReal(par->a0 / a[i]);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Tube1dAreaFromPressureNewton(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[], PetscInt *maxit)
+PetscErrorCode Tube1dAreaFromPressureNewton(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[],
+                                            PetscInt *maxit)
 {
   const PetscReal twoc2 = 2 * Tube1dWaveSpeed2(par), k = twoc2 - par->p0;
-  const PetscInt  itmax = 100;
+  const PetscInt itmax = 100;
 
   PetscFunctionBeginUser;
   *maxit = 0;
   for (PetscInt i = 0; i < n; i++) {
     PetscReal x = a[i] > 0 && PetscIsNormalReal(a[i]) ? a[i] : par->a0;
-    PetscInt  it;
+    PetscInt it;
 
-    PetscCheck(p[i] < twoc2, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "tube law: pressure %g at node %" PetscInt_FMT " is not below 2 c^2 = %g: the tube has no area there", (double)p[i], i, (double)twoc2);
+    PetscCheck(p[i] < twoc2, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+               "tube law: pressure %g at node %" PetscInt_FMT " is not below 2 c^2 = %g: the tube has no area there",
+               (double)p[i], i, (double)twoc2);
     for (it = 0; it < itmax; it++) {
-      const PetscReal w = PetscSqrtReal(par->a0 / x);
-      const PetscReal r = twoc2 - k * w - p[i]; /* P(x) - p */
+      const PetscReal w    = PetscSqrtReal(par->a0 / x);
+      const PetscReal r    = twoc2 - k * w - p[i]; /* P(x) - p */
       const PetscReal drdx = 0.5 * k * w / x;
-      PetscReal       dx   = -r / drdx;
+      PetscReal dx         = -r / drdx;
 
       while (x + dx <= 0) dx *= 0.5; /* P is concave: a step from above the root may overshoot below zero */
       x += dx;
       if (PetscAbsReal(dx) <= 4 * PETSC_MACHINE_EPSILON * x) break;
     }
-    PetscCheck(it < itmax, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "tube law Newton: no convergence in %" PetscInt_FMT " iterations at node %" PetscInt_FMT " (pressure %g)", itmax, i, (double)p[i]);
+    PetscCheck(it < itmax, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+               "tube law Newton: no convergence in %" PetscInt_FMT " iterations at node %" PetscInt_FMT
+               " (pressure %g)",
+               itmax, i, (double)p[i]);
     a[i]   = x;
     *maxit = PetscMax(*maxit, it + 1);
   }
@@ -159,17 +189,19 @@ PetscErrorCode Tube1dAreaFromPressureNewton(const Tube1dParams *par, PetscInt n,
    and, when nc == 3, a_j at nc j + 2 (then the area derivatives enter J too). Rows: nc i (momentum, or
    the inlet velocity / outlet velocity condition) and nc i + 1 (continuity, or the inlet pressure /
    outlet pressure condition). J is dense row-major of size nc N, added to; NULL for F only. */
-static PetscErrorCode FluidAssemble(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, const PetscReal u[], const PetscReal p[], const PetscReal a[], PetscInt nc, PetscReal F[], PetscReal J[])
+static PetscErrorCode FluidAssemble(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                                    const PetscReal u[], const PetscReal p[], const PetscReal a[], PetscInt nc,
+                                    PetscReal F[], PetscReal J[])
 {
-  const PetscInt  N = par->cells, n = nc * N;
+  const PetscInt N = par->cells, n = nc * N;
   const PetscReal h = Tube1dCellWidth(par) / dt, rho = par->density, alpha = par->stabilization;
-  const PetscReal c2 = Tube1dWaveSpeed2(par);
+  const PetscReal c2        = Tube1dWaveSpeed2(par);
   const PetscBool with_area = (PetscBool)(nc == 3);
 
 #define UC(j) (nc * (j))
 #define PC(j) (nc * (j) + 1)
 #define AC(j) (nc * (j) + 2)
-#define JADD(r, c, v) (J[(r) * n + (c)] += (v))
+#define JADD(r, c, v) (J[(r)*n + (c)] += (v))
   PetscFunctionBeginUser;
   for (PetscInt i = 1; i < N - 1; i++) {
     const PetscInt rm = nc * i, rc = nc * i + 1;
@@ -187,10 +219,10 @@ static PetscErrorCode FluidAssemble(const Tube1dParams *par, const Tube1dState *
       }
     }
     for (PetscInt side = 0; side < 2; side++) {
-      const PetscInt  L = side ? i : i - 1, R = L + 1;
+      const PetscInt L = side ? i : i - 1, R = L + 1;
       const PetscReal sg = side ? 1 : -1; /* outflow face +, inflow face - */
       const PetscReal af = 0.5 * (a[L] + a[R]), uf = 0.5 * (u[L] + u[R]), Q = af * uf;
-      const PetscInt  up  = Q >= 0 ? L : R;
+      const PetscInt up   = Q >= 0 ? L : R;
       const PetscReal uup = u[up], dp = p[R] - p[L];
 
       F[rm] += sg * Q * uup + 0.5 / rho * af * dp;
@@ -223,12 +255,13 @@ static PetscErrorCode FluidAssemble(const Tube1dParams *par, const Tube1dState *
   }
   /* outlet: velocity extrapolated linearly, non-reflecting pressure */
   {
-    const PetscInt  i  = N - 1;
+    const PetscInt i   = N - 1;
     const PetscReal s2 = (c2 - 0.5 * old->p[i]) / rho;
-    PetscReal       s;
+    PetscReal s;
 
-    PetscCheck(s2 > 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "fluid outlet: pressure %g at t_n is not below 2 c^2 = %g", (double)old->p[i], (double)(2 * c2));
-    s = PetscSqrtReal(rho) * (PetscSqrtReal(s2) - 0.25 * (u[i] - old->u[i])); /* sqrt(c^2 - p/2) at t_{n+1} */
+    PetscCheck(s2 > 0, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+               "fluid outlet: pressure %g at t_n is not below 2 c^2 = %g", (double)old->p[i], (double)(2 * c2));
+    s        = PetscSqrtReal(rho) * (PetscSqrtReal(s2) - 0.25 * (u[i] - old->u[i])); /* sqrt(c^2 - p/2) at t_{n+1} */
     F[UC(i)] = u[i] - 2 * u[i - 1] + u[i - 2];
     F[PC(i)] = p[i] - 2 * (c2 - s * s);
     if (J) {
@@ -261,11 +294,12 @@ static PetscErrorCode BandSolve(PetscInt n, PetscReal A[], PetscReal b[])
       }
   for (PetscInt k = 0; k < n; k++) {
     const PetscInt rmax = PetscMin(n - 1, k + kl), cmax = PetscMin(n - 1, k + ku + kl);
-    PetscInt       piv  = k;
+    PetscInt piv = k;
 
     for (PetscInt r = k + 1; r <= rmax; r++)
       if (PetscAbsReal(A[r * n + k]) > PetscAbsReal(A[piv * n + k])) piv = r;
-    PetscCheck(A[piv * n + k] != 0, PETSC_COMM_SELF, PETSC_ERR_MAT_LU_ZRPVT, "Newton: the Jacobian is singular (column %" PetscInt_FMT ")", k);
+    PetscCheck(A[piv * n + k] != 0, PETSC_COMM_SELF, PETSC_ERR_MAT_LU_ZRPVT,
+               "Newton: the Jacobian is singular (column %" PetscInt_FMT ")", k);
     if (piv != k) {
       for (PetscInt c = k; c <= cmax; c++) {
         const PetscReal t = A[k * n + c];
@@ -288,7 +322,7 @@ static PetscErrorCode BandSolve(PetscInt n, PetscReal A[], PetscReal b[])
   }
   for (PetscInt k = n - 1; k >= 0; k--) {
     const PetscInt cmax = PetscMin(n - 1, k + ku + kl);
-    PetscReal      s    = b[k];
+    PetscReal s         = b[k];
 
     for (PetscInt c = k + 1; c <= cmax; c++) s -= A[k * n + c] * b[c];
     b[k] = s / A[k * n + k];
@@ -298,11 +332,11 @@ static PetscErrorCode BandSolve(PetscInt n, PetscReal A[], PetscReal b[])
 
 typedef struct {
   const Tube1dParams *par;
-  const Tube1dState  *old;
-  PetscReal           t_new, dt;
-  const PetscReal    *a_given; /* fluid step: the area; monolithic: NULL */
-  PetscInt            nc;
-  PetscReal          *u, *p, *a; /* unpacked work arrays */
+  const Tube1dState *old;
+  PetscReal t_new, dt;
+  const PetscReal *a_given; /* fluid step: the area; monolithic: NULL */
+  PetscInt nc;
+  PetscReal *u, *p, *a; /* unpacked work arrays */
 } AssembleCtx;
 
 static PetscErrorCode Assemble(AssembleCtx *ctx, const PetscReal x[], PetscReal F[], PetscReal J[])
@@ -322,7 +356,9 @@ static PetscErrorCode Assemble(AssembleCtx *ctx, const PetscReal x[], PetscReal 
     for (PetscInt i = 0; i < N; i++) {
       const PetscReal q = (twoc2 - ctx->par->p0) / (twoc2 - ctx->p[i]), A = ctx->par->a0 * q * q;
 
-      PetscCheck(ctx->p[i] < twoc2, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "monolithic Newton: pressure %g at cell %" PetscInt_FMT " is not below 2 c^2 = %g", (double)ctx->p[i], i, (double)twoc2);
+      PetscCheck(ctx->p[i] < twoc2, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+                 "monolithic Newton: pressure %g at cell %" PetscInt_FMT " is not below 2 c^2 = %g", (double)ctx->p[i],
+                 i, (double)twoc2);
       F[3 * i + 2] = ctx->a[i] - A;
       if (J) {
         J[(3 * i + 2) * n + 3 * i + 2] += 1;
@@ -351,8 +387,8 @@ static PetscReal NormInf(PetscInt n, const PetscReal x[])
 static PetscErrorCode NewtonSolve(AssembleCtx *ctx, PetscReal x[], Tube1dNewtonInfo *info, const char what[])
 {
   const PetscInt n = ctx->nc * ctx->par->cells, maxit = ctx->par->newton_max_it;
-  PetscReal     *F, *J, *work, dxnorm = PETSC_MAX_REAL, xnorm = NormInf(n, x), rnorm_prev = PETSC_MAX_REAL;
-  PetscInt       k;
+  PetscReal *F, *J, *work, dxnorm = PETSC_MAX_REAL, xnorm = NormInf(n, x), rnorm_prev = PETSC_MAX_REAL;
+  PetscInt k;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc2(n, &F, n * n, &J));
@@ -366,13 +402,16 @@ static PetscErrorCode NewtonSolve(AssembleCtx *ctx, PetscReal x[], Tube1dNewtonI
     PetscCall(Assemble(ctx, x, F, NULL));
     rnorm = Norm2(n, F);
     if (info) info->residual_norm[k] = rnorm;
-    PetscCheck(!PetscIsInfOrNanReal(rnorm), PETSC_COMM_SELF, PETSC_ERR_FP, "%s Newton: the residual is not a number at iteration %" PetscInt_FMT, what, k);
+    PetscCheck(!PetscIsInfOrNanReal(rnorm), PETSC_COMM_SELF, PETSC_ERR_FP,
+               "%s Newton: the residual is not a number at iteration %" PetscInt_FMT, what, k);
     if (rnorm == 0 || (k > 0 && dxnorm <= ctx->par->newton_stol * (1 + xnorm))) break;
     /* round-off: the residual stopped falling after a small update (with alpha = 0 the collocated
        pressure has a nearly free odd-even mode, so the updates stall near 1e-10, not at 1e-16) */
     if (k > 1 && rnorm > 0.5 * rnorm_prev && dxnorm <= PetscSqrtReal(ctx->par->newton_stol) * (1 + xnorm)) break;
     rnorm_prev = rnorm;
-    PetscCheck(k < maxit, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "%s Newton: no convergence in %" PetscInt_FMT " iterations (residual %g, last update %g)", what, maxit, (double)rnorm, (double)dxnorm);
+    PetscCheck(k < maxit, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+               "%s Newton: no convergence in %" PetscInt_FMT " iterations (residual %g, last update %g)", what, maxit,
+               (double)rnorm, (double)dxnorm);
     PetscCall(PetscArrayzero(J, n * n));
     PetscCall(Assemble(ctx, x, F, J));
     for (PetscInt i = 0; i < n; i++) F[i] = -F[i];
@@ -387,15 +426,18 @@ static PetscErrorCode NewtonSolve(AssembleCtx *ctx, PetscReal x[], Tube1dNewtonI
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Tube1dFluidStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, const PetscReal a_new[], PetscReal u[], PetscReal p[], Tube1dNewtonInfo *info)
+PetscErrorCode Tube1dFluidStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                               const PetscReal a_new[], PetscReal u[], PetscReal p[], Tube1dNewtonInfo *info)
 {
-  const PetscInt N   = par->cells;
-  AssembleCtx    ctx = {.par = par, .old = old, .t_new = t_new, .dt = dt, .a_given = a_new, .nc = 2};
-  PetscReal     *x;
+  const PetscInt N = par->cells;
+  AssembleCtx ctx  = {.par = par, .old = old, .t_new = t_new, .dt = dt, .a_given = a_new, .nc = 2};
+  PetscReal *x;
 
   PetscFunctionBeginUser;
   PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "fluid step: dt = %g must be positive", (double)dt);
-  for (PetscInt i = 0; i < N; i++) PetscCheck(a_new[i] > 0 && PetscIsNormalReal(a_new[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "fluid step: area %g at cell %" PetscInt_FMT " is not a positive number", (double)a_new[i], i);
+  for (PetscInt i = 0; i < N; i++)
+    PetscCheck(a_new[i] > 0 && PetscIsNormalReal(a_new[i]), PETSC_COMM_SELF, PETSC_ERR_FP,
+               "fluid step: area %g at cell %" PetscInt_FMT " is not a positive number", (double)a_new[i], i);
   PetscCall(PetscMalloc1(2 * N, &x));
   for (PetscInt i = 0; i < N; i++) {
     x[2 * i]     = old->u[i];
@@ -410,14 +452,16 @@ PetscErrorCode Tube1dFluidStep(const Tube1dParams *par, const Tube1dState *old, 
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Tube1dMonolithicStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, Tube1dState *s, Tube1dNewtonInfo *info)
+PetscErrorCode Tube1dMonolithicStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                                    Tube1dState *s, Tube1dNewtonInfo *info)
 {
-  const PetscInt N   = par->cells;
-  AssembleCtx    ctx = {.par = par, .old = old, .t_new = t_new, .dt = dt, .a_given = NULL, .nc = 3};
-  PetscReal     *x;
+  const PetscInt N = par->cells;
+  AssembleCtx ctx  = {.par = par, .old = old, .t_new = t_new, .dt = dt, .a_given = NULL, .nc = 3};
+  PetscReal *x;
 
   PetscFunctionBeginUser;
-  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "monolithic step: dt = %g must be positive", (double)dt);
+  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "monolithic step: dt = %g must be positive",
+             (double)dt);
   PetscCall(PetscMalloc1(3 * N, &x));
   for (PetscInt i = 0; i < N; i++) {
     x[3 * i]     = old->u[i];
@@ -434,10 +478,11 @@ PetscErrorCode Tube1dMonolithicStep(const Tube1dParams *par, const Tube1dState *
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Tube1dMonolithicResidual(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, const PetscReal x[], PetscReal F[], PetscReal J[])
+PetscErrorCode Tube1dMonolithicResidual(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                                        const PetscReal x[], PetscReal F[], PetscReal J[])
 {
   AssembleCtx ctx = {.par = par, .old = old, .t_new = t_new, .dt = dt, .a_given = NULL, .nc = 3};
-  PetscReal  *work;
+  PetscReal *work;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(3 * par->cells, &work));

@@ -25,21 +25,21 @@
 
 /* PETSc 3.18 (Debian 12) predates PETSC_SUCCESS; newer PETSc defines it. */
 #if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 #define TUBE1D_MAX_NEWTON 64
 
 typedef struct {
   /* fluid_ keys */
-  PetscInt  cells;         /* N */
+  PetscInt cells;          /* N */
   PetscReal length;        /* L */
   PetscReal density;       /* rho */
   PetscReal u0;            /* mean inlet velocity, and the initial velocity */
   PetscReal u_amplitude;   /* A in u_in(t) = u0 + A sin(2 pi f t) */
   PetscReal frequency;     /* f (5: the tutorial's sin(10 pi t)) */
   PetscReal stabilization; /* alpha */
-  PetscInt  newton_max_it;
+  PetscInt newton_max_it;
   PetscReal newton_stol;
   /* solid_ keys */
   PetscReal E, a0, p0, r0;
@@ -47,12 +47,12 @@ typedef struct {
 
 /* The state of the tube at one time: N values each. */
 typedef struct {
-  PetscInt   n;
+  PetscInt n;
   PetscReal *u, *p, *a;
 } Tube1dState;
 
 typedef struct {
-  PetscInt  iterations;                           /* Newton updates applied */
+  PetscInt iterations;                            /* Newton updates applied */
   PetscReal residual_norm[TUBE1D_MAX_NEWTON + 1]; /* ||F||_2 at each iterate, from the initial guess */
 } Tube1dNewtonInfo;
 
@@ -85,26 +85,31 @@ PetscErrorCode Tube1dStateDestroy(Tube1dState *s);
 
 /* Tube law, pointwise for n values: a = A(p), and dA/dp when dadp is not NULL. Fails with a clear
    message where p >= 2 c^2 (no area: the tube bursts). */
-PetscErrorCode Tube1dAreaFromPressure(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[], PetscReal dadp[]);
+PetscErrorCode Tube1dAreaFromPressure(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[],
+                                      PetscReal dadp[]);
 /* The inverse law p = P(a) = 2 c^2 - (2 c^2 - p0) sqrt(a0 / a). */
 PetscErrorCode Tube1dPressureFromArea(const Tube1dParams *par, PetscInt n, const PetscReal a[], PetscReal p[]);
 /* The same tube law solved for a by Newton on r(a) = P(a) - p, from the guess in a[] (non-positive
    guesses start from a0). *maxit returns the most Newton iterations any point needed. */
-PetscErrorCode Tube1dAreaFromPressureNewton(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[], PetscInt *maxit);
+PetscErrorCode Tube1dAreaFromPressureNewton(const Tube1dParams *par, PetscInt n, const PetscReal p[], PetscReal a[],
+                                            PetscInt *maxit);
 
 /* One fluid step with a given area: from the state `old` at t_n, with the area a_new at t_{n+1} in all
    cells, solves for u and p at t_{n+1} = t_new (dt = t_new - t_n). The initial guess is old's u and p,
    so the result depends on (old, a_new) only. info may be NULL. */
-PetscErrorCode Tube1dFluidStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, const PetscReal a_new[], PetscReal u[], PetscReal p[], Tube1dNewtonInfo *info);
+PetscErrorCode Tube1dFluidStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                               const PetscReal a_new[], PetscReal u[], PetscReal p[], Tube1dNewtonInfo *info);
 
 /* The monolithic step: Newton on the fluid equations and the tube law together (the same discrete
    equations) for u, p, a at t_{n+1}. The initial guess is old. */
-PetscErrorCode Tube1dMonolithicStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, Tube1dState *new_state, Tube1dNewtonInfo *info);
+PetscErrorCode Tube1dMonolithicStep(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                                    Tube1dState *new_state, Tube1dNewtonInfo *info);
 
 /* The monolithic residual F(x) and, if J is not NULL, its Jacobian (dense, row-major, 3N x 3N, added
    to: zero it first), with x packed per cell as (u_i, p_i, a_i) and F per cell as (fluid row 1, fluid
    row 2, tube law). The fluid rows are exactly those of Tube1dFluidStep. For tests. */
-PetscErrorCode Tube1dMonolithicResidual(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt, const PetscReal x[], PetscReal F[], PetscReal J[]);
+PetscErrorCode Tube1dMonolithicResidual(const Tube1dParams *par, const Tube1dState *old, PetscReal t_new, PetscReal dt,
+                                        const PetscReal x[], PetscReal F[], PetscReal J[]);
 
 /* Output shared by the executables: a time series (one row per accepted step) and the fields (one
    row per cell and step), both CSV with a header line. See tube1dio.c for the columns. */
@@ -112,7 +117,9 @@ typedef struct {
   FILE *series, *fields;
 } Tube1dCSV;
 PetscErrorCode Tube1dCSVOpen(const char dir[], const char basename[], Tube1dCSV *csv);
-/* step = number of steps done (1 for the state at t_1), time = t_{step}; solves = fluid solves in the
-   step (coupling iterations; 1 for the monolithic solver); newton = Newton iterations summed over them. */
-PetscErrorCode Tube1dCSVWriteStep(Tube1dCSV *csv, const Tube1dParams *par, PetscInt step, PetscReal time, const Tube1dState *s, PetscInt solves, PetscInt newton);
+/* One row per accepted step, numbered as the coupler's coupling.csv: step = n (from 0) for the step
+   from t_n to t_{n+1}, time = t_{n+1}, the state s at t_{n+1}; solves = fluid solves in the step
+   (coupling iterations; 1 for the monolithic solver); newton = Newton iterations summed over them. */
+PetscErrorCode Tube1dCSVWriteStep(Tube1dCSV *csv, const Tube1dParams *par, PetscInt step, PetscReal time,
+                                  const Tube1dState *s, PetscInt solves, PetscInt newton);
 PetscErrorCode Tube1dCSVClose(Tube1dCSV *csv);

@@ -7,7 +7,7 @@ static const char *const Tube1dDieModes[] = {"exit", "abort", "segv", "Tube1dDie
 
 PetscErrorCode Tube1dDieSetFromOptions(MPI_Comm comm, const char prefix[], Tube1dDie *die)
 {
-  char     title[64];
+  char title[64];
   PetscInt rank = 0;
 
   PetscFunctionBeginUser;
@@ -16,8 +16,10 @@ PetscErrorCode Tube1dDieSetFromOptions(MPI_Comm comm, const char prefix[], Tube1
   PetscCall(PetscSNPrintf(die->option, sizeof die->option, "-%sdie_at_step", prefix));
   PetscCall(PetscSNPrintf(title, sizeof title, "Test switch: die mid-step (%s)", prefix));
   PetscOptionsBegin(comm, prefix, title, NULL);
-  PetscCall(PetscOptionsInt("-die_at_step", "Die in this step (from 0), at its first iteration", NULL, die->step, &die->step, NULL));
-  PetscCall(PetscOptionsEnum("-die_mode", "How to die", NULL, Tube1dDieModes, (PetscEnum)die->mode, (PetscEnum *)&die->mode, NULL));
+  PetscCall(PetscOptionsInt("-die_at_step", "Die in this step (from 0), at its first iteration", NULL, die->step,
+                            &die->step, NULL));
+  PetscCall(PetscOptionsEnum("-die_mode", "How to die", NULL, Tube1dDieModes, (PetscEnum)die->mode,
+                             (PetscEnum *)&die->mode, NULL));
   PetscCall(PetscOptionsInt("-die_rank", "Which rank of the component dies", NULL, rank, &rank, NULL));
   PetscOptionsEnd();
   die->rank = (PetscMPIInt)rank;
@@ -33,7 +35,8 @@ PetscErrorCode Tube1dDieCheck(const Tube1dDie *die, MPI_Comm comm, PetscInt step
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank != die->rank) PetscFunctionReturn(PETSC_SUCCESS);
   /* on stdout: the one error line on stderr is the framework's */
-  printf("%s: test switch %s %" PetscInt_FMT ": dying by %s in step %" PetscInt_FMT " on rank %d\n", FsiGetName(), die->option, die->step, Tube1dDieModes[die->mode], step, (int)rank);
+  printf("%s: test switch %s %" PetscInt_FMT ": dying by %s in step %" PetscInt_FMT " on rank %d\n", FsiGetName(),
+         die->option, die->step, Tube1dDieModes[die->mode], step, (int)rank);
   fflush(stdout);
   switch (die->mode) {
   case TUBE1D_DIE_EXIT:
@@ -47,15 +50,17 @@ PetscErrorCode Tube1dDieCheck(const Tube1dDie *die, MPI_Comm comm, PetscInt step
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Tube1dInterfaceCreate(MPI_Comm comm, const Tube1dParams *par, PetscInt *start, PetscInt *n, PetscInt **gids, PetscReal **coords)
+PetscErrorCode Tube1dInterfaceCreate(MPI_Comm comm, const Tube1dParams *par, PetscInt *start, PetscInt *n,
+                                     PetscInt **gids, PetscReal **coords)
 {
   PetscMPIInt rank, size;
-  PetscInt    N = par->cells;
+  PetscInt N = par->cells;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCheck(N >= size, comm, PETSC_ERR_USER_INPUT, "%s: %" PetscInt_FMT " cells cannot be split over %d ranks", FsiGetName(), N, (int)size);
+  PetscCheck(N >= size, comm, PETSC_ERR_USER_INPUT, "%s: %" PetscInt_FMT " cells cannot be split over %d ranks",
+             FsiGetName(), N, (int)size);
   *n     = N / size + (rank < N % size ? 1 : 0);
   *start = rank * (N / size) + PetscMin(rank, N % size);
   PetscCall(PetscMalloc2(*n, gids, 3 * *n, coords));

@@ -8,10 +8,10 @@
 typedef enum { TUBE1D_DIE_EXIT, TUBE1D_DIE_ABORT, TUBE1D_DIE_SEGV } Tube1dDieMode;
 
 typedef struct {
-  PetscInt      step; /* -1: never */
-  PetscMPIInt   rank;
+  PetscInt step; /* -1: never */
+  PetscMPIInt rank;
   Tube1dDieMode mode;
-  char          option[32]; /* e.g. "-fluid_die_at_step", for the message */
+  char option[32]; /* e.g. "-fluid_die_at_step", for the message */
 } Tube1dDie;
 
 /* Reads -<prefix>die_at_step N, -<prefix>die_mode exit|abort|segv, -<prefix>die_rank R. Collective. */
@@ -21,7 +21,8 @@ PetscErrorCode Tube1dDieCheck(const Tube1dDie *die, MPI_Comm comm, PetscInt step
 
 /* The interface nodes of this rank: a contiguous block of cells [*start, *start + *n), global id = cell
    index, coordinates (0, 0, z_centre). Free gids and coords with PetscFree2(). Collective. */
-PetscErrorCode Tube1dInterfaceCreate(MPI_Comm comm, const Tube1dParams *par, PetscInt *start, PetscInt *n, PetscInt **gids, PetscReal **coords);
+PetscErrorCode Tube1dInterfaceCreate(MPI_Comm comm, const Tube1dParams *par, PetscInt *start, PetscInt *n,
+                                     PetscInt **gids, PetscReal **coords);
 
 /* The solid component: reads "pressure", writes "area". newton = PETSC_FALSE: the tube law pointwise;
    PETSC_TRUE: the same law solved for the area by Newton on the inverse law. */

@@ -16,11 +16,11 @@ static const char *const AccelNames[] = {"constant", "aitken", "iqnils"};
 /* The coupling state of the in-process partitioned scheme (fluid first, then the tube law; the
    residual is on the area, as in the preCICE tutorial). */
 typedef struct {
-  Accel     type;
+  Accel type;
   PetscReal omega, tol;
-  PetscInt  maxit, reuse_steps;
+  PetscInt maxit, reuse_steps;
   /* IQN-ILS columns: differences of residuals (V) and of solid outputs (W), newest first */
-  PetscInt   ncols, col_step[MAX_COLS];
+  PetscInt ncols, col_step[MAX_COLS];
   PetscReal *V[MAX_COLS], *W[MAX_COLS];
 } Coupling;
 
@@ -46,8 +46,8 @@ static PetscReal RelMaxDiff(PetscInt n, const PetscReal x[], const PetscReal y[]
 static PetscErrorCode TestJacobian(const Tube1dParams *par)
 {
   const PetscInt N = par->cells, n = 3 * N;
-  Tube1dState    old;
-  PetscReal     *x, *F1, *F2, *J, err = 0, jmax = 0;
+  Tube1dState old;
+  PetscReal *x, *F1, *F2, *J, err = 0, jmax = 0;
 
   PetscFunctionBeginUser;
   PetscCall(Tube1dStateCreate(par, &old));
@@ -80,8 +80,11 @@ static PetscErrorCode TestJacobian(const Tube1dParams *par)
       jmax               = PetscMax(jmax, PetscAbsReal(J[i * n + j]));
     }
   }
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "[1] Jacobian vs central differences: max |J - J_fd| = %.3e (max |J| = %.3e)\n", (double)err, (double)jmax));
-  PetscCheck(err <= 1e-6 * jmax, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the analytic Jacobian differs from finite differences by %g", (double)err);
+  PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                        "[1] Jacobian vs central differences: max |J - J_fd| = %.3e (max |J| = %.3e)\n", (double)err,
+                        (double)jmax));
+  PetscCheck(err <= 1e-6 * jmax, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "the analytic Jacobian differs from finite differences by %g", (double)err);
   PetscCall(PetscFree4(x, F1, F2, J));
   PetscCall(Tube1dStateDestroy(&old));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -92,36 +95,50 @@ static PetscErrorCode TestJacobian(const Tube1dParams *par)
    exact after two updates and shows no rate; Degroote's alpha = a0/(u0 + dz/dt) couples u and p. */
 static PetscErrorCode TestFluidNewton(const Tube1dParams *par_case, PetscBool verbose)
 {
-  const PetscInt   N = par_case->cells;
-  Tube1dParams     par = *par_case;
-  Tube1dState      old;
-  PetscReal       *a, *u, *p;
+  const PetscInt N = par_case->cells;
+  Tube1dParams par = *par_case;
+  Tube1dState old;
+  PetscReal *a, *u, *p;
   Tube1dNewtonInfo info;
-  PetscBool        quadratic = PETSC_FALSE;
+  PetscBool quadratic = PETSC_FALSE;
 
   PetscFunctionBeginUser;
   par.stabilization = par.a0 / (par.u0 + Tube1dCellWidth(&par) / 0.01);
   PetscCall(Tube1dStateCreate(&par, &old));
   PetscCall(PetscMalloc3(N, &a, N, &u, N, &p));
-  for (PetscInt i = 0; i < N; i++) a[i] = par.a0 * (1 + 0.3 * PetscSinReal(6 * PETSC_PI * Tube1dCellCentre(&par, i) / par.length));
+  for (PetscInt i = 0; i < N; i++)
+    a[i] = par.a0 * (1 + 0.3 * PetscSinReal(6 * PETSC_PI * Tube1dCellCentre(&par, i) / par.length));
   PetscCall(Tube1dFluidStep(&par, &old, 0.01, 0.01, a, u, p, &info));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "[2] fluid Newton (alpha = %g): %" PetscInt_FMT " iterations, ||F||/||F_0||:", (double)par.stabilization, info.iterations));
-  for (PetscInt k = 0; k <= info.iterations; k++) PetscCall(PetscPrintf(PETSC_COMM_SELF, " %.2e", (double)(info.residual_norm[k] / info.residual_norm[0])));
+  PetscCall(PetscPrintf(PETSC_COMM_SELF, "[2] fluid Newton (alpha = %g): %" PetscInt_FMT " iterations, ||F||/||F_0||:",
+                        (double)par.stabilization, info.iterations));
+  for (PetscInt k = 0; k <= info.iterations; k++)
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, " %.2e", (double)(info.residual_norm[k] / info.residual_norm[0])));
   PetscCall(PetscPrintf(PETSC_COMM_SELF, "\n"));
   /* quadratic: somewhere e_{k+1} <= e_k^2 while e_k is small but e_{k+1} still above round-off */
   for (PetscInt k = 0; k < info.iterations; k++) {
-    const PetscReal e0 = info.residual_norm[k] / info.residual_norm[0], e1 = info.residual_norm[k + 1] / info.residual_norm[0];
+    const PetscReal e0 = info.residual_norm[k] / info.residual_norm[0],
+                    e1 = info.residual_norm[k + 1] / info.residual_norm[0];
 
-    if (verbose) PetscCall(PetscPrintf(PETSC_COMM_SELF, "    k = %" PetscInt_FMT ": e_k = %.3e, e_k+1 = %.3e, e_k+1/e_k^2 = %.3e\n", k, (double)e0, (double)e1, (double)(e1 / (e0 * e0))));
+    if (verbose)
+      PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                            "    k = %" PetscInt_FMT ": e_k = %.3e, e_k+1 = %.3e, e_k+1/e_k^2 = %.3e\n", k, (double)e0,
+                            (double)e1, (double)(e1 / (e0 * e0))));
     if (e0 < 1e-2 && e1 > 1e-13 && e1 <= e0 * e0) quadratic = PETSC_TRUE;
   }
   PetscCheck(quadratic, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the fluid Newton does not converge quadratically");
-  PetscCheck(info.iterations <= 8, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the fluid Newton needed %" PetscInt_FMT " iterations", info.iterations);
-  PetscCheck(info.residual_norm[info.iterations] <= 1e-12 * info.residual_norm[0], PETSC_COMM_SELF, PETSC_ERR_PLIB, "the fluid Newton stopped at residual %g", (double)info.residual_norm[info.iterations]);
+  PetscCheck(info.iterations <= 8, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "the fluid Newton needed %" PetscInt_FMT " iterations", info.iterations);
+  PetscCheck(info.residual_norm[info.iterations] <= 1e-12 * info.residual_norm[0], PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "the fluid Newton stopped at residual %g", (double)info.residual_norm[info.iterations]);
   /* the case's own alpha: converged to round-off too */
   PetscCall(Tube1dFluidStep(par_case, &old, 0.01, 0.01, a, u, p, &info));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "    fluid Newton (alpha = %g): %" PetscInt_FMT " iterations, final ||F||/||F_0|| = %.2e\n", (double)par_case->stabilization, info.iterations, (double)(info.residual_norm[info.iterations] / info.residual_norm[0])));
-  PetscCheck(info.iterations <= 8 && info.residual_norm[info.iterations] <= 1e-12 * info.residual_norm[0], PETSC_COMM_SELF, PETSC_ERR_PLIB, "the fluid Newton needed %" PetscInt_FMT " iterations, residual %g", info.iterations, (double)info.residual_norm[info.iterations]);
+  PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                        "    fluid Newton (alpha = %g): %" PetscInt_FMT " iterations, final ||F||/||F_0|| = %.2e\n",
+                        (double)par_case->stabilization, info.iterations,
+                        (double)(info.residual_norm[info.iterations] / info.residual_norm[0])));
+  PetscCheck(info.iterations <= 8 && info.residual_norm[info.iterations] <= 1e-12 * info.residual_norm[0],
+             PETSC_COMM_SELF, PETSC_ERR_PLIB, "the fluid Newton needed %" PetscInt_FMT " iterations, residual %g",
+             info.iterations, (double)info.residual_norm[info.iterations]);
   PetscCall(PetscFree3(a, u, p));
   PetscCall(Tube1dStateDestroy(&old));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -131,7 +148,7 @@ static PetscErrorCode TestFluidNewton(const Tube1dParams *par_case, PetscBool ve
 static PetscErrorCode RunMonolithic(const Tube1dParams *par, PetscReal dt, PetscInt steps, Tube1dState hist[])
 {
   const PetscInt N = par->cells;
-  PetscReal     *u, *p, *a, law = 0, fluid = 0, pmax = 0, amax = 0, newton = 0;
+  PetscReal *u, *p, *a, law = 0, fluid = 0, pmax = 0, amax = 0, newton = 0;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc3(N, &u, N, &p, N, &a));
@@ -153,26 +170,36 @@ static PetscErrorCode RunMonolithic(const Tube1dParams *par, PetscReal dt, Petsc
       amax = PetscMax(amax, PetscAbsReal(hist[n + 1].a[i] - par->a0));
     }
   }
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "[3] monolithic, %" PetscInt_FMT " steps: %.2f Newton iterations per step, max |p| = %.4g, max |a - a0| = %.4g\n", steps, (double)(newton / steps), (double)pmax, (double)amax));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "    tube law: max rel |a - A(p)| = %.2e; fluid step on the monolithic area: max rel diff %.2e\n", (double)law, (double)fluid));
-  PetscCheck(law <= 1e-13, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the monolithic solution misses the tube law by %g", (double)law);
-  PetscCheck(fluid <= 1e-11, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the monolithic solution misses the fluid equations by %g", (double)fluid);
-  PetscCheck(pmax > 1 && amax > 1e-4, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the tube hardly moves (max |p| %g, max |a - a0| %g): not a test", (double)pmax, (double)amax);
+  PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                        "[3] monolithic, %" PetscInt_FMT
+                        " steps: %.2f Newton iterations per step, max |p| = %.4g, max |a - a0| = %.4g\n",
+                        steps, (double)(newton / steps), (double)pmax, (double)amax));
+  PetscCall(
+      PetscPrintf(PETSC_COMM_SELF,
+                  "    tube law: max rel |a - A(p)| = %.2e; fluid step on the monolithic area: max rel diff %.2e\n",
+                  (double)law, (double)fluid));
+  PetscCheck(law <= 1e-13, PETSC_COMM_SELF, PETSC_ERR_PLIB, "the monolithic solution misses the tube law by %g",
+             (double)law);
+  PetscCheck(fluid <= 1e-11, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "the monolithic solution misses the fluid equations by %g", (double)fluid);
+  PetscCheck(pmax > 1 && amax > 1e-4, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "the tube hardly moves (max |p| %g, max |a - a0| %g): not a test", (double)pmax, (double)amax);
   PetscCall(PetscFree3(u, p, a));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 /* Least squares min ||V c + r|| over the columns by modified Gram-Schmidt, dropping columns whose new
    direction is below 1e-3 of their length (a QR filter). Returns x_new = xt + W c. */
-static PetscErrorCode IQNILSUpdate(Coupling *cp, PetscInt n, const PetscReal r[], const PetscReal xt[], PetscReal x_new[])
+static PetscErrorCode IQNILSUpdate(Coupling *cp, PetscInt n, const PetscReal r[], const PetscReal xt[],
+                                   PetscReal x_new[])
 {
   PetscReal *Q[MAX_COLS], R[MAX_COLS][MAX_COLS], rhs[MAX_COLS], c[MAX_COLS];
-  PetscInt   keep[MAX_COLS], m = 0;
+  PetscInt keep[MAX_COLS], m = 0;
 
   PetscFunctionBeginUser;
   for (PetscInt j = 0; j < cp->ncols; j++) {
     const PetscReal norm0 = PetscSqrtReal(Dot(n, cp->V[j], cp->V[j]));
-    PetscReal       norm;
+    PetscReal norm;
 
     PetscCall(PetscMalloc1(n, &Q[m]));
     PetscCall(PetscArraycpy(Q[m], cp->V[j], n));
@@ -228,11 +255,12 @@ static PetscErrorCode AddColumn(Coupling *cp, PetscInt n, PetscInt step, const P
    r_k = at_k - a_k, accelerated. Converged when ||r_k|| <= tol ||at_k|| and the pressure changed by at
    most tol ||p_k|| since the previous iteration (preCICE's relative measures). Compares every step with
    the monolithic states hist[]. */
-static PetscErrorCode RunPartitioned(const Tube1dParams *par, PetscReal dt, PetscInt steps, const Tube1dState hist[], Coupling *cp, PetscReal *iters_mean, PetscReal *maxdiff)
+static PetscErrorCode RunPartitioned(const Tube1dParams *par, PetscReal dt, PetscInt steps, const Tube1dState hist[],
+                                     Coupling *cp, PetscReal *iters_mean, PetscReal *maxdiff)
 {
   const PetscInt N = par->cells;
-  Tube1dState    old, cur;
-  PetscReal     *x, *xt, *r, *r_prev, *xt_prev, *p_prev, *dr, *dxt, total = 0, diff = 0, aitken = cp->omega;
+  Tube1dState old, cur;
+  PetscReal *x, *xt, *r, *r_prev, *xt_prev, *p_prev, *dr, *dxt, total = 0, diff = 0, aitken = cp->omega;
 
   PetscFunctionBeginUser;
   PetscCall(Tube1dStateCreate(par, &old));
@@ -248,7 +276,9 @@ static PetscErrorCode RunPartitioned(const Tube1dParams *par, PetscReal dt, Pets
     for (k = 0;; k++) {
       PetscReal rnorm, pchange = 0;
 
-      PetscCheck(k < cp->maxit, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "%s: no coupling convergence in step %" PetscInt_FMT " within %" PetscInt_FMT " iterations", AccelNames[cp->type], n, cp->maxit);
+      PetscCheck(k < cp->maxit, PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+                 "%s: no coupling convergence in step %" PetscInt_FMT " within %" PetscInt_FMT " iterations",
+                 AccelNames[cp->type], n, cp->maxit);
       PetscCall(Tube1dFluidStep(par, &old, (n + 1) * dt, dt, x, cur.u, cur.p, NULL));
       PetscCall(Tube1dAreaFromPressure(par, N, cur.p, xt, NULL));
       for (PetscInt i = 0; i < N; i++) {
@@ -256,7 +286,9 @@ static PetscErrorCode RunPartitioned(const Tube1dParams *par, PetscReal dt, Pets
         pchange += (cur.p[i] - p_prev[i]) * (cur.p[i] - p_prev[i]);
       }
       rnorm = PetscSqrtReal(Dot(N, r, r));
-      if (k > 0 && rnorm <= cp->tol * PetscSqrtReal(Dot(N, xt, xt)) && PetscSqrtReal(pchange) <= cp->tol * PetscSqrtReal(Dot(N, cur.p, cur.p))) break;
+      if (k > 0 && rnorm <= cp->tol * PetscSqrtReal(Dot(N, xt, xt)) &&
+          PetscSqrtReal(pchange) <= cp->tol * PetscSqrtReal(Dot(N, cur.p, cur.p)))
+        break;
       PetscCall(PetscArraycpy(p_prev, cur.p, N));
       if (k > 0) {
         for (PetscInt i = 0; i < N; i++) {
@@ -269,15 +301,18 @@ static PetscErrorCode RunPartitioned(const Tube1dParams *par, PetscReal dt, Pets
         for (PetscInt i = 0; i < N; i++) x[i] += cp->omega * r[i];
         break;
       case ACCEL_AITKEN:
-        if (k == 0) aitken = PetscSign(aitken) * PetscMin(PetscAbsReal(aitken), cp->omega);
-        else aitken = -aitken * Dot(N, r_prev, dr) / Dot(N, dr, dr);
+        if (k == 0)
+          aitken = PetscSign(aitken) * PetscMin(PetscAbsReal(aitken), cp->omega);
+        else
+          aitken = -aitken * Dot(N, r_prev, dr) / Dot(N, dr, dr);
         for (PetscInt i = 0; i < N; i++) x[i] += aitken * r[i];
         break;
       case ACCEL_IQNILS:
         if (k > 0) PetscCall(AddColumn(cp, N, n, dr, dxt));
         if (cp->ncols == 0) {
           for (PetscInt i = 0; i < N; i++) x[i] += cp->omega * r[i];
-        } else PetscCall(IQNILSUpdate(cp, N, r, xt, x));
+        } else
+          PetscCall(IQNILSUpdate(cp, N, r, xt, x));
         break;
       }
       PetscCall(PetscArraycpy(r_prev, r, N));
@@ -301,19 +336,24 @@ static PetscErrorCode RunPartitioned(const Tube1dParams *par, PetscReal dt, Pets
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode TestPartitioned(const Tube1dParams *par, PetscReal dt, PetscInt steps, const Tube1dState hist[], PetscReal omega)
+static PetscErrorCode TestPartitioned(const Tube1dParams *par, PetscReal dt, PetscInt steps, const Tube1dState hist[],
+                                      PetscReal omega)
 {
-  Coupling  cp = {.omega = omega, .maxit = 20000, .reuse_steps = 8};
+  Coupling cp = {.omega = omega, .maxit = 20000, .reuse_steps = 8};
   PetscReal mean, diff, mean_aitken, mean_iqn;
-  PetscInt  gs_steps = PetscMin(steps, 5);
+  PetscInt gs_steps = PetscMin(steps, 5);
 
   PetscFunctionBeginUser;
   /* constant under-relaxation: slow, so only the first steps */
   cp.type = ACCEL_CONSTANT;
   cp.tol  = 1e-10;
   PetscCall(RunPartitioned(par, dt, gs_steps, hist, &cp, &mean, &diff));
-  PetscCall(PetscPrintf(PETSC_COMM_SELF, "[4] constant relaxation %g, tol 1e-10, %" PetscInt_FMT " steps: %.1f iterations per step, max rel diff to monolithic %.2e\n", (double)omega, gs_steps, (double)mean, (double)diff));
-  PetscCheck(diff <= 1e-8, PETSC_COMM_SELF, PETSC_ERR_PLIB, "partitioned (constant relaxation) differs from monolithic by %g", (double)diff);
+  PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                        "[4] constant relaxation %g, tol 1e-10, %" PetscInt_FMT
+                        " steps: %.1f iterations per step, max rel diff to monolithic %.2e\n",
+                        (double)omega, gs_steps, (double)mean, (double)diff));
+  PetscCheck(diff <= 1e-8, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "partitioned (constant relaxation) differs from monolithic by %g", (double)diff);
 
   for (PetscInt t = 0; t < 2; t++) {
     const PetscReal tol = t ? 1e-5 : 1e-10, bound = t ? 1e-4 : 1e-8, bound_aitken = t ? 1e-3 : 1e-8;
@@ -321,13 +361,22 @@ static PetscErrorCode TestPartitioned(const Tube1dParams *par, PetscReal dt, Pet
     cp.type = ACCEL_AITKEN;
     cp.tol  = tol;
     PetscCall(RunPartitioned(par, dt, steps, hist, &cp, &mean_aitken, &diff));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "    Aitken (initial %g), tol %.0e, %" PetscInt_FMT " steps: %.2f iterations per step, max rel diff to monolithic %.2e\n", (double)omega, (double)tol, steps, (double)mean_aitken, (double)diff));
-    PetscCheck(diff <= bound_aitken, PETSC_COMM_SELF, PETSC_ERR_PLIB, "partitioned (Aitken, tol %g) differs from monolithic by %g", (double)tol, (double)diff);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                          "    Aitken (initial %g), tol %.0e, %" PetscInt_FMT
+                          " steps: %.2f iterations per step, max rel diff to monolithic %.2e\n",
+                          (double)omega, (double)tol, steps, (double)mean_aitken, (double)diff));
+    PetscCheck(diff <= bound_aitken, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "partitioned (Aitken, tol %g) differs from monolithic by %g", (double)tol, (double)diff);
     cp.type = ACCEL_IQNILS;
     PetscCall(RunPartitioned(par, dt, steps, hist, &cp, &mean_iqn, &diff));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "    IQN-ILS (initial %g, 8 steps reused), tol %.0e, %" PetscInt_FMT " steps: %.2f iterations per step, max rel diff to monolithic %.2e\n", (double)omega, (double)tol, steps, (double)mean_iqn, (double)diff));
-    PetscCheck(diff <= bound, PETSC_COMM_SELF, PETSC_ERR_PLIB, "partitioned (IQN-ILS, tol %g) differs from monolithic by %g", (double)tol, (double)diff);
-    PetscCheck(mean_iqn < mean_aitken, PETSC_COMM_SELF, PETSC_ERR_PLIB, "IQN-ILS (%g) is not faster than Aitken (%g)", (double)mean_iqn, (double)mean_aitken);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                          "    IQN-ILS (initial %g, 8 steps reused), tol %.0e, %" PetscInt_FMT
+                          " steps: %.2f iterations per step, max rel diff to monolithic %.2e\n",
+                          (double)omega, (double)tol, steps, (double)mean_iqn, (double)diff));
+    PetscCheck(diff <= bound, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "partitioned (IQN-ILS, tol %g) differs from monolithic by %g", (double)tol, (double)diff);
+    PetscCheck(mean_iqn < mean_aitken, PETSC_COMM_SELF, PETSC_ERR_PLIB, "IQN-ILS (%g) is not faster than Aitken (%g)",
+               (double)mean_iqn, (double)mean_aitken);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -335,9 +384,9 @@ static PetscErrorCode TestPartitioned(const Tube1dParams *par, PetscReal dt, Pet
 static PetscErrorCode RunTests(void)
 {
   Tube1dParams par;
-  PetscReal    dt = 0.01, omega = 0.01;
-  PetscInt     steps = 100;
-  PetscBool    verbose = PETSC_FALSE;
+  PetscReal dt = 0.01, omega = 0.01;
+  PetscInt steps    = 100;
+  PetscBool verbose = PETSC_FALSE;
   Tube1dState *hist;
 
   PetscFunctionBeginUser;
