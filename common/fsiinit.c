@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -308,6 +309,8 @@ PetscErrorCode FsiGetTimeout(PetscReal *seconds)
   PetscFunctionBeginUser;
   *seconds = 1800;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_timeout", seconds, NULL));
+  /* the coupler knows which peer it waits for: it must be the one to give up first */
+  if (fsi.role != FSI_ROLE_COUPLER) *seconds = 2 * *seconds + 5;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -342,4 +345,11 @@ PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const c
   PetscCheck(!fclose(f), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot write %s", tmp);
   PetscCheck(!rename(tmp, path), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "cannot rename %s: %s", tmp, strerror(errno));
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+double FsiCPUSeconds(void)
+{
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru)) return -1;
+  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }

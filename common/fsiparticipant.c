@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/resource.h>
 
 typedef struct {
   char       name[FSI_NAME_LEN];
@@ -33,7 +34,7 @@ struct _p_FsiParticipant {
   /* standalone time loop */
   PetscReal  dt;
   PetscInt   nsteps;
-  double     t_start, t_step;
+  double     t_start, t_step, loop_wall0, loop_cpu0;
   /* summary.json figures, as `  "key": value` lines */
   char      *summary;
   size_t     summary_len, summary_cap;
@@ -283,6 +284,8 @@ PetscErrorCode FsiParticipantInitialize(FsiParticipant p)
   }
   p->initialized = PETSC_TRUE;
   p->last        = FSI_ACTION_ACCEPT;
+  p->loop_wall0  = MPI_Wtime();
+  p->loop_cpu0   = FsiCPUSeconds();
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -440,6 +443,17 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
 
   PetscFunctionBeginUser;
   if (!p) PetscFunctionReturn(PETSC_SUCCESS);
+  if (p->last == FSI_ACTION_FINISH) {
+    /* what this component cost (rank 0): a waiting component must cost almost nothing */
+    char key[64];
+    snprintf(key, sizeof key, "cpu_seconds_%s", FsiRoleNames[p->role]);
+    PetscCall(FsiParticipantSummaryAdd(p, key, FsiCPUSeconds()));
+    snprintf(key, sizeof key, "wall_seconds_%s", FsiRoleNames[p->role]);
+    PetscCall(FsiParticipantSummaryAdd(p, key, MPI_Wtime() - p->t_start));
+    /* the share of a core this process used during the time loop (start-up excluded) */
+    snprintf(key, sizeof key, "loop_cpu_fraction_%s", FsiRoleNames[p->role]);
+    PetscCall(FsiParticipantSummaryAdd(p, key, (FsiCPUSeconds() - p->loop_cpu0) / PetscMax(MPI_Wtime() - p->loop_wall0, 1e-9)));
+  }
   if (p->coupled && p->last == FSI_ACTION_FINISH) {
     /* this component's figures for summary.json */
     int         len = (int)p->summary_len;

@@ -76,3 +76,5 @@ const char *FsiLastErrorLine(void);
 /* Writes dir/summary.json (through a temporary file and a rename): status, steps, wall_seconds,
    reason when given, then extra_json (lines of `  "key": value` joined by ",\n"). */
 PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps, PetscReal wall_seconds, const char *extra_json);
+/* CPU time (user + system) of this process so far, in seconds. */
+double FsiCPUSeconds(void);

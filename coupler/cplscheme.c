@@ -19,14 +19,14 @@ static const char *const CplPredictorNames[] = {"constant", "linear", "quadratic
 static struct {
   CplExchange ex;
   PetscInt    steps_done, its_total, its_max;
-  double      t0;
+  double      t0, loop_wall0, loop_cpu0;
   char        accel[64];
   PetscBool   active;
 } cpl;
 
 static void CplSummaryExtra(char buf[], size_t len)
 {
-  snprintf(buf, len, "  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": %" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"", cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
+  snprintf(buf, len, "  \"cpu_seconds_coupler\": %.6g,\n  \"loop_cpu_fraction_coupler\": %.6g,\n  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": %" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"", FsiCPUSeconds(), cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0, cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
 }
 
 /* The run is failing (an error here, an abort from a component, or a signal): summary.json says so. */
@@ -157,6 +157,8 @@ PetscErrorCode CplRun(void)
     nhist = 1;
   }
 
+  cpl.loop_wall0 = MPI_Wtime();
+  cpl.loop_cpu0  = FsiCPUSeconds();
   for (PetscInt step = 0; step < nsteps; step++) {
     PetscReal t = (PetscReal)step * dt;
     double    ts = MPI_Wtime();

@@ -65,8 +65,6 @@ static PetscErrorCode CheckFiles(void)
   char   **names, **values;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
-  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   /* PetscOptionsLeftGet lists unused options only; files are under component prefixes, which the
      launcher never reads, so all of them are in that list */
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
@@ -83,6 +81,21 @@ static PetscErrorCode CheckFiles(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The keys the launcher owns: scene, output, time_dt, time_steps, launch_<role>_exe|ranks. */
+static PetscBool IsLauncherKey(const char *key)
+{
+  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", NULL};
+  for (int i = 0; keys[i]; i++)
+    if (!strcmp(key, keys[i])) return PETSC_TRUE;
+  for (int r = 0; r < FSI_NUM_ROLES; r++) {
+    char a[64], b[64];
+    snprintf(a, sizeof a, "launch_%s_exe", FsiRoleNames[r]);
+    snprintf(b, sizeof b, "launch_%s_ranks", FsiRoleNames[r]);
+    if (!strcmp(key, a) || !strcmp(key, b)) return PETSC_TRUE;
+  }
+  return PETSC_FALSE;
+}
+
 static PetscErrorCode CheckTopLevelKeys(void)
 {
   static const char *const owned[] = {"fluid_", "solid_", "meshmotion_", "cpl_", NULL};
@@ -92,7 +105,7 @@ static PetscErrorCode CheckTopLevelKeys(void)
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
   for (PetscInt i = 0; i < n; i++) {
-    PetscBool ok = IsGlobalKey(names[i]);
+    PetscBool ok = IsGlobalKey(names[i]) || IsLauncherKey(names[i]);
     for (int j = 0; owned[j] && !ok; j++) ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "unknown key %s in %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, steps}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)", names[i], Case());
   }
@@ -118,6 +131,8 @@ static PetscErrorCode Run(int argc, char **argv)
   bindir[l] = 0;
   *strrchr(bindir, '/') = 0;
 
+  /* a typo first: a misspelt key would otherwise show up as a missing one */
+  PetscCall(CheckTopLevelKeys());
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-scene", SceneNames, (PetscEnum *)&scene, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no scene: key scene: rigid | elastic | prescribed | solid in %s", Case());
   PetscCall(PetscOptionsGetString(NULL, NULL, "-output", output, sizeof output, &set));
@@ -163,7 +178,6 @@ static PetscErrorCode Run(int argc, char **argv)
     PetscCall(FindExecutable(bindir, FsiRoleNames[r], name, exe[r], sizeof exe[r]));
     total += ranks[r];
   }
-  PetscCall(CheckTopLevelKeys());
   PetscCall(CheckFiles());
 
   /* the command: mpirun [switches] -np N exe case [options] : ... */

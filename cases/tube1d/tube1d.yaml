@@ -10,11 +10,11 @@ launch:
   solid: {exe: tube1d-solid, ranks: 1}   # or tube1d-solid-newton: the same law, another executable
   meshmotion: {exe: none}
 cpl:
-  accel_type: iqnils        # the tutorial's preCICE set-up: IQN-ILS, initial relaxation 0.01,
-  accel_relaxation: 0.01    # 50 columns, 8 reused time windows, QR filter 1e-3,
-  accel_max_columns: 50     # relative convergence 1e-5 on both fields
-  accel_reuse: 8
-  accel_filter: 1.0e-3
+  # the tutorial's preCICE set-up: IQN-ILS with initial relaxation 0.01, 50 columns, 8 reused time
+  # windows, QR filter 1e-3 (those three are the coupler's defaults, left out so that
+  # -cpl_accel_type aitken or constant runs this file too), relative convergence 1e-5 on both fields
+  accel_type: iqnils
+  accel_relaxation: 0.01
   rtol: 1.0e-5
   max_iterations: 100
 fluid:

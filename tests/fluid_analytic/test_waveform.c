@@ -2,17 +2,22 @@
  * deliberately broken files. Options: -data <ica-flow-fourier.txt> -tmpdir <dir for scratch files>. */
 #include "testutil.h"
 #include "waveform.h"
+#include <petscviewer.h>
 
 static PetscErrorCode WriteFile(const char dir[], const char name[], const char text[], char path[], size_t len)
 {
-  FILE *fp;
+  PetscMPIInt rank;
 
   PetscFunctionBeginUser;
   PetscCall(PetscSNPrintf(path, len, "%s/%s", dir, name));
-  fp = fopen(path, "w");
-  PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-  fputs(text, fp);
-  fclose(fp);
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  if (rank == 0) { /* one writer, so that the test also runs on several ranks */
+    FILE *fp = fopen(path, "w");
+    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+    fputs(text, fp);
+    fclose(fp);
+  }
+  PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -45,7 +50,7 @@ int main(int argc, char **argv)
 
   /* 1. The shipped file: 20 modes, T = 0.951 s, and the figures its header states. */
   PetscCall(FsiWaveformLoad(PETSC_COMM_WORLD, data, PETSC_DETERMINE, 0, &w));
-  PetscCall(FsiWaveformView(&w, NULL));
+  PetscCall(FsiWaveformView(&w, PETSC_VIEWER_STDOUT_WORLD));
   TestCheckLE(&tally, "modes read from the ICA file (20)", (double)PetscAbsInt(w.nmodes - 20), 0);
   TestCheckLE(&tally, "period from its comment (0.951 s)", PetscAbsReal(w.period - 0.951), 1e-15);
   TestCheckLE(&tally, "a_1 = 0.048055, b_20 = 0.001234", PetscMax(PetscAbsReal(w.a[1] - 0.048055), PetscAbsReal(w.b[20] - 0.001234)), 0);

@@ -33,3 +33,6 @@ endforeach()
 add_test(NAME solid_mesh_io_hex2_msh22_np2
   COMMAND ${FSI_MPIRUN} -np 2 $<TARGET_FILE:test_solid_mesh> -mesh ${SOLID_TEST_DIR}/lame-hex2-v22.msh -output ${SOLID_TEST_DIR})
 set_tests_properties(solid_mesh_io_hex2_msh22_np2 PROPERTIES FIXTURES_REQUIRED lame_hex2_v22 TIMEOUT 60)
+
+add_executable(solid_run solid_run.c)
+target_link_libraries(solid_run PRIVATE fsisolid)

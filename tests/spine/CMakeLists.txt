@@ -4,3 +4,12 @@ target_compile_definitions(toy-fluid PRIVATE TOY_ROLE_FLUID)
 target_link_libraries(toy-fluid PRIVATE fsicommon)
 add_executable(toy-solid toy.c)
 target_link_libraries(toy-solid PRIVATE fsicommon)
+
+find_program(PYTHON3 python3 REQUIRED)
+foreach(t toy_iqnils toy_ranks toy_accels gauss_seidel_diverges die_exit die_abort die_segv hang wait_cpu
+          dry_run scenes override bad_cases)
+  add_test(NAME spine-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_spine.py ${t})
+  set_tests_properties(spine-${t} PROPERTIES
+    ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}"
+    PROCESSORS 2 TIMEOUT 300)
+endforeach()

@@ -29,7 +29,7 @@
 
 typedef struct {
   PetscInt  n, nlocal, start, die_at_step;
-  PetscReal coef, max_error;
+  PetscReal coef, work;
   char      die_mode[16];
   PetscReal *z, *in, *out;
 } Toy;
@@ -48,6 +48,8 @@ static PetscErrorCode ToySetUp(Toy *toy, FsiParticipant p)
   PetscCall(PetscOptionsGetInt(NULL, NULL, PREFIX "nodes", &toy->n, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, PREFIX "coef", &toy->coef, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, PREFIX "die_at_step", &toy->die_at_step, NULL));
+  /* seconds of busy computation per iteration, to measure what the waiting peers cost */
+  PetscCall(PetscOptionsGetReal(NULL, NULL, PREFIX "work", &toy->work, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, PREFIX "die_mode", toy->die_mode, sizeof toy->die_mode, NULL));
   PetscCheck(toy->n > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "%snodes = %" PetscInt_FMT " must be positive", PREFIX + 1, toy->n);
   PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
@@ -105,6 +107,11 @@ static PetscErrorCode ToyRun(void)
     if (action != FSI_ACTION_ITERATE) continue;
     if (s.step == toy.die_at_step && s.iteration == 1) ToyDie(toy.die_mode);
     PetscCall(FsiParticipantReadField(p, READS, toy.in));
+    if (toy.work > 0) {
+      volatile double acc = 0;
+      double          t0  = MPI_Wtime();
+      while (MPI_Wtime() - t0 < toy.work) acc += 1e-9;
+    }
     for (PetscInt i = 0; i < toy.nlocal; i++) {
 #ifdef TOY_ROLE_FLUID
       toy.out[i] = toy.coef * (toy.in[i] - 1) + PetscSinReal(s.time + s.dt + toy.z[i]);

@@ -1,0 +1,70 @@
+"""Helpers for the coupled tests: run a case with the real executables through fsirun, read its
+summary.json and CSV files, and fail with a message that says what was expected.
+
+Every test is a small Python script registered with ctest (see tests/*/CMakeLists.txt); it gets the
+build's bin folder from the environment variable FSI_BIN and the source tree from FSI_SOURCE."""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN = os.environ.get("FSI_BIN", os.path.join(os.path.dirname(__file__), "..", "build", "bin"))
+SOURCE = os.environ.get("FSI_SOURCE", os.path.join(os.path.dirname(__file__), ".."))
+
+
+def case(*parts):
+    return os.path.join(SOURCE, "cases", *parts)
+
+
+def fail(msg):
+    print("FAIL: " + msg, flush=True)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+    print("ok: " + msg, flush=True)
+
+
+class Run:
+    """The outcome of one fsirun: exit code, output, summary (None when not written), seconds."""
+
+    def __init__(self, rc, out, err, outdir, seconds):
+        self.rc, self.out, self.err, self.outdir, self.seconds = rc, out, err, outdir, seconds
+        path = os.path.join(outdir, "summary.json")
+        self.summary = json.load(open(path)) if os.path.exists(path) else None
+
+    def error_lines(self):
+        return [l for l in self.err.splitlines() if l.startswith("error:")]
+
+    def csv(self, name):
+        with open(os.path.join(self.outdir, name)) as f:
+            return list(csv.DictReader(f))
+
+
+def fsirun(case_file, *options, timeout=600, outdir=None, dry_run=False):
+    """Runs fsirun CASE [options] with -output in a fresh temporary folder (unless given)."""
+    if outdir is None:
+        outdir = tempfile.mkdtemp(prefix="fsitest-")
+    cmd = [os.path.join(BIN, "fsirun"), case_file, "-output", outdir, *options]
+    if dry_run:
+        cmd.append("--dry-run")
+    t0 = time.time()
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=outdir)
+    r = Run(p.returncode, p.stdout, p.stderr, outdir, time.time() - t0)
+    print("$ " + " ".join(cmd) + f"  -> exit {r.rc} in {r.seconds:.1f} s", flush=True)
+    if r.rc != 0:
+        sys.stdout.write("stderr:\n" + r.err[-3000:] + "\n")
+    return r
+
+
+def write_case(text, name="case.yaml"):
+    d = tempfile.mkdtemp(prefix="fsicase-")
+    path = os.path.join(d, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path

@@ -1,0 +1,85 @@
+/* Standalone driver of the solid library for the tests: the same time loop as fsi-solid alone
+ * (-time_dt, -time_steps), then the verification figures, checked against bounds.
+ * Usage: solid_run -solid_... -time_dt DT -time_steps N [-output DIR]
+ *        [-expect key:max,key:max] [-expect_min key:min]   (exit code 1 when a bound fails) */
+#include "solid.h"
+#include "solidverify.h"
+#include <petsctime.h>
+
+static PetscErrorCode CheckBounds(const char *opt, PetscBool upper, PetscInt n, const char *const keys[], const PetscReal values[], PetscBool *ok)
+{
+  char    *items[16];
+  PetscInt nitems = 16;
+  PetscBool set;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetStringArray(NULL, NULL, opt, items, &nitems, &set));
+  for (PetscInt i = 0; set && i < nitems; i++) {
+    char     *colon = strchr(items[i], ':');
+    PetscBool found = PETSC_FALSE;
+    PetscCheck(colon, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "%s wants key:bound, got %s", opt, items[i]);
+    *colon = 0;
+    for (PetscInt k = 0; k < n; k++)
+      if (!strcmp(keys[k], items[i])) {
+        PetscReal b = atof(colon + 1);
+        found       = PETSC_TRUE;
+        if (upper ? !(values[k] <= b) : !(values[k] >= b)) {
+          *ok = PETSC_FALSE;
+          PetscCall(PetscPrintf(PETSC_COMM_WORLD, "FAIL: %s = %g, bound %s %g\n", keys[k], (double)values[k], upper ? "<=" : ">=", (double)b));
+        }
+      }
+    if (!found) {
+      *ok = PETSC_FALSE;
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "FAIL: no figure %s\n", items[i]));
+    }
+    PetscCall(PetscFree(items[i]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+int main(int argc, char **argv)
+{
+  FsiSolid         s;
+  FsiSolidVerify   v;
+  PetscReal        dt = 1.0, t = 0;
+  PetscInt         nsteps = 1, n, every;
+  char             dir[PETSC_MAX_PATH_LEN] = "";
+  const char *const *keys;
+  const PetscReal  *values;
+  PetscBool        ok = PETSC_TRUE;
+  PetscLogDouble   t0, t1;
+  PetscInt         newton_total = 0;
+
+  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &nsteps, NULL));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-output", dir, sizeof(dir), NULL));
+  PetscCall(FsiSolidCreate(PETSC_COMM_WORLD, &s));
+  PetscCall(FsiSolidSetFromOptions(s));
+  PetscCall(FsiSolidSetUp(s));
+  PetscCall(FsiSolidVerifyCreate(s, &v));
+  if (dir[0]) PetscCall(FsiSolidOutputOpen(s, dir));
+  PetscCall(FsiSolidGetOutputEvery(s, &every));
+  PetscCall(PetscTime(&t0));
+  for (PetscInt step = 0; step < nsteps; step++) {
+    FsiSolidStats st;
+    PetscCall(FsiSolidSolveStep(s, t, dt));
+    PetscCall(FsiSolidAcceptStep(s));
+    t += dt;
+    PetscCall(FsiSolidGetStats(s, &st));
+    newton_total += st.newton_iterations;
+    PetscCall(FsiSolidVerifyStep(v, step, t));
+    PetscCall(PetscTime(&t1));
+    PetscCall(FsiSolidWriteOutput(s, step + 1, t, t1 - t0));
+  }
+  if (dir[0] && every <= 0) PetscCall(FsiSolidWriteOutput(s, -1, t, 0));
+  PetscCall(FsiSolidVerifyGetFigures(v, &n, &keys, &values));
+  for (PetscInt k = 0; k < n; k++) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s = %.10g\n", keys[k], (double)values[k]));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "newton_iterations_mean = %g\n", (double)newton_total / nsteps));
+  PetscCall(CheckBounds("-expect", PETSC_TRUE, n, keys, values, &ok));
+  PetscCall(CheckBounds("-expect_min", PETSC_FALSE, n, keys, values, &ok));
+  PetscCall(FsiSolidVerifyDestroy(&v));
+  PetscCall(FsiSolidDestroy(&s));
+  PetscCall(PetscFinalize());
+  return ok ? 0 : 1;
+}

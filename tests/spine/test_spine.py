@@ -1,0 +1,177 @@
+"""The coupling spine across processes, with the toy components of toy.c (closed-form answer) and
+the real fsi-coupler, started by fsirun. Usage: test_spine.py TEST (see TESTS below)."""
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from fsitest import BIN, case, check, fail, fsirun, write_case  # noqa: E402
+
+TOY = case("toy", "toy.yaml")
+
+
+def toy_iqnils():
+    r = fsirun(TOY)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "toy scene runs, status ok")
+    # tolerance 1e-10 on the change of a field of size ~1: the area agrees with the closed form to
+    # that level (1e-9 leaves room for the conditioning, 1/(1 - c s) = 1/3)
+    check(r.summary["area_error_max"] < 1e-9, f"area equals the closed form ({r.summary['area_error_max']:.2e} < 1e-9)")
+    # a linear problem on 10 nodes: the quasi-Newton model is exact after a few columns
+    check(r.summary["coupling_iterations_mean"] <= 5, f"IQN-ILS mean {r.summary['coupling_iterations_mean']} <= 5 iterations")
+    check(r.summary["steps"] == 10, "10 steps")
+    rows = r.csv("coupling.csv")
+    check(len(rows) == 10 and all(float(x["area_residual_rel"]) < 1e-10 for x in rows), "coupling.csv has a converged row per step")
+
+
+def toy_ranks():
+    for nf, ns in ((2, 1), (3, 2)):
+        r = fsirun(TOY, "-launch_fluid_ranks", str(nf), "-launch_solid_ranks", str(ns), "-fluid_nodes", "17", "-solid_nodes", "17")
+        check(r.rc == 0 and r.summary["status"] == "ok", f"fluid on {nf} ranks, solid on {ns}: status ok")
+        check(r.summary["area_error_max"] < 1e-9, f"interface split over ranks, area exact ({r.summary['area_error_max']:.2e})")
+
+
+def toy_accels():
+    means = {}
+    for acc, w in (("aitken", "0.5"), ("constant", "0.3"), ("iqnils", "0.1")):
+        r = fsirun(TOY, "-cpl_accel_type", acc, "-cpl_accel_relaxation", w)
+        check(r.rc == 0 and r.summary["status"] == "ok" and r.summary["area_error_max"] < 1e-9, f"{acc} converges to the closed form")
+        means[acc] = r.summary["coupling_iterations_mean"]
+    print("mean iterations:", means)
+    # on this diagonal linear map Aitken's scalar factor is already the exact inverse: both it and
+    # IQN-ILS beat constant relaxation; the IQN-ILS < Aitken ordering is asserted on the 1D tube
+    check(max(means["iqnils"], means["aitken"]) < means["constant"], "IQN-ILS and Aitken need fewer iterations than constant relaxation")
+
+
+def gauss_seidel_diverges():
+    # plain Gauss-Seidel: the iteration map has slope c s = -2, the residual doubles each iteration
+    r = fsirun(TOY, "-cpl_accel_type", "constant", "-cpl_accel_relaxation", "1")
+    check(r.rc != 0, "the run stops with a non-zero exit")
+    check(r.summary is not None and r.summary["status"] == "failed", "summary.json says failed")
+    errs = r.error_lines()
+    check(len(errs) == 1 and "coupler" in errs[0] and "did not converge" in errs[0], f"one clear error line: {errs}")
+
+
+def die(mode):
+    r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", mode, "-cpl_timeout", "20", timeout=60)
+    check(r.rc != 0, f"a fluid that dies by {mode} ends the job with a non-zero exit")
+    check(r.seconds < 10, f"every process ended within 10 s ({r.seconds:.1f} s)")
+    errs = r.error_lines()
+    check(len(errs) >= 1 and "toy-fluid" in errs[0] and "step 2" in errs[0], f"the message names the component and the step: {errs}")
+
+
+def hang():
+    r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", "hang", "-cpl_timeout", "2", timeout=60)
+    check(r.rc != 0, "a fluid stuck in a loop ends the job with a non-zero exit")
+    check(r.seconds < 10, f"the coupler's timeout ended it within 10 s ({r.seconds:.1f} s)")
+    errs = r.error_lines()
+    check(len(errs) == 1 and "coupler" in errs[0] and "toy-fluid" in errs[0], f"the coupler names the peer that hangs: {errs}")
+    check(r.summary["status"] == "failed" and "reason" in r.summary, "summary.json says failed, with the reason")
+
+
+def wait_cpu():
+    r = fsirun(TOY, "-fluid_work", "0.2", "-time_steps", "5")
+    check(r.rc == 0, "toy with 0.2 s of fluid work per iteration runs")
+    for role in ("solid", "coupler"):
+        f = r.summary[f"loop_cpu_fraction_{role}"]
+        check(f < 0.10, f"a waiting {role} uses {100 * f:.1f}% of a core (< 10%)")
+
+
+def dry_run():
+    r = fsirun(TOY, dry_run=True)
+    lines = r.out.strip().splitlines()
+    check(r.rc == 0 and len(lines) == 1 and lines[0].startswith("mpirun "), f"--dry-run prints one mpirun line: {lines}")
+    check(r.summary is None, "--dry-run runs nothing")
+    for exe in ("fsi-coupler", "toy-fluid", "toy-solid"):
+        check(exe in lines[0], f"the line starts {exe}")
+    # typing the printed line by hand gives the same run
+    p = subprocess.run(["bash", "-c", lines[0]], capture_output=True, text=True, cwd=r.outdir, timeout=120)
+    import json
+    s = json.load(open(os.path.join(r.outdir, "summary.json")))
+    ref = fsirun(TOY)
+    check(p.returncode == 0 and s["status"] == "ok", "the printed line runs")
+    check(s["coupling_iterations_total"] == ref.summary["coupling_iterations_total"] and s["area_error_max"] == ref.summary["area_error_max"], "and gives the same run as fsirun")
+
+
+def scenes():
+    expect = {
+        "rigid": ["fsi-fluid"],
+        "elastic": ["fsi-coupler", "fsi-fluid", "fsi-solid", "fsi-meshmotion"],
+        "prescribed": ["fsi-fluid", "fsi-meshmotion"],
+        "solid": ["fsi-solid"],
+    }
+    for scene, exes in expect.items():
+        c = write_case(f"scene: {scene}\noutput: out\ntime: {{dt: 0.1, steps: 1}}\n")
+        r = fsirun(c, dry_run=True)
+        line = r.out.strip()
+        started = [w.split("/")[-1] for w in line.split() if "/bin/fsi-" in w]
+        check(r.rc == 0 and started == exes, f"scene {scene} starts {exes} (got {started})")
+        check(line.count(" -np ") == len(exes), f"scene {scene}: one -np per executable")
+
+
+def override():
+    r = fsirun(TOY, "-time_steps", "3")
+    check(r.rc == 0 and r.summary["steps"] == 3, "a command-line option overrides the case file (time_steps 3)")
+
+
+def bad(name, text, expect_words, before_start=True):
+    c = write_case(text)
+    r = fsirun(c, timeout=60)
+    errs = r.error_lines()
+    check(r.rc != 0, f"{name}: non-zero exit")
+    check(len(errs) == 1, f"{name}: one error line: {errs}")
+    for w in expect_words:
+        check(w in errs[0], f"{name}: the error names '{w}'")
+    if before_start:
+        check(r.summary is None and "coupler:" not in r.out, f"{name}: reported before any solver starts")
+
+
+GOOD = """scene: elastic
+output: out
+time: {dt: 0.1, steps: 2}
+launch:
+  fluid: {exe: toy-fluid}
+  solid: {exe: toy-solid}
+  meshmotion: {exe: none}
+"""
+
+
+def bad_cases():
+    bad("unknown top-level key", GOOD.replace("time:", "tme:"), ["tme_dt", "case.yaml"])
+    bad("unknown component key", GOOD + "fluid: {nodez: 10}\n", ["fluid_nodez", "case.yaml", "toy-fluid"], before_start=False)
+    bad("wrong type", GOOD.replace("dt: 0.1", "dt: abc"), ["abc"])
+    bad("missing mesh file", GOOD + "fluid: {mesh: nothere.msh}\n", ["fluid_mesh", "nothere.msh"])
+    bad("missing data file", GOOD + "fluid: {waveform_file: nowave.txt}\n", ["fluid_waveform_file", "nowave.txt"])
+    bad("elastic scene without a solid", GOOD.replace("solid: {exe: toy-solid}", "solid: {exe: none}"), ["solid", "elastic"])
+    bad("unknown scene", GOOD.replace("scene: elastic", "scene: elastik"), ["elastik"])
+    bad("missing executable", GOOD.replace("toy-solid", "no-such-solid"), ["no-such-solid"])
+    # typed by hand, without fsirun: the coupler refuses a coupled scene without a solid
+    c = write_case(GOOD)
+    run = [os.path.join(os.path.dirname(__file__), "..", "run-mpi"), "-q", "-np", "1", os.path.join(BIN, "fsi-coupler"), c, ":", "-np", "1", os.path.join(BIN, "toy-fluid"), c]
+    t0 = time.time()
+    p = subprocess.run(run, capture_output=True, text=True, timeout=60, cwd=os.path.dirname(c))
+    errs = [l for l in p.stderr.splitlines() if l.startswith("error:")]
+    check(p.returncode != 0 and len(errs) == 1 and "needs a fluid and a solid" in errs[0], f"coupler without a solid: {errs}")
+    check(time.time() - t0 < 10, "and every process ends")
+
+
+TESTS = {
+    "toy_iqnils": toy_iqnils,
+    "toy_ranks": toy_ranks,
+    "toy_accels": toy_accels,
+    "gauss_seidel_diverges": gauss_seidel_diverges,
+    "die_exit": lambda: die("exit"),
+    "die_abort": lambda: die("abort"),
+    "die_segv": lambda: die("segv"),
+    "hang": hang,
+    "wait_cpu": wait_cpu,
+    "dry_run": dry_run,
+    "scenes": scenes,
+    "override": override,
+    "bad_cases": bad_cases,
+}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
+        fail("usage: test_spine.py " + "|".join(TESTS))
+    TESTS[sys.argv[1]]()
