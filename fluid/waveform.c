@@ -9,12 +9,12 @@
 #include <string.h>
 
 #define WAVEFORM_LINE_LEN 4096
-#define WAVEFORM_MSG_LEN  1024
+#define WAVEFORM_MSG_LEN 1024
 
 /* What rank 0 found, broadcast as bytes so that every rank raises the same error. */
 typedef struct {
   PetscErrorCode code; /* 0, or the PETSc error class to raise */
-  char           msg[WAVEFORM_MSG_LEN];
+  char msg[WAVEFORM_MSG_LEN];
 } WaveformStatus;
 
 static int WaveformFail(WaveformStatus *st, PetscErrorCode code, const char *fmt, ...) PETSC_ATTRIBUTE_FORMAT(3, 4);
@@ -53,11 +53,12 @@ static const char *WaveformFindWord(const char *hay, const char *needle)
 
 /* A period declaration inside a comment: "period [T] (=|:) <number> [s|ms]". A comment that
  * merely mentions the word (no '=' or ':' after it) is not a declaration: *found stays false. */
-static int WaveformParsePeriod(const char *comment, const char *path, int lineno, PetscBool *found, PetscReal *period, WaveformStatus *st)
+static int WaveformParsePeriod(const char *comment, const char *path, int lineno, PetscBool *found, PetscReal *period,
+                               WaveformStatus *st)
 {
   const char *p = WaveformFindWord(comment, "period"), *unit;
-  char       *end;
-  double      value;
+  char *end;
+  double value;
 
   *found = PETSC_FALSE;
   if (!p) return 0;
@@ -69,25 +70,35 @@ static int WaveformParsePeriod(const char *comment, const char *path, int lineno
   p++;
   errno = 0;
   value = strtod(p, &end);
-  if (end == p || errno == ERANGE || !isfinite(value)) return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: the period declaration has no valid number after '%c'", path, lineno, p[-1]);
+  if (end == p || errno == ERANGE || !isfinite(value))
+    return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                        "waveform file %s, line %d: the period declaration has no valid number after '%c'", path,
+                        lineno, p[-1]);
   unit = end;
   while (*unit == ' ' || *unit == '\t') unit++;
-  if (tolower((unsigned char)unit[0]) == 'm' && tolower((unsigned char)unit[1]) == 's' && !isalpha((unsigned char)unit[2])) value *= 1e-3; /* ms */
-  else if (isalpha((unsigned char)unit[0]) && tolower((unsigned char)unit[0]) != 's') /* s, sec, seconds, or no unit: seconds */
-    return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: unknown unit of the period (use s or ms)", path, lineno);
-  if (!(value > 0)) return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s, line %d: period T = %g must be positive", path, lineno, value);
+  if (tolower((unsigned char)unit[0]) == 'm' && tolower((unsigned char)unit[1]) == 's' &&
+      !isalpha((unsigned char)unit[2]))
+    value *= 1e-3; /* ms */
+  else if (isalpha((unsigned char)unit[0]) &&
+           tolower((unsigned char)unit[0]) != 's') /* s, sec, seconds, or no unit: seconds */
+    return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                        "waveform file %s, line %d: unknown unit of the period (use s or ms)", path, lineno);
+  if (!(value > 0))
+    return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s, line %d: period T = %g must be positive", path,
+                        lineno, value);
   *found  = PETSC_TRUE;
   *period = (PetscReal)value;
   return 0;
 }
 
 /* Parse the whole file (rank 0 only). Returns nonzero with st filled on failure. */
-static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w, WaveformStatus *st)
+static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w,
+                             WaveformStatus *st)
 {
-  FILE     *fp;
-  char      line[WAVEFORM_LINE_LEN], quoted[64];
-  int       lineno = 0, period_line = 0;
-  PetscInt  nfile  = 0;
+  FILE *fp;
+  char line[WAVEFORM_LINE_LEN], quoted[64];
+  int lineno = 0, period_line = 0;
+  PetscInt nfile        = 0;
   PetscBool have_period = PETSC_FALSE;
   PetscReal file_period = 0;
 
@@ -97,15 +108,16 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
   if (!fp) return WaveformFail(st, PETSC_ERR_FILE_OPEN, "waveform file %s: cannot open it (%s)", path, strerror(errno));
   while (fgets(line, sizeof(line), fp)) {
     size_t len = strlen(line);
-    char  *hash, *p, *end;
+    char *hash, *p, *end;
     double v[3];
-    int    nv = 0;
-    long   k;
+    int nv = 0;
+    long k;
 
     lineno++;
     if (len == sizeof(line) - 1 && line[len - 1] != '\n' && !feof(fp)) {
       fclose(fp);
-      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: line longer than %d characters", path, lineno, WAVEFORM_LINE_LEN - 2);
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: line longer than %d characters",
+                          path, lineno, WAVEFORM_LINE_LEN - 2);
     }
     while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
     hash = strchr(line, '#');
@@ -119,7 +131,9 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
       if (found) {
         if (have_period && PetscAbsReal(value - file_period) > 1e-12 * file_period) {
           fclose(fp);
-          return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: period %g contradicts the period %g declared on line %d", path, lineno, (double)value, (double)file_period, period_line);
+          return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                              "waveform file %s, line %d: period %g contradicts the period %g declared on line %d",
+                              path, lineno, (double)value, (double)file_period, period_line);
         }
         have_period = PETSC_TRUE;
         file_period = value;
@@ -139,7 +153,9 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
     k     = strtol(p, &end, 10);
     if (end == p || errno == ERANGE || (*end && *end != ' ')) {
       fclose(fp);
-      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: expected 'k a_k b_k' with an integer k, got '%s'", path, lineno, quoted);
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                          "waveform file %s, line %d: expected 'k a_k b_k' with an integer k, got '%s'", path, lineno,
+                          quoted);
     }
     v[nv++] = (double)k;
     p       = end;
@@ -149,31 +165,42 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
       if (!*p) break;
       if (nv == 3) {
         fclose(fp);
-        return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: more than 3 columns (expected 'k a_k b_k'), got '%s'", path, lineno, quoted);
+        return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                            "waveform file %s, line %d: more than 3 columns (expected 'k a_k b_k'), got '%s'", path,
+                            lineno, quoted);
       }
       errno = 0;
       x     = strtod(p, &end);
       if (end == p || (*end && *end != ' ') || errno == ERANGE || !isfinite(x)) {
         fclose(fp);
-        return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: column %d is not a finite number, got '%s'", path, lineno, nv + 1, quoted);
+        return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                            "waveform file %s, line %d: column %d is not a finite number, got '%s'", path, lineno,
+                            nv + 1, quoted);
       }
       v[nv++] = x;
       p       = end;
     }
     if (nv != 3) {
       fclose(fp);
-      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: expected 3 columns 'k a_k b_k', got %d in '%s'", path, lineno, nv, quoted);
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                          "waveform file %s, line %d: expected 3 columns 'k a_k b_k', got %d in '%s'", path, lineno, nv,
+                          quoted);
     }
     if (k == 0) {
       if (PetscAbsReal(v[1] - 1.0) > 1e-12 || PetscAbsReal(v[2]) > 1e-12) {
         fclose(fp);
-        return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: mode 0 must be '0 1 0' in a waveform normalised by its mean, got '%s'", path, lineno, quoted);
+        return WaveformFail(
+            st, PETSC_ERR_FILE_UNEXPECTED,
+            "waveform file %s, line %d: mode 0 must be '0 1 0' in a waveform normalised by its mean, got '%s'", path,
+            lineno, quoted);
       }
       continue;
     }
     if (k != nfile + 1) {
       fclose(fp);
-      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform file %s, line %d: mode k = %ld out of order (expected k = %" PetscInt_FMT ")", path, lineno, k, nfile + 1);
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                          "waveform file %s, line %d: mode k = %ld out of order (expected k = %" PetscInt_FMT ")", path,
+                          lineno, k, nfile + 1);
     }
     nfile = k;
     if (k <= FSI_WAVEFORM_MAX_MODES) {
@@ -188,23 +215,41 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
   fclose(fp);
 
   if (nmodes_requested == PETSC_DETERMINE || nmodes_requested == PETSC_DEFAULT) nmodes_requested = nfile;
-  if (nmodes_requested < 0) return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: number of modes %" PetscInt_FMT " must be >= 0", path, nmodes_requested);
-  if (nmodes_requested > nfile) return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s has %" PetscInt_FMT " modes, %" PetscInt_FMT " requested", path, nfile, nmodes_requested);
-  if (nmodes_requested > FSI_WAVEFORM_MAX_MODES) return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: %" PetscInt_FMT " modes requested, at most %d supported (FSI_WAVEFORM_MAX_MODES)", path, nmodes_requested, FSI_WAVEFORM_MAX_MODES);
+  if (nmodes_requested < 0)
+    return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: number of modes %" PetscInt_FMT " must be >= 0",
+                        path, nmodes_requested);
+  if (nmodes_requested > nfile)
+    return WaveformFail(st, PETSC_ERR_USER_INPUT,
+                        "waveform file %s has %" PetscInt_FMT " modes, %" PetscInt_FMT " requested", path, nfile,
+                        nmodes_requested);
+  if (nmodes_requested > FSI_WAVEFORM_MAX_MODES)
+    return WaveformFail(st, PETSC_ERR_USER_INPUT,
+                        "waveform file %s: %" PetscInt_FMT
+                        " modes requested, at most %d supported (FSI_WAVEFORM_MAX_MODES)",
+                        path, nmodes_requested, FSI_WAVEFORM_MAX_MODES);
   w->nmodes = nmodes_requested;
   for (PetscInt k = w->nmodes + 1; k <= FSI_WAVEFORM_MAX_MODES; k++) w->a[k] = w->b[k] = 0;
 
-  if (period_override < 0 || PetscIsInfOrNanReal(period_override)) return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: the period given, %g, must be positive (or 0 to read it from the file)", path, (double)period_override);
-  if (period_override > 0) w->period = period_override;
-  else if (have_period) w->period = file_period;
-  else return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: no period in the file (add a comment '# Period T = <seconds> s') and none given", path);
+  if (period_override < 0 || PetscIsInfOrNanReal(period_override))
+    return WaveformFail(st, PETSC_ERR_USER_INPUT,
+                        "waveform file %s: the period given, %g, must be positive (or 0 to read it from the file)",
+                        path, (double)period_override);
+  if (period_override > 0)
+    w->period = period_override;
+  else if (have_period)
+    w->period = file_period;
+  else
+    return WaveformFail(
+        st, PETSC_ERR_USER_INPUT,
+        "waveform file %s: no period in the file (add a comment '# Period T = <seconds> s') and none given", path);
   st->code = 0;
   return 0;
 }
 
-PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w)
+PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override,
+                               FsiWaveform *w)
 {
-  PetscMPIInt     rank;
+  PetscMPIInt rank;
   WaveformStatus *st;
 
   PetscFunctionBeginUser;
@@ -223,22 +268,27 @@ PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes
   }
   PetscCall(PetscFree(st));
   PetscCallMPI(MPI_Bcast(w, (PetscMPIInt)sizeof(*w), MPI_BYTE, 0, comm));
-  PetscCall(PetscInfo(NULL, "Waveform %s: %" PetscInt_FMT " modes, period %g s%s\n", path, w->nmodes, (double)w->period, period_override > 0 ? " (given, not from the file)" : ""));
+  PetscCall(PetscInfo(NULL, "Waveform %s: %" PetscInt_FMT " modes, period %g s%s\n", path, w->nmodes, (double)w->period,
+                      period_override > 0 ? " (given, not from the file)" : ""));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode FsiWaveformSetCoefficients(PetscInt nmodes, const PetscReal a[], const PetscReal b[], PetscReal period, FsiWaveform *w)
+PetscErrorCode FsiWaveformSetCoefficients(PetscInt nmodes, const PetscReal a[], const PetscReal b[], PetscReal period,
+                                          FsiWaveform *w)
 {
   PetscFunctionBeginUser;
   PetscCheck(w, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "null pointer w");
-  PetscCheck(nmodes >= 0 && nmodes <= FSI_WAVEFORM_MAX_MODES, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "waveform: number of modes %" PetscInt_FMT " must be in [0, %d]", nmodes, FSI_WAVEFORM_MAX_MODES);
-  PetscCheck(period > 0 && !PetscIsInfOrNanReal(period), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "waveform: period T = %g must be positive", (double)period);
+  PetscCheck(nmodes >= 0 && nmodes <= FSI_WAVEFORM_MAX_MODES, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "waveform: number of modes %" PetscInt_FMT " must be in [0, %d]", nmodes, FSI_WAVEFORM_MAX_MODES);
+  PetscCheck(period > 0 && !PetscIsInfOrNanReal(period), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "waveform: period T = %g must be positive", (double)period);
   PetscCall(PetscMemzero(w, sizeof(*w)));
   w->nmodes = nmodes;
   w->period = period;
   w->a[0]   = 1.0;
   for (PetscInt k = 1; k <= nmodes; k++) {
-    PetscCheck(!PetscIsInfOrNanReal(a[k - 1]) && !PetscIsInfOrNanReal(b[k - 1]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "waveform: coefficient of mode %" PetscInt_FMT " is not finite", k);
+    PetscCheck(!PetscIsInfOrNanReal(a[k - 1]) && !PetscIsInfOrNanReal(b[k - 1]), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "waveform: coefficient of mode %" PetscInt_FMT " is not finite", k);
     w->a[k] = a[k - 1];
     w->b[k] = b[k - 1];
   }
@@ -259,7 +309,8 @@ PetscErrorCode FsiWaveformEval(const FsiWaveform *w, PetscReal t, PetscReal *q)
 
   PetscFunctionBeginUser;
   theta = WaveformPhase(w, t);
-  for (PetscInt k = 1; k <= w->nmodes; k++) sum += w->a[k] * PetscCosReal(k * theta) + w->b[k] * PetscSinReal(k * theta);
+  for (PetscInt k = 1; k <= w->nmodes; k++)
+    sum += w->a[k] * PetscCosReal(k * theta) + w->b[k] * PetscSinReal(k * theta);
   *q = sum;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -270,7 +321,8 @@ PetscErrorCode FsiWaveformEvalDerivative(const FsiWaveform *w, PetscReal t, Pets
 
   PetscFunctionBeginUser;
   theta = WaveformPhase(w, t);
-  for (PetscInt k = 1; k <= w->nmodes; k++) sum += k * omega * (-w->a[k] * PetscSinReal(k * theta) + w->b[k] * PetscCosReal(k * theta));
+  for (PetscInt k = 1; k <= w->nmodes; k++)
+    sum += k * omega * (-w->a[k] * PetscSinReal(k * theta) + w->b[k] * PetscCosReal(k * theta));
   *dqdt = sum;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -278,7 +330,7 @@ PetscErrorCode FsiWaveformEvalDerivative(const FsiWaveform *w, PetscReal t, Pets
 PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer)
 {
   const PetscInt nsample = 2000;
-  PetscReal      qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL, tmin = 0, tmax = 0;
+  PetscReal qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL, tmin = 0, tmax = 0;
 
   PetscFunctionBeginUser;
   if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PETSC_COMM_SELF, &viewer));
@@ -288,6 +340,8 @@ PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer)
     if (q < qmin) qmin = q, tmin = t;
     if (q > qmax) qmax = q, tmax = t;
   }
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Waveform: %" PetscInt_FMT " modes, period %g s, q in [%.4f (t = %.4f s), %.4f (t = %.4f s)]\n", w->nmodes, (double)w->period, (double)qmin, (double)tmin, (double)qmax, (double)tmax));
+  PetscCall(PetscViewerASCIIPrintf(
+      viewer, "Waveform: %" PetscInt_FMT " modes, period %g s, q in [%.4f (t = %.4f s), %.4f (t = %.4f s)]\n",
+      w->nmodes, (double)w->period, (double)qmin, (double)tmin, (double)qmax, (double)tmax));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -15,16 +15,16 @@
 #include <petscsys.h>
 
 #if !defined(PETSC_SUCCESS) /* PETSc < 3.19 */
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 #define FSI_WAVEFORM_MAX_MODES 128
 
 typedef struct {
-  PetscInt  nmodes;                            /* N: modes kept (the file may hold more) */
-  PetscReal period;                            /* T in seconds */
-  PetscReal a[FSI_WAVEFORM_MAX_MODES + 1];     /* a[k], k = 1..N; a[0] = 1 (the normalised mean) */
-  PetscReal b[FSI_WAVEFORM_MAX_MODES + 1];     /* b[k], k = 1..N; b[0] = 0 */
+  PetscInt nmodes;                         /* N: modes kept (the file may hold more) */
+  PetscReal period;                        /* T in seconds */
+  PetscReal a[FSI_WAVEFORM_MAX_MODES + 1]; /* a[k], k = 1..N; a[0] = 1 (the normalised mean) */
+  PetscReal b[FSI_WAVEFORM_MAX_MODES + 1]; /* b[k], k = 1..N; b[0] = 0 */
 } FsiWaveform;
 
 /* FsiWaveformLoad - read a normalised Fourier waveform file. Collective on comm: rank 0 reads, the
@@ -40,11 +40,13 @@ typedef struct {
  * Output:
  *   w                - the waveform
  */
-PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w);
+PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override,
+                               FsiWaveform *w);
 
 /* FsiWaveformSetCoefficients - a waveform from arrays a[0..nmodes-1], b[0..nmodes-1] holding modes
  * k = 1..nmodes (note the shift: a[k-1] is a_k). Not collective. */
-PetscErrorCode FsiWaveformSetCoefficients(PetscInt nmodes, const PetscReal a[], const PetscReal b[], PetscReal period, FsiWaveform *w);
+PetscErrorCode FsiWaveformSetCoefficients(PetscInt nmodes, const PetscReal a[], const PetscReal b[], PetscReal period,
+                                          FsiWaveform *w);
 
 /* FsiWaveformEval - q(t), the normalised flow rate at time t (any real t; the series is periodic).
  * Not collective. */
@@ -53,5 +55,6 @@ PetscErrorCode FsiWaveformEval(const FsiWaveform *w, PetscReal t, PetscReal *q);
 /* FsiWaveformEvalDerivative - dq/dt at time t, in 1/s. Not collective. */
 PetscErrorCode FsiWaveformEvalDerivative(const FsiWaveform *w, PetscReal t, PetscReal *dqdt);
 
-/* FsiWaveformView - one line: modes, period, minimum and maximum of q over a period (sampled). */
+/* FsiWaveformView - one line: modes, period, minimum and maximum of q over a period (sampled).
+ * viewer NULL means PETSC_VIEWER_STDOUT_SELF. */
 PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer);

@@ -28,7 +28,7 @@
 #include <petscsys.h>
 
 #if !defined(PETSC_SUCCESS) /* PETSc < 3.19 */
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 typedef enum { FSI_WINDKESSEL_RC = 0, FSI_WINDKESSEL_RCR } FsiWindkesselType;
@@ -40,13 +40,13 @@ extern const char *const FsiWindkesselSchemes[];
 #define FSI_WINDKESSEL_NAME_LEN 64
 
 typedef struct {
-  FsiWindkesselType   type;
+  FsiWindkesselType type;
   FsiWindkesselScheme scheme;
-  PetscReal           r_proximal;  /* R_p (0 for RC) */
-  PetscReal           capacitance; /* C */
-  PetscReal           r_distal;    /* R_d (R for RC) */
-  PetscReal           p_distal;    /* p_d */
-  char                name[FSI_WINDKESSEL_NAME_LEN]; /* for messages: the outlet or its option prefix */
+  PetscReal r_proximal;               /* R_p (0 for RC) */
+  PetscReal capacitance;              /* C */
+  PetscReal r_distal;                 /* R_d (R for RC) */
+  PetscReal p_distal;                 /* p_d */
+  char name[FSI_WINDKESSEL_NAME_LEN]; /* for messages: the outlet or its option prefix */
 } FsiWindkessel;
 
 /* The state at one time level: the capacitor pressure p_c and the flow Q through the outlet. */
@@ -58,12 +58,15 @@ typedef struct {
 /* FsiWindkesselSetUp - check and store the parameters. r_proximal must be 0 for RC and >= 0 for RCR,
  * capacitance and r_distal > 0, p_distal finite. name (may be NULL) is quoted in error messages, e.g.
  * the outlet's option prefix "-fluid_outlet1_". Not collective. */
-PetscErrorCode FsiWindkesselSetUp(FsiWindkesselType type, PetscReal r_proximal, PetscReal capacitance, PetscReal r_distal, PetscReal p_distal, FsiWindkesselScheme scheme, const char name[], FsiWindkessel *wk);
+PetscErrorCode FsiWindkesselSetUp(FsiWindkesselType type, PetscReal r_proximal, PetscReal capacitance,
+                                  PetscReal r_distal, PetscReal p_distal, FsiWindkesselScheme scheme, const char name[],
+                                  FsiWindkessel *wk);
 
 /* The state in equilibrium with a steady flow q: p_c = p_d + R_d q (outlet pressure p_d + (R_p + R_d) q). */
 PetscErrorCode FsiWindkesselStateSetSteady(const FsiWindkessel *wk, PetscReal q, FsiWindkesselState *state);
 /* The state with outlet pressure p at flow q: p_c = p - R_p q. */
-PetscErrorCode FsiWindkesselStateSetPressure(const FsiWindkessel *wk, PetscReal q, PetscReal p, FsiWindkesselState *state);
+PetscErrorCode FsiWindkesselStateSetPressure(const FsiWindkessel *wk, PetscReal q, PetscReal p,
+                                             FsiWindkesselState *state);
 /* The outlet pressure of a state, p = R_p q + p_c. */
 PetscErrorCode FsiWindkesselPressure(const FsiWindkessel *wk, const FsiWindkesselState *state, PetscReal *p);
 
@@ -73,7 +76,8 @@ PetscErrorCode FsiWindkesselPressure(const FsiWindkessel *wk, const FsiWindkesse
  *   dp_dq      - d p^{n+1} / d Q^{n+1} (a constant: the model is linear), for the fluid's Jacobian
  *   state_next - (p_c^{n+1}, Q^{n+1}); may be the same struct as state_n
  * Not collective. */
-PetscErrorCode FsiWindkesselStep(const FsiWindkessel *wk, const FsiWindkesselState *state_n, PetscReal q_next, PetscReal dt, PetscReal *p_next, PetscReal *dp_dq, FsiWindkesselState *state_next);
+PetscErrorCode FsiWindkesselStep(const FsiWindkessel *wk, const FsiWindkesselState *state_n, PetscReal q_next,
+                                 PetscReal dt, PetscReal *p_next, PetscReal *dp_dq, FsiWindkesselState *state_next);
 
 /* The input impedance Z(w) = R_p + R_d / (1 + i w R_d C): a flow Re(Qhat e^{i w t}) gives the periodic
  * pressure p_d + Re(Z Qhat e^{i w t}). For choosing R and C, and for tests. Needs complex support. */

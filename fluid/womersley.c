@@ -16,8 +16,8 @@ typedef long double _Complex LongComplex;
 static PetscBool BesselUseAsymptotic(PetscComplex z)
 {
   const PetscReal log_eps_ld = -43.66; /* log(LDBL_EPSILON = 1.08e-19) on x86-64 */
-  PetscReal       a = PetscAbsComplex(z), y = PetscAbsReal(PetscImaginaryPartComplex(z));
-  PetscReal       log_eps = (LDBL_MANT_DIG >= 64) ? log_eps_ld : PetscLogReal(DBL_EPSILON);
+  PetscReal a = PetscAbsComplex(z), y = PetscAbsReal(PetscImaginaryPartComplex(z));
+  PetscReal log_eps = (LDBL_MANT_DIG >= 64) ? log_eps_ld : PetscLogReal(DBL_EPSILON);
 
   return (3.0 * a - y > -log_eps) ? PETSC_TRUE : PETSC_FALSE;
 }
@@ -26,8 +26,8 @@ static PetscBool BesselUseAsymptotic(PetscComplex z)
 static void BesselSeries(PetscComplex z, PetscComplex j[3])
 {
   const LongComplex zl = z, half = zl / 2, w = -half * half;
-  LongComplex       t0 = 1, t1 = 1, t2 = 0.5L, s0 = 1, s1 = 1, s2 = 0.5L;
-  long double       tmax = 1, khalf = cabsl(half);
+  LongComplex t0 = 1, t1 = 1, t2 = 0.5L, s0 = 1, s1 = 1, s2 = 0.5L;
+  long double tmax = 1, khalf = cabsl(half);
 
   for (int k = 1; k < 1000; k++) {
     t0 *= w / ((long double)k * k);
@@ -49,17 +49,17 @@ static void BesselSeries(PetscComplex z, PetscComplex j[3])
  *   a_k(nu) = (mu - 1)(mu - 9)...(mu - (2k-1)^2) / (k! 8^k),  mu = 4 nu^2,   J_nu = (H^(1) + H^(2)) / 2. */
 static void BesselAsymptoticScaled(PetscComplex z, PetscComplex j[3])
 {
-  const PetscReal    y = PetscAbsReal(PetscImaginaryPartComplex(z));
+  const PetscReal y       = PetscAbsReal(PetscImaginaryPartComplex(z));
   const PetscComplex root = PetscSqrtComplex(2.0 / (PETSC_PI * z)), iu = PetscCMPLX(0, 1);
 
   for (int nu = 0; nu < 3; nu++) {
     const PetscReal mu = 4.0 * nu * nu;
-    PetscComplex    term = 1, sum_p = 1, sum_m = 1, ik = 1, chi, e_p, e_m;
-    PetscReal       last = 1;
+    PetscComplex term = 1, sum_p = 1, sum_m = 1, ik = 1, chi, e_p, e_m;
+    PetscReal last = 1;
 
     for (int k = 1; k < 200; k++) {
       PetscComplex next = term * (mu - (2.0 * k - 1) * (2.0 * k - 1)) / (8.0 * k * z);
-      PetscReal    size = PetscAbsComplex(next);
+      PetscReal size    = PetscAbsComplex(next);
       if (size > last) break; /* the series has started to diverge: stop at its smallest term */
       term = next;
       last = size;
@@ -70,8 +70,8 @@ static void BesselAsymptoticScaled(PetscComplex z, PetscComplex j[3])
     }
     chi = z - (nu * 0.5 + 0.25) * PETSC_PI;
     /* e^{+-i chi - |Im z|}: the exponent's real part is <= 0, so neither overflows. */
-    e_p  = PetscExpComplex(iu * chi - y);
-    e_m  = PetscExpComplex(-iu * chi - y);
+    e_p   = PetscExpComplex(iu * chi - y);
+    e_m   = PetscExpComplex(-iu * chi - y);
     j[nu] = 0.5 * root * (e_p * sum_p + e_m * sum_m);
   }
 }
@@ -83,7 +83,8 @@ static void BesselJ012Scaled(PetscComplex z, PetscComplex j[3])
     if (PetscRealPartComplex(z) < 0) {
       BesselAsymptoticScaled(-z, j);
       j[1] = -j[1];
-    } else BesselAsymptoticScaled(z, j);
+    } else
+      BesselAsymptoticScaled(z, j);
   } else {
     PetscReal scale = PetscExpReal(-PetscAbsReal(PetscImaginaryPartComplex(z)));
     BesselSeries(z, j);
@@ -96,7 +97,9 @@ PetscErrorCode FsiBesselJ012Scaled(PetscComplex z, PetscComplex *j0, PetscComple
   PetscComplex j[3];
 
   PetscFunctionBeginUser;
-  PetscCheck(!PetscIsInfOrNanReal(PetscRealPartComplex(z)) && !PetscIsInfOrNanReal(PetscImaginaryPartComplex(z)), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Bessel J: argument %g%+gi is not finite", (double)PetscRealPartComplex(z), (double)PetscImaginaryPartComplex(z));
+  PetscCheck(!PetscIsInfOrNanReal(PetscRealPartComplex(z)) && !PetscIsInfOrNanReal(PetscImaginaryPartComplex(z)),
+             PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Bessel J: argument %g%+gi is not finite",
+             (double)PetscRealPartComplex(z), (double)PetscImaginaryPartComplex(z));
   BesselJ012Scaled(z, j);
   if (j0) *j0 = j[0];
   if (j1) *j1 = j[1];
@@ -107,10 +110,11 @@ PetscErrorCode FsiBesselJ012Scaled(PetscComplex z, PetscComplex *j0, PetscComple
 PetscErrorCode FsiBesselJ012(PetscComplex z, PetscComplex *j0, PetscComplex *j1, PetscComplex *j2)
 {
   PetscComplex j[3];
-  PetscReal    y = PetscAbsReal(PetscImaginaryPartComplex(z)), scale;
+  PetscReal y = PetscAbsReal(PetscImaginaryPartComplex(z)), scale;
 
   PetscFunctionBeginUser;
-  PetscCheck(y < 700, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Bessel J: |Im z| = %g overflows; use FsiBesselJ012Scaled()", (double)y);
+  PetscCheck(y < 700, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "Bessel J: |Im z| = %g overflows; use FsiBesselJ012Scaled()", (double)y);
   PetscCall(FsiBesselJ012Scaled(z, &j[0], &j[1], &j[2]));
   scale = PetscExpReal(y);
   if (j0) *j0 = scale * j[0];
@@ -124,7 +128,8 @@ PetscErrorCode FsiKelvinBerBei(PetscReal x, PetscReal *ber, PetscReal *bei)
   PetscComplex j0;
 
   PetscFunctionBeginUser;
-  PetscCheck(x >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Kelvin ber/bei: argument x = %g must be >= 0", (double)x);
+  PetscCheck(x >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Kelvin ber/bei: argument x = %g must be >= 0",
+             (double)x);
   PetscCall(FsiBesselJ012(x * PetscCMPLX(-PETSC_SQRT2 / 2, PETSC_SQRT2 / 2), &j0, NULL, NULL));
   if (ber) *ber = PetscRealPartComplex(j0);
   if (bei) *bei = PetscImaginaryPartComplex(j0);
@@ -137,20 +142,27 @@ PetscErrorCode FsiKelvinBerBei(PetscReal x, PetscReal *ber, PetscReal *bei)
 
 static void WomersleyShape(const FsiWomersley *wom, PetscInt n, PetscReal s, PetscComplex *phi);
 
-PetscErrorCode FsiWomersleySetUp(const FsiWaveform *w, PetscReal q_mean, PetscReal radius, PetscReal nu, PetscReal rho, FsiWomersley *wom)
+PetscErrorCode FsiWomersleySetUp(const FsiWaveform *w, PetscReal q_mean, PetscReal radius, PetscReal nu, PetscReal rho,
+                                 FsiWomersley *wom)
 {
   const PetscComplex ray = PetscCMPLX(-PETSC_SQRT2 / 2, PETSC_SQRT2 / 2); /* i^{3/2} */
-  PetscReal          pr2;
+  PetscReal pr2;
 
   PetscFunctionBeginUser;
   PetscCheck(w, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "null pointer w");
   PetscCheck(wom, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "null pointer wom");
-  PetscCheck(radius > 0 && !PetscIsInfOrNanReal(radius), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: radius R = %g must be positive", (double)radius);
-  PetscCheck(nu > 0 && !PetscIsInfOrNanReal(nu), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: kinematic viscosity nu = %g must be positive", (double)nu);
-  PetscCheck(rho > 0 && !PetscIsInfOrNanReal(rho), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: density rho = %g must be positive", (double)rho);
-  PetscCheck(!PetscIsInfOrNanReal(q_mean), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: mean flow rate Q_mean = %g must be finite", (double)q_mean);
-  PetscCheck(w->period > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: waveform period T = %g must be positive", (double)w->period);
-  PetscCheck(w->nmodes >= 0 && w->nmodes <= FSI_WAVEFORM_MAX_MODES, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: waveform has %" PetscInt_FMT " modes, expected 0 to %d", w->nmodes, FSI_WAVEFORM_MAX_MODES);
+  PetscCheck(radius > 0 && !PetscIsInfOrNanReal(radius), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "Womersley: radius R = %g must be positive", (double)radius);
+  PetscCheck(nu > 0 && !PetscIsInfOrNanReal(nu), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "Womersley: kinematic viscosity nu = %g must be positive", (double)nu);
+  PetscCheck(rho > 0 && !PetscIsInfOrNanReal(rho), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "Womersley: density rho = %g must be positive", (double)rho);
+  PetscCheck(!PetscIsInfOrNanReal(q_mean), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "Womersley: mean flow rate Q_mean = %g must be finite", (double)q_mean);
+  PetscCheck(w->period > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "Womersley: waveform period T = %g must be positive",
+             (double)w->period);
+  PetscCheck(w->nmodes >= 0 && w->nmodes <= FSI_WAVEFORM_MAX_MODES, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "Womersley: waveform has %" PetscInt_FMT " modes, expected 0 to %d", w->nmodes, FSI_WAVEFORM_MAX_MODES);
 
   PetscCall(PetscMemzero(wom, sizeof(*wom)));
   wom->nmodes = w->nmodes;
@@ -176,7 +188,8 @@ PetscErrorCode FsiWomersleySetUp(const FsiWaveform *w, PetscReal q_mean, PetscRe
     wom->lambda[n] = L;
     wom->series[n] = BesselUseAsymptotic(L) ? PETSC_FALSE : PETSC_TRUE;
     PetscCall(FsiBesselJ012Scaled(L, &j0s, &j1s, &j2s));
-    PetscCheck(PetscAbsComplex(j2s) > 0, PETSC_COMM_SELF, PETSC_ERR_FP, "Womersley: J2(L_%" PetscInt_FMT ") = 0 (alpha = %g)", n, (double)wom->alpha[n]);
+    PetscCheck(PetscAbsComplex(j2s) > 0, PETSC_COMM_SELF, PETSC_ERR_FP,
+               "Womersley: J2(L_%" PetscInt_FMT ") = 0 (alpha = %g)", n, (double)wom->alpha[n]);
     wom->j0_scaled[n] = j0s;
     wom->j2_scaled[n] = j2s;
     /* The common scale e^{-|Im L|} cancels in J1/J2 and J0/J2. */
@@ -196,11 +209,11 @@ static void WomersleyShape(const FsiWomersley *wom, PetscInt n, PetscReal s, Pet
   const PetscComplex L = wom->lambda[n];
 
   if (wom->series[n]) {
-    const LongComplex  wl = -(LongComplex)L * L / 4;
-    const long double  log_s2 = (s > 0) ? 2.0L * logl((long double)s) : 0;
-    LongComplex        t = 1, sum = 0;
-    long double        tmax = 1;
-    PetscComplex       j[3];
+    const LongComplex wl     = -(LongComplex)L * L / 4;
+    const long double log_s2 = (s > 0) ? 2.0L * logl((long double)s) : 0;
+    LongComplex t = 1, sum = 0;
+    long double tmax = 1;
+    PetscComplex j[3];
 
     for (int k = 1; k < 1000; k++) {
       long double factor = (s > 0) ? expm1l(k * log_s2) : -1.0L; /* s^{2k} - 1 */
@@ -213,7 +226,7 @@ static void WomersleyShape(const FsiWomersley *wom, PetscInt n, PetscReal s, Pet
     *phi = (PetscComplex)sum / j[2];
   } else {
     PetscComplex j[3];
-    PetscReal    y = PetscAbsReal(PetscImaginaryPartComplex(L));
+    PetscReal y = PetscAbsReal(PetscImaginaryPartComplex(L));
     BesselJ012Scaled(L * s, j);
     *phi = (j[0] * PetscExpReal(y * (s - 1.0)) - wom->j0_scaled[n]) / wom->j2_scaled[n];
   }
@@ -231,7 +244,9 @@ static inline PetscReal WomersleyPhase(const FsiWomersley *wom, PetscReal t)
 static inline PetscReal WomersleySum(PetscInt nmodes, const PetscComplex hat[], PetscReal theta)
 {
   PetscReal sum = PetscRealPartComplex(hat[0]);
-  for (PetscInt n = 1; n <= nmodes; n++) sum += PetscRealPartComplex(hat[n]) * PetscCosReal(n * theta) - PetscImaginaryPartComplex(hat[n]) * PetscSinReal(n * theta);
+  for (PetscInt n = 1; n <= nmodes; n++)
+    sum += PetscRealPartComplex(hat[n]) * PetscCosReal(n * theta) -
+           PetscImaginaryPartComplex(hat[n]) * PetscSinReal(n * theta);
   return sum;
 }
 
@@ -240,7 +255,8 @@ PetscErrorCode FsiWomersleyProfile(const FsiWomersley *wom, PetscReal r, PetscCo
   PetscReal s = r / wom->radius, pr2 = PETSC_PI * wom->radius * wom->radius;
 
   PetscFunctionBeginUser;
-  PetscCheck(s >= 0 && s <= 1 + 1e-6, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Womersley: radial position r = %g outside the pipe of radius R = %g", (double)r, (double)wom->radius);
+  PetscCheck(s >= 0 && s <= 1 + 1e-6, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "Womersley: radial position r = %g outside the pipe of radius R = %g", (double)r, (double)wom->radius);
   if (s > 1) s = 1;
   uhat[0] = 2.0 * wom->q_mean / pr2 * (1.0 - s * s);
   for (PetscInt n = 1; n <= wom->nmodes; n++) {

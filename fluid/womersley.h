@@ -23,7 +23,7 @@
 #include "waveform.h"
 
 #if !defined(PETSC_HAVE_COMPLEX)
-  #error "womersley.h needs PETSc's C99 complex support (PetscComplex)"
+#error "womersley.h needs PETSc's C99 complex support (PetscComplex)"
 #endif
 
 /* ---------------------------------------------------------------- Bessel functions of complex argument
@@ -41,25 +41,26 @@ PetscErrorCode FsiKelvinBerBei(PetscReal x, PetscReal *ber, PetscReal *bei);
 
 /* ---------------------------------------------------------------- Womersley flow */
 typedef struct {
-  PetscInt     nmodes;
-  PetscReal    period, omega;                        /* T and w = 2 pi / T */
-  PetscReal    radius, nu, rho, mu;                  /* R, kinematic viscosity, density, mu = rho nu */
-  PetscReal    q_mean;                               /* Q_mean in m^3/s */
-  PetscReal    alpha[FSI_WAVEFORM_MAX_MODES + 1];    /* alpha_n (alpha[0] = 0) */
-  PetscComplex q_hat[FSI_WAVEFORM_MAX_MODES + 1];    /* Qhat_n; q_hat[0] = Q_mean */
-  PetscComplex lambda[FSI_WAVEFORM_MAX_MODES + 1];   /* L_n */
-  PetscBool    series[FSI_WAVEFORM_MAX_MODES + 1];   /* L_n in the power-series range of the Bessel functions */
-  PetscComplex j0_scaled[FSI_WAVEFORM_MAX_MODES + 1]; /* e^{-|Im L_n|} J0(L_n) */
-  PetscComplex j2_scaled[FSI_WAVEFORM_MAX_MODES + 1]; /* e^{-|Im L_n|} J2(L_n) */
-  PetscComplex wss_hat[FSI_WAVEFORM_MAX_MODES + 1];  /* complex amplitude of tau_w per mode, Pa */
-  PetscComplex dpdz_hat[FSI_WAVEFORM_MAX_MODES + 1]; /* complex amplitude of dp/dz per mode, Pa/m */
+  PetscInt nmodes;
+  PetscReal period, omega;                             /* T and w = 2 pi / T */
+  PetscReal radius, nu, rho, mu;                       /* R, kinematic viscosity, density, mu = rho nu */
+  PetscReal q_mean;                                    /* Q_mean in m^3/s */
+  PetscReal alpha[FSI_WAVEFORM_MAX_MODES + 1];         /* alpha_n (alpha[0] = 0) */
+  PetscComplex q_hat[FSI_WAVEFORM_MAX_MODES + 1];      /* Qhat_n; q_hat[0] = Q_mean */
+  PetscComplex lambda[FSI_WAVEFORM_MAX_MODES + 1];     /* L_n */
+  PetscBool series[FSI_WAVEFORM_MAX_MODES + 1];        /* L_n in the power-series range of the Bessel functions */
+  PetscComplex j0_scaled[FSI_WAVEFORM_MAX_MODES + 1];  /* e^{-|Im L_n|} J0(L_n) */
+  PetscComplex j2_scaled[FSI_WAVEFORM_MAX_MODES + 1];  /* e^{-|Im L_n|} J2(L_n) */
+  PetscComplex wss_hat[FSI_WAVEFORM_MAX_MODES + 1];    /* complex amplitude of tau_w per mode, Pa */
+  PetscComplex dpdz_hat[FSI_WAVEFORM_MAX_MODES + 1];   /* complex amplitude of dp/dz per mode, Pa/m */
   PetscComplex centre_hat[FSI_WAVEFORM_MAX_MODES + 1]; /* complex amplitude of u(0, t) per mode, m/s */
 } FsiWomersley;
 
 /* FsiWomersleySetUp - precompute the modes for a pipe of radius R (m), kinematic viscosity nu (m^2/s),
  * density rho (kg/m^3) and mean flow q_mean (m^3/s; any sign) with the waveform w. Not collective;
  * errors name the bad value. */
-PetscErrorCode FsiWomersleySetUp(const FsiWaveform *w, PetscReal q_mean, PetscReal radius, PetscReal nu, PetscReal rho, FsiWomersley *wom);
+PetscErrorCode FsiWomersleySetUp(const FsiWaveform *w, PetscReal q_mean, PetscReal radius, PetscReal nu, PetscReal rho,
+                                 FsiWomersley *wom);
 
 /* Axial velocity u(r, t) in m/s, 0 <= r <= R (r up to R (1 + 1e-6) is taken as R: mesh round-off). */
 PetscErrorCode FsiWomersleyVelocity(const FsiWomersley *wom, PetscReal r, PetscReal t, PetscReal *u);

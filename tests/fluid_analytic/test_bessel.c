@@ -16,7 +16,7 @@
 static __complex128 QuadBesselJ(int n, __complex128 z)
 {
   __complex128 half = z / 2, w = -half * half, t = 1, s;
-  __float128   tmax = 1;
+  __float128 tmax = 1;
   for (int k = 1; k <= n; k++) t /= k;
   s = t;
   for (int k = 1; k < 2000; k++) {
@@ -53,8 +53,8 @@ static double Envelope(PetscComplex z)
 
 int main(int argc, char **argv)
 {
-  TestTally    tally = {0, 0};
-  PetscComplex ray   = PetscCMPLX(-PETSC_SQRT2 / 2, PETSC_SQRT2 / 2);
+  TestTally tally  = {0, 0};
+  PetscComplex ray = PetscCMPLX(-PETSC_SQRT2 / 2, PETSC_SQRT2 / 2);
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, "Complex Bessel functions against quad-precision series"));
 
@@ -65,19 +65,22 @@ int main(int argc, char **argv)
    *    ber(10); ber(5) and bei(10) are off by 2e-8 and 5e-8 (rounding of the last digit); bei(5) is
    *    wrong from its 5th digit on (the true value is 0.11603438155): we do not test against it. */
   {
-    const double x[3] = {1, 5, 10};
+    const double x[3]       = {1, 5, 10};
     const double ber_tab[3] = {0.984381781213087, -6.23008247866636, 138.840465941633};
     const double bei_tab[3] = {0.249566040036660, 0.116034381550200, 56.3704585539066};
-    double       err_tab = 0, err_quad = 0;
+    double err_tab = 0, err_quad = 0;
     for (int i = 0; i < 3; i++) {
-      PetscReal  ber, bei;
+      PetscReal ber, bei;
       __float128 qber, qbei;
       PetscCall(FsiKelvinBerBei(x[i], &ber, &bei));
       QuadKelvin(x[i], &qber, &qbei);
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     x = %4.1f  ber %.13g (quad %.13g)  bei %.13g (quad %.13g)\n", x[i], (double)ber, (double)qber, (double)bei, (double)qbei));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     x = %4.1f  ber %.13g (quad %.13g)  bei %.13g (quad %.13g)\n", x[i],
+                            (double)ber, (double)qber, (double)bei, (double)qbei));
       /* relative to |ber| + |bei|, the size of J0 there */
-      err_tab  = PetscMax(err_tab, PetscMax(fabs(ber - ber_tab[i]), fabs(bei - bei_tab[i])) / (fabs(ber_tab[i]) + fabs(bei_tab[i])));
-      err_quad = PetscMax(err_quad, PetscMax(fabs(ber - (double)qber), fabs(bei - (double)qbei)) / (fabs((double)qber) + fabs((double)qbei)));
+      err_tab  = PetscMax(err_tab, PetscMax(fabs(ber - ber_tab[i]), fabs(bei - bei_tab[i])) /
+                                       (fabs(ber_tab[i]) + fabs(bei_tab[i])));
+      err_quad = PetscMax(err_quad, PetscMax(fabs(ber - (double)qber), fabs(bei - (double)qbei)) /
+                                        (fabs((double)qber) + fabs((double)qbei)));
     }
     /* 15-digit table: 1e-14 leaves room for its rounding and for a few eps in ours. */
     TestCheckLE(&tally, "ber, bei at 1, 5, 10 vs table (relative)", err_tab, 1e-14);
@@ -91,7 +94,7 @@ int main(int argc, char **argv)
   {
     double err[3] = {0, 0, 0}, err50 = 0;
     for (int i = 1; i <= 2000; i++) {
-      double       x = 0.05 * i, scale = 4 * PETSC_MACHINE_EPSILON * PetscMax(1.0, x / 4);
+      double x = 0.05 * i, scale = 4 * PETSC_MACHINE_EPSILON * PetscMax(1.0, x / 4);
       PetscComplex z = x * ray, j[3];
       PetscCall(FsiBesselJ012(z, &j[0], &j[1], &j[2]));
       for (int n = 0; n < 3; n++) {
@@ -100,7 +103,8 @@ int main(int argc, char **argv)
         if (x <= 50) err50 = PetscMax(err50, e);
       }
     }
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     ray: largest error for |z| <= 50: %.2e relative to the size of J\n", err50));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     ray: largest error for |z| <= 50: %.2e relative to the size of J\n",
+                          err50));
     TestCheckLE(&tally, "J0 on the ray, |z| <= 100 (in units of 4 eps max(1,|z|/4))", err[0], 1.0);
     TestCheckLE(&tally, "J1 on the ray, |z| <= 100 (in units of 4 eps max(1,|z|/4))", err[1], 1.0);
     TestCheckLE(&tally, "J2 on the ray, |z| <= 100 (in units of 4 eps max(1,|z|/4))", err[2], 1.0);
@@ -114,15 +118,17 @@ int main(int argc, char **argv)
     for (int k = -16; k <= 16; k += 2) {
       double arg = k * PETSC_PI / 16;
       for (int i = 1; i <= 250; i++) {
-        double       r = 0.2 * i;
-        PetscComplex z = r * cexp(PetscCMPLX(0, arg)), j[3];
-        PetscBool    near_real = (fabs(sin(arg)) < 0.3) ? PETSC_TRUE : PETSC_FALSE;
+        double r            = 0.2 * i;
+        PetscComplex z      = r * cexp(PetscCMPLX(0, arg)), j[3];
+        PetscBool near_real = (fabs(sin(arg)) < 0.3) ? PETSC_TRUE : PETSC_FALSE;
         if (near_real && r > 45) continue; /* the quad reference itself degrades there (e^{45} eps_q = 7e-15) */
         PetscCall(FsiBesselJ012(z, &j[0], &j[1], &j[2]));
         for (int n = 0; n < 3; n++) {
           double e = cabs(j[n] - (PetscComplex)QuadBesselJ(n, (__complex128)z)) / Envelope(z);
-          if (near_real) err_near_real = PetscMax(err_near_real, e);
-          else err_other = PetscMax(err_other, e);
+          if (near_real)
+            err_near_real = PetscMax(err_near_real, e);
+          else
+            err_other = PetscMax(err_other, e);
         }
       }
     }
@@ -137,12 +143,13 @@ int main(int argc, char **argv)
   {
     double err = 0;
     for (int i = 0; i <= 5000; i++) {
-      double       x = 0.01 * i;
+      double x = 0.01 * i;
       PetscComplex j[3];
       PetscCall(FsiBesselJ012(x, &j[0], &j[1], &j[2]));
       err = PetscMax(err, PetscMax(cabs(j[0] - j0(x)), PetscMax(cabs(j[1] - j1(x)), cabs(j[2] - jn(2, x)))));
     }
-    TestCheckLE(&tally, "J0..J2 on [0, 50] vs glibc j0, j1, jn (absolute)", err, 2e-14); /* glibc: a few ulp; ours: 1e-14 near 15 */
+    TestCheckLE(&tally, "J0..J2 on [0, 50] vs glibc j0, j1, jn (absolute)", err,
+                2e-14); /* glibc: a few ulp; ours: 1e-14 near 15 */
   }
 
   /* 5. Large arguments: the scaled functions stay finite and satisfy J0 + J2 = 2 J1 / z, and agree

@@ -22,7 +22,8 @@ static PetscErrorCode WriteFile(const char dir[], const char name[], const char 
 }
 
 /* Max and min of q over one period, sampled at n points (plus the time of each). */
-static PetscErrorCode Extrema(const FsiWaveform *w, PetscInt n, PetscReal *qmax, PetscReal *tmax, PetscReal *qmin, PetscReal *tmin)
+static PetscErrorCode Extrema(const FsiWaveform *w, PetscInt n, PetscReal *qmax, PetscReal *tmax, PetscReal *qmin,
+                              PetscReal *tmin)
 {
   PetscFunctionBeginUser;
   *qmax = -1e300;
@@ -38,11 +39,11 @@ static PetscErrorCode Extrema(const FsiWaveform *w, PetscInt n, PetscReal *qmax,
 
 int main(int argc, char **argv)
 {
-  TestTally        tally = {0, 0};
-  TestErrorCapture cap   = {{0}, 0};
-  char             data[PETSC_MAX_PATH_LEN] = "ica-flow-fourier.txt", dir[PETSC_MAX_PATH_LEN] = ".", path[PETSC_MAX_PATH_LEN];
-  FsiWaveform      w, w5;
-  PetscErrorCode   ierr;
+  TestTally tally               = {0, 0};
+  TestErrorCapture cap          = {{0}, 0};
+  char data[PETSC_MAX_PATH_LEN] = "ica-flow-fourier.txt", dir[PETSC_MAX_PATH_LEN] = ".", path[PETSC_MAX_PATH_LEN];
+  FsiWaveform w, w5;
+  PetscErrorCode ierr;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, "Fourier waveform reader"));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-data", data, sizeof(data), NULL));
@@ -53,7 +54,8 @@ int main(int argc, char **argv)
   PetscCall(FsiWaveformView(&w, PETSC_VIEWER_STDOUT_WORLD));
   TestCheckLE(&tally, "modes read from the ICA file (20)", (double)PetscAbsInt(w.nmodes - 20), 0);
   TestCheckLE(&tally, "period from its comment (0.951 s)", PetscAbsReal(w.period - 0.951), 1e-15);
-  TestCheckLE(&tally, "a_1 = 0.048055, b_20 = 0.001234", PetscMax(PetscAbsReal(w.a[1] - 0.048055), PetscAbsReal(w.b[20] - 0.001234)), 0);
+  TestCheckLE(&tally, "a_1 = 0.048055, b_20 = 0.001234",
+              PetscMax(PetscAbsReal(w.a[1] - 0.048055), PetscAbsReal(w.b[20] - 0.001234)), 0);
   {
     PetscReal qmax, tmax, qmin, tmin, mean = 0, q0, q1, dq, dq_fd, h = 1e-5;
     const PetscInt n = 9510; /* 0.1 ms sampling */
@@ -89,11 +91,11 @@ int main(int argc, char **argv)
   /* Truncation errors the header states: 0.25 with 5 modes, 0.033 with 10, 0.007 with 15 (given to
    * 2 or 1 significant digits; we check to half a unit of the last). */
   {
-    const PetscInt  nm[3]  = {5, 10, 15};
+    const PetscInt nm[3]   = {5, 10, 15};
     const PetscReal ref[3] = {0.25, 0.033, 0.007}, tol[3] = {0.005, 0.0005, 0.0005};
     for (int i = 0; i < 3; i++) {
       PetscReal err = 0;
-      char      what[64];
+      char what[64];
       PetscCall(FsiWaveformLoad(PETSC_COMM_WORLD, data, nm[i], 0, &w5));
       for (PetscInt s = 0; s < 9510; s++) {
         PetscReal t = w.period * s / 9510, q, qn;
@@ -101,7 +103,8 @@ int main(int argc, char **argv)
         PetscCall(FsiWaveformEval(&w5, t, &qn));
         err = PetscMax(err, PetscAbsReal(q - qn));
       }
-      PetscCall(PetscSNPrintf(what, sizeof(what), "max |q - q_%" PetscInt_FMT "| = %g (header)", nm[i], (double)ref[i]));
+      PetscCall(
+          PetscSNPrintf(what, sizeof(what), "max |q - q_%" PetscInt_FMT "| = %g (header)", nm[i], (double)ref[i]));
       TestCheckLE(&tally, what, PetscAbsReal(err - ref[i]), tol[i]);
     }
   }
@@ -115,10 +118,14 @@ int main(int argc, char **argv)
   }
 
   /* 2. Other spellings a user may write: "period: 950 ms", commas, CRLF, inline comments, a "0 1 0" line. */
-  PetscCall(WriteFile(dir, "wf-variants.txt", "# my waveform\r\n# cardiac period: 950 ms\r\n0, 1.0, 0.0\r\n1, 0.5, 0.25 # first\r\n\r\n2\t-0.1\t0.05\r\n", path, sizeof(path)));
+  PetscCall(WriteFile(
+      dir, "wf-variants.txt",
+      "# my waveform\r\n# cardiac period: 950 ms\r\n0, 1.0, 0.0\r\n1, 0.5, 0.25 # first\r\n\r\n2\t-0.1\t0.05\r\n", path,
+      sizeof(path)));
   PetscCall(FsiWaveformLoad(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &w5));
   TestCheckLE(&tally, "'period: 950 ms', commas, CRLF: T = 0.95", PetscAbsReal(w5.period - 0.95), 1e-15);
-  TestCheckLE(&tally, "  ... 2 modes, b_1 = 0.25, a_2 = -0.1", PetscAbsReal(w5.nmodes - 2.0) + PetscAbsReal(w5.b[1] - 0.25) + PetscAbsReal(w5.a[2] + 0.1), 0);
+  TestCheckLE(&tally, "  ... 2 modes, b_1 = 0.25, a_2 = -0.1",
+              PetscAbsReal(w5.nmodes - 2.0) + PetscAbsReal(w5.b[1] - 0.25) + PetscAbsReal(w5.a[2] + 0.1), 0);
 
   /* 3. Bad input: each a one-line message naming the file (and the line). */
   PetscCall(PetscPushErrorHandler(TestCaptureErrorHandler, &cap));

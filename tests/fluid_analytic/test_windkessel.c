@@ -14,8 +14,10 @@
 static PetscErrorCode MakeModel(FsiWindkesselType type, FsiWindkesselScheme scheme, PetscReal p_d, FsiWindkessel *wk)
 {
   PetscFunctionBeginUser;
-  if (type == FSI_WINDKESSEL_RC) PetscCall(FsiWindkesselSetUp(type, 0, 1.0e-10, 3.0e9, p_d, scheme, "test-rc", wk));
-  else PetscCall(FsiWindkesselSetUp(type, 3.0e8, 1.0e-10, 2.7e9, p_d, scheme, "test-rcr", wk));
+  if (type == FSI_WINDKESSEL_RC)
+    PetscCall(FsiWindkesselSetUp(type, 0, 1.0e-10, 3.0e9, p_d, scheme, "test-rc", wk));
+  else
+    PetscCall(FsiWindkesselSetUp(type, 3.0e8, 1.0e-10, 2.7e9, p_d, scheme, "test-rcr", wk));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -23,11 +25,11 @@ static PetscErrorCode MakeModel(FsiWindkesselType type, FsiWindkesselScheme sche
  * nper steps per period of Q(t) = Q0 + Q1 sin(w t). */
 static PetscErrorCode SinusoidError(const FsiWindkessel *wk, PetscInt nper, PetscReal *err)
 {
-  const PetscReal    T = 1.0, w = 2 * PETSC_PI / T, Q0 = 4e-6, Q1 = 2e-6, dt = T / nper;
+  const PetscReal T = 1.0, w = 2 * PETSC_PI / T, Q0 = 4e-6, Q1 = 2e-6, dt = T / nper;
   const PetscComplex qhat = PetscCMPLX(0, -Q1); /* Q1 sin(w t) = Re(-i Q1 e^{i w t}) */
-  PetscComplex       z0, zw;
+  PetscComplex z0, zw;
   FsiWindkesselState s;
-  PetscReal          e = 0;
+  PetscReal e = 0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiWindkesselImpedance(wk, 0, &z0));
@@ -37,8 +39,9 @@ static PetscErrorCode SinusoidError(const FsiWindkessel *wk, PetscInt nper, Pets
     PetscReal t = n * dt, p, pex;
     PetscCall(FsiWindkesselStep(wk, &s, Q0 + Q1 * PetscSinReal(w * t), dt, &p, NULL, &s));
     if (n > 39 * nper) {
-      pex = wk->p_distal + PetscRealPartComplex(z0) * Q0 + PetscRealPartComplex(zw * qhat * PetscExpComplex(PetscCMPLX(0, w * t)));
-      e   = PetscMax(e, PetscAbsReal(p - pex));
+      pex = wk->p_distal + PetscRealPartComplex(z0) * Q0 +
+            PetscRealPartComplex(zw * qhat * PetscExpComplex(PetscCMPLX(0, w * t)));
+      e = PetscMax(e, PetscAbsReal(p - pex));
     }
   }
   *err = e / (PetscAbsComplex(zw) * Q1);
@@ -47,13 +50,13 @@ static PetscErrorCode SinusoidError(const FsiWindkessel *wk, PetscInt nper, Pets
 
 int main(int argc, char **argv)
 {
-  TestTally           tally = {0, 0};
-  TestErrorCapture    cap   = {{0}, 0};
-  const char         *tname[2] = {"RC", "RCR"}, *sname[2] = {"trapezoidal", "backward Euler"};
-  FsiWindkessel       wk;
-  FsiWindkesselState  s;
-  PetscErrorCode      ierr;
-  char                what[128];
+  TestTally tally      = {0, 0};
+  TestErrorCapture cap = {{0}, 0};
+  const char *tname[2] = {"RC", "RCR"}, *sname[2] = {"trapezoidal", "backward Euler"};
+  FsiWindkessel wk;
+  FsiWindkesselState s;
+  PetscErrorCode ierr;
+  char what[128];
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, "Windkessel outlet models"));
 
@@ -63,23 +66,26 @@ int main(int argc, char **argv)
        *    round-off, ~1e-15. With and without a distal pressure. */
       for (int withpd = 0; withpd < 2; withpd++) {
         const PetscReal Q = 4e-6, p_d = withpd ? 666.6 : 0.0, dt = 1e-3;
-        PetscReal       p = 0, pinf;
+        PetscReal p = 0, pinf;
         PetscCall(MakeModel((FsiWindkesselType)type, (FsiWindkesselScheme)scheme, p_d, &wk));
         pinf = p_d + Q * (wk.r_proximal + wk.r_distal);
         PetscCall(FsiWindkesselStateSetPressure(&wk, Q, 0, &s));
-        for (int n = 0; n < (int)(60 * wk.r_distal * wk.capacitance / dt); n++) PetscCall(FsiWindkesselStep(&wk, &s, Q, dt, &p, NULL, &s));
-        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: steady p -> %s%s (relative)", tname[type], sname[scheme], withpd ? "p_d + " : "", type ? "Q (R_p + R_d)" : "Q R"));
+        for (int n = 0; n < (int)(60 * wk.r_distal * wk.capacitance / dt); n++)
+          PetscCall(FsiWindkesselStep(&wk, &s, Q, dt, &p, NULL, &s));
+        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: steady p -> %s%s (relative)", tname[type], sname[scheme],
+                                withpd ? "p_d + " : "", type ? "Q (R_p + R_d)" : "Q R"));
         TestCheckLE(&tally, what, PetscAbsReal(p - pinf) / pinf, 1e-13);
       }
       /* 2. The derivative handed to the fluid's Newton iteration. */
       {
         const PetscReal Q = 4e-6, dq = 1e-9, dt = 1e-3;
-        PetscReal       p1, p2, dpdq;
+        PetscReal p1, p2, dpdq;
         PetscCall(MakeModel((FsiWindkesselType)type, (FsiWindkesselScheme)scheme, 0, &wk));
         PetscCall(FsiWindkesselStateSetPressure(&wk, 3e-6, 1.2e4, &s));
         PetscCall(FsiWindkesselStep(&wk, &s, Q, dt, &p1, &dpdq, NULL));
         PetscCall(FsiWindkesselStep(&wk, &s, Q + dq, dt, &p2, NULL, NULL));
-        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: dp/dQ = difference quotient (relative)", tname[type], sname[scheme]));
+        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: dp/dQ = difference quotient (relative)", tname[type],
+                                sname[scheme]));
         /* linear: exact but for round-off in p ~ 1e4 Pa over dp ~ 3 Pa: ~1e-12 */
         TestCheckLE(&tally, what, PetscAbsReal((p2 - p1) / dq - dpdq) / dpdq, 1e-9);
       }
@@ -88,7 +94,8 @@ int main(int argc, char **argv)
         PetscReal err[6], order_min = 1e300, order_max = -1e300, expected = scheme == 0 ? 2.0 : 1.0;
         PetscCall(MakeModel((FsiWindkesselType)type, (FsiWindkesselScheme)scheme, 0, &wk));
         for (int k = 0; k < 6; k++) PetscCall(SinusoidError(&wk, 25 << k, &err[k]));
-        PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     %s %s, steps per period 25..800, relative error:", tname[type], sname[scheme]));
+        PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     %s %s, steps per period 25..800, relative error:", tname[type],
+                              sname[scheme]));
         for (int k = 0; k < 6; k++) PetscCall(PetscPrintf(PETSC_COMM_WORLD, " %.3e", (double)err[k]));
         PetscCall(PetscPrintf(PETSC_COMM_WORLD, "\n     observed orders:"));
         for (int k = 0; k < 5; k++) {
@@ -99,9 +106,12 @@ int main(int argc, char **argv)
         }
         PetscCall(PetscPrintf(PETSC_COMM_WORLD, "\n"));
         /* asymptotic orders: within 0.1 of the scheme's order on every halving from 25 steps */
-        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: observed order - %g", tname[type], sname[scheme], (double)expected));
-        TestCheckLE(&tally, what, PetscMax(PetscAbsReal(order_min - expected), PetscAbsReal(order_max - expected)), 0.1);
-        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: error at 800 steps per period", tname[type], sname[scheme]));
+        PetscCall(PetscSNPrintf(what, sizeof(what), "%s %s: observed order - %g", tname[type], sname[scheme],
+                                (double)expected));
+        TestCheckLE(&tally, what, PetscMax(PetscAbsReal(order_min - expected), PetscAbsReal(order_max - expected)),
+                    0.1);
+        PetscCall(
+            PetscSNPrintf(what, sizeof(what), "%s %s: error at 800 steps per period", tname[type], sname[scheme]));
         /* trapezoidal: ~(w dt)^2 / 12 = 5e-6; backward Euler: ~w dt / 2 = 4e-3 */
         TestCheckLE(&tally, what, err[5], scheme == 0 ? 1e-5 : 5e-3);
       }
@@ -110,9 +120,9 @@ int main(int argc, char **argv)
 
   /* 4. The stiff limit: dt = 10 R C, start-up from p = 0 under a steady flow. */
   {
-    const PetscReal Q = 4e-6;
-    int             flips[2] = {0, 0};
-    PetscBool       monotone[2] = {PETSC_TRUE, PETSC_TRUE};
+    const PetscReal Q     = 4e-6;
+    int flips[2]          = {0, 0};
+    PetscBool monotone[2] = {PETSC_TRUE, PETSC_TRUE};
     for (int scheme = 0; scheme < 2; scheme++) {
       PetscReal p = 0, pinf, prev;
       PetscCall(MakeModel(FSI_WINDKESSEL_RC, (FsiWindkesselScheme)scheme, 0, &wk));
@@ -128,7 +138,8 @@ int main(int argc, char **argv)
     }
     /* trapezoidal amplification (1 - 5)/(1 + 5) = -2/3: the error changes sign every step */
     TestCheckLE(&tally, "dt = 10 RC: trapezoidal error alternates (10 - sign changes)", 10.0 - flips[0], 0);
-    TestCheckLE(&tally, "dt = 10 RC: backward Euler monotone (sign changes)", flips[1] + (monotone[1] ? 0.0 : 100.0), 0);
+    TestCheckLE(&tally, "dt = 10 RC: backward Euler monotone (sign changes)", flips[1] + (monotone[1] ? 0.0 : 100.0),
+                0);
   }
 
   /* 5. Bad parameters. */

@@ -15,9 +15,10 @@
 /* Composite Gauss-Legendre on [0, R] for 2 pi int u r dr, with panels graded towards the wall
  * (the Stokes layer is R sqrt(2) / alpha thick): panel ends s_j = 1 - (1 - j/P)^grade. */
 #define NGAUSS 24
-static PetscErrorCode FlowIntegral(const FsiWomersley *wom, PetscInt npanel, PetscReal grade, PetscInt nt, const PetscReal t[], PetscReal q[])
+static PetscErrorCode FlowIntegral(const FsiWomersley *wom, PetscInt npanel, PetscReal grade, PetscInt nt,
+                                   const PetscReal t[], PetscReal q[])
 {
-  double        x[NGAUSS], wt[NGAUSS];
+  double x[NGAUSS], wt[NGAUSS];
   PetscComplex *uhat;
 
   PetscFunctionBeginUser;
@@ -25,9 +26,11 @@ static PetscErrorCode FlowIntegral(const FsiWomersley *wom, PetscInt npanel, Pet
   PetscCall(PetscMalloc1(wom->nmodes + 1, &uhat));
   for (PetscInt k = 0; k < nt; k++) q[k] = 0;
   for (PetscInt j = 0; j < npanel; j++) {
-    PetscReal a = 1 - PetscPowReal(1 - (PetscReal)j / npanel, grade), b = 1 - PetscPowReal(1 - (PetscReal)(j + 1) / npanel, grade);
+    PetscReal a = 1 - PetscPowReal(1 - (PetscReal)j / npanel, grade),
+              b = 1 - PetscPowReal(1 - (PetscReal)(j + 1) / npanel, grade);
     for (int g = 0; g < NGAUSS; g++) {
-      PetscReal s = 0.5 * (a + b) + 0.5 * (b - a) * x[g], r = s * wom->radius, weight = 0.5 * (b - a) * wt[g] * wom->radius;
+      PetscReal s = 0.5 * (a + b) + 0.5 * (b - a) * x[g], r = s * wom->radius,
+                weight = 0.5 * (b - a) * wt[g] * wom->radius;
       PetscCall(FsiWomersleyProfile(wom, r, uhat));
       for (PetscInt k = 0; k < nt; k++) {
         PetscReal u;
@@ -43,11 +46,12 @@ static PetscErrorCode FlowIntegral(const FsiWomersley *wom, PetscInt npanel, Pet
 /* tau_w against -mu du/dr(R) by the 7-point one-sided difference (error ~ h^6 |u^(7)| / 7), and the
  * momentum balance at interior radii by 4th-order central differences in r and t. Returns both
  * residuals relative to the size of the terms, maximised over a few times. */
-static PetscErrorCode DerivativeChecks(const FsiWomersley *wom, PetscReal h_wall, PetscReal h_r, PetscReal h_t, PetscReal *err_wss, PetscReal *err_momentum)
+static PetscErrorCode DerivativeChecks(const FsiWomersley *wom, PetscReal h_wall, PetscReal h_r, PetscReal h_t,
+                                       PetscReal *err_wss, PetscReal *err_momentum)
 {
   const PetscReal c[7] = {-49.0 / 20, 6.0, -15.0 / 2, 20.0 / 3, -15.0 / 4, 6.0 / 5, -1.0 / 6};
   const PetscReal R = wom->radius, s_probe[4] = {0.3, 0.7, 0.9, 0.97};
-  PetscReal       tau_scale = 0, mom_scale = 0, e_wss = 0, e_mom = 0;
+  PetscReal tau_scale = 0, mom_scale = 0, e_wss = 0, e_mom = 0;
 
   PetscFunctionBeginUser;
   for (int it = 0; it < 12; it++) {
@@ -68,9 +72,9 @@ static PetscErrorCode DerivativeChecks(const FsiWomersley *wom, PetscReal h_wall
         PetscCall(FsiWomersleyVelocity(wom, r + k * h_r, t, &u[k + 2]));
         PetscCall(FsiWomersleyVelocity(wom, r, t + k * h_t, &ut[k + 2]));
       }
-      u_r  = (u[0] - 8 * u[1] + 8 * u[3] - u[4]) / (12 * h_r);
-      u_rr = (-u[0] + 16 * u[1] - 30 * u[2] + 16 * u[3] - u[4]) / (12 * h_r * h_r);
-      u_t  = (ut[0] - 8 * ut[1] + 8 * ut[3] - ut[4]) / (12 * h_t);
+      u_r       = (u[0] - 8 * u[1] + 8 * u[3] - u[4]) / (12 * h_r);
+      u_rr      = (-u[0] + 16 * u[1] - 30 * u[2] + 16 * u[3] - u[4]) / (12 * h_r * h_r);
+      u_t       = (ut[0] - 8 * ut[1] + 8 * ut[3] - ut[4]) / (12 * h_t);
       mom_scale = PetscMax(mom_scale, PetscMax(PetscAbsReal(wom->rho * u_t), PetscAbsReal(dpdz)));
       e_mom     = PetscMax(e_mom, PetscAbsReal(wom->rho * u_t + dpdz - wom->mu * (u_rr + u_r / r)));
     }
@@ -82,26 +86,31 @@ static PetscErrorCode DerivativeChecks(const FsiWomersley *wom, PetscReal h_wall
 
 int main(int argc, char **argv)
 {
-  TestTally        tally = {0, 0};
-  TestErrorCapture cap   = {{0}, 0};
-  char             data[PETSC_MAX_PATH_LEN] = "ica-flow-fourier.txt";
-  FsiWaveform      wave;
-  FsiWomersley     wom;
-  const PetscReal  R = 2e-3, nu = 4.0e-6, rho = 1000, q_mean = 4e-6; /* seed 3.3; 4 mL/s */
-  const PetscInt   nt = 7;
-  PetscReal        t[7], qnum[7];
-  PetscErrorCode   ierr;
+  TestTally tally               = {0, 0};
+  TestErrorCapture cap          = {{0}, 0};
+  char data[PETSC_MAX_PATH_LEN] = "ica-flow-fourier.txt";
+  FsiWaveform wave;
+  FsiWomersley wom;
+  const PetscReal R = 2e-3, nu = 4.0e-6, rho = 1000, q_mean = 4e-6; /* seed 3.3; 4 mL/s */
+  const PetscInt nt = 7;
+  PetscReal t[7], qnum[7];
+  PetscErrorCode ierr;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, "Womersley flow: consistency and limits"));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-data", data, sizeof(data), NULL));
   PetscCall(FsiWaveformLoad(PETSC_COMM_WORLD, data, 20, 0, &wave));
-  for (PetscInt k = 0; k < nt; k++) t[k] = wave.period * (0.03 + 0.14 * k); /* spread over the cycle, peak systole near 0.11 T */
+  for (PetscInt k = 0; k < nt; k++)
+    t[k] = wave.period * (0.03 + 0.14 * k); /* spread over the cycle, peak systole near 0.11 T */
 
   /* 1. The seed case. */
   PetscCall(FsiWomersleySetUp(&wave, q_mean, R, nu, rho, &wom));
   {
-    PetscReal umean = q_mean / (PETSC_PI * R * R), tau_p = 4 * rho * nu * q_mean / (PETSC_PI * R * R * R), tau_mean = 0, tau_max = -1e300, t_max = 0, uc_max = -1e300;
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     seed case: alpha_1 = %.4f, alpha_20 = %.3f, mean velocity %.4f m/s, Re %.1f, Poiseuille WSS %.4f Pa\n", (double)wom.alpha[1], (double)wom.alpha[20], (double)umean, (double)(umean * 2 * R / nu), (double)tau_p));
+    PetscReal umean = q_mean / (PETSC_PI * R * R), tau_p = 4 * rho * nu * q_mean / (PETSC_PI * R * R * R), tau_mean = 0,
+              tau_max = -1e300, t_max = 0, uc_max = -1e300;
+    PetscCall(PetscPrintf(
+        PETSC_COMM_WORLD,
+        "     seed case: alpha_1 = %.4f, alpha_20 = %.3f, mean velocity %.4f m/s, Re %.1f, Poiseuille WSS %.4f Pa\n",
+        (double)wom.alpha[1], (double)wom.alpha[20], (double)umean, (double)(umean * 2 * R / nu), (double)tau_p));
     /* REFERENCES.md gives these to 3 significant digits */
     TestCheckLE(&tally, "alpha_1 = 2.57", PetscAbsReal(wom.alpha[1] - 2.57), 0.005);
     TestCheckLE(&tally, "mean velocity 0.318 m/s", PetscAbsReal(umean - 0.318), 0.0005);
@@ -115,8 +124,12 @@ int main(int argc, char **argv)
       if (tau > tau_max) tau_max = tau, t_max = ti;
       uc_max = PetscMax(uc_max, uc);
     }
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     seed case over a cycle: WSS mean %.4f Pa, max %.4f Pa at t = %.3f s; centreline velocity max %.4f m/s\n", (double)tau_mean, (double)tau_max, (double)t_max, (double)uc_max));
-    TestCheckLE(&tally, "cycle-mean WSS = Poiseuille WSS of Q_mean (relative)", PetscAbsReal(tau_mean - tau_p) / tau_p, 1e-13);
+    PetscCall(PetscPrintf(
+        PETSC_COMM_WORLD,
+        "     seed case over a cycle: WSS mean %.4f Pa, max %.4f Pa at t = %.3f s; centreline velocity max %.4f m/s\n",
+        (double)tau_mean, (double)tau_max, (double)t_max, (double)uc_max));
+    TestCheckLE(&tally, "cycle-mean WSS = Poiseuille WSS of Q_mean (relative)", PetscAbsReal(tau_mean - tau_p) / tau_p,
+                1e-13);
   }
   {
     PetscReal err = 0, err_wave = 0, err_slip = 0, err_centre = 0;
@@ -152,7 +165,8 @@ int main(int argc, char **argv)
   PetscCall(FsiWomersleySetUp(&wave, q_mean, 10 * R / 2, nu, rho, &wom));
   {
     PetscReal err = 0, e_wss, e_mom;
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     wide pipe: alpha_1 = %.3f, alpha_20 = %.3f\n", (double)wom.alpha[1], (double)wom.alpha[20]));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     wide pipe: alpha_1 = %.3f, alpha_20 = %.3f\n", (double)wom.alpha[1],
+                          (double)wom.alpha[20]));
     PetscCall(FlowIntegral(&wom, 16, 2.0, nt, t, qnum));
     for (PetscInt k = 0; k < nt; k++) {
       PetscReal qex;
@@ -179,10 +193,13 @@ int main(int argc, char **argv)
   {
     const PetscReal a1[1] = {0.5}, b1[1] = {0.3}, qhat = PetscSqrtReal(0.34);
     const PetscReal c_u = qhat / 24 / 3.6, c_tau = qhat / 24, c_dp = qhat / 6;
-    PetscReal       dev_u = 0, dev_tau = 0, dev_dp = 0;
+    PetscReal dev_u = 0, dev_tau = 0, dev_dp = 0;
     for (int e = 1; e <= 6; e++) {
-      PetscReal   alpha = PetscPowReal(10.0, -e), a2 = alpha * alpha, period = 2 * PETSC_PI * R * R / (nu * a2), eu = 0, etau = 0, edp = 0;
-      PetscReal   umax = 2 * q_mean * 1.8 / (PETSC_PI * R * R), tau_scale = 4 * rho * nu * q_mean / (PETSC_PI * R * R * R), dp_scale = 8 * rho * nu * q_mean / (PETSC_PI * R * R * R * R);
+      PetscReal alpha = PetscPowReal(10.0, -e), a2 = alpha * alpha, period = 2 * PETSC_PI * R * R / (nu * a2), eu = 0,
+                etau = 0, edp = 0;
+      PetscReal umax      = 2 * q_mean * 1.8 / (PETSC_PI * R * R),
+                tau_scale = 4 * rho * nu * q_mean / (PETSC_PI * R * R * R),
+                dp_scale  = 8 * rho * nu * q_mean / (PETSC_PI * R * R * R * R);
       FsiWaveform w1;
       PetscCall(FsiWaveformSetCoefficients(1, a1, b1, period, &w1));
       PetscCall(FsiWomersleySetUp(&w1, q_mean, R, nu, rho, &wom));
@@ -200,11 +217,17 @@ int main(int argc, char **argv)
         etau = PetscMax(etau, PetscAbsReal(tau - 4 * rho * nu * q / (PETSC_PI * R * R * R)) / tau_scale);
         edp  = PetscMax(edp, PetscAbsReal(dpdz + 8 * rho * nu * q / (PETSC_PI * R * R * R * R)) / dp_scale);
       }
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     alpha = %.0e: |u - u_P| %.3e, |tau - tau_P| %.3e, |dp/dz - dp/dz_P| %.3e (relative; / (c alpha^2): %.3f %.3f %.3f)\n", (double)alpha, (double)eu, (double)etau, (double)edp, (double)(eu / (c_u * a2)), (double)(etau / (c_tau * a2)), (double)(edp / (c_dp * a2))));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                            "     alpha = %.0e: |u - u_P| %.3e, |tau - tau_P| %.3e, |dp/dz - dp/dz_P| %.3e (relative; "
+                            "/ (c alpha^2): %.3f %.3f %.3f)\n",
+                            (double)alpha, (double)eu, (double)etau, (double)edp, (double)(eu / (c_u * a2)),
+                            (double)(etau / (c_tau * a2)), (double)(edp / (c_dp * a2))));
       /* distance outside [0.92, 1.001] c alpha^2, widened by 1e-14, in units of c alpha^2 */
       dev_u   = PetscMax(dev_u, PetscMax(0.92 * c_u * a2 - 1e-14 - eu, eu - 1.001 * c_u * a2 - 1e-14) / (c_u * a2));
-      dev_tau = PetscMax(dev_tau, PetscMax(0.92 * c_tau * a2 - 1e-14 - etau, etau - 1.001 * c_tau * a2 - 1e-14) / (c_tau * a2));
-      dev_dp  = PetscMax(dev_dp, PetscMax(0.92 * c_dp * a2 - 1e-14 - edp, edp - 1.001 * c_dp * a2 - 1e-14) / (c_dp * a2));
+      dev_tau = PetscMax(dev_tau,
+                         PetscMax(0.92 * c_tau * a2 - 1e-14 - etau, etau - 1.001 * c_tau * a2 - 1e-14) / (c_tau * a2));
+      dev_dp =
+          PetscMax(dev_dp, PetscMax(0.92 * c_dp * a2 - 1e-14 - edp, edp - 1.001 * c_dp * a2 - 1e-14) / (c_dp * a2));
     }
     TestCheckLE(&tally, "Poiseuille limit, velocity: error = c alpha^2 (outside band)", dev_u, 0);
     TestCheckLE(&tally, "  tau_w -> 4 mu Q/(pi R^3): error = c alpha^2 (outside band)", dev_tau, 0);

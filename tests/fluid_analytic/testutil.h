@@ -6,7 +6,7 @@
 #include <string.h>
 
 #if !defined(PETSC_SUCCESS)
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 typedef struct {
@@ -16,9 +16,12 @@ typedef struct {
 /* Record one check: value <= tol passes. */
 static inline void TestCheck(TestTally *tally, PetscBool ok, const char *what, double value, double tol)
 {
-  if (ok) tally->npass++;
-  else tally->nfail++;
-  PetscCallAbort(PETSC_COMM_SELF, PetscPrintf(PETSC_COMM_WORLD, "%s %-64s %.3e (tolerance %.1e)\n", ok ? "ok  " : "FAIL", what, value, tol));
+  if (ok)
+    tally->npass++;
+  else
+    tally->nfail++;
+  PetscCallAbort(PETSC_COMM_SELF, PetscPrintf(PETSC_COMM_WORLD, "%s %-64s %.3e (tolerance %.1e)\n",
+                                              ok ? "ok  " : "FAIL", what, value, tol));
 }
 static inline void TestCheckLE(TestTally *tally, const char *what, double value, double tol)
 {
@@ -28,10 +31,11 @@ static inline void TestCheckLE(TestTally *tally, const char *what, double value,
 /* The first message of the last error raised, captured by an error handler. */
 typedef struct {
   char message[2048];
-  int  count;
+  int count;
 } TestErrorCapture;
 
-static inline PetscErrorCode TestCaptureErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+static inline PetscErrorCode TestCaptureErrorHandler(MPI_Comm comm, int line, const char *func, const char *file,
+                                                     PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
   TestErrorCapture *cap = (TestErrorCapture *)ctx;
   if (p == PETSC_ERROR_INITIAL) {
@@ -43,15 +47,19 @@ static inline PetscErrorCode TestCaptureErrorHandler(MPI_Comm comm, int line, co
 
 /* After a call that must fail: it returned an error, and the message is one line that contains each
  * of the (up to two) needles. */
-static inline void TestExpectError(TestTally *tally, TestErrorCapture *cap, PetscErrorCode ierr, const char *what, const char *needle1, const char *needle2)
+static inline void TestExpectError(TestTally *tally, TestErrorCapture *cap, PetscErrorCode ierr, const char *what,
+                                   const char *needle1, const char *needle2)
 {
   PetscBool ok = (ierr != 0) ? PETSC_TRUE : PETSC_FALSE;
   if (ok && needle1 && !strstr(cap->message, needle1)) ok = PETSC_FALSE;
   if (ok && needle2 && !strstr(cap->message, needle2)) ok = PETSC_FALSE;
   if (ok && strchr(cap->message, '\n')) ok = PETSC_FALSE;
-  if (ok) tally->npass++;
-  else tally->nfail++;
-  PetscCallAbort(PETSC_COMM_SELF, PetscPrintf(PETSC_COMM_WORLD, "%s %-40s error %d: \"%s\"\n", ok ? "ok  " : "FAIL", what, (int)ierr, ierr ? cap->message : "(no error)"));
+  if (ok)
+    tally->npass++;
+  else
+    tally->nfail++;
+  PetscCallAbort(PETSC_COMM_SELF, PetscPrintf(PETSC_COMM_WORLD, "%s %-40s error %d: \"%s\"\n", ok ? "ok  " : "FAIL",
+                                              what, (int)ierr, ierr ? cap->message : "(no error)"));
   cap->message[0] = 0;
 }
 
