@@ -30,9 +30,11 @@
  * J_n(z), n = 0, 1, 2, for any complex z. Method: the power series summed in long double for moderate
  * |z|, the Hankel asymptotic expansion (summed to its smallest term) for large |z|, the switch made where
  * the estimated errors of the two cross (|z| ~ 19 on the Womersley ray arg z = 3 pi / 4, ~15 on the real
- * axis). Accuracy, relative to the size e^{|Im z|}/sqrt(2 pi |z|) of the functions: ~1e-15 on the
- * Womersley ray and the imaginary axis for any |z|, ~1e-13 near the real axis for 12 < |z| < 18, ~1e-15
- * elsewhere (tests/fluid_analytic/test_bessel.c). Any output pointer may be NULL. Not collective. */
+ * axis). Accuracy, relative to the size e^{|Im z|}/sqrt(2 pi |z|) of the functions (measured in
+ * tests/fluid_analytic/test_bessel.c against a __float128 series): 1.2e-15 on the Womersley ray for
+ * |z| <= 50, and about |z| eps beyond (the phase of e^{+-iz} in double); 1.6e-14 near the real axis,
+ * worst for 12 < |z| < 18 (estimate <= 2e-13); 1.2e-15 elsewhere for |z| <= 50. Any output pointer
+ * may be NULL. Not collective. */
 PetscErrorCode FsiBesselJ012(PetscComplex z, PetscComplex *j0, PetscComplex *j1, PetscComplex *j2);
 /* The same scaled by e^{-|Im z|}: finite for any z (J0 itself overflows for |Im z| > ~700). */
 PetscErrorCode FsiBesselJ012Scaled(PetscComplex z, PetscComplex *j0, PetscComplex *j1, PetscComplex *j2);
