@@ -36,3 +36,24 @@ set_tests_properties(solid_mesh_io_hex2_msh22_np2 PROPERTIES FIXTURES_REQUIRED l
 
 add_executable(solid_run solid_run.c)
 target_link_libraries(solid_run PRIVATE fsisolid)
+
+# Lame thick-walled cylinder, plane strain (REFERENCES.md): u_r(a) = 1.118e-6 m at 133.32 Pa within 1 %.
+set(LAME_OPTS -solid_fixed_x xsym -solid_fixed_y ysym -solid_fixed_z bottom,top -solid_pressure 133.32
+  -solid_pressure_group inner -solid_static -solid_verify lame -solid_lame_radii 2e-3,2.5e-3)
+foreach(m hex4 tet4)
+  add_test(NAME solid_lame_${m}
+    COMMAND $<TARGET_FILE:solid_run> -solid_mesh ${SOLID_TEST_DIR}/lame-${m}.msh ${LAME_OPTS}
+            -expect displacement_error_rel:0.01,displacement_error_rel_max:0.01 -output ${SOLID_TEST_DIR}/out-lame-${m})
+  set_tests_properties(solid_lame_${m} PROPERTIES FIXTURES_REQUIRED lame_${m} TIMEOUT 60)
+  file(MAKE_DIRECTORY ${SOLID_TEST_DIR}/out-lame-${m})
+endforeach()
+# Small-strain model gives the same answer (the geometric nonlinearity is 1e-4 at this load).
+add_test(NAME solid_lame_hex4_linear
+  COMMAND $<TARGET_FILE:solid_run> -solid_mesh ${SOLID_TEST_DIR}/lame-hex4.msh ${LAME_OPTS} -solid_model linear -expect displacement_error_rel:0.01)
+set_tests_properties(solid_lame_hex4_linear PROPERTIES FIXTURES_REQUIRED lame_hex4 TIMEOUT 60)
+
+# No locking at nu = 0.49: refinement sequence beside plain linear elements.
+foreach(kind hex tet)
+  add_test(NAME solid_locking_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/locking.sh $<TARGET_FILE:solid_run> ${SOLID_TEST_DIR} ${kind})
+  set_tests_properties(solid_locking_${kind} PROPERTIES FIXTURES_REQUIRED "lame_${kind}1;lame_${kind}2;lame_${kind}4;lame_${kind}8" TIMEOUT 120)
+endforeach()

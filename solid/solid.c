@@ -1,0 +1,874 @@
+/* The wall solver: setup from options, assembly by element loops on DMPlex, Newmark-beta and Newton. */
+#include "solid.h"
+#include "fsimesh.h"
+#include "fsioutput.h"
+#include <petscsf.h>
+#include <petsctime.h>
+
+#define SOLID_MAX_GROUPS 16
+#define SOLID_NAME_LEN 256
+
+struct _p_FsiSolid {
+  MPI_Comm         comm;
+  char             mesh_file[PETSC_MAX_PATH_LEN];
+  char             interface_group[SOLID_NAME_LEN], pressure_group[SOLID_NAME_LEN];
+  char            *fixed[4][SOLID_MAX_GROUPS]; /* all components, x, y, z */
+  PetscInt         nfixed[4];
+  PetscReal        E, nu, rho, pressure;
+  SolidElementCtx  ectx;
+  PetscReal        beta, gamma;
+  PetscBool        is_static, compute_energy;
+  PetscReal        newton_rtol, newton_atol;
+  PetscInt         newton_max_it, output_every;
+  PetscReal        sine[3]; /* amplitude, length, direction of the initial quarter-sine displacement */
+  PetscBool        have_sine;
+
+  DM             dm;
+  PetscSection   section;
+  PetscInt       ndof, nen, vStart, vEnd, cStart, cEnd;
+  DMPolytopeType ct;
+  Mat            J, M;
+  KSP            ksp, ksp_mass;
+  Vec            Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
+  PetscBool      have_a0;
+  PetscInt       niface, *iface_vertex, *iface_gid;
+  PetscReal     *iface_xyz;
+  FsiSolidStats  stats;
+  PetscInt       step;
+  FsiOutput      out;
+  FsiCsv         csv;
+  PetscBool      setup;
+  PetscLogEvent  ev_assemble, ev_solve;
+};
+
+PetscErrorCode FsiSolidCreate(MPI_Comm comm, FsiSolid *sp)
+{
+  FsiSolid s;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(&s));
+  s->comm            = comm;
+  s->E               = 1.0e6;
+  s->nu              = 0.49;
+  s->rho             = 1000.0;
+  s->beta            = 0.3225;
+  s->gamma           = 0.6;
+  s->newton_rtol     = 1e-9;
+  s->newton_atol     = -1; /* default: scaled with E h^2 at setup */
+  s->newton_max_it   = 25;
+  s->compute_energy  = PETSC_TRUE;
+  s->ectx.model      = SOLID_MODEL_SVK;
+  s->ectx.form       = SOLID_FORM_AUTO;
+  s->ectx.stab_alpha = 0.1;
+  PetscCall(PetscLogEventRegister("SolidAssemble", KSP_CLASSID, &s->ev_assemble));
+  PetscCall(PetscLogEventRegister("SolidSolve", KSP_CLASSID, &s->ev_solve));
+  *sp = s;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidSetMeshFile(FsiSolid s, const char file[])
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscStrncpy(s->mesh_file, file, sizeof(s->mesh_file)));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
+{
+  const char *fixed_names[4] = {"-fixed", "-fixed_x", "-fixed_y", "-fixed_z"};
+  PetscInt    nsine = 3;
+
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(s->comm, "solid_", "Arterial wall (Total-Lagrangian St.Venant-Kirchhoff, Newmark-beta)", NULL);
+  PetscCall(PetscOptionsString("-mesh", "Gmsh mesh of the wall", NULL, s->mesh_file, s->mesh_file, sizeof(s->mesh_file), NULL));
+  PetscCall(PetscOptionsReal("-E", "Young's modulus (Pa)", NULL, s->E, &s->E, NULL));
+  PetscCall(PetscOptionsReal("-nu", "Poisson's ratio", NULL, s->nu, &s->nu, NULL));
+  PetscCall(PetscOptionsReal("-rho", "Density (kg/m^3)", NULL, s->rho, &s->rho, NULL));
+  PetscCall(PetscOptionsEnum("-model", "Material model", NULL, SolidModelNames, (PetscEnum)s->ectx.model, (PetscEnum *)&s->ectx.model, NULL));
+  PetscCall(PetscOptionsEnum("-formulation", "Element formulation (auto: sri on hexahedra, mixed on tetrahedra)", NULL, SolidFormulationNames, (PetscEnum)s->ectx.form, (PetscEnum *)&s->ectx.form, NULL));
+  PetscCall(PetscOptionsReal("-stabilization", "Pressure stabilisation alpha of the mixed tetrahedron", NULL, s->ectx.stab_alpha, &s->ectx.stab_alpha, NULL));
+  PetscCall(PetscOptionsReal("-newmark_beta", "Newmark beta", NULL, s->beta, &s->beta, NULL));
+  PetscCall(PetscOptionsReal("-newmark_gamma", "Newmark gamma", NULL, s->gamma, &s->gamma, NULL));
+  PetscCall(PetscOptionsBool("-static", "Static equilibrium per step (no inertia)", NULL, s->is_static, &s->is_static, NULL));
+  for (PetscInt k = 0; k < 4; k++) {
+    s->nfixed[k] = SOLID_MAX_GROUPS;
+    PetscCall(PetscOptionsStringArray(fixed_names[k], "Physical groups held fixed (all components, or x, y, z)", NULL, s->fixed[k], &s->nfixed[k], NULL));
+  }
+  PetscCall(PetscOptionsReal("-pressure", "Pressure (Pa) on -solid_pressure_group, pushing into the wall", NULL, s->pressure, &s->pressure, NULL));
+  PetscCall(PetscOptionsString("-pressure_group", "Surface group loaded by -solid_pressure", NULL, s->pressure_group, s->pressure_group, sizeof(s->pressure_group), NULL));
+  PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group, s->interface_group, sizeof(s->interface_group), NULL));
+  PetscCall(PetscOptionsReal("-newton_rtol", "Newton: relative residual tolerance", NULL, s->newton_rtol, &s->newton_rtol, NULL));
+  PetscCall(PetscOptionsReal("-newton_atol", "Newton: absolute residual tolerance (N)", NULL, s->newton_atol, &s->newton_atol, NULL));
+  PetscCall(PetscOptionsInt("-newton_max_it", "Newton: maximum iterations", NULL, s->newton_max_it, &s->newton_max_it, NULL));
+  PetscCall(PetscOptionsInt("-output_every", "Write fields every n steps (0: at the end only)", NULL, s->output_every, &s->output_every, NULL));
+  PetscCall(PetscOptionsBool("-energy", "Compute the energy every step (CSV)", NULL, s->compute_energy, &s->compute_energy, NULL));
+  PetscCall(PetscOptionsRealArray("-initial_displacement_sine", "Initial u_d = A sin(pi X_d / (2 L)): A,L,d (first mode of a clamped-free bar)", NULL, s->sine, &nsine, &s->have_sine));
+  PetscOptionsEnd();
+
+  PetscCheck(s->E > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: Young's modulus E = %g must be positive", (double)s->E);
+  PetscCheck(s->nu > -1.0 && s->nu < 0.5, s->comm, PETSC_ERR_USER_INPUT, "solid: Poisson's ratio nu = %g must lie in (-1, 0.5)", (double)s->nu);
+  PetscCheck(s->rho > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: density rho = %g must be positive", (double)s->rho);
+  PetscCheck(s->beta > 0 && s->gamma > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: Newmark beta = %g and gamma = %g must be positive", (double)s->beta, (double)s->gamma);
+  PetscCheck(s->ectx.stab_alpha >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid: stabilization %g must not be negative", (double)s->ectx.stab_alpha);
+  PetscCheck(!s->have_sine || nsine == 3, s->comm, PETSC_ERR_USER_INPUT, "solid: initial_displacement_sine takes 3 values A,L,d");
+  PetscCheck(!s->have_sine || (s->sine[1] > 0 && s->sine[2] >= 0 && s->sine[2] < 3), s->comm, PETSC_ERR_USER_INPUT, "solid: initial_displacement_sine needs L > 0 and d in 0..2");
+  PetscCheck(s->pressure == 0 || s->pressure_group[0], s->comm, PETSC_ERR_USER_INPUT, "solid: pressure %g given without pressure_group", (double)s->pressure);
+  s->ectx.lambda = s->E * s->nu / ((1 + s->nu) * (1 - 2 * s->nu));
+  s->ectx.mu     = s->E / (2 * (1 + s->nu));
+  s->ectx.rho    = s->rho;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Constrained components per point, made consistent across ranks through the point SF. */
+static PetscErrorCode FsiSolidFixedMask(FsiSolid s, PetscInt pStart, PetscInt pEnd, PetscInt mask[])
+{
+  const PetscInt bits[4] = {7, 1, 2, 4};
+  PetscSF        sf;
+  PetscInt      *red;
+
+  PetscFunctionBeginUser;
+  for (PetscInt p = pStart; p < pEnd; p++) mask[p - pStart] = 0;
+  for (PetscInt k = 0; k < 4; k++)
+    for (PetscInt g = 0; g < s->nfixed[k]; g++) {
+      DMLabel label;
+      IS      values;
+      PetscInt nv;
+      const PetscInt *v;
+      PetscCall(FsiMeshCheckGroup(s->dm, s->fixed[k][g]));
+      PetscCall(DMGetLabel(s->dm, s->fixed[k][g], &label));
+      if (!label) continue;
+      PetscCall(DMLabelGetValueIS(label, &values));
+      PetscCall(ISGetLocalSize(values, &nv));
+      PetscCall(ISGetIndices(values, &v));
+      for (PetscInt i = 0; i < nv; i++) {
+        IS              stratum;
+        PetscInt        np;
+        const PetscInt *pts;
+        PetscCall(DMLabelGetStratumIS(label, v[i], &stratum));
+        if (!stratum) continue;
+        PetscCall(ISGetLocalSize(stratum, &np));
+        PetscCall(ISGetIndices(stratum, &pts));
+        for (PetscInt j = 0; j < np; j++) {
+          PetscInt *closure = NULL, nc;
+          PetscCall(DMPlexGetTransitiveClosure(s->dm, pts[j], PETSC_TRUE, &nc, &closure));
+          for (PetscInt c = 0; c < nc; c++) {
+            PetscInt q = closure[2 * c];
+            if (q >= s->vStart && q < s->vEnd) mask[q - pStart] |= bits[k];
+          }
+          PetscCall(DMPlexRestoreTransitiveClosure(s->dm, pts[j], PETSC_TRUE, &nc, &closure));
+        }
+        PetscCall(ISRestoreIndices(stratum, &pts));
+        PetscCall(ISDestroy(&stratum));
+      }
+      PetscCall(ISRestoreIndices(values, &v));
+      PetscCall(ISDestroy(&values));
+    }
+  PetscCall(DMGetPointSF(s->dm, &sf));
+  PetscCall(PetscMalloc1(pEnd - pStart, &red));
+  PetscCall(PetscArraycpy(red, mask, pEnd - pStart));
+  PetscCall(PetscSFReduceBegin(sf, MPIU_INT, mask, red, MPI_BOR));
+  PetscCall(PetscSFReduceEnd(sf, MPIU_INT, mask, red, MPI_BOR));
+  PetscCall(PetscSFBcastBegin(sf, MPIU_INT, red, mask, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sf, MPIU_INT, red, mask, MPI_REPLACE));
+  /* roots keep the reduced value too */
+  for (PetscInt p = pStart; p < pEnd; p++) mask[p - pStart] |= red[p - pStart];
+  PetscCall(PetscFree(red));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FsiSolidCreateSection(FsiSolid s)
+{
+  PetscInt  pStart, pEnd, *mask, nconstrained = 0, total;
+
+  PetscFunctionBeginUser;
+  PetscCall(DMPlexGetChart(s->dm, &pStart, &pEnd));
+  PetscCall(PetscMalloc1(pEnd - pStart, &mask));
+  PetscCall(FsiSolidFixedMask(s, pStart, pEnd, mask));
+  PetscCall(PetscSectionCreate(s->comm, &s->section));
+  PetscCall(PetscSectionSetNumFields(s->section, 1));
+  PetscCall(PetscSectionSetFieldComponents(s->section, 0, s->ndof));
+  PetscCall(PetscSectionSetFieldName(s->section, 0, s->ndof == 4 ? "displacement_pressure" : "displacement"));
+  PetscCall(PetscSectionSetChart(s->section, pStart, pEnd));
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+    PetscInt nc = 0;
+    for (PetscInt d = 0; d < 3; d++) nc += (mask[v - pStart] >> d) & 1;
+    PetscCall(PetscSectionSetDof(s->section, v, s->ndof));
+    PetscCall(PetscSectionSetFieldDof(s->section, v, 0, s->ndof));
+    if (nc) {
+      PetscCall(PetscSectionSetConstraintDof(s->section, v, nc));
+      PetscCall(PetscSectionSetFieldConstraintDof(s->section, v, 0, nc));
+    }
+  }
+  PetscCall(PetscSectionSetUp(s->section));
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+    PetscInt idx[3], nc = 0;
+    for (PetscInt d = 0; d < 3; d++)
+      if ((mask[v - pStart] >> d) & 1) idx[nc++] = d;
+    if (nc) {
+      PetscCall(PetscSectionSetConstraintIndices(s->section, v, idx));
+      PetscCall(PetscSectionSetFieldConstraintIndices(s->section, v, 0, idx));
+      nconstrained += nc;
+    }
+  }
+  PetscCall(PetscFree(mask));
+  PetscCall(MPIU_Allreduce(&nconstrained, &total, 1, MPIU_INT, MPI_SUM, s->comm));
+  PetscCheck(total > 0 || !s->is_static, s->comm, PETSC_ERR_USER_INPUT, "solid: a static problem needs fixed groups (options fixed, fixed_x, fixed_y, fixed_z)");
+  PetscCall(DMSetLocalSection(s->dm, s->section));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FsiSolidCellData(FsiSolid s, PetscInt c, Vec loc, PetscReal X[], PetscReal u[])
+{
+  PetscInt     nv, csize = s->nen * s->ndof;
+  PetscScalar *vals = NULL;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetPointVertices(s->dm, c, &nv, NULL, X));
+  if (u) {
+    PetscCall(DMPlexVecGetClosure(s->dm, s->section, loc, c, &csize, &vals));
+    for (PetscInt i = 0; i < s->nen * s->ndof; i++) u[i] = PetscRealPart(vals[i]);
+    PetscCall(DMPlexVecRestoreClosure(s->dm, s->section, loc, c, &csize, &vals));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[], SolidElementInfo *info)
+{
+  if (s->ectx.form == SOLID_FORM_MIXED) SolidElementMixedTet(&s->ectx, X, u, R, K, info);
+  else SolidElementDisplacement(&s->ectx, s->nen, X, u, R, K, info);
+}
+
+/* Internal force vector Fint(Y) (global) and, if K, the tangent stiffness; energy if wanted. */
+static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, PetscReal *energy)
+{
+  PetscReal       X[3 * SOLID_MAX_NEN], u[SOLID_MAX_EDOF], Re[SOLID_MAX_EDOF], *Ke = NULL, minJ = PETSC_MAX_REAL, e = 0;
+  PetscInt        badcell = PETSC_MAX_INT, gbad;
+  const PetscInt *cgid;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(s->ev_assemble, 0, 0, 0, 0));
+  PetscCall(FsiMeshGetCellGlobalIds(s->dm, &cgid));
+  PetscCall(VecZeroEntries(s->Yloc));
+  PetscCall(DMGlobalToLocal(s->dm, Y, INSERT_VALUES, s->Yloc));
+  if (Fint) PetscCall(VecZeroEntries(s->Gloc));
+  if (K) {
+    PetscCall(MatZeroEntries(K));
+    PetscCall(PetscMalloc1(SOLID_MAX_EDOF * SOLID_MAX_EDOF, &Ke));
+  }
+  for (PetscInt c = s->cStart; c < s->cEnd; c++) {
+    SolidElementInfo info;
+    PetscCall(FsiSolidCellData(s, c, s->Yloc, X, u));
+    FsiSolidElement(s, X, u, Fint ? Re : NULL, Ke, &info);
+    e += info.energy;
+    if (s->ectx.model == SOLID_MODEL_SVK && !(info.min_detF > 0) && cgid[c - s->cStart] < badcell) {
+      badcell = cgid[c - s->cStart];
+      minJ    = info.min_detF;
+    }
+    if (Fint) PetscCall(DMPlexVecSetClosure(s->dm, s->section, s->Gloc, c, Re, ADD_VALUES));
+    if (K) PetscCall(DMPlexMatSetClosure(s->dm, s->section, NULL, K, c, Ke, ADD_VALUES));
+  }
+  PetscCall(PetscFree(Ke));
+  PetscCall(MPIU_Allreduce(&badcell, &gbad, 1, MPIU_INT, MPI_MIN, s->comm));
+  PetscCheck(gbad == PETSC_MAX_INT, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: element %" PetscInt_FMT " turned inside out by the load (det F = %g%s)", gbad, (double)(gbad == badcell ? minJ : 0), gbad == badcell ? "" : " on another rank");
+  if (Fint) {
+    PetscCall(VecZeroEntries(Fint));
+    PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, Fint));
+  }
+  if (K) {
+    PetscCall(MatAssemblyBegin(K, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(K, MAT_FINAL_ASSEMBLY));
+  }
+  if (energy) PetscCall(MPIU_Allreduce(&e, energy, 1, MPIU_REAL, MPI_SUM, s->comm));
+  PetscCall(PetscLogEventEnd(s->ev_assemble, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FsiSolidAssembleMass(FsiSolid s)
+{
+  PetscReal X[3 * SOLID_MAX_NEN], Me[SOLID_MAX_NEN * SOLID_MAX_NEN], Ke[SOLID_MAX_EDOF * SOLID_MAX_EDOF];
+  PetscInt  n = s->nen * s->ndof;
+
+  PetscFunctionBeginUser;
+  PetscCall(MatZeroEntries(s->M));
+  for (PetscInt c = s->cStart; c < s->cEnd; c++) {
+    PetscCall(FsiSolidCellData(s, c, NULL, X, NULL));
+    SolidElementMass(s->nen, s->rho, X, Me);
+    for (PetscInt i = 0; i < n * n; i++) Ke[i] = 0;
+    for (PetscInt a = 0; a < s->nen; a++)
+      for (PetscInt b = 0; b < s->nen; b++)
+        for (PetscInt d = 0; d < 3; d++) Ke[(a * s->ndof + d) * n + b * s->ndof + d] = Me[a * s->nen + b];
+    PetscCall(DMPlexMatSetClosure(s->dm, s->section, NULL, s->M, c, Ke, ADD_VALUES));
+  }
+  PetscCall(MatAssemblyBegin(s->M, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(s->M, MAT_FINAL_ASSEMBLY));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Pressure on the group's faces (reference configuration, dead load), pushing into the wall. */
+static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s)
+{
+  PetscInt  nfaces, *faces;
+  PetscReal X[3 * SOLID_MAX_NEN], f[3 * 4];
+
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(s->Fext));
+  if (!s->pressure_group[0] || s->pressure == 0) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FsiMeshGetGroupFaces(s->dm, s->pressure_group, &nfaces, &faces));
+  PetscCall(VecZeroEntries(s->Gloc));
+  for (PetscInt i = 0; i < nfaces; i++) {
+    PetscInt        nv, verts[SOLID_MAX_NEN], nsupp, cv;
+    const PetscInt *supp;
+    PetscReal       n[3], fc[3], Xc[3 * SOLID_MAX_NEN], cc[3] = {0, 0, 0}, dot = 0, sign;
+    PetscScalar     vals[SOLID_MAX_EDOF];
+    PetscCall(FsiMeshGetPointVertices(s->dm, faces[i], &nv, verts, X));
+    PetscCall(DMPlexGetSupportSize(s->dm, faces[i], &nsupp));
+    PetscCall(DMPlexGetSupport(s->dm, faces[i], &supp));
+    PetscCheck(nsupp == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "solid: pressure group %s contains an interior face", s->pressure_group);
+    PetscCall(FsiMeshGetPointVertices(s->dm, supp[0], &cv, NULL, Xc));
+    for (PetscInt a = 0; a < cv; a++)
+      for (PetscInt d = 0; d < 3; d++) cc[d] += Xc[3 * a + d] / cv;
+    SolidFaceAreaVector(nv, X, n, fc);
+    for (PetscInt d = 0; d < 3; d++) dot += n[d] * (fc[d] - cc[d]);
+    sign = dot > 0 ? 1.0 : -1.0; /* outward normal of the wall */
+    SolidFacePressure(nv, X, s->pressure, sign, f);
+    for (PetscInt a = 0; a < nv; a++) {
+      PetscInt off;
+      PetscCall(PetscSectionGetOffset(s->section, verts[a], &off));
+      for (PetscInt d = 0; d < 3; d++) vals[d] = f[3 * a + d];
+      PetscCall(VecSetValues(s->Gloc, 3, (PetscInt[]){off, off + 1, off + 2}, vals, ADD_VALUES));
+    }
+  }
+  PetscCall(VecAssemblyBegin(s->Gloc));
+  PetscCall(VecAssemblyEnd(s->Gloc));
+  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, s->Fext));
+  PetscCall(PetscFree(faces));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FsiSolidInitialCondition(FsiSolid s)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(s->Yn));
+  PetscCall(VecZeroEntries(s->Vn));
+  PetscCall(VecZeroEntries(s->An));
+  if (s->have_sine) {
+    Vec                Xl;
+    PetscSection       cs;
+    const PetscScalar *x;
+    PetscScalar       *y;
+    PetscInt           dir = (PetscInt)s->sine[2];
+    PetscCall(DMGetCoordinatesLocal(s->dm, &Xl));
+    PetscCall(DMGetCoordinateSection(s->dm, &cs));
+    PetscCall(VecGetArrayRead(Xl, &x));
+    PetscCall(VecZeroEntries(s->Yloc));
+    PetscCall(VecGetArray(s->Yloc, &y));
+    for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+      PetscInt off, coff;
+      PetscCall(PetscSectionGetOffset(s->section, v, &off));
+      PetscCall(PetscSectionGetOffset(cs, v, &coff));
+      y[off + dir] = s->sine[0] * PetscSinReal(PETSC_PI * PetscRealPart(x[coff + dir]) / (2 * s->sine[1]));
+    }
+    PetscCall(VecRestoreArray(s->Yloc, &y));
+    PetscCall(VecRestoreArrayRead(Xl, &x));
+    PetscCall(DMLocalToGlobal(s->dm, s->Yloc, INSERT_VALUES, s->Yn));
+  }
+  PetscCall(VecCopy(s->Yn, s->Y));
+  PetscCall(VecCopy(s->Vn, s->V));
+  PetscCall(VecCopy(s->An, s->A));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FsiSolidCreateKSP(FsiSolid s, const char prefix[], KSP *ksp)
+{
+  PC pc;
+
+  PetscFunctionBeginUser;
+  PetscCall(KSPCreate(s->comm, ksp));
+  PetscCall(KSPSetOptionsPrefix(*ksp, prefix));
+  PetscCall(KSPSetType(*ksp, KSPPREONLY));
+  PetscCall(KSPGetPC(*ksp, &pc));
+  PetscCall(PCSetType(pc, PCLU));
+  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscCall(KSPSetFromOptions(*ksp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidSetUp(FsiSolid s)
+{
+  const char *groups[4 * SOLID_MAX_GROUPS + 2];
+  PetscInt    ngroups = 0, ct_local, ct_min, ct_max;
+  PetscReal   vol = 0, gvol;
+  PetscInt    ncells;
+
+  PetscFunctionBeginUser;
+  PetscCheck(s->mesh_file[0], s->comm, PETSC_ERR_USER_INPUT, "solid: no mesh given (option solid_mesh)");
+  for (PetscInt k = 0; k < 4; k++)
+    for (PetscInt g = 0; g < s->nfixed[k]; g++) groups[ngroups++] = s->fixed[k][g];
+  if (s->pressure_group[0]) groups[ngroups++] = s->pressure_group;
+  if (s->interface_group[0]) groups[ngroups++] = s->interface_group;
+  PetscCall(FsiMeshLoad(s->comm, s->mesh_file, ngroups, groups, &s->dm));
+  PetscCall(DMPlexGetDepthStratum(s->dm, 0, &s->vStart, &s->vEnd));
+  PetscCall(DMPlexGetHeightStratum(s->dm, 0, &s->cStart, &s->cEnd));
+  ct_local = s->cEnd > s->cStart ? DM_POLYTOPE_UNKNOWN : -1;
+  if (s->cEnd > s->cStart) {
+    DMPolytopeType ct;
+    PetscCall(DMPlexGetCellType(s->dm, s->cStart, &ct));
+    ct_local = ct;
+    for (PetscInt c = s->cStart; c < s->cEnd; c++) {
+      PetscCall(DMPlexGetCellType(s->dm, c, &ct));
+      if ((PetscInt)ct != ct_local) ct_local = PETSC_MAX_INT;
+    }
+  }
+  ct_min = ct_local < 0 ? PETSC_MAX_INT - 1 : ct_local;
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ct_min, 1, MPIU_INT, MPI_MIN, s->comm));
+  ct_max = ct_local;
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ct_max, 1, MPIU_INT, MPI_MAX, s->comm));
+  PetscCheck(ct_min == ct_max, s->comm, PETSC_ERR_USER_INPUT, "solid: mesh %s mixes tetrahedra and hexahedra; use one cell type", s->mesh_file);
+  s->ct  = (DMPolytopeType)ct_min;
+  s->nen = s->ct == DM_POLYTOPE_TETRAHEDRON ? 4 : 8;
+  if (s->ectx.form == SOLID_FORM_AUTO) s->ectx.form = s->nen == 8 ? SOLID_FORM_SRI : SOLID_FORM_MIXED;
+  PetscCheck(!(s->ectx.form == SOLID_FORM_MIXED && s->nen == 8), s->comm, PETSC_ERR_USER_INPUT, "solid: formulation mixed is for tetrahedra; use sri on hexahedra");
+  PetscCheck(!(s->ectx.form == SOLID_FORM_SRI && s->nen == 4), s->comm, PETSC_ERR_USER_INPUT, "solid: formulation sri is for hexahedra; use mixed on tetrahedra");
+  s->ndof = s->ectx.form == SOLID_FORM_MIXED ? 4 : 3;
+
+  /* mesh size: pressure scaling of the mixed element and the default absolute tolerance */
+  for (PetscInt c = s->cStart; c < s->cEnd; c++) {
+    PetscReal X[3 * SOLID_MAX_NEN], xi = 0;
+    PetscInt  nv;
+    PetscCall(FsiMeshGetPointVertices(s->dm, c, &nv, NULL, X));
+    xi = FsiMeshCellMinJacobian(s->ct, X);
+    vol += s->nen == 4 ? xi / 6.0 : xi * 8.0;
+  }
+  PetscCall(MPIU_Allreduce(&vol, &gvol, 1, MPIU_REAL, MPI_SUM, s->comm));
+  ncells = s->cEnd - s->cStart;
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ncells, 1, MPIU_INT, MPI_SUM, s->comm));
+  {
+    PetscReal href = PetscCbrtReal(gvol / ncells);
+    s->ectx.pscale = s->ectx.mu / href;
+    if (s->newton_atol < 0) s->newton_atol = 1e-14 * s->E * href * href;
+  }
+
+  PetscCall(FsiSolidCreateSection(s));
+  PetscCall(DMSetMatType(s->dm, MATAIJ));
+  PetscCall(DMCreateMatrix(s->dm, &s->J));
+  PetscCall(MatSetOption(s->J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscCall(MatDuplicate(s->J, MAT_DO_NOT_COPY_VALUES, &s->M));
+  PetscCall(DMCreateGlobalVector(s->dm, &s->Y));
+  PetscCall(PetscObjectSetName((PetscObject)s->Y, "displacement"));
+  PetscCall(VecDuplicate(s->Y, &s->Yn));
+  PetscCall(VecDuplicate(s->Y, &s->V));
+  PetscCall(VecDuplicate(s->Y, &s->Vn));
+  PetscCall(VecDuplicate(s->Y, &s->A));
+  PetscCall(VecDuplicate(s->Y, &s->An));
+  PetscCall(VecDuplicate(s->Y, &s->Fext));
+  PetscCall(VecDuplicate(s->Y, &s->Fif));
+  PetscCall(VecDuplicate(s->Y, &s->G));
+  PetscCall(VecDuplicate(s->Y, &s->dY));
+  PetscCall(DMCreateLocalVector(s->dm, &s->Yloc));
+  PetscCall(VecDuplicate(s->Yloc, &s->Gloc));
+  PetscCall(FsiSolidAssembleMass(s));
+  PetscCall(FsiSolidAssemblePressure(s));
+  if (s->interface_group[0]) PetscCall(FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
+  PetscCall(FsiSolidInitialCondition(s));
+  PetscCall(FsiSolidCreateKSP(s, "solid_", &s->ksp));
+  s->setup = PETSC_TRUE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetInterface(FsiSolid s, PetscInt *n, const PetscInt **gids, const PetscReal **coords)
+{
+  PetscFunctionBeginUser;
+  *n = s->niface;
+  if (gids) *gids = s->iface_gid;
+  if (coords) *coords = s->iface_xyz;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[])
+{
+  PetscScalar *g;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(s->Gloc));
+  PetscCall(VecGetArray(s->Gloc, &g));
+  for (PetscInt i = 0; i < s->niface; i++) {
+    PetscInt off;
+    PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
+    for (PetscInt d = 0; d < 3; d++) g[off + d] = f[3 * i + d];
+  }
+  PetscCall(VecRestoreArray(s->Gloc, &g));
+  PetscCall(VecZeroEntries(s->Fif));
+  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, s->Fif));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetInterfaceDisplacement(FsiSolid s, PetscReal d[])
+{
+  const PetscScalar *y;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(s->Yloc));
+  PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc));
+  PetscCall(VecGetArrayRead(s->Yloc, &y));
+  for (PetscInt i = 0; i < s->niface; i++) {
+    PetscInt off;
+    PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
+    for (PetscInt k = 0; k < 3; k++) d[3 * i + k] = PetscRealPart(y[off + k]);
+  }
+  PetscCall(VecRestoreArrayRead(s->Yloc, &y));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* M A0 = Fext + Fif - Fint(Y0) at the start of the first dynamic step. */
+static PetscErrorCode FsiSolidInitialAcceleration(FsiSolid s)
+{
+  PetscReal rnorm;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiSolidAssemble(s, s->Yn, s->G, NULL, NULL));
+  PetscCall(VecAYPX(s->G, -1.0, s->Fext));
+  PetscCall(VecAXPY(s->G, 1.0, s->Fif));
+  PetscCall(VecNorm(s->G, NORM_2, &rnorm));
+  PetscCall(VecZeroEntries(s->An));
+  if (rnorm > 0) {
+    Mat Mp;
+    PetscCall(MatDuplicate(s->M, MAT_COPY_VALUES, &Mp));
+    if (s->ndof == 4) { /* no inertia on the pressure: identity rows there, zero right-hand side */
+      Vec          mask;
+      PetscScalar *m;
+      PetscCall(VecZeroEntries(s->Gloc));
+      PetscCall(VecGetArray(s->Gloc, &m));
+      for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+        PetscInt off;
+        PetscCall(PetscSectionGetOffset(s->section, v, &off));
+        m[off + 3] = 1.0;
+      }
+      PetscCall(VecRestoreArray(s->Gloc, &m));
+      PetscCall(VecDuplicate(s->G, &mask));
+      PetscCall(DMLocalToGlobal(s->dm, s->Gloc, INSERT_VALUES, mask));
+      PetscCall(MatDiagonalSet(Mp, mask, ADD_VALUES));
+      PetscCall(VecShift(mask, -1.0));
+      PetscCall(VecPointwiseMult(s->G, s->G, mask));
+      PetscCall(VecScale(s->G, -1.0));
+      PetscCall(VecDestroy(&mask));
+    }
+    if (!s->ksp_mass) PetscCall(FsiSolidCreateKSP(s, "solid_mass_", &s->ksp_mass));
+    PetscCall(KSPSetOperators(s->ksp_mass, Mp, Mp));
+    PetscCall(KSPSolve(s->ksp_mass, s->G, s->An));
+    PetscCall(MatDestroy(&Mp));
+  }
+  s->have_a0 = PETSC_TRUE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
+{
+  PetscReal          c0 = 0, c1 = 0, r0 = 0, rnorm = 0;
+  PetscInt           it;
+  KSPConvergedReason reason;
+
+  PetscFunctionBeginUser;
+  PetscCheck(s->setup, s->comm, PETSC_ERR_ORDER, "call FsiSolidSetUp() first");
+  PetscCheck(dt > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: time step dt = %g must be positive", (double)dt);
+  if (!s->is_static) {
+    if (!s->have_a0) PetscCall(FsiSolidInitialAcceleration(s));
+    c0 = 1.0 / (s->beta * dt * dt);
+    c1 = 1.0 / (2 * s->beta) - 1.0;
+  }
+  PetscCall(VecCopy(s->Yn, s->Y));
+  for (it = 0;; it++) {
+    if (!s->is_static) { /* A = c0 (Y - Yn - dt Vn) - c1 An */
+      PetscCall(VecWAXPY(s->A, -1.0, s->Yn, s->Y));
+      PetscCall(VecAXPY(s->A, -dt, s->Vn));
+      PetscCall(VecScale(s->A, c0));
+      PetscCall(VecAXPY(s->A, -c1, s->An));
+    }
+    PetscCall(FsiSolidAssemble(s, s->Y, s->G, NULL, NULL));
+    PetscCall(VecAXPY(s->G, -1.0, s->Fext));
+    PetscCall(VecAXPY(s->G, -1.0, s->Fif));
+    if (!s->is_static) PetscCall(MatMultAdd(s->M, s->A, s->G, s->G));
+    PetscCall(VecNorm(s->G, NORM_2, &rnorm));
+    PetscCheck(!PetscIsInfOrNanReal(rnorm), s->comm, PETSC_ERR_FP, "solid: the residual is not a number (Newton iteration %" PetscInt_FMT ")", it);
+    if (it == 0) r0 = rnorm;
+    if (rnorm <= s->newton_atol || rnorm <= s->newton_rtol * r0) break;
+    PetscCheck(it < s->newton_max_it, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: Newton did not converge in %" PetscInt_FMT " iterations (residual %g from %g)", it, (double)rnorm, (double)r0);
+    PetscCall(FsiSolidAssemble(s, s->Y, NULL, s->J, NULL));
+    if (!s->is_static) PetscCall(MatAXPY(s->J, c0, s->M, SAME_NONZERO_PATTERN));
+    PetscCall(PetscLogEventBegin(s->ev_solve, 0, 0, 0, 0));
+    PetscCall(KSPSetOperators(s->ksp, s->J, s->J));
+    PetscCall(KSPSolve(s->ksp, s->G, s->dY));
+    PetscCall(PetscLogEventEnd(s->ev_solve, 0, 0, 0, 0));
+    PetscCall(KSPGetConvergedReason(s->ksp, &reason));
+    PetscCheck(reason >= 0, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: linear solve failed (%s) in Newton iteration %" PetscInt_FMT, KSPConvergedReasons[reason], it);
+    PetscCall(VecAXPY(s->Y, -1.0, s->dY));
+  }
+  if (!s->is_static) { /* V = Vn + dt ((1 - gamma) An + gamma A) */
+    PetscCall(VecCopy(s->Vn, s->V));
+    PetscCall(VecAXPY(s->V, dt * (1 - s->gamma), s->An));
+    PetscCall(VecAXPY(s->V, dt * s->gamma, s->A));
+  }
+  s->stats.newton_iterations = it;
+  s->stats.residual_norm     = rnorm;
+  {
+    const PetscScalar *y;
+    PetscReal          umax = 0;
+    PetscCall(VecGetArrayRead(s->Yloc, &y)); /* Yloc holds Y from the last residual assembly */
+    for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+      PetscInt  off;
+      PetscReal u2 = 0;
+      PetscCall(PetscSectionGetOffset(s->section, v, &off));
+      for (PetscInt d = 0; d < 3; d++) u2 += PetscSqr(PetscRealPart(y[off + d]));
+      umax = PetscMax(umax, PetscSqrtReal(u2));
+    }
+    PetscCall(VecRestoreArrayRead(s->Yloc, &y));
+    PetscCall(MPIU_Allreduce(&umax, &s->stats.max_displacement, 1, MPIU_REAL, MPI_MAX, s->comm));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidAcceptStep(FsiSolid s)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(s->Y, s->Yn));
+  PetscCall(VecCopy(s->V, s->Vn));
+  PetscCall(VecCopy(s->A, s->An));
+  s->step++;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidComputeEnergy(FsiSolid s, PetscReal *kinetic, PetscReal *strain)
+{
+  PetscReal vmv;
+
+  PetscFunctionBeginUser;
+  PetscCall(MatMult(s->M, s->V, s->G));
+  PetscCall(VecDot(s->G, s->V, &vmv));
+  *kinetic = 0.5 * vmv;
+  PetscCall(FsiSolidAssemble(s, s->Y, NULL, NULL, strain));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetStats(FsiSolid s, FsiSolidStats *st)
+{
+  PetscFunctionBeginUser;
+  *st = s->stats;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, PetscReal *value)
+{
+  Vec                Xl;
+  PetscSection       cs;
+  const PetscScalar *x, *y;
+  const PetscInt    *gid;
+  struct {
+    double d;
+    int    gid;
+  } best = {PETSC_MAX_REAL, PETSC_MAX_INT}, gbest;
+  PetscReal val = 0;
+  PetscInt  bestv = -1;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
+  PetscCall(DMGetCoordinatesLocal(s->dm, &Xl));
+  PetscCall(DMGetCoordinateSection(s->dm, &cs));
+  PetscCall(VecGetArrayRead(Xl, &x));
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+    PetscInt  off;
+    PetscReal d = 0;
+    PetscBool owned;
+    PetscCall(FsiMeshIsVertexOwned(s->dm, v, &owned));
+    if (!owned) continue;
+    PetscCall(PetscSectionGetOffset(cs, v, &off));
+    for (PetscInt k = 0; k < 3; k++) d += PetscSqr(PetscRealPart(x[off + k]) - X[k]);
+    if (d < best.d || (d == best.d && gid[v - s->vStart] < best.gid)) {
+      best.d   = d;
+      best.gid = (int)gid[v - s->vStart];
+      bestv    = v;
+    }
+  }
+  PetscCall(VecRestoreArrayRead(Xl, &x));
+  PetscCallMPI(MPI_Allreduce(&best, &gbest, 1, MPI_DOUBLE_INT, MPI_MINLOC, s->comm));
+  PetscCall(VecZeroEntries(s->Yloc));
+  PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc));
+  if (bestv >= 0 && best.gid == gbest.gid && best.d == gbest.d) {
+    PetscInt off;
+    PetscCall(PetscSectionGetOffset(s->section, bestv, &off));
+    PetscCall(VecGetArrayRead(s->Yloc, &y));
+    val = PetscRealPart(y[off + comp]);
+    PetscCall(VecRestoreArrayRead(s->Yloc, &y));
+  }
+  PetscCall(MPIU_Allreduce(&val, value, 1, MPIU_REAL, MPI_SUM, s->comm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscReal *mean, PetscReal *min, PetscReal *max)
+{
+  PetscInt           n, *verts;
+  PetscReal         *xyz, sum[2] = {0, 0}, gsum[2], mn = PETSC_MAX_REAL, mx = -PETSC_MAX_REAL;
+  const PetscScalar *y;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetGroupNodes(s->dm, group, &n, &verts, NULL, &xyz));
+  PetscCall(VecZeroEntries(s->Yloc));
+  PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc));
+  PetscCall(VecGetArrayRead(s->Yloc, &y));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt  off;
+    PetscReal r = PetscSqrtReal(xyz[3 * i] * xyz[3 * i] + xyz[3 * i + 1] * xyz[3 * i + 1]), ur;
+    PetscCall(PetscSectionGetOffset(s->section, verts[i], &off));
+    ur = (PetscRealPart(y[off]) * xyz[3 * i] + PetscRealPart(y[off + 1]) * xyz[3 * i + 1]) / r;
+    sum[0] += ur;
+    sum[1] += 1;
+    mn = PetscMin(mn, ur);
+    mx = PetscMax(mx, ur);
+  }
+  PetscCall(VecRestoreArrayRead(s->Yloc, &y));
+  PetscCall(MPIU_Allreduce(sum, gsum, 2, MPIU_REAL, MPI_SUM, s->comm));
+  PetscCall(MPIU_Allreduce(&mn, min, 1, MPIU_REAL, MPI_MIN, s->comm));
+  PetscCall(MPIU_Allreduce(&mx, max, 1, MPIU_REAL, MPI_MAX, s->comm));
+  *mean = gsum[0] / gsum[1];
+  PetscCall(PetscFree(verts));
+  PetscCall(PetscFree(xyz));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidOutputOpen(FsiSolid s, const char dir[])
+{
+  const char *cols[] = {"step", "time", "max_displacement_m", "newton_iterations", "residual_norm", "kinetic_energy_j", "strain_energy_j", "wall_seconds"};
+  char        path[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiOutputCreate(s->dm, dir, "solid", &s->out));
+  PetscCall(PetscSNPrintf(path, sizeof(path), "%s/solid.csv", dir));
+  PetscCall(FsiCsvCreate(s->comm, path, 8, cols, &s->csv));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetOutputEvery(FsiSolid s, PetscInt *every)
+{
+  PetscFunctionBeginUser;
+  *every = s->output_every;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* CSV row always; fields when step is a multiple of output_every (or step < 0: the final state). */
+PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, PetscReal wall_seconds)
+{
+  PetscReal kin = 0, strain = 0;
+  PetscBool fields = (step < 0 || (s->output_every > 0 && step % s->output_every == 0)) ? PETSC_TRUE : PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  if (!s->out) PetscFunctionReturn(PETSC_SUCCESS);
+  if (step >= 0) {
+    PetscReal row[8];
+    if (s->compute_energy) PetscCall(FsiSolidComputeEnergy(s, &kin, &strain));
+    row[0] = step, row[1] = time, row[2] = s->stats.max_displacement, row[3] = s->stats.newton_iterations;
+    row[4] = s->stats.residual_norm, row[5] = kin, row[6] = strain, row[7] = wall_seconds;
+    PetscCall(FsiCsvWriteRow(s->csv, row));
+  }
+  if (fields) {
+    PetscInt           nv = s->vEnd - s->vStart, nc = s->cEnd - s->cStart;
+    PetscReal         *u, *vel, *p = NULL, *stress, *mean;
+    const PetscScalar *y;
+    PetscCall(PetscMalloc4(3 * nv, &u, 3 * nv, &vel, 6 * nc + 1, &stress, nc + 1, &mean));
+    if (s->ndof == 4) PetscCall(PetscMalloc1(nv, &p));
+    PetscCall(VecZeroEntries(s->Gloc));
+    PetscCall(DMGlobalToLocal(s->dm, s->V, INSERT_VALUES, s->Gloc));
+    PetscCall(VecGetArrayRead(s->Gloc, &y));
+    for (PetscInt v = 0; v < nv; v++) {
+      PetscInt off;
+      PetscCall(PetscSectionGetOffset(s->section, v + s->vStart, &off));
+      for (PetscInt d = 0; d < 3; d++) vel[3 * v + d] = PetscRealPart(y[off + d]);
+    }
+    PetscCall(VecRestoreArrayRead(s->Gloc, &y));
+    PetscCall(VecZeroEntries(s->Yloc));
+    PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc));
+    PetscCall(VecGetArrayRead(s->Yloc, &y));
+    for (PetscInt v = 0; v < nv; v++) {
+      PetscInt off;
+      PetscCall(PetscSectionGetOffset(s->section, v + s->vStart, &off));
+      for (PetscInt d = 0; d < 3; d++) u[3 * v + d] = PetscRealPart(y[off + d]);
+      if (p) p[v] = s->ectx.pscale * PetscRealPart(y[off + 3]);
+    }
+    PetscCall(VecRestoreArrayRead(s->Yloc, &y));
+    for (PetscInt c = s->cStart; c < s->cEnd; c++) {
+      PetscReal        X[3 * SOLID_MAX_NEN], ue[SOLID_MAX_EDOF];
+      SolidElementInfo info;
+      PetscCall(FsiSolidCellData(s, c, s->Yloc, X, ue));
+      FsiSolidElement(s, X, ue, NULL, NULL, &info);
+      for (PetscInt k = 0; k < 6; k++) stress[6 * (c - s->cStart) + k] = info.stress[k];
+      mean[c - s->cStart] = (info.stress[0] + info.stress[1] + info.stress[2]) / 3.0;
+    }
+    PetscCall(FsiOutputBeginStep(s->out, step < 0 ? s->step : step, time));
+    PetscCall(FsiOutputAddNodalField(s->out, "displacement", 3, u));
+    PetscCall(FsiOutputAddNodalField(s->out, "velocity", 3, vel));
+    if (p) PetscCall(FsiOutputAddNodalField(s->out, "pressure_field", 1, p));
+    PetscCall(FsiOutputAddCellField(s->out, "stress", 6, stress));
+    PetscCall(FsiOutputAddCellField(s->out, "mean_stress", 1, mean));
+    PetscCall(FsiOutputEndStep(s->out));
+    PetscCall(PetscFree4(u, vel, stress, mean));
+    PetscCall(PetscFree(p));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetMaterial(FsiSolid s, PetscReal *E, PetscReal *nu, PetscReal *rho)
+{
+  PetscFunctionBeginUser;
+  if (E) *E = s->E;
+  if (nu) *nu = s->nu;
+  if (rho) *rho = s->rho;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group)
+{
+  PetscFunctionBeginUser;
+  if (p) *p = s->pressure;
+  if (group) *group = s->pressure_group;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetDM(FsiSolid s, DM *dm)
+{
+  PetscFunctionBeginUser;
+  *dm = s->dm;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
+{
+  FsiSolid s = *sp;
+
+  PetscFunctionBeginUser;
+  if (!s) PetscFunctionReturn(PETSC_SUCCESS);
+  for (PetscInt k = 0; k < 4; k++)
+    for (PetscInt g = 0; g < s->nfixed[k]; g++) PetscCall(PetscFree(s->fixed[k][g]));
+  PetscCall(FsiOutputDestroy(&s->out));
+  PetscCall(FsiCsvDestroy(&s->csv));
+  PetscCall(MatDestroy(&s->J));
+  PetscCall(MatDestroy(&s->M));
+  PetscCall(KSPDestroy(&s->ksp));
+  PetscCall(KSPDestroy(&s->ksp_mass));
+  PetscCall(VecDestroy(&s->Y));
+  PetscCall(VecDestroy(&s->Yn));
+  PetscCall(VecDestroy(&s->V));
+  PetscCall(VecDestroy(&s->Vn));
+  PetscCall(VecDestroy(&s->A));
+  PetscCall(VecDestroy(&s->An));
+  PetscCall(VecDestroy(&s->Fext));
+  PetscCall(VecDestroy(&s->Fif));
+  PetscCall(VecDestroy(&s->G));
+  PetscCall(VecDestroy(&s->dY));
+  PetscCall(VecDestroy(&s->Yloc));
+  PetscCall(VecDestroy(&s->Gloc));
+  PetscCall(PetscSectionDestroy(&s->section));
+  PetscCall(PetscFree(s->iface_vertex));
+  PetscCall(PetscFree(s->iface_gid));
+  PetscCall(PetscFree(s->iface_xyz));
+  PetscCall(DMDestroy(&s->dm));
+  PetscCall(PetscFree(s));
+  *sp = NULL;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}

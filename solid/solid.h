@@ -1,0 +1,73 @@
+/* The arterial wall: Total-Lagrangian St.Venant-Kirchhoff (or small-strain linear) elasticity,
+ * Newmark-beta in time, Newton increments (M/(beta dt^2) + K) dY = R (seed eqs. 14-15).
+ *
+ * Own element loops on DMPlex topology (solidelement.[ch]); one field on the vertices (3 dofs, or 4
+ * with the mixed tetrahedron's pressure); fixed groups are constrained dofs of the PetscSection, so
+ * they vanish from the global system. The linear systems go to a KSP with prefix solid_ (default
+ * preonly + LU with MUMPS, so that any -solid_ksp_type / -solid_pc_type applies).
+ *
+ *   FsiSolidCreate(comm, &s); FsiSolidSetFromOptions(s); FsiSolidSetUp(s);
+ *   loop: FsiSolidSetInterfaceForce(s, f); FsiSolidSolveStep(s, t_n, dt); FsiSolidGetInterfaceDisplacement(s, d);
+ *         ... repeated from the same t_n state as often as the coupler asks ...; FsiSolidAcceptStep(s);
+ *
+ * Options (prefix solid_): mesh, E, nu, rho, model (svk|linear), formulation (auto|standard|sri|mixed),
+ * stabilization, newmark_beta, newmark_gamma, static, fixed, fixed_x, fixed_y, fixed_z, pressure,
+ * pressure_group, interface, newton_rtol, newton_atol, newton_max_it, initial_displacement_sine,
+ * output_every. See FsiSolidSetFromOptions() in solid.c for their meaning and defaults.
+ * All functions are collective on the solid's communicator.
+ */
+#pragma once
+#include <petscdmplex.h>
+#include <petscksp.h>
+#include "solidelement.h"
+
+#if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
+  #define PETSC_SUCCESS 0
+#endif
+
+typedef struct _p_FsiSolid *FsiSolid;
+
+typedef struct {
+  PetscInt  newton_iterations; /* of the last solve */
+  PetscReal residual_norm;     /* final residual of the last solve */
+  PetscReal max_displacement;  /* max over nodes of |u| (current iterate) */
+  PetscReal kinetic_energy, strain_energy;
+} FsiSolidStats;
+
+PetscErrorCode FsiSolidCreate(MPI_Comm comm, FsiSolid *s);
+PetscErrorCode FsiSolidSetFromOptions(FsiSolid s);
+/* Sets the mesh file (resolved by the caller); overrides -solid_mesh. */
+PetscErrorCode FsiSolidSetMeshFile(FsiSolid s, const char file[]);
+PetscErrorCode FsiSolidSetUp(FsiSolid s);
+PetscErrorCode FsiSolidDestroy(FsiSolid *s);
+
+/* Interface nodes (group -solid_interface) owned by this rank, sorted by global id. Borrowed. */
+PetscErrorCode FsiSolidGetInterface(FsiSolid s, PetscInt *n, const PetscInt **gids, const PetscReal **coords);
+/* Nodal forces (N) at the interface nodes, 3 per node in FsiSolidGetInterface() order. */
+PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[]);
+PetscErrorCode FsiSolidGetInterfaceDisplacement(FsiSolid s, PetscReal d[]);
+
+/* Solves the step from the accepted state at t_n to t_n + dt (static: equilibrium at t_n + dt).
+   May be called again for the same step (coupling iterations); starts from the state at t_n. */
+PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt);
+/* The last solution becomes the state at t_{n+1}. */
+PetscErrorCode FsiSolidAcceptStep(FsiSolid s);
+PetscErrorCode FsiSolidGetStats(FsiSolid s, FsiSolidStats *st);
+/* Total energy terms of the current iterate: 1/2 V^T M V and the stored energy. */
+PetscErrorCode FsiSolidComputeEnergy(FsiSolid s, PetscReal *kinetic, PetscReal *strain);
+/* Displacement component `comp` at the vertex nearest to X (reference), the same on all ranks. */
+PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, PetscReal *value);
+/* Radial displacement (about the z axis) over the nodes of a group: mean, min and max. */
+PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscReal *mean, PetscReal *min, PetscReal *max);
+
+/* Output: HDF5/XDMF fields (displacement, velocity, pressure for the mixed form; Cauchy stress and
+   mean stress per cell) under dir, and a CSV row per call to FsiSolidWriteCSV. */
+PetscErrorCode FsiSolidOutputOpen(FsiSolid s, const char dir[]);
+PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, PetscReal wall_seconds);
+/* -solid_output_every (0: fields only at the end; the CSV gets every step). */
+PetscErrorCode FsiSolidGetOutputEvery(FsiSolid s, PetscInt *every);
+
+/* Material parameters as set (E, nu, rho), and the applied pressure. Not collective. */
+PetscErrorCode FsiSolidGetMaterial(FsiSolid s, PetscReal *E, PetscReal *nu, PetscReal *rho);
+PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group);
+PetscErrorCode FsiSolidGetDM(FsiSolid s, DM *dm);
