@@ -42,9 +42,15 @@ PetscErrorCode Tube1dSolidRun(PetscBool newton)
       if (info.iteration == 0) PetscCall(Tube1dDieCheck(&die, PETSC_COMM_WORLD, info.step));
       /* alone (no coupler) the wall feels its reference pressure */
       if (coupled) PetscCall(FsiParticipantReadField(fp, "pressure", p));
-      for (PetscInt i = 0; i < n; i++)
+      for (PetscInt i = 0; i < n; i++) {
         PetscCheck(!PetscIsInfOrNanReal(p[i]), PETSC_COMM_SELF, PETSC_ERR_FP,
-                   "received pressure %g at node %" PetscInt_FMT, (double)p[i], start + i);
+                   "received pressure %g at cell %" PetscInt_FMT, (double)p[i], start + i);
+        /* the law has no area there: say so with the cell and the iteration (a diverging coupling) */
+        PetscCheck(p[i] < 2 * Tube1dWaveSpeed2(&par), PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+                   "received pressure %g at cell %" PetscInt_FMT " in coupling iteration %" PetscInt_FMT
+                   " is not below 2 c^2 = %g, where the tube law has no area (the coupling diverges?)",
+                   (double)p[i], start + i, info.iteration, (double)(2 * Tube1dWaveSpeed2(&par)));
+      }
       if (newton) {
         PetscInt it;
 
