@@ -3,6 +3,7 @@
 #include "fsiprotocol.h"
 #include <errno.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -191,6 +192,9 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   fsi.table = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
   MPI_Allgather(&me, 2, MPI_INT, fsi.table, 2, MPI_INT, MPI_COMM_WORLD);
 
+  /* the sleep-poll waits (fsiwait.c) sleep for microseconds: without this, Linux rounds each sleep
+     up by its default 50 us timer slack, and every hand-over between processes pays for it */
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   PetscCall(PetscInitialize(argc, argv, NULL, help));
   PetscCall(PetscPushErrorHandler(FsiErrorHandler, NULL));
   signal(SIGSEGV, FsiSignal);
@@ -301,6 +305,21 @@ PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len)
     if (!slash) snprintf(out, len, "%s", path);
     else snprintf(out, len, "%.*s/%s", (int)(slash - fsi.casefile), fsi.casefile, path);
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiGetPollMax(long *ns)
+{
+  static long cached = -1;
+  PetscReal   us     = 300;
+
+  PetscFunctionBeginUser;
+  if (cached < 0) {
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_poll_max_us", &us, NULL));
+    PetscCheck(us >= 1 && us <= 1e6, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_poll_max_us = %g must lie in [1, 1e6] microseconds", (double)us);
+    cached = (long)(us * 1000);
+  }
+  *ns = cached;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -64,6 +64,7 @@ typedef struct {
 /* Internal helpers shared by participant and coupler (fsiinit.c, fsiwait.c). */
 PetscErrorCode FsiGetProcTable(const FsiProcInfo **table, int *size);
 PetscErrorCode FsiGetTimeout(PetscReal *seconds);
+PetscErrorCode FsiGetPollMax(long *ns);
 /* Sleep-poll until all requests complete. If abort_comm is not MPI_COMM_NULL, an FSI_TAG_ABORT
    message arriving there from any source ends the wait with *aborted = its reason (caller owns it). */
 PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[], PetscBool *aborted, FsiCommandMsg *abort_msg);

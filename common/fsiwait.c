@@ -1,22 +1,25 @@
 /* Waiting without burning a core: a coupled run has 4 to 5 processes on 2 cores, and Open MPI's
  * blocking receive busy-polls. Every wait of the framework tests its requests, then sleeps, with the
  * sleep growing from a few microseconds (quick answers stay quick) to a few milliseconds (a long wait
- * costs almost nothing). A timeout catches a peer that hangs; an abort message ends the wait. */
+ * costs almost nothing). The longest sleep, -cpl_poll_max_us (default 300), bounds the latency
+ * of a hand-over to a process that has waited long. Measured on the 1D tube (100 steps, 691
+ * iterations, 2 cores): 1.7 s with a 1000 us cap, 0.76 s with 300 us; a process waiting through a
+ * long solve then costs about 2% of a core (test spine-wait_cpu). A timeout catches a peer that hangs; an abort message ends the wait. */
 #include "fsiprotocol.h"
 #include <time.h>
 
 #define FSI_SLEEP_MIN_NS 2000L
-#define FSI_SLEEP_MAX_NS 5000000L
 
 PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[], PetscBool *aborted, FsiCommandMsg *abort_msg)
 {
-  long      sleep_ns = FSI_SLEEP_MIN_NS;
+  long      sleep_ns = FSI_SLEEP_MIN_NS, sleep_max_ns;
   double    t0       = MPI_Wtime();
   PetscReal timeout;
   int       iter = 0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiGetTimeout(&timeout));
+  PetscCall(FsiGetPollMax(&sleep_max_ns));
   if (aborted) *aborted = PETSC_FALSE;
   for (;;) {
     int done = 0;
@@ -39,7 +42,7 @@ PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm 
       struct timespec ts = {0, sleep_ns};
       nanosleep(&ts, NULL);
     }
-    if (++iter > 4 && sleep_ns < FSI_SLEEP_MAX_NS) sleep_ns = sleep_ns * 2 > FSI_SLEEP_MAX_NS ? FSI_SLEEP_MAX_NS : sleep_ns * 2;
+    if (++iter > 4 && sleep_ns < sleep_max_ns) sleep_ns = sleep_ns * 2 > sleep_max_ns ? sleep_max_ns : sleep_ns * 2;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
