@@ -57,3 +57,20 @@ foreach(kind hex tet)
   add_test(NAME solid_locking_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/locking.sh $<TARGET_FILE:solid_run> ${SOLID_TEST_DIR} ${kind})
   set_tests_properties(solid_locking_${kind} PROPERTIES FIXTURES_REQUIRED "lame_${kind}1;lame_${kind}2;lame_${kind}4;lame_${kind}8" TIMEOUT 120)
 endforeach()
+
+# Dynamics: clamped-free bar in axial free vibration (nu = 0: exactly 1D), first frequency
+# c/(4L) = 79.057 Hz with c = sqrt(E/rho); 40 steps per period.
+add_test(NAME solid_mesh_bar COMMAND ${GMSH_EXE} -3 -format msh41 -v 0 -o ${SOLID_TEST_DIR}/bar.msh ${CMAKE_SOURCE_DIR}/cases/bar-vibration/bar.geo)
+set_tests_properties(solid_mesh_bar PROPERTIES FIXTURES_SETUP bar)
+set(BAR_OPTS -solid_mesh ${SOLID_TEST_DIR}/bar.msh -solid_fixed clamped -solid_E 1e6 -solid_nu 0 -solid_rho 1000
+  -solid_verify bar -time_dt 3.16227766e-4)
+# seed's Newmark (beta 0.3225, gamma 0.6): 10 periods, frequency within 2 %, energy decays
+add_test(NAME solid_bar_frequency
+  COMMAND $<TARGET_FILE:solid_run> ${BAR_OPTS} -solid_initial_displacement_sine 1e-5,0.1,0 -time_steps 400
+          -expect frequency_error_rel:0.02,energy_ratio_per_period:0.95)
+# trapezoidal rule (beta 1/4, gamma 1/2): energy constant to 1e-6 over 100 periods (St.Venant-Kirchhoff)
+add_test(NAME solid_bar_energy
+  COMMAND $<TARGET_FILE:solid_run> ${BAR_OPTS} -solid_initial_displacement_sine 1e-6,0.1,0 -time_steps 4000
+          -solid_newmark_beta 0.25 -solid_newmark_gamma 0.5 -solid_energy false
+          -expect frequency_error_rel:0.02,energy_drift_rel:1e-6)
+set_tests_properties(solid_bar_frequency solid_bar_energy PROPERTIES FIXTURES_REQUIRED bar TIMEOUT 120)
