@@ -145,7 +145,13 @@ static void FsiAtExit(void)
   if (!fsi.finished && !fsi.quiet_exit && !fsi.reported) {
     char where[64];
     FsiWhere(where, sizeof where);
-    fprintf(stderr, "error: %s: exited without finishing the run (%s)\n", fsi.name, where);
+    char line[256];
+    snprintf(line, sizeof line, "error: %s: exited without finishing the run (%s)", fsi.name, where);
+    fprintf(stderr, "%s\n", line);
+    fsi.reported = PETSC_TRUE;
+    snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
+    /* still inside MPI: let the coupler write why the run failed */
+    if (fsi.abort_hook) fsi.abort_hook(line, 0, fsi.abort_ctx);
   }
 }
 

@@ -42,6 +42,12 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc)
   a->relaxation = 0.1;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_relaxation", &a->relaxation, &set));
   PetscCheck(a->relaxation > 0 && a->relaxation <= 2, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_relaxation = %g in %s: the relaxation factor must lie in (0, 2]", (double)a->relaxation, FsiCaseFile() ? FsiCaseFile() : "the options");
+  /* the keys of every acceleration are known keys, whichever is chosen: a case file tuned for
+     IQN-ILS still runs with -cpl_accel_type aitken */
+  {
+    static const char *const keys[] = {"-cpl_accel_max_columns", "-cpl_accel_reuse", "-cpl_accel_filter", NULL};
+    for (int i = 0; keys[i]; i++) PetscCall(PetscOptionsHasName(NULL, NULL, keys[i], &set));
+  }
   PetscCall((*create)(a));
   if (a->setup) PetscCall(a->setup(a));
   *acc = a;
