@@ -18,6 +18,8 @@ static const char *const CplPredictorNames[] = {"constant", "linear", "quadratic
 
 static struct {
   CplExchange ex;
+  double      accel_seconds, exchange_seconds;
+  PetscLogEvent ev_accel, ev_iterate;
   PetscInt    steps_done, its_total, its_max;
   double      t0, loop_wall0, loop_cpu0;
   char        accel[64];
@@ -26,7 +28,7 @@ static struct {
 
 static void CplSummaryExtra(char buf[], size_t len)
 {
-  snprintf(buf, len, "  \"cpu_seconds_coupler\": %.6g,\n  \"loop_cpu_fraction_coupler\": %.6g,\n  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": %" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"", FsiCPUSeconds(), cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0, cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
+  snprintf(buf, len, "  \"coupler_accel_seconds\": %.6g,\n  \"coupler_exchange_seconds\": %.6g,\n  \"cpu_seconds_coupler\": %.6g,\n  \"loop_cpu_fraction_coupler\": %.6g,\n  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": %" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"", cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(), cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0, cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
 }
 
 /* The run is failing (an error here, an abort from a component, or a signal): summary.json says so. */
@@ -102,6 +104,14 @@ PetscErrorCode CplRun(void)
 
   PetscFunctionBeginUser;
   PetscCall(PetscMemzero(ex, sizeof *ex));
+  {
+    PetscClassId cid;
+    PetscCall(PetscClassIdRegister("Coupler", &cid));
+    /* -log_view: where the coupler's time goes (an iteration's exchange includes waiting for the
+       components; the acceleration is the coupler's own work) */
+    PetscCall(PetscLogEventRegister("CplIterate", cid, &cpl.ev_iterate));
+    PetscCall(PetscLogEventRegister("CplAccelApply", cid, &cpl.ev_accel));
+  }
   cpl.t0 = MPI_Wtime();
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the time step is missing: key time: {dt: ...} in %s", cf);
@@ -179,7 +189,13 @@ PetscErrorCode CplRun(void)
           PetscCall(PetscArraycpy(ex->fields[g].values, x + o, ex->N * ex->fields[g].ncomp));
           o += ex->N * ex->fields[g].ncomp;
         }
-      PetscCall(CplIterate(step, t, dt, k));
+      {
+        double t1 = MPI_Wtime();
+        PetscCall(PetscLogEventBegin(cpl.ev_iterate, 0, 0, 0, 0));
+        PetscCall(CplIterate(step, t, dt, k));
+        PetscCall(PetscLogEventEnd(cpl.ev_iterate, 0, 0, 0, 0));
+        cpl.exchange_seconds += MPI_Wtime() - t1;
+      }
       converged = PETSC_TRUE;
       o         = 0;
       for (int g = 0; g < ex->nfields; g++) {
@@ -199,7 +215,13 @@ PetscErrorCode CplRun(void)
       }
       if (converged && k + 1 >= min_its) break;
       if (k + 1 == max_its) break;
-      PetscCall(CplAccelApply(acc, k, x, xt));
+      {
+        double t1 = MPI_Wtime();
+        PetscCall(PetscLogEventBegin(cpl.ev_accel, 0, 0, 0, 0));
+        PetscCall(CplAccelApply(acc, k, x, xt));
+        PetscCall(PetscLogEventEnd(cpl.ev_accel, 0, 0, 0, 0));
+        cpl.accel_seconds += MPI_Wtime() - t1;
+      }
       for (PetscInt i = 0; i < n; i++) PetscCheck(isfinite((double)x[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "the %s acceleration produced a non-finite interface value at iteration %" PetscInt_FMT ": the block iterations diverge", acc->type, k);
     }
     if (!converged) {
