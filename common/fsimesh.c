@@ -152,7 +152,7 @@ static PetscErrorCode FsiMeshCheckSerialCells(DM dm, const char file[])
   PetscCallMPI(MPI_Bcast(bad, 3, MPIU_INT, 0, comm));
   PetscCallMPI(MPI_Bcast(&badjac, 1, MPIU_REAL, 0, comm));
   PetscCheck(bad[0] < 0, comm, PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " is a %s; only tetrahedra and hexahedra are supported", file, bad[0], DMPolytopeTypes[bad[1]]);
-  PetscCheck(bad[2] < 0, comm, PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " is inverted or degenerate (smallest Jacobian determinant %g)", file, bad[2], (double)badjac);
+  PetscCheck(bad[2] < 0, comm, PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " (counted from 0 in file order) is inverted or degenerate (smallest Jacobian determinant %g)", file, bad[2], (double)badjac);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -367,7 +367,7 @@ PetscErrorCode FsiMeshCheckOrientation(DM dm)
     }
   }
   PetscCall(MPIU_Allreduce(&bad, &gbad, 1, MPIU_INT, MPI_MIN, PetscObjectComm((PetscObject)dm)));
-  PetscCheck(gbad == PETSC_MAX_INT, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " is inverted or degenerate (smallest Jacobian determinant %g on the rank holding it)", info->file, gbad,
+  PetscCheck(gbad == PETSC_MAX_INT, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " (counted from 0 in file order) is inverted or degenerate (smallest Jacobian determinant %g on the rank holding it)", info->file, gbad,
              (double)(bad == gbad ? badjac : 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -1,8 +1,112 @@
-/* Placeholder until the component is written: see the issues for fluid, solid and meshmotion. */
-#include <petscsys.h>
+/* fsi-solid: the arterial wall as a component (common/fsiparticipant.h). Alone in the job it runs
+ * its own time loop (time_dt, time_steps) with a prescribed pressure; in an elastic scene it reads
+ * the interface nodal forces and writes the interface displacement at every block iteration.
+ * The physics is in solid.c (libfsisolid); see solid.h for the options (prefix solid_). */
+#include <fsiparticipant.h>
+#include <libgen.h>
+#include "solid.h"
+#include "solidverify.h"
+
+static const char help[] = "fsi-solid: Total-Lagrangian St.Venant-Kirchhoff wall, Newmark-beta\n";
+
+/* A relative mesh path is taken from the current directory, else from the case file's folder. */
+static PetscErrorCode SolidResolveMesh(FsiSolid s)
+{
+  char      mesh[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN], casedir[PETSC_MAX_PATH_LEN];
+  PetscBool set, exists;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-solid_mesh", mesh, sizeof mesh, &set));
+  if (!set || mesh[0] == '/' || !FsiCaseFile()) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscTestFile(mesh, 'r', &exists));
+  if (exists) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscStrncpy(casedir, FsiCaseFile(), sizeof casedir));
+  PetscCall(PetscSNPrintf(path, sizeof path, "%s/%s", dirname(casedir), mesh));
+  PetscCall(FsiSolidSetMeshFile(s, path));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode SolidRun(void)
+{
+  FsiSolid           s;
+  FsiSolidVerify     v;
+  FsiParticipant     p;
+  FsiAction          action;
+  FsiStepInfo        info = {0, 0, 0, 0}, last = {0, 0, 0, 0};
+  PetscBool          coupled;
+  PetscInt           n, every, newton_total = 0, nsolves = 0, nfig;
+  const PetscInt    *gids;
+  const PetscReal   *xyz;
+  const char *const *keys;
+  const PetscReal   *values;
+  PetscReal         *force, *disp;
+  char               dir[PETSC_MAX_PATH_LEN];
+  double             t0;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiParticipantCreate(PETSC_COMM_WORLD, &p)); /* first, so that a setup error reaches summary.json */
+  PetscCall(FsiSolidCreate(PETSC_COMM_WORLD, &s));
+  PetscCall(FsiSolidSetFromOptions(s));
+  PetscCall(SolidResolveMesh(s));
+  PetscCall(FsiSolidSetUp(s));
+  PetscCall(FsiSolidVerifyCreate(s, &v));
+  PetscCall(FsiSolidGetInterface(s, &n, &gids, &xyz));
+  PetscCall(PetscMalloc2(3 * n + 1, &force, 3 * n + 1, &disp));
+
+  PetscCall(FsiParticipantSetInterface(p, n, gids, xyz));
+  PetscCall(FsiParticipantAddField(p, "force", 3, FSI_FIELD_READ));
+  PetscCall(FsiParticipantAddField(p, "displacement", 3, FSI_FIELD_WRITE));
+  PetscCall(FsiParticipantSetUp(p));
+  PetscCall(FsiParticipantIsCoupled(p, &coupled));
+  PetscCall(FsiCheckOptionsLeft("solid_"));
+  PetscCall(FsiGetOutputDir(dir, sizeof dir));
+  PetscCall(FsiSolidOutputOpen(s, dir));
+  PetscCall(FsiSolidGetOutputEvery(s, &every));
+  PetscCall(FsiSolidGetInterfaceDisplacement(s, disp));
+  PetscCall(FsiParticipantWriteField(p, "displacement", disp));
+  PetscCall(FsiParticipantInitialize(p));
+  if (every > 0) PetscCall(FsiSolidWriteOutput(s, 0, 0.0, 0.0));
+  t0 = MPI_Wtime();
+  for (;;) {
+    PetscCall(FsiParticipantNextAction(p, &action, &info));
+    if (action == FSI_ACTION_FINISH) break;
+    if (action == FSI_ACTION_ITERATE) {
+      if (coupled) {
+        PetscCall(FsiParticipantReadField(p, "force", force));
+        PetscCall(FsiSolidSetInterfaceForce(s, force));
+      }
+      PetscCall(FsiSolidSolveStep(s, info.time, info.dt));
+      {
+        FsiSolidStats st;
+        PetscCall(FsiSolidGetStats(s, &st));
+        newton_total += st.newton_iterations;
+        nsolves++;
+      }
+      PetscCall(FsiSolidGetInterfaceDisplacement(s, disp));
+      PetscCall(FsiParticipantWriteField(p, "displacement", disp));
+      last = info;
+    }
+    if (action == FSI_ACTION_ACCEPT) {
+      PetscCall(FsiSolidAcceptStep(s));
+      PetscCall(FsiSolidVerifyStep(v, last.step, last.time + last.dt));
+      PetscCall(FsiSolidWriteOutput(s, last.step + 1, last.time + last.dt, MPI_Wtime() - t0));
+    }
+  }
+  if (every <= 0) PetscCall(FsiSolidWriteOutput(s, -1, last.time + last.dt, 0));
+  PetscCall(FsiSolidVerifyGetFigures(v, &nfig, &keys, &values));
+  for (PetscInt k = 0; k < nfig; k++) PetscCall(FsiParticipantSummaryAdd(p, keys[k], values[k]));
+  PetscCall(FsiParticipantSummaryAdd(p, "solid_newton_iterations_mean", nsolves ? (PetscReal)newton_total / nsolves : 0));
+  PetscCall(FsiParticipantDestroy(&p));
+  PetscCall(FsiSolidVerifyDestroy(&v));
+  PetscCall(FsiSolidDestroy(&s));
+  PetscCall(PetscFree2(force, disp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 int main(int argc, char **argv)
 {
-  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
-  PetscCall(PetscFinalize());
-  return 0;
+  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_SOLID, "fsi-solid", help);
+  if (!ierr) ierr = SolidRun();
+  if (ierr) FsiAbort(ierr);
+  return FsiFinalize() ? 1 : 0;
 }

@@ -269,7 +269,7 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
   }
   PetscCall(PetscFree(Ke));
   PetscCall(MPIU_Allreduce(&badcell, &gbad, 1, MPIU_INT, MPI_MIN, s->comm));
-  PetscCheck(gbad == PETSC_MAX_INT, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: element %" PetscInt_FMT " turned inside out by the load (det F = %g%s)", gbad, (double)(gbad == badcell ? minJ : 0), gbad == badcell ? "" : " on another rank");
+  PetscCheck(gbad == PETSC_MAX_INT, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: volume element %" PetscInt_FMT " of %s turned inside out by the load (det F = %g%s)", gbad, s->mesh_file, (double)(gbad == badcell ? minJ : 0), gbad == badcell ? "" : " on another rank");
   if (Fint) {
     PetscCall(VecZeroEntries(Fint));
     PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, Fint));
@@ -471,6 +471,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   if (s->interface_group[0]) PetscCall(FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
   PetscCall(FsiSolidInitialCondition(s));
   PetscCall(FsiSolidCreateKSP(s, "solid_", &s->ksp));
+  if (!s->is_static) PetscCall(FsiSolidCreateKSP(s, "solid_mass_", &s->ksp_mass));
   s->setup = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -827,6 +828,39 @@ PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group)
   PetscFunctionBeginUser;
   if (p) *p = s->pressure;
   if (group) *group = s->pressure_group;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetNodalDisplacement(FsiSolid s, PetscInt *n, PetscInt **gids, PetscReal **u)
+{
+  const PetscInt    *gid;
+  const PetscScalar *y;
+  PetscInt           k = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
+  PetscCall(VecZeroEntries(s->Yloc));
+  PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc));
+  *n = 0;
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+    PetscBool owned;
+    PetscCall(FsiMeshIsVertexOwned(s->dm, v, &owned));
+    *n += owned;
+  }
+  PetscCall(PetscMalloc1(*n + 1, gids));
+  PetscCall(PetscMalloc1(3 * *n + 1, u));
+  PetscCall(VecGetArrayRead(s->Yloc, &y));
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+    PetscBool owned;
+    PetscInt  off;
+    PetscCall(FsiMeshIsVertexOwned(s->dm, v, &owned));
+    if (!owned) continue;
+    PetscCall(PetscSectionGetOffset(s->section, v, &off));
+    (*gids)[k] = gid[v - s->vStart];
+    for (PetscInt d = 0; d < 3; d++) (*u)[3 * k + d] = PetscRealPart(y[off + d]);
+    k++;
+  }
+  PetscCall(VecRestoreArrayRead(s->Yloc, &y));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -71,3 +71,6 @@ PetscErrorCode FsiSolidGetOutputEvery(FsiSolid s, PetscInt *every);
 PetscErrorCode FsiSolidGetMaterial(FsiSolid s, PetscReal *E, PetscReal *nu, PetscReal *rho);
 PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group);
 PetscErrorCode FsiSolidGetDM(FsiSolid s, DM *dm);
+/* Displacement of every vertex this rank owns, with its rank-independent global id (the vertex number
+   in the serial mesh). Arrays allocated with PetscMalloc; free with PetscFree. */
+PetscErrorCode FsiSolidGetNodalDisplacement(FsiSolid s, PetscInt *n, PetscInt **gids, PetscReal **u);

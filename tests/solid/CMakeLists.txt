@@ -74,3 +74,14 @@ add_test(NAME solid_bar_energy
           -solid_newmark_beta 0.25 -solid_newmark_gamma 0.5 -solid_energy false
           -expect frequency_error_rel:0.02,energy_drift_rel:1e-6)
 set_tests_properties(solid_bar_frequency solid_bar_energy PROPERTIES FIXTURES_REQUIRED bar TIMEOUT 120)
+
+# The runnable cases through fsirun / fsi-solid (summary.json), rank comparison, bad input.
+find_program(PYTHON3 python3 REQUIRED)
+foreach(t lame_hex lame_tet bar ranks bad_nu_half bad_nu_above bad_E_zero bad_E_negative bad_rho_zero bad_dt_zero
+          bad_fixed_missing bad_inside_out bad_unknown_key bad_inverted_mesh)
+  add_test(NAME solid_case_${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_solid_cases.py ${t})
+  set_tests_properties(solid_case_${t} PROPERTIES
+    ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};SOLID_RUN=$<TARGET_FILE:solid_run>;SOLID_MESHES=${SOLID_TEST_DIR}"
+    TIMEOUT 120)
+endforeach()
+set_tests_properties(solid_case_ranks PROPERTIES FIXTURES_REQUIRED "lame_hex4;lame_tet4;bar" PROCESSORS 2)

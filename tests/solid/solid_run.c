@@ -37,6 +37,48 @@ static PetscErrorCode CheckBounds(const char *opt, PetscBool upper, PetscInt n, 
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+static PetscErrorCode DumpDisplacement(FsiSolid s, const char path[])
+{
+  PetscInt    n, *gids, *allg = NULL, total = 0;
+  PetscReal  *u, *allu = NULL;
+  PetscMPIInt size, rank, *counts = NULL, *displs = NULL, *counts3 = NULL, *displs3 = NULL, nn = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiSolidGetNodalDisplacement(s, &n, &gids, &u));
+  PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  PetscCall(PetscMPIIntCast(n, &nn));
+  if (!rank) PetscCall(PetscMalloc4(size, &counts, size, &displs, size, &counts3, size, &displs3));
+  PetscCallMPI(MPI_Gather(&nn, 1, MPI_INT, counts, 1, MPI_INT, 0, PETSC_COMM_WORLD));
+  if (!rank) {
+    for (PetscMPIInt r = 0; r < size; r++) {
+      displs[r]  = (PetscMPIInt)total;
+      counts3[r] = 3 * counts[r];
+      displs3[r] = 3 * displs[r];
+      total += counts[r];
+    }
+    PetscCall(PetscMalloc2(total, &allg, 3 * total, &allu));
+  }
+  PetscCallMPI(MPI_Gatherv(gids, nn, MPIU_INT, allg, counts, displs, MPIU_INT, 0, PETSC_COMM_WORLD));
+  PetscCallMPI(MPI_Gatherv(u, 3 * nn, MPIU_REAL, allu, counts3, displs3, MPIU_REAL, 0, PETSC_COMM_WORLD));
+  if (!rank) {
+    FILE      *f;
+    PetscReal *sorted;
+    PetscCall(PetscMalloc1(3 * total, &sorted));
+    for (PetscInt i = 0; i < total; i++)
+      for (PetscInt d = 0; d < 3; d++) sorted[3 * allg[i] + d] = allu[3 * i + d];
+    PetscCall(PetscFOpen(PETSC_COMM_SELF, path, "w", &f));
+    for (PetscInt i = 0; i < total; i++) PetscCall(PetscFPrintf(PETSC_COMM_SELF, f, "%" PetscInt_FMT " %.17g %.17g %.17g\n", i, (double)sorted[3 * i], (double)sorted[3 * i + 1], (double)sorted[3 * i + 2]));
+    PetscCall(PetscFClose(PETSC_COMM_SELF, f));
+    PetscCall(PetscFree(sorted));
+    PetscCall(PetscFree2(allg, allu));
+    PetscCall(PetscFree4(counts, displs, counts3, displs3));
+  }
+  PetscCall(PetscFree(gids));
+  PetscCall(PetscFree(u));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 int main(int argc, char **argv)
 {
   FsiSolid         s;
@@ -73,6 +115,13 @@ int main(int argc, char **argv)
     PetscCall(FsiSolidWriteOutput(s, step + 1, t, t1 - t0));
   }
   if (dir[0] && every <= 0) PetscCall(FsiSolidWriteOutput(s, -1, t, 0));
+  {
+    /* -dump FILE: every node's displacement by global id, for the comparison across rank counts */
+    char      dump[PETSC_MAX_PATH_LEN];
+    PetscBool set;
+    PetscCall(PetscOptionsGetString(NULL, NULL, "-dump", dump, sizeof(dump), &set));
+    if (set) PetscCall(DumpDisplacement(s, dump));
+  }
   PetscCall(FsiSolidVerifyGetFigures(v, &n, &keys, &values));
   for (PetscInt k = 0; k < n; k++) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s = %.10g\n", keys[k], (double)values[k]));
   PetscCall(PetscPrintf(PETSC_COMM_WORLD, "newton_iterations_mean = %g\n", (double)newton_total / nsteps));

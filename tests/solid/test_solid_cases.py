@@ -1,0 +1,132 @@
+"""The solid's runnable cases through fsirun and fsi-solid (issue 4): Lame on hexahedra and
+tetrahedra, the vibrating bar, 1 against 2 ranks, and bad input. Usage: test_solid_cases.py NAME
+(FSI_BIN, FSI_SOURCE from the environment; SOLID_RUN = the library driver, SOLID_MESHES = the
+folder of the generated test meshes)."""
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from fsitest import BIN, case, check, fail, fsirun  # noqa: E402
+
+LAME_HEX = case("lame", "lame-hex.yaml")
+LAME_TET = case("lame", "lame-tet.yaml")
+BAR = case("bar-vibration", "bar.yaml")
+SOLID_RUN = os.environ.get("SOLID_RUN", os.path.join(BIN, "solid_run"))
+MESHES = os.environ.get("SOLID_MESHES", ".")
+MPIRUN = os.path.join(os.path.dirname(__file__), "..", "run-mpi")
+
+
+def lame(path):
+    r = fsirun(path)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "status ok")
+    s = r.summary
+    print(f"u_r(a) = {s['ur_inner_m']:.6e} m, exact {s['ur_exact_m']:.6e} m")
+    check(abs(s["ur_exact_m"] - 1.118e-6) < 1e-9, "analytic u_r(a) = 1.118e-6 m")
+    check(s["displacement_error_rel"] < 0.01, f"mean u_r(a) within 1 % ({s['displacement_error_rel']:.2e})")
+    check(s["displacement_error_rel_max"] < 0.01, f"every inner node within 1 % ({s['displacement_error_rel_max']:.2e})")
+    for f in ["solid.xdmf", "solid-mesh.h5", "solid.csv"]:
+        check(os.path.exists(os.path.join(r.outdir, f)), f"{f} written")
+    check(not [f for f in os.listdir(r.outdir) if f.endswith(".tmp")], "no temporary files left")
+    rows = r.csv("solid.csv")
+    check(len(rows) == 1 and float(rows[0]["max_displacement_m"]) > 1e-6, "CSV row of the step")
+
+
+def bar():
+    r = fsirun(BAR)
+    check(r.rc == 0 and r.summary["status"] == "ok", "status ok")
+    s = r.summary
+    check(s["frequency_error_rel"] < 0.02, f"first frequency {s['frequency_hz']:.3f} Hz within 2 % of {s['frequency_exact_hz']:.3f} Hz")
+    check(s["energy_ratio_per_period"] < 0.95, f"seed Newmark (gamma 0.6) damps: energy ratio {s['energy_ratio_per_period']:.4f} per period")
+    xdmf = open(os.path.join(r.outdir, "solid.xdmf")).read()
+    check(xdmf.count("<Time ") == 41, "41 output steps in the XDMF index (every 10 steps and the initial state)")
+
+
+def dump(np_, *args):
+    out = tempfile.mktemp(prefix="solid-dump-")
+    cmd = [MPIRUN, "-np", str(np_), SOLID_RUN, "-dump", out, *args]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        fail(" ".join(cmd) + "\n" + p.stdout + p.stderr)
+    return [list(map(float, l.split()[1:])) for l in open(out)]
+
+
+def ranks():
+    lame = ["-solid_fixed_x", "xsym", "-solid_fixed_y", "ysym", "-solid_fixed_z", "bottom,top", "-solid_pressure", "13332",
+            "-solid_pressure_group", "inner", "-solid_static"]
+    runs = {
+        "Lame hexahedra, St.Venant-Kirchhoff at 13.3 kPa": ["-solid_mesh", os.path.join(MESHES, "lame-hex4.msh"), *lame],
+        "Lame tetrahedra (mixed), St.Venant-Kirchhoff at 13.3 kPa": ["-solid_mesh", os.path.join(MESHES, "lame-tet4.msh"), *lame],
+        "bar, 50 dynamic steps": ["-solid_mesh", os.path.join(MESHES, "bar.msh"), "-solid_fixed", "clamped", "-solid_nu", "0",
+                                  "-solid_initial_displacement_sine", "1e-5,0.1,0", "-time_dt", "3.16227766e-4", "-time_steps", "50"],
+    }
+    for name, args in runs.items():
+        a, b = dump(1, *args), dump(2, *args)
+        check(len(a) == len(b), f"{name}: same nodes")
+        umax = max(abs(x) for row in a for x in row)
+        diff = max(abs(x - y) for ra, rb in zip(a, b) for x, y in zip(ra, rb))
+        check(diff <= 1e-8 * umax, f"{name}: 1 and 2 ranks agree to {diff / umax:.1e} relative")
+    r1, r2 = fsirun(LAME_HEX), fsirun(LAME_HEX, "-launch_solid_ranks", "2")
+    check(r2.rc == 0 and r2.summary["status"] == "ok", "fsi-solid on 2 ranks: status ok")
+    rel = abs(r1.summary["ur_inner_m"] - r2.summary["ur_inner_m"]) / r1.summary["ur_inner_m"]
+    check(rel <= 1e-8, f"fsi-solid on 1 and 2 ranks: same u_r(a) ({rel:.1e})")
+
+
+def inverted_mesh():
+    """A copy of the hexahedral Lame mesh with one element's vertex order mirrored."""
+    src = open(os.path.join(os.environ["FSI_SOURCE"], "cases", "lame", "lame-hex.msh")).read().split("\n")
+    i = src.index("$Elements") + 2
+    while True:
+        dim, tag, etype, n = map(int, src[i].split())
+        if dim == 3:
+            f = src[i + 1].split()
+            f[1:5], f[5:9] = f[5:9], f[1:5]  # bottom and top faces swapped: inside out
+            src[i + 1] = " ".join(f)
+            elem = int(f[0])
+            break
+        i += n + 1
+    d = tempfile.mkdtemp(prefix="solid-bad-")
+    path = os.path.join(d, "inverted.msh")
+    open(path, "w").write("\n".join(src))
+    return path, elem
+
+
+def bad(what):
+    opts = {
+        "nu_half": (["-solid_nu", "0.5"], "Poisson"),
+        "nu_above": (["-solid_nu", "0.6"], "Poisson"),
+        "E_zero": (["-solid_E", "0"], "Young"),
+        "E_negative": (["-solid_E", "-1e6"], "Young"),
+        "rho_zero": (["-solid_rho", "0"], "density"),
+        "dt_zero": (["-time_dt", "0"], "time step"),
+        "fixed_missing": (["-solid_fixed_z", "bottom,nosuch"], 'no physical group "nosuch"'),
+        "inside_out": (["-solid_pressure", "5e6"], "turned inside out"),
+        "unknown_key": (["-solid_Youngs", "1"], "solid_Youngs"),
+    }
+    if what == "inverted_mesh":
+        path, elem = inverted_mesh()
+        args, expect = ["-solid_mesh", path], "inverted or degenerate"
+    else:
+        args, expect = opts[what]
+    r = fsirun(LAME_HEX, *args)
+    check(r.rc != 0, f"{what}: non-zero exit ({r.rc})")
+    lines = r.error_lines()
+    check(len(lines) >= 1 and all(l == lines[0] for l in lines), f"{what}: one error line: {lines[:1]}")
+    check(expect in lines[0], f"{what}: the line says '{expect}'")
+
+
+if __name__ == "__main__":
+    name = sys.argv[1]
+    if name == "lame_hex":
+        lame(LAME_HEX)
+    elif name == "lame_tet":
+        lame(LAME_TET)
+    elif name == "bar":
+        bar()
+    elif name == "ranks":
+        ranks()
+    elif name.startswith("bad_"):
+        bad(name[4:])
+    else:
+        fail("unknown test " + name)
