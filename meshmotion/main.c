@@ -1,8 +1,13 @@
-/* Placeholder until the component is written: see the issues for fluid, solid and meshmotion. */
-#include <petscsys.h>
+/* fsi-meshmotion: the fluid mesh moved by Jacobian-stiffened elasticity (seed 2.3); see mmdriver.c. */
+#include <fsiparticipant.h>
+#include "mmdriver.h"
+
 int main(int argc, char **argv)
 {
-  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
-  PetscCall(PetscFinalize());
-  return 0;
+  PetscErrorCode ierr =
+      FsiInitialize(&argc, &argv, FSI_ROLE_MESHMOTION, "fsi-meshmotion",
+                    "fsi-meshmotion CASE.yaml [options]: the fluid mesh displacement from the wall displacement\n");
+  if (!ierr) ierr = MeshMotionRun();
+  if (ierr) FsiAbort(ierr);
+  return FsiFinalize() ? 1 : 0;
 }
