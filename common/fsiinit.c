@@ -117,7 +117,23 @@ static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, 
     snprintf(fsi.last_error, sizeof fsi.last_error, "error: %s: %s", fsi.name, mess);
     return n;
   }
-  if (n != PETSC_ERR_USER_INPUT && n != PETSC_ERR_ARG_OUTOFRANGE && n != PETSC_ERR_FILE_OPEN && n != PETSC_ERR_ARG_WRONG) snprintf(loc, sizeof loc, "%s() in %s:%d", fun, file, line);
+  /* errors a user can act on say what and where in the case; the others (a bug, memory) also say
+     where in the source */
+  switch (n) {
+  case PETSC_ERR_USER_INPUT:
+  case PETSC_ERR_ARG_OUTOFRANGE:
+  case PETSC_ERR_ARG_WRONG:
+  case PETSC_ERR_FILE_OPEN:
+  case PETSC_ERR_FILE_READ:
+  case PETSC_ERR_FILE_WRITE:
+  case PETSC_ERR_FILE_UNEXPECTED:
+  case PETSC_ERR_FP:
+  case PETSC_ERR_NOT_CONVERGED:
+  case PETSC_ERR_LIB:
+    break;
+  default:
+    snprintf(loc, sizeof loc, "%s() in %s:%d", fun, file, line);
+  }
   FsiReport(mess, loc);
   return n;
 }

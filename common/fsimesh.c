@@ -4,26 +4,18 @@
 #include <metis.h>
 
 typedef struct {
-  char       file[PETSC_MAX_PATH_LEN];
-  PetscInt   nvertices_global, ncells_global;
-  PetscInt   vStart, vEnd, cStart, cEnd;
-  PetscInt  *vertex_gid, *cell_gid;
+  char file[PETSC_MAX_PATH_LEN];
+  PetscInt nvertices_global, ncells_global;
+  PetscInt vStart, vEnd, cStart, cEnd;
+  PetscInt *vertex_gid, *cell_gid;
   PetscBool *vertex_owned;
 } FsiMeshInfo;
 
 static const char FSI_MESH_INFO_KEY[] = "FsiMeshInfo";
 
 /* Reference corners of DMPlex's hexahedron, in closure order. */
-static const PetscReal hex_corner[8][3] = {
-  {-1, -1, -1},
-  {-1, 1,  -1},
-  {1,  1,  -1},
-  {1,  -1, -1},
-  {-1, -1, 1 },
-  {1,  -1, 1 },
-  {1,  1,  1 },
-  {-1, 1,  1 }
-};
+static const PetscReal hex_corner[8][3] = {{-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}, {1, -1, -1},
+                                           {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
 
 static PetscErrorCode FsiMeshInfoDestroy(void *ctx)
 {
@@ -84,9 +76,9 @@ PetscReal FsiMeshCellMinJacobian(DMPolytopeType ct, const PetscReal x[])
 
 PetscErrorCode FsiMeshGetPointVertices(DM dm, PetscInt p, PetscInt *nv, PetscInt verts[], PetscReal coords[])
 {
-  PetscInt          vStart, vEnd, nclosure, *closure = NULL;
-  Vec               X;
-  PetscSection      cs;
+  PetscInt vStart, vEnd, nclosure, *closure = NULL;
+  Vec X;
+  PetscSection cs;
   const PetscScalar *x;
 
   PetscFunctionBeginUser;
@@ -99,7 +91,8 @@ PetscErrorCode FsiMeshGetPointVertices(DM dm, PetscInt p, PetscInt *nv, PetscInt
   for (PetscInt i = 0; i < nclosure; i++) {
     PetscInt q = closure[2 * i], off;
     if (q < vStart || q >= vEnd) continue;
-    PetscCheck(*nv < FSI_MESH_MAX_CELL_VERTICES, PETSC_COMM_SELF, PETSC_ERR_SUP, "point %" PetscInt_FMT " has more than %d vertices", p, FSI_MESH_MAX_CELL_VERTICES);
+    PetscCheck(*nv < FSI_MESH_MAX_CELL_VERTICES, PETSC_COMM_SELF, PETSC_ERR_SUP,
+               "point %" PetscInt_FMT " has more than %d vertices", p, FSI_MESH_MAX_CELL_VERTICES);
     if (verts) verts[*nv] = q;
     if (coords) {
       PetscCall(PetscSectionGetOffset(cs, q, &off));
@@ -116,24 +109,25 @@ PetscErrorCode FsiMeshGetPointVertices(DM dm, PetscInt p, PetscInt *nv, PetscInt
    hexahedron, and the first inverted one. Broadcast so that every rank raises the same error. */
 static PetscErrorCode FsiMeshCheckSerialCells(DM dm, const char file[])
 {
-  MPI_Comm    comm = PetscObjectComm((PetscObject)dm);
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm);
   PetscMPIInt rank;
-  PetscInt    bad[3] = {-1, -1, 0}; /* wrong type cell, its type, inverted cell */
-  PetscReal   badjac = 0;
-  PetscInt    dim;
+  PetscInt bad[3]  = {-1, -1, 0}; /* wrong type cell, its type, inverted cell */
+  PetscReal badjac = 0;
+  PetscInt dim;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(DMGetDimension(dm, &dim));
-  PetscCheck(dim == 3, comm, PETSC_ERR_USER_INPUT, "mesh %s: dimension %" PetscInt_FMT ", expected a 3D volume mesh", file, dim);
+  PetscCheck(dim == 3, comm, PETSC_ERR_USER_INPUT, "mesh %s: dimension %" PetscInt_FMT ", expected a 3D volume mesh",
+             file, dim);
   bad[2] = -1;
   if (rank == 0) {
     PetscInt cStart, cEnd;
     PetscCall(DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd));
     for (PetscInt c = cStart; c < cEnd; c++) {
       DMPolytopeType ct;
-      PetscInt       nv;
-      PetscReal      x[3 * FSI_MESH_MAX_CELL_VERTICES], jac;
+      PetscInt nv;
+      PetscReal x[3 * FSI_MESH_MAX_CELL_VERTICES], jac;
       PetscCall(DMPlexGetCellType(dm, c, &ct));
       if (ct != DM_POLYTOPE_TETRAHEDRON && ct != DM_POLYTOPE_HEXAHEDRON) {
         bad[0] = c - cStart;
@@ -151,22 +145,27 @@ static PetscErrorCode FsiMeshCheckSerialCells(DM dm, const char file[])
   }
   PetscCallMPI(MPI_Bcast(bad, 3, MPIU_INT, 0, comm));
   PetscCallMPI(MPI_Bcast(&badjac, 1, MPIU_REAL, 0, comm));
-  PetscCheck(bad[0] < 0, comm, PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " is a %s; only tetrahedra and hexahedra are supported", file, bad[0], DMPolytopeTypes[bad[1]]);
-  PetscCheck(bad[2] < 0, comm, PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " (counted from 0 in file order) is inverted or degenerate (smallest Jacobian determinant %g)", file, bad[2], (double)badjac);
+  PetscCheck(bad[0] < 0, comm, PETSC_ERR_USER_INPUT,
+             "mesh %s: volume element %" PetscInt_FMT " is a %s; only tetrahedra and hexahedra are supported", file,
+             bad[0], DMPolytopeTypes[bad[1]]);
+  PetscCheck(bad[2] < 0, comm, PETSC_ERR_USER_INPUT,
+             "mesh %s: volume element %" PetscInt_FMT
+             " (counted from 0 in file order) is inverted or degenerate (smallest Jacobian determinant %g)",
+             file, bad[2], (double)badjac);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode FsiMeshGroupSize(DM dm, const char group[], PetscInt *n)
 {
   PetscBool has;
-  PetscInt  local = 0;
-  DMLabel   label;
+  PetscInt local = 0;
+  DMLabel label;
 
   PetscFunctionBeginUser;
   PetscCall(DMHasLabel(dm, group, &has));
   if (has) {
-    IS              values;
-    PetscInt        nvalues;
+    IS values;
+    PetscInt nvalues;
     const PetscInt *v;
     PetscCall(DMGetLabel(dm, group, &label));
     PetscCall(DMLabelGetValueIS(label, &values));
@@ -200,7 +199,8 @@ static PetscErrorCode FsiMeshCheckGroupFile(DM dm, const char file[], const char
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshHasGroup(dm, group, &has));
-  PetscCheck(has, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s has no physical group \"%s\"", file, group);
+  PetscCheck(has, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s has no physical group \"%s\"", file,
+             group);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -217,29 +217,33 @@ PetscErrorCode FsiMeshCheckGroup(DM dm, const char group[])
 /* METIS k-way on the cell dual graph of the serial mesh (all on rank 0), handed to DMPlex. */
 static PetscErrorCode FsiMeshPartition(DM dm, const char file[])
 {
-  MPI_Comm         comm = PetscObjectComm((PetscObject)dm);
-  PetscMPIInt      size;
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm);
+  PetscMPIInt size;
   PetscPartitioner part;
-  PetscInt         ncells = 0, *offsets = NULL, *adjacency = NULL, *sizes, *points = NULL;
+  PetscInt ncells = 0, *offsets = NULL, *adjacency = NULL, *sizes, *points = NULL;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PetscCalloc1(size, &sizes));
   PetscCall(DMPlexCreateNeighborCSR(dm, 0, &ncells, &offsets, &adjacency));
   if (ncells > 0) {
-    idx_t  nvtxs = (idx_t)ncells, ncon = 1, nparts = (idx_t)size, objval, options[METIS_NOPTIONS];
+    idx_t nvtxs = (idx_t)ncells, ncon = 1, nparts = (idx_t)size, objval, options[METIS_NOPTIONS];
     idx_t *xadj, *adjncy, *owner;
-    int    status;
-    PetscCheck(ncells >= size, comm, PETSC_ERR_USER_INPUT, "mesh %s: %" PetscInt_FMT " elements cannot be split over %d ranks", file, ncells, size);
+    int status;
+    PetscCheck(ncells >= size, comm, PETSC_ERR_USER_INPUT,
+               "mesh %s: %" PetscInt_FMT " elements cannot be split over %d ranks", file, ncells, size);
     PetscCall(PetscMalloc3(ncells + 1, &xadj, offsets[ncells] > 0 ? offsets[ncells] : 1, &adjncy, ncells, &owner));
     for (PetscInt i = 0; i <= ncells; i++) xadj[i] = (idx_t)offsets[i];
     for (PetscInt i = 0; i < offsets[ncells]; i++) adjncy[i] = (idx_t)adjacency[i];
     METIS_SetDefaultOptions(options);
-    options[METIS_OPTION_SEED]    = 1; /* reproducible partitions */
+    options[METIS_OPTION_SEED]      = 1; /* reproducible partitions */
     options[METIS_OPTION_NUMBERING] = 0;
-    status = METIS_PartGraphKway(&nvtxs, &ncon, xadj, adjncy, NULL, NULL, NULL, &nparts, NULL, NULL, options, &objval, owner);
-    PetscCheck(status == METIS_OK, PETSC_COMM_SELF, PETSC_ERR_LIB, "METIS_PartGraphKway failed with code %d on mesh %s (%s)", status, file,
-               status == METIS_ERROR_INPUT ? "input error" : (status == METIS_ERROR_MEMORY ? "out of memory" : "error"));
+    status = METIS_PartGraphKway(&nvtxs, &ncon, xadj, adjncy, NULL, NULL, NULL, &nparts, NULL, NULL, options, &objval,
+                                 owner);
+    PetscCheck(status == METIS_OK, PETSC_COMM_SELF, PETSC_ERR_LIB,
+               "METIS_PartGraphKway failed with code %d on mesh %s (%s)", status, file,
+               status == METIS_ERROR_INPUT ? "input error"
+                                           : (status == METIS_ERROR_MEMORY ? "out of memory" : "error"));
     PetscCall(PetscMalloc1(ncells, &points));
     for (PetscInt c = 0; c < ncells; c++) sizes[owner[c]]++;
     {
@@ -249,7 +253,9 @@ static PetscErrorCode FsiMeshPartition(DM dm, const char file[])
       for (PetscInt c = 0; c < ncells; c++) points[start[owner[c]]++] = c;
       PetscCall(PetscFree(start));
     }
-    for (PetscMPIInt r = 0; r < size; r++) PetscCheck(sizes[r] > 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "METIS left rank %d without elements of mesh %s", r, file);
+    for (PetscMPIInt r = 0; r < size; r++)
+      PetscCheck(sizes[r] > 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "METIS left rank %d without elements of mesh %s", r,
+                 file);
     PetscCall(PetscFree3(xadj, adjncy, owner));
   }
   PetscCall(PetscFree(offsets));
@@ -264,12 +270,12 @@ static PetscErrorCode FsiMeshPartition(DM dm, const char file[])
 
 PetscErrorCode FsiMeshLoad(MPI_Comm comm, const char file[], PetscInt ngroups, const char *const groups[], DM *dm)
 {
-  PetscMPIInt    size, rank;
-  PetscBool      exists = PETSC_FALSE, set;
-  DM             serial, dist = NULL;
-  PetscSF        migration = NULL;
-  PetscInt       serial_range[4] = {0, 0, 0, 0}; /* vStart, vEnd, cStart, cEnd of the serial mesh */
-  FsiMeshInfo   *info;
+  PetscMPIInt size, rank;
+  PetscBool exists = PETSC_FALSE, set;
+  DM serial, dist = NULL;
+  PetscSF migration        = NULL;
+  PetscInt serial_range[4] = {0, 0, 0, 0}; /* vStart, vEnd, cStart, cEnd of the serial mesh */
+  FsiMeshInfo *info;
   PetscContainer container;
 
   PetscFunctionBeginUser;
@@ -300,7 +306,8 @@ PetscErrorCode FsiMeshLoad(MPI_Comm comm, const char file[], PetscInt ngroups, c
   if (dist) {
     PetscCall(DMDestroy(&serial));
     *dm = dist;
-  } else *dm = serial;
+  } else
+    *dm = serial;
   PetscCall(PetscObjectSetName((PetscObject)*dm, "mesh"));
 
   PetscCall(PetscNew(&info));
@@ -315,8 +322,8 @@ PetscErrorCode FsiMeshLoad(MPI_Comm comm, const char file[], PetscInt ngroups, c
   for (PetscInt v = 0; v < info->vEnd - info->vStart; v++) info->vertex_gid[v] = v;
   for (PetscInt c = 0; c < info->cEnd - info->cStart; c++) info->cell_gid[c] = c;
   if (migration) {
-    PetscInt           nleaves;
-    const PetscInt    *ilocal;
+    PetscInt nleaves;
+    const PetscInt *ilocal;
     const PetscSFNode *iremote;
     PetscCall(PetscSFGetGraph(migration, NULL, &nleaves, &ilocal, &iremote));
     for (PetscInt i = 0; i < nleaves; i++) {
@@ -328,8 +335,8 @@ PetscErrorCode FsiMeshLoad(MPI_Comm comm, const char file[], PetscInt ngroups, c
   }
   for (PetscInt v = 0; v < info->vEnd - info->vStart; v++) info->vertex_owned[v] = PETSC_TRUE;
   {
-    PetscSF         sf;
-    PetscInt        nleaves;
+    PetscSF sf;
+    PetscInt nleaves;
     const PetscInt *ilocal;
     PetscCall(DMGetPointSF(*dm, &sf));
     PetscCall(PetscSFGetGraph(sf, NULL, &nleaves, &ilocal, NULL));
@@ -349,15 +356,15 @@ PetscErrorCode FsiMeshLoad(MPI_Comm comm, const char file[], PetscInt ngroups, c
 PetscErrorCode FsiMeshCheckOrientation(DM dm)
 {
   FsiMeshInfo *info;
-  PetscInt     bad = PETSC_MAX_INT, gbad;
-  PetscReal    badjac = 0;
+  PetscInt bad     = PETSC_MAX_INT, gbad;
+  PetscReal badjac = 0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetInfo(dm, &info));
   for (PetscInt c = info->cStart; c < info->cEnd; c++) {
     DMPolytopeType ct;
-    PetscInt       nv;
-    PetscReal      x[3 * FSI_MESH_MAX_CELL_VERTICES], jac;
+    PetscInt nv;
+    PetscReal x[3 * FSI_MESH_MAX_CELL_VERTICES], jac;
     PetscCall(DMPlexGetCellType(dm, c, &ct));
     PetscCall(FsiMeshGetPointVertices(dm, c, &nv, NULL, x));
     jac = FsiMeshCellMinJacobian(ct, x);
@@ -367,8 +374,10 @@ PetscErrorCode FsiMeshCheckOrientation(DM dm)
     }
   }
   PetscCall(MPIU_Allreduce(&bad, &gbad, 1, MPIU_INT, MPI_MIN, PetscObjectComm((PetscObject)dm)));
-  PetscCheck(gbad == PETSC_MAX_INT, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s: volume element %" PetscInt_FMT " (counted from 0 in file order) is inverted or degenerate (smallest Jacobian determinant %g on the rank holding it)", info->file, gbad,
-             (double)(bad == gbad ? badjac : 0));
+  PetscCheck(gbad == PETSC_MAX_INT, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT,
+             "mesh %s: volume element %" PetscInt_FMT " (counted from 0 in file order) is inverted or degenerate "
+                                                      "(smallest Jacobian determinant %g on the rank holding it)",
+             info->file, gbad, (double)(bad == gbad ? badjac : 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -418,7 +427,8 @@ PetscErrorCode FsiMeshIsVertexOwned(DM dm, PetscInt v, PetscBool *owned)
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetInfo(dm, &info));
-  PetscCheck(v >= info->vStart && v < info->vEnd, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "point %" PetscInt_FMT " is not a vertex", v);
+  PetscCheck(v >= info->vStart && v < info->vEnd, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "point %" PetscInt_FMT " is not a vertex", v);
   *owned = info->vertex_owned[v - info->vStart];
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -426,9 +436,9 @@ PetscErrorCode FsiMeshIsVertexOwned(DM dm, PetscInt v, PetscBool *owned)
 /* All points of a label, any value. */
 static PetscErrorCode FsiMeshGroupPoints(DM dm, const char group[], PetscInt *n, PetscInt **points)
 {
-  DMLabel         label;
-  IS              values;
-  PetscInt        nvalues, total = 0;
+  DMLabel label;
+  IS values;
+  PetscInt nvalues, total = 0;
   const PetscInt *v;
 
   PetscFunctionBeginUser;
@@ -446,8 +456,8 @@ static PetscErrorCode FsiMeshGroupPoints(DM dm, const char group[], PetscInt *n,
   }
   PetscCall(PetscMalloc1(total, points));
   for (PetscInt i = 0; i < nvalues; i++) {
-    IS              stratum;
-    PetscInt        s;
+    IS stratum;
+    PetscInt s;
     const PetscInt *p;
     PetscCall(DMLabelGetStratumIS(label, v[i], &stratum));
     if (!stratum) continue;
@@ -463,11 +473,12 @@ static PetscErrorCode FsiMeshGroupPoints(DM dm, const char group[], PetscInt *n,
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, PetscInt **vertices, PetscInt **gids, PetscReal **coords)
+PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, PetscInt **vertices, PetscInt **gids,
+                                    PetscReal **coords)
 {
   FsiMeshInfo *info;
-  PetscInt     npoints, *points, nv = 0, *verts, *key;
-  PetscBool   *mark;
+  PetscInt npoints, *points, nv = 0, *verts, *key;
+  PetscBool *mark;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetInfo(dm, &info));
@@ -479,7 +490,8 @@ PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, Pets
     PetscCall(DMPlexGetTransitiveClosure(dm, points[i], PETSC_TRUE, &nclosure, &closure));
     for (PetscInt j = 0; j < nclosure; j++) {
       PetscInt q = closure[2 * j];
-      if (q >= info->vStart && q < info->vEnd && info->vertex_owned[q - info->vStart]) mark[q - info->vStart] = PETSC_TRUE;
+      if (q >= info->vStart && q < info->vEnd && info->vertex_owned[q - info->vStart])
+        mark[q - info->vStart] = PETSC_TRUE;
     }
     PetscCall(DMPlexRestoreTransitiveClosure(dm, points[i], PETSC_TRUE, &nclosure, &closure));
   }
@@ -502,8 +514,8 @@ PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, Pets
     PetscCall(PetscArraycpy(*gids, key, nv));
   }
   if (coords) {
-    Vec                X;
-    PetscSection       cs;
+    Vec X;
+    PetscSection cs;
     const PetscScalar *x;
     PetscCall(DMGetCoordinatesLocal(dm, &X));
     PetscCall(DMGetCoordinateSection(dm, &cs));
@@ -525,7 +537,7 @@ PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, Pets
 PetscErrorCode FsiMeshGetGroupFaces(DM dm, const char group[], PetscInt *n, PetscInt **faces)
 {
   FsiMeshInfo *info;
-  PetscInt     npoints, *points, fStart, fEnd;
+  PetscInt npoints, *points, fStart, fEnd;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetInfo(dm, &info));

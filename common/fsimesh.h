@@ -23,7 +23,7 @@
 #include <petscdmplex.h>
 
 #if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 #define FSI_MESH_MAX_CELL_VERTICES 8
@@ -57,7 +57,8 @@ PetscErrorCode FsiMeshIsVertexOwned(DM dm, PetscInt v, PetscBool *owned);
 /* The vertices of the closure of a group's entities that this rank owns, sorted by global id:
    their local point numbers, global ids and coordinates (3 per node). Arrays allocated with
    PetscMalloc; free them with PetscFree (any may be NULL if not wanted). Collective (checks the group). */
-PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, PetscInt **vertices, PetscInt **gids, PetscReal **coords);
+PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, PetscInt **vertices, PetscInt **gids,
+                                    PetscReal **coords);
 
 /* The boundary faces of a group on this rank (faces of the group's entities; each face belongs to
    one cell of this rank since the mesh has no overlap). Free with PetscFree. Collective. */

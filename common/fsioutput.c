@@ -7,36 +7,36 @@
 #define FSI_OUTPUT_MAX_FIELDS 16
 
 /* Every HDF5 call goes through this: a negative return is an error naming the call. */
-#define FsiH5Call(expr, what) \
-  do { \
-    if ((expr) < 0) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "HDF5 call %s failed (%s)", what, out->current_tmp); \
+#define FsiH5Call(expr, what)                                                                                          \
+  do {                                                                                                                 \
+    if ((expr) < 0) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "HDF5 call %s failed (%s)", what, out->current_tmp);       \
   } while (0)
 
 typedef struct {
-  char     name[64];
+  char name[64];
   PetscInt ncomp;
   PetscBool cell;
 } FsiOutputField;
 
 typedef struct {
-  PetscInt       step;
-  PetscReal      time;
-  PetscInt       nfields;
+  PetscInt step;
+  PetscReal time;
+  PetscInt nfields;
   FsiOutputField fields[FSI_OUTPUT_MAX_FIELDS];
 } FsiOutputStep;
 
 struct _p_FsiOutput {
-  DM             dm;
-  MPI_Comm       comm;
-  char           dir[PETSC_MAX_PATH_LEN], name[256];
-  char           current_tmp[PETSC_MAX_PATH_LEN], current_path[PETSC_MAX_PATH_LEN];
-  PetscInt       vStart, vEnd, cStart, cEnd, nen;
-  PetscInt       nowned, vertex_offset, nvertices; /* owned vertices, first global row, total rows */
-  PetscInt       cell_offset, ncells;
-  const char    *topology; /* XDMF TopologyType */
-  hid_t          file;     /* the step file being written, or -1 */
+  DM dm;
+  MPI_Comm comm;
+  char dir[PETSC_MAX_PATH_LEN], name[256];
+  char current_tmp[PETSC_MAX_PATH_LEN], current_path[PETSC_MAX_PATH_LEN];
+  PetscInt vStart, vEnd, cStart, cEnd, nen;
+  PetscInt nowned, vertex_offset, nvertices; /* owned vertices, first global row, total rows */
+  PetscInt cell_offset, ncells;
+  const char *topology; /* XDMF TopologyType */
+  hid_t file;           /* the step file being written, or -1 */
   FsiOutputStep *steps;
-  PetscInt       nsteps, maxsteps;
+  PetscInt nsteps, maxsteps;
 };
 
 static PetscErrorCode FsiOutputOpen(FsiOutput out, const char path[])
@@ -65,10 +65,12 @@ static PetscErrorCode FsiOutputClose(FsiOutput out)
 }
 
 /* A [rows, ncomp] dataset; this rank writes rows [offset, offset + nlocal). */
-static PetscErrorCode FsiOutputWriteDataset(FsiOutput out, const char name[], hid_t type, PetscInt nrows, PetscInt offset, PetscInt nlocal, PetscInt ncomp, const void *buf)
+static PetscErrorCode FsiOutputWriteDataset(FsiOutput out, const char name[], hid_t type, PetscInt nrows,
+                                            PetscInt offset, PetscInt nlocal, PetscInt ncomp, const void *buf)
 {
-  hsize_t dims[2] = {(hsize_t)nrows, (hsize_t)ncomp}, start[2] = {(hsize_t)offset, 0}, count[2] = {(hsize_t)nlocal, (hsize_t)ncomp};
-  hid_t   filespace, memspace, dset, dxpl;
+  hsize_t dims[2] = {(hsize_t)nrows, (hsize_t)ncomp}, start[2] = {(hsize_t)offset, 0},
+          count[2] = {(hsize_t)nlocal, (hsize_t)ncomp};
+  hid_t filespace, memspace, dset, dxpl;
 
   PetscFunctionBeginUser;
   filespace = H5Screate_simple(2, dims, NULL);
@@ -77,7 +79,8 @@ static PetscErrorCode FsiOutputWriteDataset(FsiOutput out, const char name[], hi
   FsiH5Call(dset, "H5Dcreate2");
   memspace = H5Screate_simple(2, count, NULL);
   FsiH5Call(memspace, "H5Screate_simple");
-  if (nlocal > 0) FsiH5Call(H5Sselect_hyperslab(filespace, H5S_SELECT_SET, start, NULL, count, NULL), "H5Sselect_hyperslab");
+  if (nlocal > 0)
+    FsiH5Call(H5Sselect_hyperslab(filespace, H5S_SELECT_SET, start, NULL, count, NULL), "H5Sselect_hyperslab");
   else {
     FsiH5Call(H5Sselect_none(filespace), "H5Sselect_none");
     FsiH5Call(H5Sselect_none(memspace), "H5Sselect_none");
@@ -101,7 +104,7 @@ static hid_t FsiH5IntType(void)
 PetscErrorCode FsiOutputCommitFile(MPI_Comm comm, const char tmp[], const char path[])
 {
   PetscMPIInt rank;
-  int         err = 0;
+  int err = 0;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Barrier(comm));
@@ -114,15 +117,15 @@ PetscErrorCode FsiOutputCommitFile(MPI_Comm comm, const char tmp[], const char p
 
 PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOutput *outp)
 {
-  FsiOutput       out;
-  IS              numbering;
+  FsiOutput out;
+  IS numbering;
   const PetscInt *num;
-  PetscInt        dim, nc, local[2], scan[2], total[2];
-  DMPolytopeType  ct = DM_POLYTOPE_UNKNOWN;
-  PetscInt       *conn, *cgid_rows, *vgid_rows;
-  PetscReal      *xyz;
+  PetscInt dim, nc, local[2], scan[2], total[2];
+  DMPolytopeType ct = DM_POLYTOPE_UNKNOWN;
+  PetscInt *conn, *cgid_rows, *vgid_rows;
+  PetscReal *xyz;
   const PetscInt *vgid, *cgid;
-  char            path[PETSC_MAX_PATH_LEN];
+  char path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&out));
@@ -183,14 +186,15 @@ PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOu
   out->nvertices     = total[0];
   out->ncells        = total[1];
 
-  PetscCall(PetscMalloc4(3 * out->nowned + 1, &xyz, out->nen * nc + 1, &conn, nc + 1, &cgid_rows, out->nowned + 1, &vgid_rows));
+  PetscCall(PetscMalloc4(3 * out->nowned + 1, &xyz, out->nen * nc + 1, &conn, nc + 1, &cgid_rows, out->nowned + 1,
+                         &vgid_rows));
   {
-    Vec                X;
-    PetscSection       cs;
+    Vec X;
+    PetscSection cs;
     const PetscScalar *x;
-    PetscInt           k = 0;
-    PetscBool          havegid = PETSC_TRUE;
-    PetscContainer     cont;
+    PetscInt k        = 0;
+    PetscBool havegid = PETSC_TRUE;
+    PetscContainer cont;
     PetscCall(PetscObjectQuery((PetscObject)dm, "FsiMeshInfo", (PetscObject *)&cont));
     havegid = cont ? PETSC_TRUE : PETSC_FALSE;
     vgid = cgid = NULL;
@@ -215,7 +219,8 @@ PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOu
       PetscInt nv, verts[FSI_MESH_MAX_CELL_VERTICES], g[FSI_MESH_MAX_CELL_VERTICES];
       PetscInt *row = &conn[(c - out->cStart) * out->nen];
       PetscCall(FsiMeshGetPointVertices(dm, c, &nv, verts, NULL));
-      PetscCheck(nv == out->nen, PETSC_COMM_SELF, PETSC_ERR_PLIB, "cell %" PetscInt_FMT " has %" PetscInt_FMT " vertices", c, nv);
+      PetscCheck(nv == out->nen, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+                 "cell %" PetscInt_FMT " has %" PetscInt_FMT " vertices", c, nv);
       for (PetscInt i = 0; i < nv; i++) {
         PetscInt n = num[verts[i] - out->vStart];
         g[i]       = n >= 0 ? n : -(n + 1);
@@ -235,9 +240,12 @@ PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOu
 
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/%s-mesh.h5", out->dir, out->name));
   PetscCall(FsiOutputOpen(out, path));
-  PetscCall(FsiOutputWriteDataset(out, "coordinates", H5T_NATIVE_DOUBLE, out->nvertices, out->vertex_offset, out->nowned, 3, xyz));
-  PetscCall(FsiOutputWriteDataset(out, "connectivity", FsiH5IntType(), out->ncells, out->cell_offset, nc, out->nen, conn));
-  PetscCall(FsiOutputWriteDataset(out, "vertex_gid", FsiH5IntType(), out->nvertices, out->vertex_offset, out->nowned, 1, vgid_rows));
+  PetscCall(FsiOutputWriteDataset(out, "coordinates", H5T_NATIVE_DOUBLE, out->nvertices, out->vertex_offset,
+                                  out->nowned, 3, xyz));
+  PetscCall(
+      FsiOutputWriteDataset(out, "connectivity", FsiH5IntType(), out->ncells, out->cell_offset, nc, out->nen, conn));
+  PetscCall(FsiOutputWriteDataset(out, "vertex_gid", FsiH5IntType(), out->nvertices, out->vertex_offset, out->nowned, 1,
+                                  vgid_rows));
   PetscCall(FsiOutputWriteDataset(out, "cell_gid", FsiH5IntType(), out->ncells, out->cell_offset, nc, 1, cgid_rows));
   PetscCall(FsiOutputClose(out));
   PetscCall(PetscFree4(xyz, conn, cgid_rows, vgid_rows));
@@ -273,8 +281,10 @@ static PetscErrorCode FsiOutputAddField(FsiOutput out, const char field[], Petsc
 
   PetscFunctionBeginUser;
   PetscCheck(out->file >= 0, out->comm, PETSC_ERR_ORDER, "call FsiOutputBeginStep() before adding field %s", field);
-  PetscCheck(s->nfields < FSI_OUTPUT_MAX_FIELDS, out->comm, PETSC_ERR_SUP, "at most %d fields per output step", FSI_OUTPUT_MAX_FIELDS);
-  PetscCheck(ncomp == 1 || ncomp == 3 || ncomp == 6 || ncomp == 9, out->comm, PETSC_ERR_ARG_OUTOFRANGE, "field %s: %" PetscInt_FMT " components (1, 3, 6 or 9)", field, ncomp);
+  PetscCheck(s->nfields < FSI_OUTPUT_MAX_FIELDS, out->comm, PETSC_ERR_SUP, "at most %d fields per output step",
+             FSI_OUTPUT_MAX_FIELDS);
+  PetscCheck(ncomp == 1 || ncomp == 3 || ncomp == 6 || ncomp == 9, out->comm, PETSC_ERR_ARG_OUTOFRANGE,
+             "field %s: %" PetscInt_FMT " components (1, 3, 6 or 9)", field, ncomp);
   PetscCall(PetscStrncpy(s->fields[s->nfields].name, field, sizeof(s->fields[0].name)));
   s->fields[s->nfields].ncomp = ncomp;
   s->fields[s->nfields].cell  = cell;
@@ -284,10 +294,10 @@ static PetscErrorCode FsiOutputAddField(FsiOutput out, const char field[], Petsc
 
 PetscErrorCode FsiOutputAddNodalField(FsiOutput out, const char field[], PetscInt ncomp, const PetscReal values[])
 {
-  IS              numbering;
+  IS numbering;
   const PetscInt *num;
-  PetscReal      *buf;
-  PetscInt        k = 0;
+  PetscReal *buf;
+  PetscInt k = 0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiOutputAddField(out, field, ncomp, PETSC_FALSE));
@@ -300,7 +310,8 @@ PetscErrorCode FsiOutputAddNodalField(FsiOutput out, const char field[], PetscIn
     k++;
   }
   PetscCall(ISRestoreIndices(numbering, &num));
-  PetscCall(FsiOutputWriteDataset(out, field, H5T_NATIVE_DOUBLE, out->nvertices, out->vertex_offset, out->nowned, ncomp, buf));
+  PetscCall(FsiOutputWriteDataset(out, field, H5T_NATIVE_DOUBLE, out->nvertices, out->vertex_offset, out->nowned, ncomp,
+                                  buf));
   PetscCall(PetscFree(buf));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -309,7 +320,8 @@ PetscErrorCode FsiOutputAddCellField(FsiOutput out, const char field[], PetscInt
 {
   PetscFunctionBeginUser;
   PetscCall(FsiOutputAddField(out, field, ncomp, PETSC_TRUE));
-  PetscCall(FsiOutputWriteDataset(out, field, H5T_NATIVE_DOUBLE, out->ncells, out->cell_offset, out->cEnd - out->cStart, ncomp, values));
+  PetscCall(FsiOutputWriteDataset(out, field, H5T_NATIVE_DOUBLE, out->ncells, out->cell_offset, out->cEnd - out->cStart,
+                                  ncomp, values));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -330,8 +342,8 @@ static const char *FsiXdmfAttributeType(PetscInt ncomp)
 static PetscErrorCode FsiOutputWriteXdmf(FsiOutput out)
 {
   PetscMPIInt rank;
-  char        path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN];
-  int         ok = 1;
+  char path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN];
+  int ok = 1;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(out->comm, &rank));
@@ -339,24 +351,37 @@ static PetscErrorCode FsiOutputWriteXdmf(FsiOutput out)
   PetscCall(PetscSNPrintf(tmp, sizeof(tmp), "%s.tmp", path));
   if (rank == 0) {
     FILE *f = fopen(tmp, "w");
-    if (!f) ok = 0;
+    if (!f)
+      ok = 0;
     else {
       const int isz = (int)sizeof(PetscInt);
-      fprintf(f, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n");
+      fprintf(f,
+              "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n");
       fprintf(f, "  <Grid Name=\"%s\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", out->name);
       for (PetscInt i = 0; i < out->nsteps; i++) {
         const FsiOutputStep *s = &out->steps[i];
         fprintf(f, "   <Grid Name=\"step %" PetscInt_FMT "\" GridType=\"Uniform\">\n", s->step);
         fprintf(f, "    <Time Value=\"%.12g\"/>\n", (double)s->time);
-        fprintf(f, "    <Topology TopologyType=\"%s\" NumberOfElements=\"%" PetscInt_FMT "\">\n", out->topology, out->ncells);
-        fprintf(f, "     <DataItem Dimensions=\"%" PetscInt_FMT " %" PetscInt_FMT "\" NumberType=\"Int\" Precision=\"%d\" Format=\"HDF\">%s-mesh.h5:/connectivity</DataItem>\n", out->ncells, out->nen, isz, out->name);
+        fprintf(f, "    <Topology TopologyType=\"%s\" NumberOfElements=\"%" PetscInt_FMT "\">\n", out->topology,
+                out->ncells);
+        fprintf(f,
+                "     <DataItem Dimensions=\"%" PetscInt_FMT " %" PetscInt_FMT
+                "\" NumberType=\"Int\" Precision=\"%d\" Format=\"HDF\">%s-mesh.h5:/connectivity</DataItem>\n",
+                out->ncells, out->nen, isz, out->name);
         fprintf(f, "    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n");
-        fprintf(f, "     <DataItem Dimensions=\"%" PetscInt_FMT " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s-mesh.h5:/coordinates</DataItem>\n", out->nvertices, out->name);
+        fprintf(f,
+                "     <DataItem Dimensions=\"%" PetscInt_FMT
+                " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s-mesh.h5:/coordinates</DataItem>\n",
+                out->nvertices, out->name);
         fprintf(f, "    </Geometry>\n");
         for (PetscInt j = 0; j < s->nfields; j++) {
           const FsiOutputField *fld = &s->fields[j];
-          fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"%s\">\n", fld->name, FsiXdmfAttributeType(fld->ncomp), fld->cell ? "Cell" : "Node");
-          fprintf(f, "     <DataItem Dimensions=\"%" PetscInt_FMT " %" PetscInt_FMT "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s-%06" PetscInt_FMT ".h5:/%s</DataItem>\n", fld->cell ? out->ncells : out->nvertices, fld->ncomp, out->name, s->step, fld->name);
+          fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"%s\">\n", fld->name,
+                  FsiXdmfAttributeType(fld->ncomp), fld->cell ? "Cell" : "Node");
+          fprintf(f,
+                  "     <DataItem Dimensions=\"%" PetscInt_FMT " %" PetscInt_FMT
+                  "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s-%06" PetscInt_FMT ".h5:/%s</DataItem>\n",
+                  fld->cell ? out->ncells : out->nvertices, fld->ncomp, out->name, s->step, fld->name);
           fprintf(f, "    </Attribute>\n");
         }
         fprintf(f, "   </Grid>\n");
@@ -400,16 +425,16 @@ PetscErrorCode FsiOutputDestroy(FsiOutput *outp)
 
 struct _p_FsiCsv {
   MPI_Comm comm;
-  FILE    *f;
+  FILE *f;
   PetscInt ncols;
-  char     path[PETSC_MAX_PATH_LEN];
+  char path[PETSC_MAX_PATH_LEN];
 };
 
 PetscErrorCode FsiCsvCreate(MPI_Comm comm, const char path[], PetscInt ncols, const char *const columns[], FsiCsv *csvp)
 {
-  FsiCsv      csv;
+  FsiCsv csv;
   PetscMPIInt rank;
-  int         ok = 1;
+  int ok = 1;
 
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&csv));
@@ -419,7 +444,8 @@ PetscErrorCode FsiCsvCreate(MPI_Comm comm, const char path[], PetscInt ncols, co
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
     csv->f = fopen(path, "w");
-    if (!csv->f) ok = 0;
+    if (!csv->f)
+      ok = 0;
     else {
       for (PetscInt i = 0; i < ncols; i++) fprintf(csv->f, "%s%s", i ? "," : "", columns[i]);
       fprintf(csv->f, "\n");
@@ -436,9 +462,10 @@ PetscErrorCode FsiCsvWriteRow(FsiCsv csv, const PetscReal values[])
 {
   PetscFunctionBeginUser;
   if (csv->f) {
-    char     line[4096];
-    size_t   len = 0;
-    for (PetscInt i = 0; i < csv->ncols && len < sizeof(line) - 32; i++) len += (size_t)snprintf(line + len, sizeof(line) - len, "%s%.10g", i ? "," : "", (double)values[i]);
+    char line[4096];
+    size_t len = 0;
+    for (PetscInt i = 0; i < csv->ncols && len < sizeof(line) - 32; i++)
+      len += (size_t)snprintf(line + len, sizeof(line) - len, "%s%.10g", i ? "," : "", (double)values[i]);
     fprintf(csv->f, "%s\n", line);
     fflush(csv->f);
   }

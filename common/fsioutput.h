@@ -24,7 +24,7 @@
 #include <petscdmplex.h>
 
 #if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 typedef struct _p_FsiOutput *FsiOutput;

@@ -339,7 +339,7 @@ PetscErrorCode CplExchangeReceiveWritten(CplExchange *ex, FsiRole role, const ch
     for (PetscInt i = 0; i < c->n; i++)
       for (PetscInt d = 0; d < fl->ncomp; d++) {
         PetscReal v = c->buf[i * fl->ncomp + d];
-        PetscCheck(isfinite((double)v), PETSC_COMM_SELF, PETSC_ERR_FP, "%s in field '%s' from %s '%s' at interface node %lld (%s)", isnan((double)v) ? "NaN" : "Inf", fl->name, FsiRoleNames[role], c->hello.name, ex->gids[c->to_canonical[i]], what);
+        PetscCheck(isfinite((double)v), PETSC_COMM_SELF, PETSC_ERR_FP, "%s in field '%s' from %s '%s' at interface node %lld, %s", isnan((double)v) ? "NaN" : "Inf", fl->name, FsiRoleNames[role], c->hello.name, ex->gids[c->to_canonical[i]], what);
         fl->values[c->to_canonical[i] * fl->ncomp + d] = v;
       }
   }

@@ -71,7 +71,7 @@ static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, Petsc
   cmd.time      = t;
   cmd.dt        = dt;
   cmd.iteration = (int)k;
-  snprintf(what, sizeof what, "step %" PetscInt_FMT ", iteration %" PetscInt_FMT, step, k);
+  snprintf(what, sizeof what, "iteration %" PetscInt_FMT, k);
   for (int i = 0; i < 2; i++)
     if (cpl.ex.comp[order[i]].present) PetscCall(CplExchangeSendCommand(&cpl.ex, order[i], &cmd));
   for (int i = 0; i < 2; i++)

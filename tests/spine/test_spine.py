@@ -69,6 +69,14 @@ def hang():
     check(r.summary["status"] == "failed" and "reason" in r.summary, "summary.json says failed, with the reason")
 
 
+def nan_field():
+    r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", "nan")
+    check(r.rc != 0, "a NaN in an exchanged field stops the run")
+    errs = r.error_lines()
+    check(len(errs) == 1 and "NaN" in errs[0] and "pressure" in errs[0] and "toy-fluid" in errs[0] and "step 2" in errs[0], f"the message names the field, the component and the step: {errs}")
+    check(r.summary["status"] == "failed" and r.summary["steps"] == 2, "summary.json: failed after the 2 good steps")
+
+
 def wait_cpu():
     r = fsirun(TOY, "-fluid_work", "0.2", "-time_steps", "5")
     check(r.rc == 0, "toy with 0.2 s of fluid work per iteration runs")
@@ -164,6 +172,7 @@ TESTS = {
     "die_abort": lambda: die("abort"),
     "die_segv": lambda: die("segv"),
     "hang": hang,
+    "nan_field": nan_field,
     "wait_cpu": wait_cpu,
     "dry_run": dry_run,
     "scenes": scenes,

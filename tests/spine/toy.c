@@ -105,7 +105,7 @@ static PetscErrorCode ToyRun(void)
     PetscCall(FsiParticipantNextAction(p, &action, &s));
     if (action == FSI_ACTION_FINISH) break;
     if (action != FSI_ACTION_ITERATE) continue;
-    if (s.step == toy.die_at_step && s.iteration == 1) ToyDie(toy.die_mode);
+    if (s.step == toy.die_at_step && s.iteration == 1 && strcmp(toy.die_mode, "nan")) ToyDie(toy.die_mode);
     PetscCall(FsiParticipantReadField(p, READS, toy.in));
     if (toy.work > 0) {
       volatile double acc = 0;
@@ -119,6 +119,8 @@ static PetscErrorCode ToyRun(void)
       toy.out[i] = 1 + toy.coef * toy.in[i];
 #endif
     }
+    /* die_mode nan: hand the coupler garbage instead of dying */
+    if (s.step == toy.die_at_step && s.iteration == 1 && !strcmp(toy.die_mode, "nan") && toy.nlocal) toy.out[toy.nlocal - 1] = NAN;
     PetscCall(FsiParticipantWriteField(p, WRITES, toy.out));
   }
 #ifndef TOY_ROLE_FLUID
