@@ -12,15 +12,15 @@
 #include <unistd.h>
 
 static struct {
-  FsiRole      role;
-  char         name[FSI_NAME_LEN];
-  char         casefile[PETSC_MAX_PATH_LEN];
-  PetscBool    have_case;
-  PetscInt     step;
-  PetscBool    finished, reported, quiet_exit;
+  FsiRole role;
+  char name[FSI_NAME_LEN];
+  char casefile[PETSC_MAX_PATH_LEN];
+  PetscBool have_case;
+  PetscInt step;
+  PetscBool finished, reported, quiet_exit;
   FsiProcInfo *table;
-  int          world_size;
-  char         last_error[FSI_REASON_LEN];
+  int world_size;
+  char last_error[FSI_REASON_LEN];
   void (*abort_hook)(const char *, int, void *);
   void *abort_ctx;
 } fsi = {.step = -1};
@@ -74,8 +74,10 @@ PetscErrorCode FsiGetProcTable(const FsiProcInfo **table, int *size)
 
 static void FsiWhere(char where[], size_t len)
 {
-  if (fsi.step >= 0) snprintf(where, len, "step %" PetscInt_FMT, fsi.step);
-  else snprintf(where, len, "setup");
+  if (fsi.step >= 0)
+    snprintf(where, len, "step %" PetscInt_FMT, fsi.step);
+  else
+    snprintf(where, len, "setup");
 }
 
 /* Prints `error: <name>: <what> (<where>)` once per process; remembers the line for summary.json. */
@@ -90,18 +92,21 @@ static void FsiReport(const char *what, const char *extra_where)
   for (char *c = clean; *c; c++)
     if (*c == '\n' || *c == '\r') *c = ' ';
   for (size_t n = strlen(clean); n > 0 && clean[n - 1] == ' '; n--) clean[n - 1] = 0;
-  if (extra_where && extra_where[0]) snprintf(line, sizeof line, "error: %s: %s (%s, %s)", fsi.name, clean, where, extra_where);
-  else snprintf(line, sizeof line, "error: %s: %s (%s)", fsi.name, clean, where);
+  if (extra_where && extra_where[0])
+    snprintf(line, sizeof line, "error: %s: %s (%s, %s)", fsi.name, clean, where, extra_where);
+  else
+    snprintf(line, sizeof line, "error: %s: %s (%s)", fsi.name, clean, where);
   snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
   fprintf(stderr, "%s\n", line);
   fflush(stderr);
 }
 
-static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n,
+                                      PetscErrorType p, const char *mess, void *ctx)
 {
-  int         rank = 0, size = 1;
+  int rank = 0, size = 1;
   const char *text = NULL;
-  char        loc[256] = "";
+  char loc[256]    = "";
   if (p != PETSC_ERROR_INITIAL || fsi.reported) return n;
   if (comm != MPI_COMM_NULL) {
     MPI_Comm_rank(comm, &rank);
@@ -146,11 +151,15 @@ static void FsiSignal(int sig)
   if (sig != SIGTERM && !fsi.reported) {
     char where[64];
     FsiWhere(where, sizeof where);
-    int n = snprintf(msg, sizeof msg, "error: %s: killed by signal %d (%s) (%s)\n", fsi.name, sig, strsignal(sig), where);
-    if (write(STDERR_FILENO, msg, (size_t)n) < 0) {}
+    int n =
+        snprintf(msg, sizeof msg, "error: %s: killed by signal %d (%s) (%s)\n", fsi.name, sig, strsignal(sig), where);
+    if (write(STDERR_FILENO, msg, (size_t)n) < 0) {
+    }
     fsi.reported = PETSC_TRUE;
   }
-  if (fsi.abort_hook) fsi.abort_hook(sig == SIGTERM ? "the MPI job was terminated because another process died" : msg, sig, fsi.abort_ctx);
+  if (fsi.abort_hook)
+    fsi.abort_hook(sig == SIGTERM ? "the MPI job was terminated because another process died" : msg, sig,
+                   fsi.abort_ctx);
   fsi.quiet_exit = PETSC_TRUE;
   signal(sig, SIG_DFL);
   raise(sig);
@@ -176,9 +185,9 @@ static PetscErrorCode FsiFindCaseFile(int argc, char **argv)
   PetscFunctionBeginUser;
   fsi.have_case = PETSC_FALSE;
   for (int i = 1; i < argc; i++) {
-    const char *a   = argv[i];
-    size_t      len = strlen(a);
-    PetscBool   yaml = (len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"));
+    const char *a  = argv[i];
+    size_t len     = strlen(a);
+    PetscBool yaml = (len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"));
     if ((i == 1 && a[0] != '-') || (a[0] != '-' && yaml)) {
       snprintf(fsi.casefile, sizeof fsi.casefile, "%s", a);
       fsi.have_case = PETSC_TRUE;
@@ -190,8 +199,8 @@ static PetscErrorCode FsiFindCaseFile(int argc, char **argv)
 
 PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[])
 {
-  int       flag = 0, *appnum_attr = NULL, appnum = 0, wrank, initialized;
-  MPI_Comm  comm;
+  int flag = 0, *appnum_attr = NULL, appnum = 0, wrank, initialized;
+  MPI_Comm comm;
   FsiProcInfo me;
 
   fsi.role = role;
@@ -209,9 +218,9 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   /* each executable of an MPMD job computes on its own communicator, never on MPI_COMM_WORLD */
   MPI_Comm_split(MPI_COMM_WORLD, appnum, wrank, &comm);
   PETSC_COMM_WORLD = comm;
-  me.appnum = appnum;
-  me.role   = role;
-  fsi.table = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
+  me.appnum        = appnum;
+  me.role          = role;
+  fsi.table        = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
   MPI_Allgather(&me, 2, MPI_INT, fsi.table, 2, MPI_INT, MPI_COMM_WORLD);
 
   /* the sleep-poll waits (fsiwait.c) sleep for microseconds: without this, Linux rounds each sleep
@@ -264,10 +273,10 @@ void FsiAbort(PetscErrorCode ierr)
 PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
 {
   PetscInt n;
-  char   **names, **values;
-  size_t   plen;
-  char     bad[4096] = "";
-  int      nbad      = 0;
+  char **names, **values;
+  size_t plen;
+  char bad[4096] = "";
+  int nbad       = 0;
 
   PetscFunctionBeginUser;
   PetscCall(PetscStrlen(prefix, &plen));
@@ -284,13 +293,15 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
     }
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s in %s: no part of %s uses %s", nbad > 1 ? "s" : "", bad, fsi.have_case ? fsi.casefile : "the options", fsi.name, nbad > 1 ? "them" : "it");
+  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s in %s: no part of %s uses %s",
+             nbad > 1 ? "s" : "", bad, fsi.have_case ? fsi.casefile : "the options", fsi.name,
+             nbad > 1 ? "them" : "it");
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode FsiMkdirP(const char dir[])
 {
-  char   path[PETSC_MAX_PATH_LEN];
+  char path[PETSC_MAX_PATH_LEN];
   size_t len;
 
   PetscFunctionBeginUser;
@@ -300,7 +311,8 @@ static PetscErrorCode FsiMkdirP(const char dir[])
     if (path[i] == '/' || path[i] == 0) {
       char c  = path[i];
       path[i] = 0;
-      if (mkdir(path, 0775) && errno != EEXIST) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot create output folder %s: %s", path, strerror(errno));
+      if (mkdir(path, 0775) && errno != EEXIST)
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot create output folder %s: %s", path, strerror(errno));
       path[i] = c;
     }
   }
@@ -321,11 +333,14 @@ PetscErrorCode FsiGetOutputDir(char dir[], size_t len)
 PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len)
 {
   PetscFunctionBeginUser;
-  if (path[0] == '/' || !fsi.have_case) snprintf(out, len, "%s", path);
+  if (path[0] == '/' || !fsi.have_case)
+    snprintf(out, len, "%s", path);
   else {
     const char *slash = strrchr(fsi.casefile, '/');
-    if (!slash) snprintf(out, len, "%s", path);
-    else snprintf(out, len, "%.*s/%s", (int)(slash - fsi.casefile), fsi.casefile, path);
+    if (!slash)
+      snprintf(out, len, "%s", path);
+    else
+      snprintf(out, len, "%.*s/%s", (int)(slash - fsi.casefile), fsi.casefile, path);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -333,12 +348,13 @@ PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len)
 PetscErrorCode FsiGetPollMax(long *ns)
 {
   static long cached = -1;
-  PetscReal   us     = 300;
+  PetscReal us       = 300;
 
   PetscFunctionBeginUser;
   if (cached < 0) {
     PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_poll_max_us", &us, NULL));
-    PetscCheck(us >= 1 && us <= 1e6, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_poll_max_us = %g must lie in [1, 1e6] microseconds", (double)us);
+    PetscCheck(us >= 1 && us <= 1e6, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "cpl_poll_max_us = %g must lie in [1, 1e6] microseconds", (double)us);
     cached = (long)(us * 1000);
   }
   *ns = cached;
@@ -359,16 +375,20 @@ static void FsiJSONString(FILE *f, const char *s)
 {
   fputc('"', f);
   for (; s && *s; s++) {
-    if (*s == '"' || *s == '\\') fprintf(f, "\\%c", *s);
-    else if ((unsigned char)*s < 0x20) fprintf(f, "\\u%04x", *s);
-    else fputc(*s, f);
+    if (*s == '"' || *s == '\\')
+      fprintf(f, "\\%c", *s);
+    else if ((unsigned char)*s < 0x20)
+      fprintf(f, "\\u%04x", *s);
+    else
+      fputc(*s, f);
   }
   fputc('"', f);
 }
 
-PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps, PetscReal wall_seconds, const char *extra_json)
+PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps,
+                                   PetscReal wall_seconds, const char *extra_json)
 {
-  char  path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 8];
+  char path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 8];
   FILE *f;
 
   PetscFunctionBeginUser;
@@ -376,7 +396,8 @@ PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const c
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   f = fopen(tmp, "w");
   PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s: %s", tmp, strerror(errno));
-  fprintf(f, "{\n  \"status\": \"%s\",\n  \"steps\": %" PetscInt_FMT ",\n  \"wall_seconds\": %.6g", status, steps, (double)wall_seconds);
+  fprintf(f, "{\n  \"status\": \"%s\",\n  \"steps\": %" PetscInt_FMT ",\n  \"wall_seconds\": %.6g", status, steps,
+          (double)wall_seconds);
   if (reason && reason[0]) {
     fprintf(f, ",\n  \"reason\": ");
     FsiJSONString(f, reason);
@@ -392,5 +413,6 @@ double FsiCPUSeconds(void)
 {
   struct rusage ru;
   if (getrusage(RUSAGE_SELF, &ru)) return -1;
-  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+         1e-6 * (double)ru.ru_stime.tv_usec;
 }

@@ -10,35 +10,35 @@
 #include <sys/resource.h>
 
 typedef struct {
-  char       name[FSI_NAME_LEN];
-  PetscInt   ncomp;
-  int        dir;
+  char name[FSI_NAME_LEN];
+  PetscInt ncomp;
+  int dir;
   PetscReal *values; /* n * ncomp, in this rank's node order */
-  PetscBool  written;
+  PetscBool written;
 } FsiField;
 
 struct _p_FsiParticipant {
-  MPI_Comm   comm;
+  MPI_Comm comm;
   PetscMPIInt rank, size;
-  FsiRole    role;
-  PetscInt   n;
-  PetscInt  *gids;
+  FsiRole role;
+  PetscInt n;
+  PetscInt *gids;
   PetscReal *coords;
-  int        nfields;
-  FsiField   fields[FSI_MAX_FIELDS];
-  PetscBool  coupled, is_setup, initialized, finished;
-  MPI_Comm   cpl;                   /* intercommunicator to the coupler */
-  MPI_Comm   peer[FSI_NUM_ROLES];   /* direct intercommunicators (fluid <-> meshmotion) */
-  FsiAction  last;
+  int nfields;
+  FsiField fields[FSI_MAX_FIELDS];
+  PetscBool coupled, is_setup, initialized, finished;
+  MPI_Comm cpl;                 /* intercommunicator to the coupler */
+  MPI_Comm peer[FSI_NUM_ROLES]; /* direct intercommunicators (fluid <-> meshmotion) */
+  FsiAction last;
   FsiStepInfo info;
   /* standalone time loop */
-  PetscReal  dt;
-  PetscInt   nsteps;
-  double     t_start, t_step, loop_wall0, loop_cpu0;
+  PetscReal dt;
+  PetscInt nsteps;
+  double t_start, t_step, loop_wall0, loop_cpu0;
   /* summary.json figures, as `  "key": value` lines */
-  char      *summary;
-  size_t     summary_len, summary_cap;
-  char       outdir[PETSC_MAX_PATH_LEN];
+  char *summary;
+  size_t summary_len, summary_cap;
+  char outdir[PETSC_MAX_PATH_LEN];
 };
 
 static FsiParticipant fsi_active; /* for the abort hook */
@@ -62,9 +62,9 @@ static void FsiParticipantAbortHook(const char *reason, int sig, void *ctx)
   if (!p || sig == SIGTERM) return;
   if (p->coupled && p->cpl != MPI_COMM_NULL) {
     FsiCommandMsg msg;
-    MPI_Request   req;
-    int           done = 0;
-    double        t0   = MPI_Wtime();
+    MPI_Request req;
+    int done  = 0;
+    double t0 = MPI_Wtime();
     memset(&msg, 0, sizeof msg);
     msg.command = FSI_CMD_ABORT;
     msg.step    = (int)p->info.step;
@@ -81,7 +81,8 @@ static void FsiParticipantAbortHook(const char *reason, int sig, void *ctx)
       nanosleep(&ts, NULL);
     }
   } else if (!p->coupled && p->outdir[0]) {
-    PetscErrorCode ierr = FsiWriteSummaryJSON(p->outdir, "failed", reason, p->info.step < 0 ? 0 : p->info.step, MPI_Wtime() - p->t_start, p->summary);
+    PetscErrorCode ierr = FsiWriteSummaryJSON(p->outdir, "failed", reason, p->info.step < 0 ? 0 : p->info.step,
+                                              MPI_Wtime() - p->t_start, p->summary);
     (void)ierr;
   }
 }
@@ -107,7 +108,8 @@ PetscErrorCode FsiParticipantCreate(MPI_Comm comm, FsiParticipant *p)
 PetscErrorCode FsiParticipantSetInterface(FsiParticipant p, PetscInt n, const PetscInt gids[], const PetscReal coords[])
 {
   PetscFunctionBeginUser;
-  PetscCheck(!p->is_setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "FsiParticipantSetInterface() after FsiParticipantSetUp()");
+  PetscCheck(!p->is_setup, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "FsiParticipantSetInterface() after FsiParticipantSetUp()");
   PetscCheck(n >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "negative number of interface nodes %" PetscInt_FMT, n);
   PetscCall(PetscFree2(p->gids, p->coords));
   PetscCall(PetscMalloc2(n, &p->gids, 3 * n, &p->coords));
@@ -123,10 +125,13 @@ PetscErrorCode FsiParticipantAddField(FsiParticipant p, const char name[], Petsc
 
   PetscFunctionBeginUser;
   PetscCheck(!p->is_setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "FsiParticipantAddField() after FsiParticipantSetUp()");
-  PetscCheck(p->nfields < FSI_MAX_FIELDS, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "more than %d interface fields", FSI_MAX_FIELDS);
-  PetscCheck(ncomp >= 1 && ncomp <= 9, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "field %s: %" PetscInt_FMT " components", name, ncomp);
+  PetscCheck(p->nfields < FSI_MAX_FIELDS, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "more than %d interface fields",
+             FSI_MAX_FIELDS);
+  PetscCheck(ncomp >= 1 && ncomp <= 9, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE,
+             "field %s: %" PetscInt_FMT " components", name, ncomp);
   PetscCheck(strlen(name) < FSI_NAME_LEN, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "field name %s too long", name);
-  for (int i = 0; i < p->nfields; i++) PetscCheck(strcmp(p->fields[i].name, name), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "field %s declared twice", name);
+  for (int i = 0; i < p->nfields; i++)
+    PetscCheck(strcmp(p->fields[i].name, name), PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "field %s declared twice", name);
   f = &p->fields[p->nfields++];
   snprintf(f->name, sizeof f->name, "%s", name);
   f->ncomp = ncomp;
@@ -159,7 +164,7 @@ static PetscErrorCode FsiParticipantAborted(FsiParticipant p, const FsiCommandMs
 
 PetscErrorCode FsiWaitAll(FsiParticipant p, int n, MPI_Request reqs[], const char what[])
 {
-  PetscBool     aborted;
+  PetscBool aborted;
   FsiCommandMsg msg;
 
   PetscFunctionBeginUser;
@@ -179,7 +184,7 @@ static PetscErrorCode FsiCreatePeer(FsiParticipant p, FsiRole other, int other_l
 PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
 {
   const FsiProcInfo *table;
-  int                wsize, leader[FSI_NUM_ROLES];
+  int wsize, leader[FSI_NUM_ROLES];
 
   PetscFunctionBeginUser;
   PetscCheck(!p->is_setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "FsiParticipantSetUp() called twice");
@@ -192,13 +197,13 @@ PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
   FsiSetAbortHook(FsiParticipantAbortHook, p);
 
   if (p->coupled) {
-    FsiHelloMsg   hello;
-    FsiSetupMsg   setup;
-    MPI_Request   req;
+    FsiHelloMsg hello;
+    FsiSetupMsg setup;
+    MPI_Request req;
     FsiCommandMsg cmd;
-    PetscInt64    n64 = p->n;
-    MPI_Request   reqs[3];
-    long long    *gids;
+    PetscInt64 n64 = p->n;
+    MPI_Request reqs[3];
+    long long *gids;
 
     memset(&hello, 0, sizeof hello);
     memset(&setup, 0, sizeof setup);
@@ -213,8 +218,10 @@ PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
       hello.field_dir[i]   = p->fields[i].dir;
     }
     if (!p->rank) {
-      PetscCallMPI(MPI_Send(&hello, (int)sizeof hello, MPI_BYTE, leader[FSI_ROLE_COUPLER], FSI_TAG_HELLO, MPI_COMM_WORLD));
-      PetscCallMPI(MPI_Irecv(&setup, (int)sizeof setup, MPI_BYTE, leader[FSI_ROLE_COUPLER], FSI_TAG_SETUP, MPI_COMM_WORLD, &req));
+      PetscCallMPI(
+          MPI_Send(&hello, (int)sizeof hello, MPI_BYTE, leader[FSI_ROLE_COUPLER], FSI_TAG_HELLO, MPI_COMM_WORLD));
+      PetscCallMPI(MPI_Irecv(&setup, (int)sizeof setup, MPI_BYTE, leader[FSI_ROLE_COUPLER], FSI_TAG_SETUP,
+                             MPI_COMM_WORLD, &req));
       PetscCall(FsiPollAll(1, &req, 0, NULL, "the coupler's answer to the handshake", NULL, NULL));
     }
     PetscCallMPI(MPI_Ibcast(&setup, (int)sizeof setup, MPI_BYTE, 0, p->comm, &req));
@@ -224,9 +231,12 @@ PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
       FsiSetAbortHook(NULL, NULL);
       SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s", setup.reason);
     }
-    PetscCallMPI(MPI_Intercomm_create(p->comm, 0, MPI_COMM_WORLD, setup.leader[FSI_ROLE_COUPLER], setup.tag[p->role], &p->cpl));
-    if (p->role == FSI_ROLE_FLUID && setup.leader[FSI_ROLE_MESHMOTION] >= 0) PetscCall(FsiCreatePeer(p, FSI_ROLE_MESHMOTION, setup.leader[FSI_ROLE_MESHMOTION], setup.peer_tag));
-    if (p->role == FSI_ROLE_MESHMOTION && setup.leader[FSI_ROLE_FLUID] >= 0) PetscCall(FsiCreatePeer(p, FSI_ROLE_FLUID, setup.leader[FSI_ROLE_FLUID], setup.peer_tag));
+    PetscCallMPI(
+        MPI_Intercomm_create(p->comm, 0, MPI_COMM_WORLD, setup.leader[FSI_ROLE_COUPLER], setup.tag[p->role], &p->cpl));
+    if (p->role == FSI_ROLE_FLUID && setup.leader[FSI_ROLE_MESHMOTION] >= 0)
+      PetscCall(FsiCreatePeer(p, FSI_ROLE_MESHMOTION, setup.leader[FSI_ROLE_MESHMOTION], setup.peer_tag));
+    if (p->role == FSI_ROLE_MESHMOTION && setup.leader[FSI_ROLE_FLUID] >= 0)
+      PetscCall(FsiCreatePeer(p, FSI_ROLE_FLUID, setup.leader[FSI_ROLE_FLUID], setup.peer_tag));
 
     /* interface nodes of this rank */
     PetscCall(PetscMalloc1(p->n, &gids));
@@ -242,14 +252,23 @@ PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
   } else {
     /* no coupler: a scene such as prescribed wall motion (fluid + meshmotion) or a component alone */
     PetscBool set;
-    if (p->role == FSI_ROLE_FLUID && leader[FSI_ROLE_MESHMOTION] >= 0) PetscCall(FsiCreatePeer(p, FSI_ROLE_MESHMOTION, leader[FSI_ROLE_MESHMOTION], FSI_TAG_INTERCOMM + 9));
-    if (p->role == FSI_ROLE_MESHMOTION && leader[FSI_ROLE_FLUID] >= 0) PetscCall(FsiCreatePeer(p, FSI_ROLE_FLUID, leader[FSI_ROLE_FLUID], FSI_TAG_INTERCOMM + 9));
+    if (p->role == FSI_ROLE_FLUID && leader[FSI_ROLE_MESHMOTION] >= 0)
+      PetscCall(FsiCreatePeer(p, FSI_ROLE_MESHMOTION, leader[FSI_ROLE_MESHMOTION], FSI_TAG_INTERCOMM + 9));
+    if (p->role == FSI_ROLE_MESHMOTION && leader[FSI_ROLE_FLUID] >= 0)
+      PetscCall(FsiCreatePeer(p, FSI_ROLE_FLUID, leader[FSI_ROLE_FLUID], FSI_TAG_INTERCOMM + 9));
     PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &p->dt, &set));
-    PetscCheck(set, p->comm, PETSC_ERR_USER_INPUT, "%s runs without a coupler and needs the time step: key time: {dt: ...} in %s", FsiGetName(), FsiCaseFile() ? FsiCaseFile() : "the case");
-    PetscCheck(p->dt > 0, p->comm, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive", (double)p->dt, FsiCaseFile() ? FsiCaseFile() : "the case");
+    PetscCheck(set, p->comm, PETSC_ERR_USER_INPUT,
+               "%s runs without a coupler and needs the time step: key time: {dt: ...} in %s", FsiGetName(),
+               FsiCaseFile() ? FsiCaseFile() : "the case");
+    PetscCheck(p->dt > 0, p->comm, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive",
+               (double)p->dt, FsiCaseFile() ? FsiCaseFile() : "the case");
     PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &p->nsteps, &set));
-    PetscCheck(set, p->comm, PETSC_ERR_USER_INPUT, "%s runs without a coupler and needs the number of steps: key time: {steps: ...} in %s", FsiGetName(), FsiCaseFile() ? FsiCaseFile() : "the case");
-    PetscCheck(p->nsteps >= 0, p->comm, PETSC_ERR_USER_INPUT, "time_steps = %" PetscInt_FMT " in %s must not be negative", p->nsteps, FsiCaseFile() ? FsiCaseFile() : "the case");
+    PetscCheck(set, p->comm, PETSC_ERR_USER_INPUT,
+               "%s runs without a coupler and needs the number of steps: key time: {steps: ...} in %s", FsiGetName(),
+               FsiCaseFile() ? FsiCaseFile() : "the case");
+    PetscCheck(p->nsteps >= 0, p->comm, PETSC_ERR_USER_INPUT,
+               "time_steps = %" PetscInt_FMT " in %s must not be negative", p->nsteps,
+               FsiCaseFile() ? FsiCaseFile() : "the case");
   }
   for (int i = 0; i < p->nfields; i++) PetscCall(PetscCalloc1(p->n * p->fields[i].ncomp, &p->fields[i].values));
   p->is_setup = PETSC_TRUE;
@@ -259,13 +278,14 @@ PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
 static PetscErrorCode FsiSendWritten(FsiParticipant p, const char what[])
 {
   MPI_Request reqs[FSI_MAX_FIELDS];
-  int         nreq = 0;
+  int nreq = 0;
 
   PetscFunctionBeginUser;
   for (int i = 0; i < p->nfields; i++) {
     FsiField *f = &p->fields[i];
     if (f->dir != FSI_FIELD_WRITE) continue;
-    PetscCheck(f->written, PETSC_COMM_SELF, PETSC_ERR_ORDER, "%s did not write its field '%s' (%s)", FsiGetName(), f->name, what);
+    PetscCheck(f->written, PETSC_COMM_SELF, PETSC_ERR_ORDER, "%s did not write its field '%s' (%s)", FsiGetName(),
+               f->name, what);
     PetscCallMPI(MPI_Isend(f->values, (int)(p->n * f->ncomp), MPIU_REAL, 0, FSI_TAG_FIELD + i, p->cpl, &reqs[nreq++]));
     f->written = PETSC_FALSE;
   }
@@ -276,7 +296,8 @@ static PetscErrorCode FsiSendWritten(FsiParticipant p, const char what[])
 PetscErrorCode FsiParticipantInitialize(FsiParticipant p)
 {
   PetscFunctionBeginUser;
-  PetscCheck(p->is_setup && !p->initialized, PETSC_COMM_SELF, PETSC_ERR_ORDER, "FsiParticipantInitialize() must follow FsiParticipantSetUp(), once");
+  PetscCheck(p->is_setup && !p->initialized, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "FsiParticipantInitialize() must follow FsiParticipantSetUp(), once");
   if (p->coupled) {
     /* initial values of the written fields: zero unless the component wrote them */
     for (int i = 0; i < p->nfields; i++) p->fields[i].written = PETSC_TRUE;
@@ -291,9 +312,12 @@ PetscErrorCode FsiParticipantInitialize(FsiParticipant p)
 
 static void FsiFormatSeconds(double s, char buf[], size_t len)
 {
-  if (s < 100) snprintf(buf, len, "%.1f s", s);
-  else if (s < 6000) snprintf(buf, len, "%.1f min", s / 60);
-  else snprintf(buf, len, "%.1f h", s / 3600);
+  if (s < 100)
+    snprintf(buf, len, "%.1f s", s);
+  else if (s < 6000)
+    snprintf(buf, len, "%.1f min", s / 60);
+  else
+    snprintf(buf, len, "%.1f h", s / 3600);
 }
 
 /* Standalone: the participant is its own coupler, one iteration per step. */
@@ -304,10 +328,12 @@ static PetscErrorCode FsiStandaloneNext(FsiParticipant p, FsiAction *action)
   case FSI_ACTION_ACCEPT:
     if (p->info.step >= 0 && !p->rank) {
       double now = MPI_Wtime(), per = now - p->t_step;
-      char   a[32], b[32];
+      char a[32], b[32];
       FsiFormatSeconds(per, a, sizeof a);
       FsiFormatSeconds(per * (double)(p->nsteps - p->info.step - 1), b, sizeof b);
-      PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  %s/step, %s left\n", FsiGetName(), p->info.step + 1, p->nsteps, (double)(p->info.time + p->info.dt), a, b));
+      PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                            "%s: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  %s/step, %s left\n", FsiGetName(),
+                            p->info.step + 1, p->nsteps, (double)(p->info.time + p->info.dt), a, b));
     }
     if (p->info.step + 1 >= p->nsteps) {
       *action = FSI_ACTION_FINISH;
@@ -337,10 +363,11 @@ static PetscErrorCode FsiStandaloneNext(FsiParticipant p, FsiAction *action)
 PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, FsiStepInfo *info)
 {
   PetscFunctionBeginUser;
-  PetscCheck(p->initialized, PETSC_COMM_SELF, PETSC_ERR_ORDER, "FsiParticipantNextAction() before FsiParticipantInitialize()");
+  PetscCheck(p->initialized, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "FsiParticipantNextAction() before FsiParticipantInitialize()");
   if (p->coupled) {
     FsiCommandMsg cmd;
-    MPI_Request   req;
+    MPI_Request req;
     if (p->last == FSI_ACTION_ITERATE) PetscCall(FsiSendWritten(p, "an iteration"));
     if (p->last == FSI_ACTION_FINISH) {
       *action = FSI_ACTION_FINISH;
@@ -373,15 +400,17 @@ PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, Fsi
     }
     if (*action == FSI_ACTION_ITERATE) {
       MPI_Request reqs[FSI_MAX_FIELDS];
-      int         nreq = 0;
+      int nreq = 0;
       for (int i = 0; i < p->nfields; i++) {
         FsiField *f = &p->fields[i];
         if (f->dir != FSI_FIELD_READ) continue;
-        PetscCallMPI(MPI_Irecv(f->values, (int)(p->n * f->ncomp), MPIU_REAL, 0, FSI_TAG_FIELD + i, p->cpl, &reqs[nreq++]));
+        PetscCallMPI(
+            MPI_Irecv(f->values, (int)(p->n * f->ncomp), MPIU_REAL, 0, FSI_TAG_FIELD + i, p->cpl, &reqs[nreq++]));
       }
       PetscCall(FsiWaitAll(p, nreq, reqs, "the interface fields from the coupler"));
     }
-  } else PetscCall(FsiStandaloneNext(p, action));
+  } else
+    PetscCall(FsiStandaloneNext(p, action));
   p->last = *action;
   FsiSetCurrentStep(p->info.step);
   if (info) *info = p->info;
@@ -394,8 +423,10 @@ PetscErrorCode FsiParticipantReadField(FsiParticipant p, const char name[], Pets
 
   PetscFunctionBeginUser;
   PetscCall(FsiFindField(p, name, &f));
-  PetscCheck(f->dir == FSI_FIELD_READ, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s reads field '%s', which it declared as written", FsiGetName(), name);
-  PetscCheck(p->coupled, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s reads field '%s' from the coupler, but no coupler runs in this job (scene)", FsiGetName(), name);
+  PetscCheck(f->dir == FSI_FIELD_READ, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+             "%s reads field '%s', which it declared as written", FsiGetName(), name);
+  PetscCheck(p->coupled, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+             "%s reads field '%s' from the coupler, but no coupler runs in this job (scene)", FsiGetName(), name);
   PetscCall(PetscArraycpy(values, f->values, p->n * f->ncomp));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -406,7 +437,8 @@ PetscErrorCode FsiParticipantWriteField(FsiParticipant p, const char name[], con
 
   PetscFunctionBeginUser;
   PetscCall(FsiFindField(p, name, &f));
-  PetscCheck(f->dir == FSI_FIELD_WRITE, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s writes field '%s', which it declared as read", FsiGetName(), name);
+  PetscCheck(f->dir == FSI_FIELD_WRITE, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG,
+             "%s writes field '%s', which it declared as read", FsiGetName(), name);
   PetscCheck(p->is_setup, PETSC_COMM_SELF, PETSC_ERR_ORDER, "FsiParticipantWriteField() before FsiParticipantSetUp()");
   PetscCall(PetscArraycpy(f->values, values, p->n * f->ncomp));
   f->written = PETSC_TRUE;
@@ -421,12 +453,14 @@ PetscErrorCode FsiParticipantAbort(FsiParticipant p, const char reason[])
 
 PetscErrorCode FsiParticipantSummaryAdd(FsiParticipant p, const char key[], PetscReal value)
 {
-  char   line[256];
+  char line[256];
   size_t len;
 
   PetscFunctionBeginUser;
-  if (isfinite((double)value)) snprintf(line, sizeof line, "%s  \"%s\": %.10g", p->summary_len ? ",\n" : "", key, (double)value);
-  else snprintf(line, sizeof line, "%s  \"%s\": null", p->summary_len ? ",\n" : "", key);
+  if (isfinite((double)value))
+    snprintf(line, sizeof line, "%s  \"%s\": %.10g", p->summary_len ? ",\n" : "", key, (double)value);
+  else
+    snprintf(line, sizeof line, "%s  \"%s\": null", p->summary_len ? ",\n" : "", key);
   len = strlen(line);
   if (p->summary_len + len + 1 > p->summary_cap) {
     p->summary_cap = 2 * (p->summary_len + len + 1) + 256;
@@ -452,11 +486,12 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
     PetscCall(FsiParticipantSummaryAdd(p, key, MPI_Wtime() - p->t_start));
     /* the share of a core this process used during the time loop (start-up excluded) */
     snprintf(key, sizeof key, "loop_cpu_fraction_%s", FsiRoleNames[p->role]);
-    PetscCall(FsiParticipantSummaryAdd(p, key, (FsiCPUSeconds() - p->loop_cpu0) / PetscMax(MPI_Wtime() - p->loop_wall0, 1e-9)));
+    PetscCall(FsiParticipantSummaryAdd(p, key,
+                                       (FsiCPUSeconds() - p->loop_cpu0) / PetscMax(MPI_Wtime() - p->loop_wall0, 1e-9)));
   }
   if (p->coupled && p->last == FSI_ACTION_FINISH) {
     /* this component's figures for summary.json */
-    int         len = (int)p->summary_len;
+    int len = (int)p->summary_len;
     MPI_Request reqs[2];
     if (!p->rank) {
       PetscCallMPI(MPI_Isend(&len, 1, MPI_INT, 0, FSI_TAG_SUMMARY, p->cpl, &reqs[0]));
@@ -465,7 +500,8 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
     }
   } else if (!p->coupled && p->last == FSI_ACTION_FINISH && !p->rank) {
     PetscCall(FsiWriteSummaryJSON(p->outdir, "ok", NULL, p->nsteps, MPI_Wtime() - p->t_start, p->summary));
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s: done, %" PetscInt_FMT " steps in %.1f s; output in %s\n", FsiGetName(), p->nsteps, MPI_Wtime() - p->t_start, p->outdir));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s: done, %" PetscInt_FMT " steps in %.1f s; output in %s\n", FsiGetName(),
+                          p->nsteps, MPI_Wtime() - p->t_start, p->outdir));
   }
   FsiSetAbortHook(NULL, NULL);
   fsi_active = NULL;

@@ -39,7 +39,7 @@
 
 /* PETSc 3.18 (Debian 12) predates PETSC_SUCCESS; newer PETSc defines it. */
 #if PETSC_VERSION_LT(3, 19, 0)
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 #define FSI_PROTOCOL_VERSION 1
@@ -59,10 +59,10 @@ typedef enum {
 } FsiAction;
 
 typedef struct {
-  PetscInt  step;      /* index n of the step from t_n to t_{n+1}, from 0 */
-  PetscReal time;      /* t_n */
-  PetscReal dt;        /* t_{n+1} - t_n */
-  PetscInt  iteration; /* block iteration k within the step, from 0 */
+  PetscInt step;      /* index n of the step from t_n to t_{n+1}, from 0 */
+  PetscReal time;     /* t_n */
+  PetscReal dt;       /* t_{n+1} - t_n */
+  PetscInt iteration; /* block iteration k within the step, from 0 */
 } FsiStepInfo;
 
 typedef struct _p_FsiParticipant *FsiParticipant;
@@ -79,7 +79,7 @@ void FsiAbort(PetscErrorCode ierr);
 
 /* The case file's path (NULL when none was given), this component's role and name. Not collective. */
 const char *FsiCaseFile(void);
-FsiRole     FsiGetRole(void);
+FsiRole FsiGetRole(void);
 const char *FsiGetName(void);
 /* The output folder (case key `output`, option -output), created if missing. */
 PetscErrorCode FsiGetOutputDir(char dir[], size_t len);
@@ -95,7 +95,8 @@ PetscInt FsiGetCurrentStep(void);
 PetscErrorCode FsiCheckOptionsLeft(const char prefix[]);
 
 PetscErrorCode FsiParticipantCreate(MPI_Comm comm, FsiParticipant *p);
-PetscErrorCode FsiParticipantSetInterface(FsiParticipant p, PetscInt n, const PetscInt gids[], const PetscReal coords[]);
+PetscErrorCode FsiParticipantSetInterface(FsiParticipant p, PetscInt n, const PetscInt gids[],
+                                          const PetscReal coords[]);
 PetscErrorCode FsiParticipantAddField(FsiParticipant p, const char name[], PetscInt ncomp, FsiFieldDirection dir);
 PetscErrorCode FsiParticipantSetUp(FsiParticipant p);
 PetscErrorCode FsiParticipantInitialize(FsiParticipant p);

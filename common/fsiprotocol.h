@@ -31,30 +31,37 @@ enum {
   FSI_TAG_FIELD     = 7300  /* + field index */
 };
 
-typedef enum { FSI_CMD_READY = 0, FSI_CMD_BEGIN_STEP, FSI_CMD_ITERATE, FSI_CMD_ACCEPT, FSI_CMD_FINISH, FSI_CMD_ABORT } FsiCommand;
+typedef enum {
+  FSI_CMD_READY = 0,
+  FSI_CMD_BEGIN_STEP,
+  FSI_CMD_ITERATE,
+  FSI_CMD_ACCEPT,
+  FSI_CMD_FINISH,
+  FSI_CMD_ABORT
+} FsiCommand;
 
 #define FSI_REASON_LEN 512
 
 typedef struct {
-  int  role, version, nranks, nfields;
+  int role, version, nranks, nfields;
   char name[FSI_NAME_LEN];
   char field_name[FSI_MAX_FIELDS][FSI_NAME_LEN];
-  int  field_ncomp[FSI_MAX_FIELDS];
-  int  field_dir[FSI_MAX_FIELDS];
+  int field_ncomp[FSI_MAX_FIELDS];
+  int field_dir[FSI_MAX_FIELDS];
 } FsiHelloMsg;
 
 typedef struct {
-  int  ok;
-  int  leader[FSI_NUM_ROLES]; /* world rank of each role's leader, -1 if absent */
-  int  tag[FSI_NUM_ROLES];    /* tag of the intercommunicator coupler<->role */
-  int  peer_tag;              /* tag of fluid<->meshmotion */
+  int ok;
+  int leader[FSI_NUM_ROLES]; /* world rank of each role's leader, -1 if absent */
+  int tag[FSI_NUM_ROLES];    /* tag of the intercommunicator coupler<->role */
+  int peer_tag;              /* tag of fluid<->meshmotion */
   char reason[FSI_REASON_LEN];
 } FsiSetupMsg;
 
 typedef struct {
-  int    command, step, iteration, pad;
+  int command, step, iteration, pad;
   double time, dt;
-  char   reason[FSI_REASON_LEN];
+  char reason[FSI_REASON_LEN];
 } FsiCommandMsg;
 
 typedef struct {
@@ -67,7 +74,8 @@ PetscErrorCode FsiGetTimeout(PetscReal *seconds);
 PetscErrorCode FsiGetPollMax(long *ns);
 /* Sleep-poll until all requests complete. If abort_comm is not MPI_COMM_NULL, an FSI_TAG_ABORT
    message arriving there from any source ends the wait with *aborted = its reason (caller owns it). */
-PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[], PetscBool *aborted, FsiCommandMsg *abort_msg);
+PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[],
+                          PetscBool *aborted, FsiCommandMsg *abort_msg);
 /* Called when this process is about to die: sig is 0 for an error, else the signal. */
 void FsiSetAbortHook(void (*hook)(const char *reason, int sig, void *ctx), void *ctx);
 /* Another process already printed the error line: stay quiet, remember `line` for summary.json. */
@@ -76,6 +84,7 @@ PetscBool FsiErrorWasReported(void);
 const char *FsiLastErrorLine(void);
 /* Writes dir/summary.json (through a temporary file and a rename): status, steps, wall_seconds,
    reason when given, then extra_json (lines of `  "key": value` joined by ",\n"). */
-PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps, PetscReal wall_seconds, const char *extra_json);
+PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps,
+                                   PetscReal wall_seconds, const char *extra_json);
 /* CPU time (user + system) of this process so far, in seconds. */
 double FsiCPUSeconds(void);

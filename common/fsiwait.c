@@ -4,18 +4,20 @@
  * costs almost nothing). The longest sleep, -cpl_poll_max_us (default 300), bounds the latency
  * of a hand-over to a process that has waited long. Measured on the 1D tube (100 steps, 691
  * iterations, 2 cores): 1.7 s with a 1000 us cap, 0.76 s with 300 us; a process waiting through a
- * long solve then costs about 2% of a core (test spine-wait_cpu). A timeout catches a peer that hangs; an abort message ends the wait. */
+ * long solve then costs about 2% of a core (test spine-wait_cpu). A timeout catches a peer that hangs; an abort message
+ * ends the wait. */
 #include "fsiprotocol.h"
 #include <time.h>
 
 #define FSI_SLEEP_MIN_NS 2000L
 
-PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[], PetscBool *aborted, FsiCommandMsg *abort_msg)
+PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[],
+                          PetscBool *aborted, FsiCommandMsg *abort_msg)
 {
-  long      sleep_ns = FSI_SLEEP_MIN_NS, sleep_max_ns;
-  double    t0       = MPI_Wtime();
+  long sleep_ns = FSI_SLEEP_MIN_NS, sleep_max_ns;
+  double t0     = MPI_Wtime();
   PetscReal timeout;
-  int       iter = 0;
+  int iter = 0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiGetTimeout(&timeout));
@@ -26,18 +28,21 @@ PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm 
     PetscCallMPI(MPI_Testall(n, reqs, &done, MPI_STATUSES_IGNORE));
     if (done) break;
     for (int w = 0; w < nwatch && aborted; w++) {
-      int        flag = 0;
+      int flag = 0;
       MPI_Status st;
       if (watch[w] == MPI_COMM_NULL) continue;
       PetscCallMPI(MPI_Iprobe(MPI_ANY_SOURCE, FSI_TAG_ABORT, watch[w], &flag, &st));
       if (flag) {
-        PetscCallMPI(MPI_Recv(abort_msg, (int)sizeof(FsiCommandMsg), MPI_BYTE, st.MPI_SOURCE, FSI_TAG_ABORT, watch[w], MPI_STATUS_IGNORE));
+        PetscCallMPI(MPI_Recv(abort_msg, (int)sizeof(FsiCommandMsg), MPI_BYTE, st.MPI_SOURCE, FSI_TAG_ABORT, watch[w],
+                              MPI_STATUS_IGNORE));
         *aborted = PETSC_TRUE;
         /* the pending requests are left behind: the process is about to end */
         PetscFunctionReturn(PETSC_SUCCESS);
       }
     }
-    PetscCheck(MPI_Wtime() - t0 < timeout, PETSC_COMM_SELF, PETSC_ERR_LIB, "no answer after %g s while waiting for %s: a peer hangs (raise -cpl_timeout if it is only slow)", (double)timeout, what);
+    PetscCheck(MPI_Wtime() - t0 < timeout, PETSC_COMM_SELF, PETSC_ERR_LIB,
+               "no answer after %g s while waiting for %s: a peer hangs (raise -cpl_timeout if it is only slow)",
+               (double)timeout, what);
     {
       struct timespec ts = {0, sleep_ns};
       nanosleep(&ts, NULL);

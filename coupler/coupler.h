@@ -10,14 +10,14 @@
 /* ---- acceleration ---------------------------------------------------------------------------- */
 typedef struct _p_CplAccel *CplAccel;
 struct _p_CplAccel {
-  PetscInt  n;           /* length of the accelerated vector */
-  PetscReal relaxation;  /* constant factor / initial factor, -cpl_accel_relaxation */
-  char      type[64];
-  void     *data;
+  PetscInt n;           /* length of the accelerated vector */
+  PetscReal relaxation; /* constant factor / initial factor, -cpl_accel_relaxation */
+  char type[64];
+  void *data;
   PetscErrorCode (*setup)(CplAccel);
   /* x: in x_k, out x_{k+1}; xt: x~_k = H(x_k); k: iteration within the step */
   PetscErrorCode (*apply)(CplAccel, PetscInt k, PetscReal x[], const PetscReal xt[]);
-  PetscErrorCode (*end_step)(CplAccel);  /* the step converged */
+  PetscErrorCode (*end_step)(CplAccel); /* the step converged */
   PetscErrorCode (*destroy)(CplAccel);
 };
 
@@ -35,34 +35,34 @@ PetscErrorCode CplAccelCreate_IQNILS(CplAccel);
 
 /* ---- exchange with the components ------------------------------------------------------------ */
 typedef struct {
-  PetscBool   present;
-  int         appnum, leader, nranks;
+  PetscBool present;
+  int appnum, leader, nranks;
   FsiHelloMsg hello;
-  MPI_Comm    inter;
-  PetscInt   *rank_n, *rank_off; /* nodes per rank, offsets into the component order */
-  PetscInt    n;                 /* interface nodes of the component */
-  PetscInt   *to_canonical;      /* component order -> canonical node index */
-  PetscReal  *buf;               /* packing buffer, n * 9 values */
+  MPI_Comm inter;
+  PetscInt *rank_n, *rank_off; /* nodes per rank, offsets into the component order */
+  PetscInt n;                  /* interface nodes of the component */
+  PetscInt *to_canonical;      /* component order -> canonical node index */
+  PetscReal *buf;              /* packing buffer, n * 9 values */
 } CplComponent;
 
 typedef struct {
-  char       name[FSI_NAME_LEN];
-  PetscInt   ncomp;
-  FsiRole    writer;
-  PetscBool  readers[FSI_NUM_ROLES];
+  char name[FSI_NAME_LEN];
+  PetscInt ncomp;
+  FsiRole writer;
+  PetscBool readers[FSI_NUM_ROLES];
   PetscReal *values, *prev; /* canonical order, N * ncomp */
-  PetscReal  rtol, atol, res_abs, res_rel;
-  PetscBool  accelerated; /* written by the solid (the Dirichlet data of the flow side) */
+  PetscReal rtol, atol, res_abs, res_rel;
+  PetscBool accelerated; /* written by the solid (the Dirichlet data of the flow side) */
 } CplField;
 
 typedef struct {
   CplComponent comp[FSI_NUM_ROLES];
-  CplField     fields[FSI_MAX_FIELDS];
-  int          nfields;
-  PetscInt     N;             /* canonical interface nodes */
-  PetscReal   *coords;        /* 3 N */
-  long long   *gids;          /* canonical node -> gid in the first component with nodes */
-  char         outdir[PETSC_MAX_PATH_LEN];
+  CplField fields[FSI_MAX_FIELDS];
+  int nfields;
+  PetscInt N;        /* canonical interface nodes */
+  PetscReal *coords; /* 3 N */
+  long long *gids;   /* canonical node -> gid in the first component with nodes */
+  char outdir[PETSC_MAX_PATH_LEN];
 } CplExchange;
 
 PetscErrorCode CplExchangeSetUp(CplExchange *ex);

@@ -38,10 +38,14 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc)
   PetscCall(PetscStrcpy(a->type, "iqnils"));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-cpl_accel_type", a->type, sizeof a->type, NULL));
   PetscCall(PetscFunctionListFind(CplAccelList, a->type, &create));
-  PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "unknown acceleration cpl_accel_type = %s in %s (known: constant, aitken, iqnils)", a->type, FsiCaseFile() ? FsiCaseFile() : "the options");
+  PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "unknown acceleration cpl_accel_type = %s in %s (known: constant, aitken, iqnils)", a->type,
+             FsiCaseFile() ? FsiCaseFile() : "the options");
   a->relaxation = 0.1;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_relaxation", &a->relaxation, &set));
-  PetscCheck(a->relaxation > 0 && a->relaxation <= 2, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_relaxation = %g in %s: the relaxation factor must lie in (0, 2]", (double)a->relaxation, FsiCaseFile() ? FsiCaseFile() : "the options");
+  PetscCheck(a->relaxation > 0 && a->relaxation <= 2, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_accel_relaxation = %g in %s: the relaxation factor must lie in (0, 2]", (double)a->relaxation,
+             FsiCaseFile() ? FsiCaseFile() : "the options");
   /* the keys of every acceleration are known keys, whichever is chosen: a case file tuned for
      IQN-ILS still runs with -cpl_accel_type aitken */
   {

@@ -14,12 +14,12 @@
 #include <math.h>
 
 typedef struct {
-  PetscInt   max_cols, reuse, ncols, step;
-  PetscReal  filter;
-  PetscReal *V, *W;    /* n x max_cols, column j at V + j n, newest at j = 0 */
-  PetscInt  *col_step; /* the step each column came from */
+  PetscInt max_cols, reuse, ncols, step;
+  PetscReal filter;
+  PetscReal *V, *W;   /* n x max_cols, column j at V + j n, newest at j = 0 */
+  PetscInt *col_step; /* the step each column came from */
   PetscReal *r_prev, *xt_prev, *r, *Q, *R, *rhs, *c;
-  PetscBool  have_prev;
+  PetscBool have_prev;
 } CplIQNILS;
 
 static void CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
@@ -35,7 +35,7 @@ static void CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
 static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[], const PetscReal xt[])
 {
   CplIQNILS *q = (CplIQNILS *)a->data;
-  PetscInt   n = a->n, m;
+  PetscInt n   = a->n, m;
 
   PetscFunctionBeginUser;
   for (PetscInt i = 0; i < n; i++) q->r[i] = xt[i] - x[i];
@@ -133,7 +133,7 @@ static PetscErrorCode CplAccelDestroy_IQNILS(CplAccel a)
 
 PetscErrorCode CplAccelCreate_IQNILS(CplAccel a)
 {
-  CplIQNILS  *q;
+  CplIQNILS *q;
   const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
 
   PetscFunctionBeginUser;
@@ -144,9 +144,12 @@ PetscErrorCode CplAccelCreate_IQNILS(CplAccel a)
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_max_columns", &q->max_cols, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_reuse", &q->reuse, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_filter", &q->filter, NULL));
-  PetscCheck(q->max_cols >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_max_columns = %" PetscInt_FMT " in %s must be at least 1", q->max_cols, cf);
-  PetscCheck(q->reuse >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_reuse = %" PetscInt_FMT " in %s must not be negative", q->reuse, cf);
-  PetscCheck(q->filter >= 0 && q->filter < 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_accel_filter = %g in %s must lie in [0, 1)", (double)q->filter, cf);
+  PetscCheck(q->max_cols >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_accel_max_columns = %" PetscInt_FMT " in %s must be at least 1", q->max_cols, cf);
+  PetscCheck(q->reuse >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_accel_reuse = %" PetscInt_FMT " in %s must not be negative", q->reuse, cf);
+  PetscCheck(q->filter >= 0 && q->filter < 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_accel_filter = %g in %s must lie in [0, 1)", (double)q->filter, cf);
   PetscCall(PetscMalloc3(a->n * q->max_cols, &q->V, a->n * q->max_cols, &q->W, a->n * q->max_cols, &q->Q));
   PetscCall(PetscMalloc4(a->n, &q->r_prev, a->n, &q->xt_prev, a->n, &q->r, q->max_cols, &q->col_step));
   PetscCall(PetscCalloc3(q->max_cols * q->max_cols, &q->R, q->max_cols, &q->rhs, q->max_cols, &q->c));

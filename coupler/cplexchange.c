@@ -13,9 +13,9 @@ static const char *CaseName(void)
 
 PetscErrorCode CplWait(CplExchange *ex, int n, MPI_Request reqs[], const char what[])
 {
-  MPI_Comm      watch[FSI_NUM_ROLES];
-  int           nw = 0;
-  PetscBool     aborted;
+  MPI_Comm watch[FSI_NUM_ROLES];
+  int nw = 0;
+  PetscBool aborted;
   FsiCommandMsg msg;
 
   PetscFunctionBeginUser;
@@ -37,13 +37,14 @@ static PetscErrorCode CplSetupRefuse(CplExchange *ex, FsiSetupMsg *setup, const 
   setup->ok = 0;
   snprintf(setup->reason, sizeof setup->reason, "error: coupler: %s (setup)", reason);
   for (int r = 1; r < FSI_NUM_ROLES; r++)
-    if (ex->comp[r].present) PetscCallMPI(MPI_Send(setup, (int)sizeof *setup, MPI_BYTE, ex->comp[r].leader, FSI_TAG_SETUP, MPI_COMM_WORLD));
+    if (ex->comp[r].present)
+      PetscCallMPI(MPI_Send(setup, (int)sizeof *setup, MPI_BYTE, ex->comp[r].leader, FSI_TAG_SETUP, MPI_COMM_WORLD));
   SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s", reason);
 }
 
 typedef struct {
   PetscReal x[3];
-  PetscInt  idx;
+  PetscInt idx;
 } CplPoint;
 
 static int CplLongCompare(const void *a, const void *b)
@@ -60,13 +61,18 @@ static int CplPointCompare(const void *a, const void *b)
 
 /* Matches the nodes of component c to the canonical nodes by coordinates (the nodes of the fluid and
    the solid at the interface are the same, seed 2.4): sort by x, search a window of +-tol. */
-static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const PetscReal *xc, const long long *gc, PetscReal tol)
+static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const PetscReal *xc, const long long *gc,
+                                    PetscReal tol)
 {
-  CplPoint  *pts;
+  CplPoint *pts;
   PetscBool *taken;
 
   PetscFunctionBeginUser;
-  PetscCheck(c->n == ex->N, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "interface mismatch: %s '%s' has %" PetscInt_FMT " interface nodes, %s '%s' has %" PetscInt_FMT " (the interface nodes must be the same)", FsiRoleNames[c->hello.role], c->hello.name, c->n, "the first component", ex->comp[FSI_ROLE_FLUID].present ? ex->comp[FSI_ROLE_FLUID].hello.name : "", ex->N);
+  PetscCheck(c->n == ex->N, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "interface mismatch: %s '%s' has %" PetscInt_FMT " interface nodes, %s '%s' has %" PetscInt_FMT
+             " (the interface nodes must be the same)",
+             FsiRoleNames[c->hello.role], c->hello.name, c->n, "the first component",
+             ex->comp[FSI_ROLE_FLUID].present ? ex->comp[FSI_ROLE_FLUID].hello.name : "", ex->N);
   PetscCall(PetscMalloc1(ex->N, &pts));
   PetscCall(PetscCalloc1(ex->N, &taken));
   for (PetscInt i = 0; i < ex->N; i++) {
@@ -76,11 +82,13 @@ static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const Pets
   qsort(pts, (size_t)ex->N, sizeof(CplPoint), CplPointCompare);
   for (PetscInt i = 0; i < c->n; i++) {
     const PetscReal *y = xc + 3 * i;
-    PetscInt         lo = 0, hi = ex->N, found = -1;
+    PetscInt lo = 0, hi = ex->N, found = -1;
     while (lo < hi) { /* first point with x >= y0 - tol */
       PetscInt mid = (lo + hi) / 2;
-      if (pts[mid].x[0] < y[0] - tol) lo = mid + 1;
-      else hi = mid;
+      if (pts[mid].x[0] < y[0] - tol)
+        lo = mid + 1;
+      else
+        hi = mid;
     }
     for (PetscInt j = lo; j < ex->N && pts[j].x[0] <= y[0] + tol; j++) {
       PetscReal d = PetscSqr(pts[j].x[0] - y[0]) + PetscSqr(pts[j].x[1] - y[1]) + PetscSqr(pts[j].x[2] - y[2]);
@@ -89,7 +97,11 @@ static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const Pets
         break;
       }
     }
-    PetscCheck(found >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "interface mismatch: node %lld of %s '%s' at (%g, %g, %g) has no partner within %g m among the interface nodes of the other components", gc[i], FsiRoleNames[c->hello.role], c->hello.name, (double)y[0], (double)y[1], (double)y[2], (double)tol);
+    PetscCheck(found >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "interface mismatch: node %lld of %s '%s' at (%g, %g, %g) has no partner within %g m among the "
+               "interface nodes of the other components",
+               gc[i], FsiRoleNames[c->hello.role], c->hello.name, (double)y[0], (double)y[1], (double)y[2],
+               (double)tol);
     taken[found]       = PETSC_TRUE;
     c->to_canonical[i] = found;
   }
@@ -101,12 +113,12 @@ static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const Pets
 PetscErrorCode CplExchangeSetUp(CplExchange *ex)
 {
   const FsiProcInfo *table;
-  int                wsize, myapp = -1, wrank;
-  FsiSetupMsg        setup;
-  MPI_Request        reqs[FSI_NUM_ROLES];
-  int                nreq = 0;
-  char               reason[FSI_REASON_LEN];
-  PetscReal          rel_tol = 1e-8;
+  int wsize, myapp = -1, wrank;
+  FsiSetupMsg setup;
+  MPI_Request reqs[FSI_NUM_ROLES];
+  int nreq = 0;
+  char reason[FSI_REASON_LEN];
+  PetscReal rel_tol = 1e-8;
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(MPI_COMM_WORLD, &wrank));
@@ -122,7 +134,8 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
     CplComponent *c = &ex->comp[table[w].role];
     if (table[w].role == FSI_ROLE_COUPLER) {
       PetscCheck(table[w].appnum == myapp, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "two coupler executables in one job");
-      PetscCheck(w == wrank, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the coupler runs on one process: start fsi-coupler with -np 1");
+      PetscCheck(w == wrank, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "the coupler runs on one process: start fsi-coupler with -np 1");
       continue;
     }
     if (!c->present) {
@@ -130,12 +143,14 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
       c->appnum  = table[w].appnum;
       c->leader  = w;
     }
-    PetscCheck(c->appnum == table[w].appnum, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "two executables take the role %s in this job: a scene has one of each", FsiRoleNames[table[w].role]);
+    PetscCheck(c->appnum == table[w].appnum, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "two executables take the role %s in this job: a scene has one of each", FsiRoleNames[table[w].role]);
     c->nranks++;
   }
   for (int r = 1; r < FSI_NUM_ROLES; r++) {
     if (!ex->comp[r].present) continue;
-    PetscCallMPI(MPI_Irecv(&ex->comp[r].hello, (int)sizeof(FsiHelloMsg), MPI_BYTE, ex->comp[r].leader, FSI_TAG_HELLO, MPI_COMM_WORLD, &reqs[nreq++]));
+    PetscCallMPI(MPI_Irecv(&ex->comp[r].hello, (int)sizeof(FsiHelloMsg), MPI_BYTE, ex->comp[r].leader, FSI_TAG_HELLO,
+                           MPI_COMM_WORLD, &reqs[nreq++]));
     setup.leader[r] = ex->comp[r].leader;
     setup.tag[r]    = FSI_TAG_INTERCOMM + r;
   }
@@ -145,21 +160,26 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
 
   /* the scene must be complete and consistent */
   if (!ex->comp[FSI_ROLE_FLUID].present || !ex->comp[FSI_ROLE_SOLID].present) {
-    snprintf(reason, sizeof reason, "a coupled scene needs a fluid and a solid; this job has %s%s (check scene and launch in %s)", ex->comp[FSI_ROLE_FLUID].present ? "a fluid" : "no fluid", ex->comp[FSI_ROLE_SOLID].present ? " and a solid" : " and no solid", CaseName());
+    snprintf(reason, sizeof reason,
+             "a coupled scene needs a fluid and a solid; this job has %s%s (check scene and launch in %s)",
+             ex->comp[FSI_ROLE_FLUID].present ? "a fluid" : "no fluid",
+             ex->comp[FSI_ROLE_SOLID].present ? " and a solid" : " and no solid", CaseName());
     PetscCall(CplSetupRefuse(ex, &setup, reason));
   }
   for (int r = 1; r < FSI_NUM_ROLES; r++) {
     CplComponent *c = &ex->comp[r];
     if (!c->present) continue;
     if (c->hello.version != FSI_PROTOCOL_VERSION || c->hello.role != r || c->hello.nranks != c->nranks) {
-      snprintf(reason, sizeof reason, "%s '%s' speaks protocol version %d, the coupler %d", FsiRoleNames[r], c->hello.name, c->hello.version, FSI_PROTOCOL_VERSION);
+      snprintf(reason, sizeof reason, "%s '%s' speaks protocol version %d, the coupler %d", FsiRoleNames[r],
+               c->hello.name, c->hello.version, FSI_PROTOCOL_VERSION);
       PetscCall(CplSetupRefuse(ex, &setup, reason));
     }
     for (int f = 0; f < c->hello.nfields; f++) {
       if (c->hello.field_dir[f] != FSI_FIELD_WRITE) continue;
       for (int g = 0; g < ex->nfields; g++)
         if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) {
-          snprintf(reason, sizeof reason, "field '%s' is written by both %s and %s", ex->fields[g].name, FsiRoleNames[ex->fields[g].writer], FsiRoleNames[r]);
+          snprintf(reason, sizeof reason, "field '%s' is written by both %s and %s", ex->fields[g].name,
+                   FsiRoleNames[ex->fields[g].writer], FsiRoleNames[r]);
           PetscCall(CplSetupRefuse(ex, &setup, reason));
         }
       CplField *fl = &ex->fields[ex->nfields++];
@@ -178,11 +198,14 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
       for (g = 0; g < ex->nfields; g++)
         if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) break;
       if (g == ex->nfields) {
-        snprintf(reason, sizeof reason, "%s '%s' reads field '%s', which no component of this scene writes", FsiRoleNames[r], c->hello.name, c->hello.field_name[f]);
+        snprintf(reason, sizeof reason, "%s '%s' reads field '%s', which no component of this scene writes",
+                 FsiRoleNames[r], c->hello.name, c->hello.field_name[f]);
         PetscCall(CplSetupRefuse(ex, &setup, reason));
       }
       if (ex->fields[g].ncomp != c->hello.field_ncomp[f]) {
-        snprintf(reason, sizeof reason, "field '%s' has %d components in %s but %" PetscInt_FMT " in %s", c->hello.field_name[f], c->hello.field_ncomp[f], FsiRoleNames[r], ex->fields[g].ncomp, FsiRoleNames[ex->fields[g].writer]);
+        snprintf(reason, sizeof reason, "field '%s' has %d components in %s but %" PetscInt_FMT " in %s",
+                 c->hello.field_name[f], c->hello.field_ncomp[f], FsiRoleNames[r], ex->fields[g].ncomp,
+                 FsiRoleNames[ex->fields[g].writer]);
         PetscCall(CplSetupRefuse(ex, &setup, reason));
       }
       ex->fields[g].readers[r] = PETSC_TRUE;
@@ -195,18 +218,22 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
   }
   setup.ok = 1;
   for (int r = 1; r < FSI_NUM_ROLES; r++)
-    if (ex->comp[r].present) PetscCallMPI(MPI_Send(&setup, (int)sizeof setup, MPI_BYTE, ex->comp[r].leader, FSI_TAG_SETUP, MPI_COMM_WORLD));
+    if (ex->comp[r].present)
+      PetscCallMPI(MPI_Send(&setup, (int)sizeof setup, MPI_BYTE, ex->comp[r].leader, FSI_TAG_SETUP, MPI_COMM_WORLD));
   /* intercommunicators, in the order the components create theirs */
   for (int r = 1; r < FSI_NUM_ROLES; r++)
-    if (ex->comp[r].present) PetscCallMPI(MPI_Intercomm_create(PETSC_COMM_WORLD, 0, MPI_COMM_WORLD, ex->comp[r].leader, setup.tag[r], &ex->comp[r].inter));
+    if (ex->comp[r].present)
+      PetscCallMPI(MPI_Intercomm_create(PETSC_COMM_WORLD, 0, MPI_COMM_WORLD, ex->comp[r].leader, setup.tag[r],
+                                        &ex->comp[r].inter));
 
   /* interface nodes from every rank of every component */
   {
     PetscInt64 *counts[FSI_NUM_ROLES] = {NULL};
-    long long  *gids[FSI_NUM_ROLES]   = {NULL};
-    PetscReal  *xs[FSI_NUM_ROLES]     = {NULL};
-    PetscReal   lo[3] = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL}, hi[3] = {PETSC_MIN_REAL, PETSC_MIN_REAL, PETSC_MIN_REAL}, diag = 0;
-    FsiRole     first = FSI_ROLE_COUPLER;
+    long long *gids[FSI_NUM_ROLES]    = {NULL};
+    PetscReal *xs[FSI_NUM_ROLES]      = {NULL};
+    PetscReal lo[3]                   = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL},
+              hi[3] = {PETSC_MIN_REAL, PETSC_MIN_REAL, PETSC_MIN_REAL}, diag = 0;
+    FsiRole first = FSI_ROLE_COUPLER;
     MPI_Request *rq;
 
     for (int r = 1; r < FSI_NUM_ROLES; r++) {
@@ -214,7 +241,8 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
       if (!c->present) continue;
       PetscCall(PetscMalloc1(c->nranks, &counts[r]));
       PetscCall(PetscMalloc1(c->nranks, &rq));
-      for (int k = 0; k < c->nranks; k++) PetscCallMPI(MPI_Irecv(&counts[r][k], 1, MPIU_INT64, k, FSI_TAG_NODES, c->inter, &rq[k]));
+      for (int k = 0; k < c->nranks; k++)
+        PetscCallMPI(MPI_Irecv(&counts[r][k], 1, MPIU_INT64, k, FSI_TAG_NODES, c->inter, &rq[k]));
       PetscCall(CplWait(ex, c->nranks, rq, "the interface node counts"));
       PetscCall(PetscMalloc2(c->nranks, &c->rank_n, c->nranks + 1, &c->rank_off));
       c->rank_off[0] = 0;
@@ -227,8 +255,10 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
       PetscCall(PetscFree(rq));
       PetscCall(PetscMalloc1(2 * c->nranks, &rq));
       for (int k = 0; k < c->nranks; k++) {
-        PetscCallMPI(MPI_Irecv(gids[r] + c->rank_off[k], (int)c->rank_n[k], MPI_LONG_LONG, k, FSI_TAG_NODES, c->inter, &rq[2 * k]));
-        PetscCallMPI(MPI_Irecv(xs[r] + 3 * c->rank_off[k], (int)(3 * c->rank_n[k]), MPIU_REAL, k, FSI_TAG_NODES, c->inter, &rq[2 * k + 1]));
+        PetscCallMPI(MPI_Irecv(gids[r] + c->rank_off[k], (int)c->rank_n[k], MPI_LONG_LONG, k, FSI_TAG_NODES, c->inter,
+                               &rq[2 * k]));
+        PetscCallMPI(MPI_Irecv(xs[r] + 3 * c->rank_off[k], (int)(3 * c->rank_n[k]), MPIU_REAL, k, FSI_TAG_NODES,
+                               c->inter, &rq[2 * k + 1]));
       }
       PetscCall(CplWait(ex, 2 * c->nranks, rq, "the interface nodes"));
       PetscCall(PetscFree(rq));
@@ -236,7 +266,8 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
       if (c->hello.nfields && first == FSI_ROLE_COUPLER) first = (FsiRole)r;
     }
     /* canonical order: the nodes of the first component with fields, in its order */
-    PetscCheck(first != FSI_ROLE_COUPLER, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "no component declares an interface field");
+    PetscCheck(first != FSI_ROLE_COUPLER, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "no component declares an interface field");
     ex->N = ex->comp[first].n;
     PetscCall(PetscMalloc2(3 * ex->N, &ex->coords, ex->N, &ex->gids));
     PetscCall(PetscArraycpy(ex->coords, xs[first], 3 * ex->N));
@@ -254,7 +285,10 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
       PetscCall(PetscMalloc1(ex->N, &s));
       PetscCall(PetscArraycpy(s, ex->gids, ex->N));
       qsort(s, (size_t)ex->N, sizeof(long long), CplLongCompare);
-      for (PetscInt i = 1; i < ex->N; i++) PetscCheck(s[i] != s[i - 1], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "interface node id %lld appears twice in %s '%s': each node is owned by exactly one rank", s[i], FsiRoleNames[first], ex->comp[first].hello.name);
+      for (PetscInt i = 1; i < ex->N; i++)
+        PetscCheck(s[i] != s[i - 1], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                   "interface node id %lld appears twice in %s '%s': each node is owned by exactly one rank", s[i],
+                   FsiRoleNames[first], ex->comp[first].hello.name);
       PetscCall(PetscFree(s));
     }
     for (int d = 0; d < 3; d++) diag += ex->N ? PetscSqr(hi[d] - lo[d]) : 0;
@@ -292,13 +326,14 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
 PetscErrorCode CplExchangeSendCommand(CplExchange *ex, FsiRole role, const FsiCommandMsg *cmd)
 {
   CplComponent *c = &ex->comp[role];
-  MPI_Request  *rq;
-  int           nreq = 0, nread = 0;
+  MPI_Request *rq;
+  int nreq = 0, nread = 0;
 
   PetscFunctionBeginUser;
   for (int f = 0; f < c->hello.nfields; f++) nread += c->hello.field_dir[f] == FSI_FIELD_READ;
   PetscCall(PetscMalloc1(c->nranks * (1 + nread), &rq));
-  for (int k = 0; k < c->nranks; k++) PetscCallMPI(MPI_Isend(cmd, (int)sizeof *cmd, MPI_BYTE, k, FSI_TAG_CMD, c->inter, &rq[nreq++]));
+  for (int k = 0; k < c->nranks; k++)
+    PetscCallMPI(MPI_Isend(cmd, (int)sizeof *cmd, MPI_BYTE, k, FSI_TAG_CMD, c->inter, &rq[nreq++]));
   if (cmd->command == FSI_CMD_ITERATE && nread) {
     /* pack each read field in the component's order: the buffer holds one field at a time */
     for (int f = 0; f < c->hello.nfields; f++) {
@@ -307,8 +342,11 @@ PetscErrorCode CplExchangeSendCommand(CplExchange *ex, FsiRole role, const FsiCo
       for (int g = 0; g < ex->nfields; g++)
         if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) fl = &ex->fields[g];
       for (PetscInt i = 0; i < c->n; i++)
-        for (PetscInt d = 0; d < fl->ncomp; d++) c->buf[i * fl->ncomp + d] = fl->values[c->to_canonical[i] * fl->ncomp + d];
-      for (int k = 0; k < c->nranks; k++) PetscCallMPI(MPI_Isend(c->buf + c->rank_off[k] * fl->ncomp, (int)(c->rank_n[k] * fl->ncomp), MPIU_REAL, k, FSI_TAG_FIELD + f, c->inter, &rq[nreq++]));
+        for (PetscInt d = 0; d < fl->ncomp; d++)
+          c->buf[i * fl->ncomp + d] = fl->values[c->to_canonical[i] * fl->ncomp + d];
+      for (int k = 0; k < c->nranks; k++)
+        PetscCallMPI(MPI_Isend(c->buf + c->rank_off[k] * fl->ncomp, (int)(c->rank_n[k] * fl->ncomp), MPIU_REAL, k,
+                               FSI_TAG_FIELD + f, c->inter, &rq[nreq++]));
       /* the buffer is reused by the next field: complete these sends first */
       PetscCall(CplWait(ex, nreq, rq, "a component to take its interface fields"));
       nreq = 0;
@@ -322,24 +360,28 @@ PetscErrorCode CplExchangeSendCommand(CplExchange *ex, FsiRole role, const FsiCo
 PetscErrorCode CplExchangeReceiveWritten(CplExchange *ex, FsiRole role, const char what[])
 {
   CplComponent *c = &ex->comp[role];
-  MPI_Request  *rq;
+  MPI_Request *rq;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(c->nranks, &rq));
   for (int f = 0; f < c->hello.nfields; f++) {
     CplField *fl = NULL;
-    char      msg[128];
+    char msg[128];
     if (c->hello.field_dir[f] != FSI_FIELD_WRITE) continue;
     for (int g = 0; g < ex->nfields; g++)
       if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) fl = &ex->fields[g];
-    for (int k = 0; k < c->nranks; k++) PetscCallMPI(MPI_Irecv(c->buf + c->rank_off[k] * fl->ncomp, (int)(c->rank_n[k] * fl->ncomp), MPIU_REAL, k, FSI_TAG_FIELD + f, c->inter, &rq[k]));
+    for (int k = 0; k < c->nranks; k++)
+      PetscCallMPI(MPI_Irecv(c->buf + c->rank_off[k] * fl->ncomp, (int)(c->rank_n[k] * fl->ncomp), MPIU_REAL, k,
+                             FSI_TAG_FIELD + f, c->inter, &rq[k]));
     snprintf(msg, sizeof msg, "field '%s' from %s '%s' (%s)", fl->name, FsiRoleNames[role], c->hello.name, what);
     PetscCall(CplWait(ex, c->nranks, rq, msg));
     PetscCall(PetscArraycpy(fl->prev, fl->values, ex->N * fl->ncomp));
     for (PetscInt i = 0; i < c->n; i++)
       for (PetscInt d = 0; d < fl->ncomp; d++) {
         PetscReal v = c->buf[i * fl->ncomp + d];
-        PetscCheck(isfinite((double)v), PETSC_COMM_SELF, PETSC_ERR_FP, "%s in field '%s' from %s '%s' at interface node %lld, %s", isnan((double)v) ? "NaN" : "Inf", fl->name, FsiRoleNames[role], c->hello.name, ex->gids[c->to_canonical[i]], what);
+        PetscCheck(isfinite((double)v), PETSC_COMM_SELF, PETSC_ERR_FP,
+                   "%s in field '%s' from %s '%s' at interface node %lld, %s", isnan((double)v) ? "NaN" : "Inf",
+                   fl->name, FsiRoleNames[role], c->hello.name, ex->gids[c->to_canonical[i]], what);
         fl->values[c->to_canonical[i] * fl->ncomp + d] = v;
       }
   }
@@ -350,15 +392,15 @@ PetscErrorCode CplExchangeReceiveWritten(CplExchange *ex, FsiRole role, const ch
 PetscErrorCode CplExchangeReceiveSummaries(CplExchange *ex, char **json)
 {
   size_t cap = 1, len = 0;
-  char  *out;
+  char *out;
 
   PetscFunctionBeginUser;
   PetscCall(PetscCalloc1(cap, &out));
   for (int r = 1; r < FSI_NUM_ROLES; r++) {
     CplComponent *c = &ex->comp[r];
-    int           n = 0;
-    MPI_Request   rq;
-    char         *s;
+    int n           = 0;
+    MPI_Request rq;
+    char *s;
     if (!c->present) continue;
     PetscCallMPI(MPI_Irecv(&n, 1, MPI_INT, 0, FSI_TAG_SUMMARY, c->inter, &rq));
     PetscCall(CplWait(ex, 1, &rq, "the components' summaries"));

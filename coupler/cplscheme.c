@@ -14,21 +14,29 @@
 #include <string.h>
 
 typedef enum { CPL_PREDICTOR_CONSTANT, CPL_PREDICTOR_LINEAR, CPL_PREDICTOR_QUADRATIC } CplPredictor;
-static const char *const CplPredictorNames[] = {"constant", "linear", "quadratic", "CplPredictor", "CPL_PREDICTOR_", NULL};
+static const char *const CplPredictorNames[] = {"constant",     "linear",         "quadratic",
+                                                "CplPredictor", "CPL_PREDICTOR_", NULL};
 
 static struct {
   CplExchange ex;
-  double      accel_seconds, exchange_seconds;
+  double accel_seconds, exchange_seconds;
   PetscLogEvent ev_accel, ev_iterate;
-  PetscInt    steps_done, its_total, its_max;
-  double      t0, loop_wall0, loop_cpu0;
-  char        accel[64];
-  PetscBool   active;
+  PetscInt steps_done, its_total, its_max;
+  double t0, loop_wall0, loop_cpu0;
+  char accel[64];
+  PetscBool active;
 } cpl;
 
 static void CplSummaryExtra(char buf[], size_t len)
 {
-  snprintf(buf, len, "  \"coupler_accel_seconds\": %.6g,\n  \"coupler_exchange_seconds\": %.6g,\n  \"cpu_seconds_coupler\": %.6g,\n  \"loop_cpu_fraction_coupler\": %.6g,\n  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": %" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"", cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(), cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0, cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
+  snprintf(
+      buf, len,
+      "  \"coupler_accel_seconds\": %.6g,\n  \"coupler_exchange_seconds\": %.6g,\n  \"cpu_seconds_coupler\": %.6g,\n  "
+      "\"loop_cpu_fraction_coupler\": %.6g,\n  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": "
+      "%" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"",
+      cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(),
+      cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0,
+      cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
 }
 
 /* The run is failing (an error here, an abort from a component, or a signal): summary.json says so. */
@@ -61,8 +69,8 @@ static PetscErrorCode CplBroadcast(FsiCommand command, PetscInt step, PetscReal 
 static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
 {
   static const FsiRole order[] = {FSI_ROLE_MESHMOTION, FSI_ROLE_FLUID};
-  FsiCommandMsg        cmd;
-  char                 what[64];
+  FsiCommandMsg cmd;
+  char what[64];
 
   PetscFunctionBeginUser;
   PetscCall(PetscMemzero(&cmd, sizeof cmd));
@@ -83,24 +91,27 @@ static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, Petsc
 
 static void CplFormatSeconds(double s, char buf[], size_t len)
 {
-  if (s < 100) snprintf(buf, len, "%.2g s", s);
-  else if (s < 6000) snprintf(buf, len, "%.1f min", s / 60);
-  else snprintf(buf, len, "%.1f h", s / 3600);
+  if (s < 100)
+    snprintf(buf, len, "%.2g s", s);
+  else if (s < 6000)
+    snprintf(buf, len, "%.1f min", s / 60);
+  else
+    snprintf(buf, len, "%.1f h", s / 3600);
 }
 
 PetscErrorCode CplRun(void)
 {
   CplExchange *ex = &cpl.ex;
-  CplAccel     acc;
-  PetscReal    dt = 0, rtol = 1e-5, atol = 0;
-  PetscInt     nsteps = 0, max_its = 50, min_its = 1, n = 0;
-  PetscBool    set, quiet = PETSC_FALSE;
+  CplAccel acc;
+  PetscReal dt = 0, rtol = 1e-5, atol = 0;
+  PetscInt nsteps = 0, max_its = 50, min_its = 1, n = 0;
+  PetscBool set, quiet = PETSC_FALSE;
   CplPredictor predictor = CPL_PREDICTOR_LINEAR;
-  PetscReal   *x, *xt, *hist[3];
-  PetscInt     nhist = 0;
-  FILE        *csv;
-  char         path[PETSC_MAX_PATH_LEN + 32], *components_json, extra[1024], *all_json;
-  const char  *cf = FsiCaseFile() ? FsiCaseFile() : "the case";
+  PetscReal *x, *xt, *hist[3];
+  PetscInt nhist = 0;
+  FILE *csv;
+  char path[PETSC_MAX_PATH_LEN + 32], *components_json, extra[1024], *all_json;
+  const char *cf = FsiCaseFile() ? FsiCaseFile() : "the case";
 
   PetscFunctionBeginUser;
   PetscCall(PetscMemzero(ex, sizeof *ex));
@@ -115,16 +126,23 @@ PetscErrorCode CplRun(void)
   cpl.t0 = MPI_Wtime();
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the time step is missing: key time: {dt: ...} in %s", cf);
-  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive", (double)dt, cf);
+  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive",
+             (double)dt, cf);
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &nsteps, &set));
-  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the number of steps is missing: key time: {steps: ...} in %s", cf);
-  PetscCheck(nsteps >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_steps = %" PetscInt_FMT " in %s must not be negative", nsteps, cf);
+  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the number of steps is missing: key time: {steps: ...} in %s",
+             cf);
+  PetscCheck(nsteps >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "time_steps = %" PetscInt_FMT " in %s must not be negative", nsteps, cf);
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_max_iterations", &max_its, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_min_iterations", &min_its, NULL));
-  PetscCheck(max_its >= 1 && min_its >= 1 && min_its <= max_its, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_min_iterations = %" PetscInt_FMT " and cpl_max_iterations = %" PetscInt_FMT " in %s: need 1 <= min <= max", min_its, max_its, cf);
+  PetscCheck(max_its >= 1 && min_its >= 1 && min_its <= max_its, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_min_iterations = %" PetscInt_FMT " and cpl_max_iterations = %" PetscInt_FMT
+             " in %s: need 1 <= min <= max",
+             min_its, max_its, cf);
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_rtol", &rtol, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_atol", &atol, NULL));
-  PetscCheck(rtol > 0 || atol > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "cpl_rtol = %g and cpl_atol = %g in %s: at least one must be positive", (double)rtol, (double)atol, cf);
+  PetscCheck(rtol > 0 || atol > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_rtol = %g and cpl_atol = %g in %s: at least one must be positive", (double)rtol, (double)atol, cf);
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-cpl_predictor", CplPredictorNames, (PetscEnum *)&predictor, NULL));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-cpl_quiet", &quiet, NULL));
   PetscCall(FsiGetOutputDir(ex->outdir, sizeof ex->outdir));
@@ -134,7 +152,7 @@ PetscErrorCode CplRun(void)
   PetscCall(CplExchangeSetUp(ex));
   for (int g = 0; g < ex->nfields; g++) {
     CplField *f = &ex->fields[g];
-    char      key[128];
+    char key[128];
     f->rtol = rtol;
     f->atol = atol;
     snprintf(key, sizeof key, "-cpl_%s_rtol", f->name);
@@ -152,9 +170,14 @@ PetscErrorCode CplRun(void)
   csv = fopen(path, "w");
   PetscCheck(csv, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
   fprintf(csv, "step,time,iterations");
-  for (int g = 0; g < ex->nfields; g++) fprintf(csv, ",%s_residual_rel,%s_residual_abs", ex->fields[g].name, ex->fields[g].name);
+  for (int g = 0; g < ex->nfields; g++)
+    fprintf(csv, ",%s_residual_rel,%s_residual_abs", ex->fields[g].name, ex->fields[g].name);
   fprintf(csv, ",wall_step_s\n");
-  if (!quiet) PetscCall(PetscPrintf(PETSC_COMM_SELF, "coupler: %" PetscInt_FMT " steps of %g s, %" PetscInt_FMT " interface nodes, acceleration %s, tolerance %g; output in %s\n", nsteps, (double)dt, ex->N, acc->type, (double)rtol, ex->outdir));
+  if (!quiet)
+    PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                          "coupler: %" PetscInt_FMT " steps of %g s, %" PetscInt_FMT
+                          " interface nodes, acceleration %s, tolerance %g; output in %s\n",
+                          nsteps, (double)dt, ex->N, acc->type, (double)rtol, ex->outdir));
 
   /* the accepted interface data of step -1 are the solid's initial values */
   {
@@ -171,16 +194,19 @@ PetscErrorCode CplRun(void)
   cpl.loop_cpu0  = FsiCPUSeconds();
   for (PetscInt step = 0; step < nsteps; step++) {
     PetscReal t = (PetscReal)step * dt;
-    double    ts = MPI_Wtime();
-    PetscInt  k, used = PetscMin(nhist, (PetscInt)predictor + 1);
+    double ts   = MPI_Wtime();
+    PetscInt k, used = PetscMin(nhist, (PetscInt)predictor + 1);
     PetscBool converged = PETSC_FALSE;
 
     FsiSetCurrentStep(step);
     PetscCall(CplBroadcast(FSI_CMD_BEGIN_STEP, step, t, dt, 0));
     for (PetscInt i = 0; i < n; i++) {
-      if (used == 1) x[i] = hist[0][i];
-      else if (used == 2) x[i] = 2 * hist[0][i] - hist[1][i];
-      else x[i] = 3 * hist[0][i] - 3 * hist[1][i] + hist[2][i];
+      if (used == 1)
+        x[i] = hist[0][i];
+      else if (used == 2)
+        x[i] = 2 * hist[0][i] - hist[1][i];
+      else
+        x[i] = 3 * hist[0][i] - 3 * hist[1][i] + hist[2][i];
     }
     for (k = 0; k < max_its; k++) {
       PetscInt o = 0;
@@ -199,7 +225,7 @@ PetscErrorCode CplRun(void)
       converged = PETSC_TRUE;
       o         = 0;
       for (int g = 0; g < ex->nfields; g++) {
-        CplField *f = &ex->fields[g];
+        CplField *f  = &ex->fields[g];
         PetscReal d2 = 0, v2 = 0;
         for (PetscInt i = 0; i < ex->N * f->ncomp; i++) {
           d2 += PetscSqr(f->values[i] - f->prev[i]);
@@ -222,15 +248,23 @@ PetscErrorCode CplRun(void)
         PetscCall(PetscLogEventEnd(cpl.ev_accel, 0, 0, 0, 0));
         cpl.accel_seconds += MPI_Wtime() - t1;
       }
-      for (PetscInt i = 0; i < n; i++) PetscCheck(isfinite((double)x[i]), PETSC_COMM_SELF, PETSC_ERR_FP, "the %s acceleration produced a non-finite interface value at iteration %" PetscInt_FMT ": the block iterations diverge", acc->type, k);
+      for (PetscInt i = 0; i < n; i++)
+        PetscCheck(isfinite((double)x[i]), PETSC_COMM_SELF, PETSC_ERR_FP,
+                   "the %s acceleration produced a non-finite interface value at iteration %" PetscInt_FMT
+                   ": the block iterations diverge",
+                   acc->type, k);
     }
     if (!converged) {
       char res[256] = "";
       for (int g = 0; g < ex->nfields; g++) {
         size_t l = strlen(res);
-        snprintf(res + l, sizeof res - l, "%s%s %.3g", g ? ", " : "", ex->fields[g].name, (double)ex->fields[g].res_rel);
+        snprintf(res + l, sizeof res - l, "%s%s %.3g", g ? ", " : "", ex->fields[g].name,
+                 (double)ex->fields[g].res_rel);
       }
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED, "the block iterations did not converge in %" PetscInt_FMT " iterations with acceleration %s at t = %g s (relative residuals %s; tolerance %g)", max_its, acc->type, (double)(t + dt), res, (double)rtol);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
+              "the block iterations did not converge in %" PetscInt_FMT
+              " iterations with acceleration %s at t = %g s (relative residuals %s; tolerance %g)",
+              max_its, acc->type, (double)(t + dt), res, (double)rtol);
     }
     k = PetscMin(k + 1, max_its);
     PetscCall(CplAccelEndStep(acc));
@@ -249,7 +283,7 @@ PetscErrorCode CplRun(void)
     cpl.its_max = PetscMax(cpl.its_max, k);
     {
       double wall = MPI_Wtime() - ts, left = (MPI_Wtime() - cpl.t0) / (double)(step + 1) * (double)(nsteps - step - 1);
-      char   a[32], b[32], res[256] = "";
+      char a[32], b[32], res[256] = "";
       fprintf(csv, "%" PetscInt_FMT ",%.10g,%" PetscInt_FMT, step, (double)(t + dt), k);
       for (int g = 0; g < ex->nfields; g++) {
         size_t l = strlen(res);
@@ -260,7 +294,11 @@ PetscErrorCode CplRun(void)
       fflush(csv);
       CplFormatSeconds(wall, a, sizeof a);
       CplFormatSeconds(left, b, sizeof b);
-      if (!quiet) PetscCall(PetscPrintf(PETSC_COMM_SELF, "coupler: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  iterations %2" PetscInt_FMT "  residual%s  %s/step, %s left\n", step + 1, nsteps, (double)(t + dt), k, res, a, b));
+      if (!quiet)
+        PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                              "coupler: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  iterations %2" PetscInt_FMT
+                              "  residual%s  %s/step, %s left\n",
+                              step + 1, nsteps, (double)(t + dt), k, res, a, b));
     }
   }
   fclose(csv);
@@ -275,7 +313,12 @@ PetscErrorCode CplRun(void)
   }
   cpl.active = PETSC_FALSE;
   PetscCall(FsiWriteSummaryJSON(ex->outdir, "ok", NULL, nsteps, MPI_Wtime() - cpl.t0, all_json));
-  if (!quiet) PetscCall(PetscPrintf(PETSC_COMM_SELF, "coupler: done, %" PetscInt_FMT " steps, %.3g coupling iterations per step (at most %" PetscInt_FMT "), %.3g s; summary in %s/summary.json\n", nsteps, nsteps ? (double)cpl.its_total / (double)nsteps : 0.0, cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
+  if (!quiet)
+    PetscCall(PetscPrintf(
+        PETSC_COMM_SELF,
+        "coupler: done, %" PetscInt_FMT " steps, %.3g coupling iterations per step (at most %" PetscInt_FMT
+        "), %.3g s; summary in %s/summary.json\n",
+        nsteps, nsteps ? (double)cpl.its_total / (double)nsteps : 0.0, cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
   PetscCall(PetscFree(all_json));
   PetscCall(PetscFree(components_json));
   PetscCall(PetscFree5(x, xt, hist[0], hist[1], hist[2]));

@@ -3,8 +3,9 @@
  * Usually started by fsirun. Options under the prefix cpl_ (case key `cpl:`). */
 #include "coupler.h"
 
-static const char help[] = "fsi-coupler CASE.yaml [options]: time loop and block iterations of a coupled FSI run.\n"
-                           "  -cpl_accel_type constant|aitken|iqnils  -cpl_accel_relaxation W  -cpl_rtol R  -cpl_max_iterations N\n";
+static const char help[] =
+    "fsi-coupler CASE.yaml [options]: time loop and block iterations of a coupled FSI run.\n"
+    "  -cpl_accel_type constant|aitken|iqnils  -cpl_accel_relaxation W  -cpl_rtol R  -cpl_max_iterations N\n";
 
 int main(int argc, char **argv)
 {

@@ -1,8 +1,18 @@
-/* Placeholder until the component is written: see the issues for fluid, solid and meshmotion. */
-#include <petscsys.h>
+static const char help[] =
+  "fsi-fluid: incompressible Navier-Stokes with the DSD/SST space-time finite element method (seed 2.1)\n"
+  "on tetrahedra or hexahedra, with Womersley/parabolic/plug inflow, RC/RCR Windkessel or zero-traction\n"
+  "outlets, WSS and the consistent wall force for the coupler. Options under fluid_ (see fluid/README.md).\n"
+  "Usage: [mpirun -np N] fsi-fluid CASE.yaml [options]\n";
+
+#include "fluid.h"
+
 int main(int argc, char **argv)
 {
-  PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
-  PetscCall(PetscFinalize());
-  return 0;
+  PetscErrorCode ierr;
+
+  ierr = FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "fsi-fluid", help);
+  if (!ierr) ierr = FluidRun();
+  if (ierr) FsiAbort(ierr);
+  ierr = FsiFinalize();
+  return ierr ? 1 : 0;
 }

@@ -27,7 +27,25 @@ typedef enum { SCENE_RIGID, SCENE_ELASTIC, SCENE_PRESCRIBED, SCENE_SOLID } Scene
 static const char *const SceneNames[] = {"rigid", "elastic", "prescribed", "solid", "Scene", "SCENE_", NULL};
 
 /* Options that PETSc itself reads anywhere, allowed at the top level of a case or on the command line. */
-static const char *const PetscGlobalKeys[] = {"log_view", "log_view_memory", "log_trace", "help", "options_left", "options_view", "malloc_debug", "malloc_dump", "malloc_view", "info", "on_error_abort", "on_error_attach_debugger", "start_in_debugger", "no_signal_handler", "fp_trap", "history", "memory_view", "check_pointer_intensity", NULL};
+static const char *const PetscGlobalKeys[] = {"log_view",
+                                              "log_view_memory",
+                                              "log_trace",
+                                              "help",
+                                              "options_left",
+                                              "options_view",
+                                              "malloc_debug",
+                                              "malloc_dump",
+                                              "malloc_view",
+                                              "info",
+                                              "on_error_abort",
+                                              "on_error_attach_debugger",
+                                              "start_in_debugger",
+                                              "no_signal_handler",
+                                              "fp_trap",
+                                              "history",
+                                              "memory_view",
+                                              "check_pointer_intensity",
+                                              NULL};
 
 static const char *Case(void)
 {
@@ -40,14 +58,19 @@ static PetscErrorCode FindExecutable(const char bindir[], const char role[], con
 
   PetscFunctionBeginUser;
   if (strchr(name, '/')) {
-    if (name[0] == '/') snprintf(path, len, "%s", name);
+    if (name[0] == '/')
+      snprintf(path, len, "%s", name);
     else {
       char cwd[PETSC_MAX_PATH_LEN / 2];
       PetscCheck(getcwd(cwd, sizeof cwd), PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot read the working directory");
       snprintf(path, len, "%s/%.2000s", cwd, name);
     }
-  } else snprintf(path, len, "%.2000s/%.2000s", bindir, name);
-  PetscCheck(!stat(path, &st) && S_ISREG(st.st_mode) && !access(path, X_OK), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "launch_%s_exe = %s in %s: no such executable (%s); build it, or name one that speaks the coupling protocol", role, name, Case(), path);
+  } else
+    snprintf(path, len, "%.2000s/%.2000s", bindir, name);
+  PetscCheck(
+      !stat(path, &st) && S_ISREG(st.st_mode) && !access(path, X_OK), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
+      "launch_%s_exe = %s in %s: no such executable (%s); build it, or name one that speaks the coupling protocol",
+      role, name, Case(), path);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -62,20 +85,21 @@ static PetscBool IsGlobalKey(const char *key)
 static PetscErrorCode CheckFiles(void)
 {
   PetscInt n;
-  char   **names, **values;
+  char **names, **values;
 
   PetscFunctionBeginUser;
   /* PetscOptionsLeftGet lists unused options only; files are under component prefixes, which the
      launcher never reads, so all of them are in that list */
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
   for (PetscInt i = 0; i < n; i++) {
-    size_t      l = strlen(names[i]);
-    PetscBool   is_file = (l >= 4 && !strcmp(names[i] + l - 4, "mesh")) || (l >= 4 && !strcmp(names[i] + l - 4, "file"));
-    char        path[PETSC_MAX_PATH_LEN];
+    size_t l          = strlen(names[i]);
+    PetscBool is_file = (l >= 4 && !strcmp(names[i] + l - 4, "mesh")) || (l >= 4 && !strcmp(names[i] + l - 4, "file"));
+    char path[PETSC_MAX_PATH_LEN];
     struct stat st;
     if (!is_file || !values[i] || !values[i][0]) continue;
     PetscCall(FsiResolvePath(values[i], path, sizeof path));
-    PetscCheck(!stat(path, &st), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "%s = %s in %s: no such file (%s)", names[i], values[i], Case(), path);
+    PetscCheck(!stat(path, &st), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "%s = %s in %s: no such file (%s)", names[i],
+               values[i], Case(), path);
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -99,15 +123,19 @@ static PetscBool IsLauncherKey(const char *key)
 static PetscErrorCode CheckTopLevelKeys(void)
 {
   static const char *const owned[] = {"fluid_", "solid_", "meshmotion_", "cpl_", NULL};
-  PetscInt                 n;
-  char                   **names, **values;
+  PetscInt n;
+  char **names, **values;
 
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
   for (PetscInt i = 0; i < n; i++) {
     PetscBool ok = IsGlobalKey(names[i]) || IsLauncherKey(names[i]);
-    for (int j = 0; owned[j] && !ok; j++) ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
-    PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "unknown key %s in %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, steps}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)", names[i], Case());
+    for (int j = 0; owned[j] && !ok; j++)
+      ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
+    PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "unknown key %s in %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
+               "steps}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)",
+               names[i], Case());
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -116,33 +144,40 @@ static PetscErrorCode CheckTopLevelKeys(void)
 static PetscErrorCode Run(int argc, char **argv)
 {
   static const FsiRole order[] = {FSI_ROLE_COUPLER, FSI_ROLE_FLUID, FSI_ROLE_SOLID, FSI_ROLE_MESHMOTION};
-  Scene                scene;
-  PetscBool            set, need[FSI_NUM_ROLES] = {PETSC_FALSE};
-  char                 bindir[PETSC_MAX_PATH_LEN], exe[FSI_NUM_ROLES][PETSC_MAX_PATH_LEN], output[PETSC_MAX_PATH_LEN];
-  PetscInt             ranks[FSI_NUM_ROLES], total = 0, steps;
-  PetscReal            dt;
-  long                 ncores = sysconf(_SC_NPROCESSORS_ONLN);
-  ssize_t              l;
+  Scene scene;
+  PetscBool set, need[FSI_NUM_ROLES] = {PETSC_FALSE};
+  char bindir[PETSC_MAX_PATH_LEN], exe[FSI_NUM_ROLES][PETSC_MAX_PATH_LEN], output[PETSC_MAX_PATH_LEN];
+  PetscInt ranks[FSI_NUM_ROLES], total = 0, steps;
+  PetscReal dt;
+  long ncores = sysconf(_SC_NPROCESSORS_ONLN);
+  ssize_t l;
 
   PetscFunctionBeginUser;
-  PetscCheck(FsiCaseFile(), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "no case file: usage fsirun CASE.yaml [--dry-run] [options]");
+  PetscCheck(FsiCaseFile(), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "no case file: usage fsirun CASE.yaml [--dry-run] [options]");
   l = readlink("/proc/self/exe", bindir, sizeof bindir - 1);
   PetscCheck(l > 0, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot find the folder of fsi-case");
-  bindir[l] = 0;
+  bindir[l]             = 0;
   *strrchr(bindir, '/') = 0;
 
   /* a typo first: a misspelt key would otherwise show up as a missing one */
   PetscCall(CheckTopLevelKeys());
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-scene", SceneNames, (PetscEnum *)&scene, &set));
-  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no scene: key scene: rigid | elastic | prescribed | solid in %s", Case());
+  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "the case has no scene: key scene: rigid | elastic | prescribed | solid in %s", Case());
   PetscCall(PetscOptionsGetString(NULL, NULL, "-output", output, sizeof output, &set));
-  PetscCheck(set && output[0], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no output folder: key output in %s", Case());
+  PetscCheck(set && output[0], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no output folder: key output in %s",
+             Case());
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &set));
-  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no time step: key time: {dt: ...} in %s", Case());
-  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive", (double)dt, Case());
+  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no time step: key time: {dt: ...} in %s",
+             Case());
+  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive",
+             (double)dt, Case());
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &steps, &set));
-  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no number of steps: key time: {steps: ...} in %s", Case());
-  PetscCheck(steps >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_steps = %" PetscInt_FMT " in %s must not be negative", steps, Case());
+  PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "the case has no number of steps: key time: {steps: ...} in %s", Case());
+  PetscCheck(steps >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "time_steps = %" PetscInt_FMT " in %s must not be negative", steps, Case());
 
   switch (scene) {
   case SCENE_RIGID:
@@ -160,20 +195,26 @@ static PetscErrorCode Run(int argc, char **argv)
   }
   for (int i = 0; i < FSI_NUM_ROLES; i++) {
     FsiRole r = order[i];
-    char    key[64], name[PETSC_MAX_PATH_LEN];
+    char key[64], name[PETSC_MAX_PATH_LEN];
     snprintf(name, sizeof name, "fsi-%s", FsiRoleNames[r]);
     ranks[r] = 1;
     snprintf(key, sizeof key, "-launch_%s_exe", FsiRoleNames[r]);
     PetscCall(PetscOptionsGetString(NULL, NULL, key, name, sizeof name, &set));
     if (set && !strcmp(name, "none")) {
-      PetscCheck(r == FSI_ROLE_MESHMOTION, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "launch_%s_exe = none in %s: the %s scene needs a %s", FsiRoleNames[r], Case(), SceneNames[scene], FsiRoleNames[r]);
+      PetscCheck(r == FSI_ROLE_MESHMOTION, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "launch_%s_exe = none in %s: the %s scene needs a %s", FsiRoleNames[r], Case(), SceneNames[scene],
+                 FsiRoleNames[r]);
       need[r] = PETSC_FALSE;
     }
-    PetscCheck(!set || need[r] || !strcmp(name, "none"), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "launch_%s_exe = %s in %s: the %s scene does not run a %s", FsiRoleNames[r], name, Case(), SceneNames[scene], FsiRoleNames[r]);
+    PetscCheck(!set || need[r] || !strcmp(name, "none"), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "launch_%s_exe = %s in %s: the %s scene does not run a %s", FsiRoleNames[r], name, Case(),
+               SceneNames[scene], FsiRoleNames[r]);
     snprintf(key, sizeof key, "-launch_%s_ranks", FsiRoleNames[r]);
     PetscCall(PetscOptionsGetInt(NULL, NULL, key, &ranks[r], NULL));
-    PetscCheck(ranks[r] >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "launch_%s_ranks = %" PetscInt_FMT " in %s must be at least 1", FsiRoleNames[r], ranks[r], Case());
-    PetscCheck(r != FSI_ROLE_COUPLER || ranks[r] == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "launch_coupler_ranks = %" PetscInt_FMT " in %s: the coupler runs on one process", ranks[r], Case());
+    PetscCheck(ranks[r] >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "launch_%s_ranks = %" PetscInt_FMT " in %s must be at least 1", FsiRoleNames[r], ranks[r], Case());
+    PetscCheck(r != FSI_ROLE_COUPLER || ranks[r] == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "launch_coupler_ranks = %" PetscInt_FMT " in %s: the coupler runs on one process", ranks[r], Case());
     if (!need[r]) continue;
     PetscCall(FindExecutable(bindir, FsiRoleNames[r], name, exe[r], sizeof exe[r]));
     total += ranks[r];
@@ -182,9 +223,10 @@ static PetscErrorCode Run(int argc, char **argv)
 
   /* the command: mpirun [switches] -np N exe case [options] : ... */
   {
-    char  casepath[PETSC_MAX_PATH_LEN];
+    char casepath[PETSC_MAX_PATH_LEN];
     FILE *o = stdout;
-    if (FsiCaseFile()[0] == '/') snprintf(casepath, sizeof casepath, "%s", FsiCaseFile());
+    if (FsiCaseFile()[0] == '/')
+      snprintf(casepath, sizeof casepath, "%s", FsiCaseFile());
     else {
       char cwd[PETSC_MAX_PATH_LEN / 2];
       PetscCheck(getcwd(cwd, sizeof cwd), PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot read the working directory");
@@ -210,7 +252,8 @@ static PetscErrorCode Run(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_COUPLER, "fsirun", "fsirun CASE.yaml [--dry-run] [options]\n");
+  PetscErrorCode ierr =
+      FsiInitialize(&argc, &argv, FSI_ROLE_COUPLER, "fsirun", "fsirun CASE.yaml [--dry-run] [options]\n");
   if (!ierr) ierr = Run(argc, argv);
   if (ierr) FsiAbort(ierr);
   return FsiFinalize() ? 1 : 0;

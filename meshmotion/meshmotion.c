@@ -233,7 +233,7 @@ static PetscErrorCode Evaluate(MeshMotion mm, const PetscReal u[], MeshMotionSta
     double val;
     int rank;
   } loc, glob;
-  PetscReal vals[4], worst[4] = {0, 0, 0, 0};
+  PetscReal vals[4], worst[4] = {0, 0, 0, 0}, q;
   PetscInt worst_cell = -1, inverted = 0;
 
   PetscFunctionBeginUser;
@@ -242,6 +242,7 @@ static PetscErrorCode Evaluate(MeshMotion mm, const PetscReal u[], MeshMotionSta
   vals[0] = PETSC_MAX_REAL; /* quality */
   vals[1] = PETSC_MAX_REAL; /* Jacobian */
   vals[2] = 0;              /* -max |u| */
+  vals[3] = PETSC_MAX_REAL; /* quality ratio */
   loc.val = PETSC_MAX_REAL;
   for (PetscInt c = 0; c < mm->nc; c++) {
     PetscReal x[3 * FSI_MESH_MAX_CELL_VERTICES], jac, ratio;
@@ -252,7 +253,9 @@ static PetscErrorCode Evaluate(MeshMotion mm, const PetscReal u[], MeshMotionSta
       }
     jac     = FsiMeshCellMinJacobian(mm->ct, x);
     ratio   = mm->J_initial ? jac / mm->J_initial[c] : 1;
-    vals[0] = PetscMin(vals[0], MMElementQuality(mm->ct, x));
+    q       = MMElementQuality(mm->ct, x);
+    vals[0] = PetscMin(vals[0], q);
+    vals[3] = PetscMin(vals[3], mm->q_initial ? q / mm->q_initial[c] : 1);
     vals[1] = PetscMin(vals[1], jac);
     if (!(jac > 0)) inverted++;
     if (ratio < loc.val) {
@@ -267,7 +270,7 @@ static PetscErrorCode Evaluate(MeshMotion mm, const PetscReal u[], MeshMotionSta
   for (PetscInt v = 0; v < mm->nv && u; v++)
     vals[2] = PetscMin(vals[2],
                        -PetscSqrtReal(u[3 * v] * u[3 * v] + u[3 * v + 1] * u[3 * v + 1] + u[3 * v + 2] * u[3 * v + 2]));
-  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, vals, 3, MPIU_REAL, MPIU_MIN, mm->comm));
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, vals, 4, MPIU_REAL, MPIU_MIN, mm->comm));
   PetscCall(MPIU_Allreduce(&inverted, &s->inverted, 1, MPIU_INT, MPI_SUM, mm->comm));
   loc.rank = mm->rank;
   PetscCallMPI(MPI_Allreduce(&loc, &glob, 1, MPI_DOUBLE_INT, MPI_MINLOC, mm->comm));
@@ -277,6 +280,7 @@ static PetscErrorCode Evaluate(MeshMotion mm, const PetscReal u[], MeshMotionSta
   s->min_jacobian       = vals[1];
   s->max_displacement   = -vals[2];
   s->min_jacobian_ratio = glob.val;
+  s->min_quality_ratio  = vals[3];
   s->worst_cell         = (PetscInt)worst[3];
   for (PetscInt d = 0; d < 3; d++) s->worst_centroid[d] = worst[d];
   PetscCall(PetscLogEventEnd(mm->ev_quality, 0, 0, 0, 0));
@@ -470,12 +474,13 @@ PetscErrorCode MeshMotionSetUp(MeshMotion mm)
   PetscCall(SetUpWallNodes(mm));
 
   /* the initial mesh, and J_0: the mean Jacobian (it only scales the matrix) */
-  PetscCall(PetscMalloc1(mm->nc, &mm->J_initial));
+  PetscCall(PetscMalloc2(mm->nc, &mm->J_initial, mm->nc, &mm->q_initial));
   for (PetscInt c = 0; c < mm->nc; c++) {
     PetscReal xc[3 * FSI_MESH_MAX_CELL_VERTICES];
     for (PetscInt a = 0; a < mm->nen; a++)
       for (PetscInt d = 0; d < 3; d++) xc[3 * a + d] = mm->X0[3 * mm->cell_vertices[c * mm->nen + a] + d];
     mm->J_initial[c] = FsiMeshCellMinJacobian(mm->ct, xc);
+    mm->q_initial[c] = MMElementQuality(mm->ct, xc);
     jsum[0] += mm->J_initial[c];
     jsum[1] += 1;
   }
@@ -769,7 +774,7 @@ PetscErrorCode MeshMotionDestroy(MeshMotion *pmm)
   PetscCall(VecDestroy(&mm->du_local));
   PetscCall(PetscFree(mm->cell_vertices));
   PetscCall(PetscFree3(mm->X0, mm->u, mm->u_new));
-  PetscCall(PetscFree(mm->J_initial));
+  PetscCall(PetscFree2(mm->J_initial, mm->q_initial));
   PetscCall(PetscFree2(mm->vtype, mm->R));
   PetscCall(PetscFree3(mm->wall_vertex, mm->wall_gid, mm->wall_coords));
   PetscCall(PetscFree2(mm->bc_rows, mm->bc_local));

@@ -44,6 +44,7 @@ typedef struct _p_MeshMotion *MeshMotion;
 /* Figures of one configuration (the latest solve, or the initial mesh). */
 typedef struct {
   PetscReal min_quality;        /* smallest mean ratio (mmelement.h) */
+  PetscReal min_quality_ratio;  /* smallest q / q_initial of an element: what the motion did */
   PetscReal min_jacobian;       /* smallest Jacobian determinant (FsiMeshCellMinJacobian, m^3) */
   PetscReal min_jacobian_ratio; /* smallest J / J_initial of an element */
   PetscInt inverted;            /* elements with Jacobian <= 0 */

@@ -23,13 +23,14 @@ static const char *const MMColumns[] = {"step",           "time",
                                         "solve_seconds"};
 
 typedef struct {
-  PetscReal min_quality, min_jacobian, min_jacobian_ratio, max_displacement, solve_seconds;
+  PetscReal min_quality, min_quality_ratio, min_jacobian, min_jacobian_ratio, max_displacement, solve_seconds;
   PetscInt solves, iterations, iterations_max, steps;
 } MMTotals;
 
 static void MMTotalsAdd(MMTotals *t, const MeshMotionStats *s)
 {
   t->min_quality        = PetscMin(t->min_quality, s->min_quality);
+  t->min_quality_ratio  = PetscMin(t->min_quality_ratio, s->min_quality_ratio);
   t->min_jacobian       = PetscMin(t->min_jacobian, s->min_jacobian);
   t->min_jacobian_ratio = PetscMin(t->min_jacobian_ratio, s->min_jacobian_ratio);
   t->max_displacement   = PetscMax(t->max_displacement, s->max_displacement);
@@ -41,18 +42,19 @@ static void MMTotalsAdd(MMTotals *t, const MeshMotionStats *s)
 
 static PetscErrorCode MMWriteRow(FsiCsv csv, const FsiStepInfo *s, const MeshMotionStats *st, PetscInt iterations)
 {
-  PetscReal row[9];
+  PetscReal row[10];
 
   PetscFunctionBeginUser;
   row[0] = (PetscReal)(s->step + 1);
   row[1] = s->time + s->dt;
   row[2] = (PetscReal)iterations;
   row[3] = st->min_quality;
-  row[4] = st->min_jacobian;
-  row[5] = st->min_jacobian_ratio;
-  row[6] = (PetscReal)st->inverted;
-  row[7] = st->max_displacement;
-  row[8] = st->solve_seconds;
+  row[4] = st->min_quality_ratio;
+  row[5] = st->min_jacobian;
+  row[6] = st->min_jacobian_ratio;
+  row[7] = (PetscReal)st->inverted;
+  row[8] = st->max_displacement;
+  row[9] = st->solve_seconds;
   PetscCall(FsiCsvWriteRow(csv, row));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -71,7 +73,7 @@ PetscErrorCode MeshMotionRun(void)
   char outdir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN + 64];
   FsiCsv csv;
   FsiOutput out = NULL;
-  MMTotals tot  = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0};
+  MMTotals tot  = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0};
   MeshMotionStats st, st0;
   FsiAction action;
   FsiStepInfo s;
@@ -107,7 +109,7 @@ PetscErrorCode MeshMotionRun(void)
 
   PetscCall(FsiGetOutputDir(outdir, sizeof outdir));
   snprintf(path, sizeof path, "%s/meshmotion.csv", outdir);
-  PetscCall(FsiCsvCreate(PETSC_COMM_WORLD, path, 9, MMColumns, &csv));
+  PetscCall(FsiCsvCreate(PETSC_COMM_WORLD, path, 10, MMColumns, &csv));
   if (output_interval > 0) {
     PetscMPIInt rank;
     snprintf(path, sizeof path, "%s/meshmotion", outdir);

@@ -40,6 +40,7 @@ struct _p_MeshMotion {
   PetscReal *X0;           /* 3 per local vertex: the mesh file's coordinates */
   PetscReal *u, *u_new;    /* 3 per local vertex: displacement at t_n, and from the last solve */
   PetscReal *J_initial;    /* per local cell: FsiMeshCellMinJacobian of the initial mesh */
+  PetscReal      *q_initial;     /* per local cell: its quality in the initial mesh */
   PetscInt *vtype;         /* MMVertexType per local vertex */
   PetscReal *R;            /* 9 per local vertex: rotation [n t1 t2] (columns) of slip nodes */
   PetscInt nwall, *wall_vertex, *wall_gid;

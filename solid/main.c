@@ -12,7 +12,7 @@ static const char help[] = "fsi-solid: Total-Lagrangian St.Venant-Kirchhoff wall
 /* A relative mesh path is taken from the current directory, else from the case file's folder. */
 static PetscErrorCode SolidResolveMesh(FsiSolid s)
 {
-  char      mesh[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN], casedir[PETSC_MAX_PATH_LEN];
+  char mesh[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN], casedir[PETSC_MAX_PATH_LEN];
   PetscBool set, exists;
 
   PetscFunctionBeginUser;
@@ -28,20 +28,20 @@ static PetscErrorCode SolidResolveMesh(FsiSolid s)
 
 static PetscErrorCode SolidRun(void)
 {
-  FsiSolid           s;
-  FsiSolidVerify     v;
-  FsiParticipant     p;
-  FsiAction          action;
-  FsiStepInfo        info = {0, 0, 0, 0}, last = {0, 0, 0, 0};
-  PetscBool          coupled;
-  PetscInt           n, every, newton_total = 0, nsolves = 0, nfig;
-  const PetscInt    *gids;
-  const PetscReal   *xyz;
+  FsiSolid s;
+  FsiSolidVerify v;
+  FsiParticipant p;
+  FsiAction action;
+  FsiStepInfo info = {0, 0, 0, 0}, last = {0, 0, 0, 0};
+  PetscBool coupled;
+  PetscInt n, every, newton_total = 0, nsolves = 0, nfig;
+  const PetscInt *gids;
+  const PetscReal *xyz;
   const char *const *keys;
-  const PetscReal   *values;
-  PetscReal         *force, *disp;
-  char               dir[PETSC_MAX_PATH_LEN];
-  double             t0;
+  const PetscReal *values;
+  PetscReal *force, *disp;
+  char dir[PETSC_MAX_PATH_LEN];
+  double t0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiParticipantCreate(PETSC_COMM_WORLD, &p)); /* first, so that a setup error reaches summary.json */
@@ -95,7 +95,8 @@ static PetscErrorCode SolidRun(void)
   if (every <= 0) PetscCall(FsiSolidWriteOutput(s, -1, last.time + last.dt, 0));
   PetscCall(FsiSolidVerifyGetFigures(v, &nfig, &keys, &values));
   for (PetscInt k = 0; k < nfig; k++) PetscCall(FsiParticipantSummaryAdd(p, keys[k], values[k]));
-  PetscCall(FsiParticipantSummaryAdd(p, "solid_newton_iterations_mean", nsolves ? (PetscReal)newton_total / nsolves : 0));
+  PetscCall(
+      FsiParticipantSummaryAdd(p, "solid_newton_iterations_mean", nsolves ? (PetscReal)newton_total / nsolves : 0));
   PetscCall(FsiParticipantDestroy(&p));
   PetscCall(FsiSolidVerifyDestroy(&v));
   PetscCall(FsiSolidDestroy(&s));

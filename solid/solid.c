@@ -9,36 +9,36 @@
 #define SOLID_NAME_LEN 256
 
 struct _p_FsiSolid {
-  MPI_Comm         comm;
-  char             mesh_file[PETSC_MAX_PATH_LEN];
-  char             interface_group[SOLID_NAME_LEN], pressure_group[SOLID_NAME_LEN];
-  char            *fixed[4][SOLID_MAX_GROUPS]; /* all components, x, y, z */
-  PetscInt         nfixed[4];
-  PetscReal        E, nu, rho, pressure;
-  SolidElementCtx  ectx;
-  PetscReal        beta, gamma;
-  PetscBool        is_static, compute_energy;
-  PetscReal        newton_rtol, newton_atol;
-  PetscInt         newton_max_it, output_every;
-  PetscReal        sine[3]; /* amplitude, length, direction of the initial quarter-sine displacement */
-  PetscBool        have_sine;
+  MPI_Comm comm;
+  char mesh_file[PETSC_MAX_PATH_LEN];
+  char interface_group[SOLID_NAME_LEN], pressure_group[SOLID_NAME_LEN];
+  char *fixed[4][SOLID_MAX_GROUPS]; /* all components, x, y, z */
+  PetscInt nfixed[4];
+  PetscReal E, nu, rho, pressure;
+  SolidElementCtx ectx;
+  PetscReal beta, gamma;
+  PetscBool is_static, compute_energy;
+  PetscReal newton_rtol, newton_atol;
+  PetscInt newton_max_it, output_every;
+  PetscReal sine[3]; /* amplitude, length, direction of the initial quarter-sine displacement */
+  PetscBool have_sine;
 
-  DM             dm;
-  PetscSection   section;
-  PetscInt       ndof, nen, vStart, vEnd, cStart, cEnd;
+  DM dm;
+  PetscSection section;
+  PetscInt ndof, nen, vStart, vEnd, cStart, cEnd;
   DMPolytopeType ct;
-  Mat            J, M;
-  KSP            ksp, ksp_mass;
-  Vec            Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
-  PetscBool      have_a0;
-  PetscInt       niface, *iface_vertex, *iface_gid;
-  PetscReal     *iface_xyz;
-  FsiSolidStats  stats;
-  PetscInt       step;
-  FsiOutput      out;
-  FsiCsv         csv;
-  PetscBool      setup;
-  PetscLogEvent  ev_assemble, ev_solve;
+  Mat J, M;
+  KSP ksp, ksp_mass;
+  Vec Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
+  PetscBool have_a0;
+  PetscInt niface, *iface_vertex, *iface_gid;
+  PetscReal *iface_xyz;
+  FsiSolidStats stats;
+  PetscInt step;
+  FsiOutput out;
+  FsiCsv csv;
+  PetscBool setup;
+  PetscLogEvent ev_assemble, ev_solve;
 };
 
 PetscErrorCode FsiSolidCreate(MPI_Comm comm, FsiSolid *sp)
@@ -76,43 +76,65 @@ PetscErrorCode FsiSolidSetMeshFile(FsiSolid s, const char file[])
 PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
 {
   const char *fixed_names[4] = {"-fixed", "-fixed_x", "-fixed_y", "-fixed_z"};
-  PetscInt    nsine = 3;
+  PetscInt nsine             = 3;
 
   PetscFunctionBeginUser;
   PetscOptionsBegin(s->comm, "solid_", "Arterial wall (Total-Lagrangian St.Venant-Kirchhoff, Newmark-beta)", NULL);
-  PetscCall(PetscOptionsString("-mesh", "Gmsh mesh of the wall", NULL, s->mesh_file, s->mesh_file, sizeof(s->mesh_file), NULL));
+  PetscCall(PetscOptionsString("-mesh", "Gmsh mesh of the wall", NULL, s->mesh_file, s->mesh_file, sizeof(s->mesh_file),
+                               NULL));
   PetscCall(PetscOptionsReal("-E", "Young's modulus (Pa)", NULL, s->E, &s->E, NULL));
   PetscCall(PetscOptionsReal("-nu", "Poisson's ratio", NULL, s->nu, &s->nu, NULL));
   PetscCall(PetscOptionsReal("-rho", "Density (kg/m^3)", NULL, s->rho, &s->rho, NULL));
-  PetscCall(PetscOptionsEnum("-model", "Material model", NULL, SolidModelNames, (PetscEnum)s->ectx.model, (PetscEnum *)&s->ectx.model, NULL));
-  PetscCall(PetscOptionsEnum("-formulation", "Element formulation (auto: sri on hexahedra, mixed on tetrahedra)", NULL, SolidFormulationNames, (PetscEnum)s->ectx.form, (PetscEnum *)&s->ectx.form, NULL));
-  PetscCall(PetscOptionsReal("-stabilization", "Pressure stabilisation alpha of the mixed tetrahedron", NULL, s->ectx.stab_alpha, &s->ectx.stab_alpha, NULL));
+  PetscCall(PetscOptionsEnum("-model", "Material model", NULL, SolidModelNames, (PetscEnum)s->ectx.model,
+                             (PetscEnum *)&s->ectx.model, NULL));
+  PetscCall(PetscOptionsEnum("-formulation", "Element formulation (auto: sri on hexahedra, mixed on tetrahedra)", NULL,
+                             SolidFormulationNames, (PetscEnum)s->ectx.form, (PetscEnum *)&s->ectx.form, NULL));
+  PetscCall(PetscOptionsReal("-stabilization", "Pressure stabilisation alpha of the mixed tetrahedron", NULL,
+                             s->ectx.stab_alpha, &s->ectx.stab_alpha, NULL));
   PetscCall(PetscOptionsReal("-newmark_beta", "Newmark beta", NULL, s->beta, &s->beta, NULL));
   PetscCall(PetscOptionsReal("-newmark_gamma", "Newmark gamma", NULL, s->gamma, &s->gamma, NULL));
-  PetscCall(PetscOptionsBool("-static", "Static equilibrium per step (no inertia)", NULL, s->is_static, &s->is_static, NULL));
+  PetscCall(
+      PetscOptionsBool("-static", "Static equilibrium per step (no inertia)", NULL, s->is_static, &s->is_static, NULL));
   for (PetscInt k = 0; k < 4; k++) {
     s->nfixed[k] = SOLID_MAX_GROUPS;
-    PetscCall(PetscOptionsStringArray(fixed_names[k], "Physical groups held fixed (all components, or x, y, z)", NULL, s->fixed[k], &s->nfixed[k], NULL));
+    PetscCall(PetscOptionsStringArray(fixed_names[k], "Physical groups held fixed (all components, or x, y, z)", NULL,
+                                      s->fixed[k], &s->nfixed[k], NULL));
   }
-  PetscCall(PetscOptionsReal("-pressure", "Pressure (Pa) on -solid_pressure_group, pushing into the wall", NULL, s->pressure, &s->pressure, NULL));
-  PetscCall(PetscOptionsString("-pressure_group", "Surface group loaded by -solid_pressure", NULL, s->pressure_group, s->pressure_group, sizeof(s->pressure_group), NULL));
-  PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group, s->interface_group, sizeof(s->interface_group), NULL));
-  PetscCall(PetscOptionsReal("-newton_rtol", "Newton: relative residual tolerance", NULL, s->newton_rtol, &s->newton_rtol, NULL));
-  PetscCall(PetscOptionsReal("-newton_atol", "Newton: absolute residual tolerance (N)", NULL, s->newton_atol, &s->newton_atol, NULL));
-  PetscCall(PetscOptionsInt("-newton_max_it", "Newton: maximum iterations", NULL, s->newton_max_it, &s->newton_max_it, NULL));
-  PetscCall(PetscOptionsInt("-output_every", "Write fields every n steps (0: at the end only)", NULL, s->output_every, &s->output_every, NULL));
-  PetscCall(PetscOptionsBool("-energy", "Compute the energy every step (CSV)", NULL, s->compute_energy, &s->compute_energy, NULL));
-  PetscCall(PetscOptionsRealArray("-initial_displacement_sine", "Initial u_d = A sin(pi X_d / (2 L)): A,L,d (first mode of a clamped-free bar)", NULL, s->sine, &nsine, &s->have_sine));
+  PetscCall(PetscOptionsReal("-pressure", "Pressure (Pa) on -solid_pressure_group, pushing into the wall", NULL,
+                             s->pressure, &s->pressure, NULL));
+  PetscCall(PetscOptionsString("-pressure_group", "Surface group loaded by -solid_pressure", NULL, s->pressure_group,
+                               s->pressure_group, sizeof(s->pressure_group), NULL));
+  PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group,
+                               s->interface_group, sizeof(s->interface_group), NULL));
+  PetscCall(PetscOptionsReal("-newton_rtol", "Newton: relative residual tolerance", NULL, s->newton_rtol,
+                             &s->newton_rtol, NULL));
+  PetscCall(PetscOptionsReal("-newton_atol", "Newton: absolute residual tolerance (N)", NULL, s->newton_atol,
+                             &s->newton_atol, NULL));
+  PetscCall(
+      PetscOptionsInt("-newton_max_it", "Newton: maximum iterations", NULL, s->newton_max_it, &s->newton_max_it, NULL));
+  PetscCall(PetscOptionsInt("-output_every", "Write fields every n steps (0: at the end only)", NULL, s->output_every,
+                            &s->output_every, NULL));
+  PetscCall(PetscOptionsBool("-energy", "Compute the energy every step (CSV)", NULL, s->compute_energy,
+                             &s->compute_energy, NULL));
+  PetscCall(PetscOptionsRealArray("-initial_displacement_sine",
+                                  "Initial u_d = A sin(pi X_d / (2 L)): A,L,d (first mode of a clamped-free bar)", NULL,
+                                  s->sine, &nsine, &s->have_sine));
   PetscOptionsEnd();
 
   PetscCheck(s->E > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: Young's modulus E = %g must be positive", (double)s->E);
-  PetscCheck(s->nu > -1.0 && s->nu < 0.5, s->comm, PETSC_ERR_USER_INPUT, "solid: Poisson's ratio nu = %g must lie in (-1, 0.5)", (double)s->nu);
+  PetscCheck(s->nu > -1.0 && s->nu < 0.5, s->comm, PETSC_ERR_USER_INPUT,
+             "solid: Poisson's ratio nu = %g must lie in (-1, 0.5)", (double)s->nu);
   PetscCheck(s->rho > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: density rho = %g must be positive", (double)s->rho);
-  PetscCheck(s->beta > 0 && s->gamma > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: Newmark beta = %g and gamma = %g must be positive", (double)s->beta, (double)s->gamma);
-  PetscCheck(s->ectx.stab_alpha >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid: stabilization %g must not be negative", (double)s->ectx.stab_alpha);
-  PetscCheck(!s->have_sine || nsine == 3, s->comm, PETSC_ERR_USER_INPUT, "solid: initial_displacement_sine takes 3 values A,L,d");
-  PetscCheck(!s->have_sine || (s->sine[1] > 0 && s->sine[2] >= 0 && s->sine[2] < 3), s->comm, PETSC_ERR_USER_INPUT, "solid: initial_displacement_sine needs L > 0 and d in 0..2");
-  PetscCheck(s->pressure == 0 || s->pressure_group[0], s->comm, PETSC_ERR_USER_INPUT, "solid: pressure %g given without pressure_group", (double)s->pressure);
+  PetscCheck(s->beta > 0 && s->gamma > 0, s->comm, PETSC_ERR_USER_INPUT,
+             "solid: Newmark beta = %g and gamma = %g must be positive", (double)s->beta, (double)s->gamma);
+  PetscCheck(s->ectx.stab_alpha >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid: stabilization %g must not be negative",
+             (double)s->ectx.stab_alpha);
+  PetscCheck(!s->have_sine || nsine == 3, s->comm, PETSC_ERR_USER_INPUT,
+             "solid: initial_displacement_sine takes 3 values A,L,d");
+  PetscCheck(!s->have_sine || (s->sine[1] > 0 && s->sine[2] >= 0 && s->sine[2] < 3), s->comm, PETSC_ERR_USER_INPUT,
+             "solid: initial_displacement_sine needs L > 0 and d in 0..2");
+  PetscCheck(s->pressure == 0 || s->pressure_group[0], s->comm, PETSC_ERR_USER_INPUT,
+             "solid: pressure %g given without pressure_group", (double)s->pressure);
   s->ectx.lambda = s->E * s->nu / ((1 + s->nu) * (1 - 2 * s->nu));
   s->ectx.mu     = s->E / (2 * (1 + s->nu));
   s->ectx.rho    = s->rho;
@@ -123,15 +145,15 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
 static PetscErrorCode FsiSolidFixedMask(FsiSolid s, PetscInt pStart, PetscInt pEnd, PetscInt mask[])
 {
   const PetscInt bits[4] = {7, 1, 2, 4};
-  PetscSF        sf;
-  PetscInt      *red;
+  PetscSF sf;
+  PetscInt *red;
 
   PetscFunctionBeginUser;
   for (PetscInt p = pStart; p < pEnd; p++) mask[p - pStart] = 0;
   for (PetscInt k = 0; k < 4; k++)
     for (PetscInt g = 0; g < s->nfixed[k]; g++) {
       DMLabel label;
-      IS      values;
+      IS values;
       PetscInt nv;
       const PetscInt *v;
       PetscCall(FsiMeshCheckGroup(s->dm, s->fixed[k][g]));
@@ -141,8 +163,8 @@ static PetscErrorCode FsiSolidFixedMask(FsiSolid s, PetscInt pStart, PetscInt pE
       PetscCall(ISGetLocalSize(values, &nv));
       PetscCall(ISGetIndices(values, &v));
       for (PetscInt i = 0; i < nv; i++) {
-        IS              stratum;
-        PetscInt        np;
+        IS stratum;
+        PetscInt np;
         const PetscInt *pts;
         PetscCall(DMLabelGetStratumIS(label, v[i], &stratum));
         if (!stratum) continue;
@@ -178,7 +200,7 @@ static PetscErrorCode FsiSolidFixedMask(FsiSolid s, PetscInt pStart, PetscInt pE
 
 static PetscErrorCode FsiSolidCreateSection(FsiSolid s)
 {
-  PetscInt  pStart, pEnd, *mask, nconstrained = 0, total;
+  PetscInt pStart, pEnd, *mask, nconstrained = 0, total;
 
   PetscFunctionBeginUser;
   PetscCall(DMPlexGetChart(s->dm, &pStart, &pEnd));
@@ -212,14 +234,15 @@ static PetscErrorCode FsiSolidCreateSection(FsiSolid s)
   }
   PetscCall(PetscFree(mask));
   PetscCall(MPIU_Allreduce(&nconstrained, &total, 1, MPIU_INT, MPI_SUM, s->comm));
-  PetscCheck(total > 0 || !s->is_static, s->comm, PETSC_ERR_USER_INPUT, "solid: a static problem needs fixed groups (options fixed, fixed_x, fixed_y, fixed_z)");
+  PetscCheck(total > 0 || !s->is_static, s->comm, PETSC_ERR_USER_INPUT,
+             "solid: a static problem needs fixed groups (options fixed, fixed_x, fixed_y, fixed_z)");
   PetscCall(DMSetLocalSection(s->dm, s->section));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode FsiSolidCellData(FsiSolid s, PetscInt c, Vec loc, PetscReal X[], PetscReal u[])
 {
-  PetscInt     nv, csize = s->nen * s->ndof;
+  PetscInt nv, csize = s->nen * s->ndof;
   PetscScalar *vals = NULL;
 
   PetscFunctionBeginUser;
@@ -232,17 +255,20 @@ static PetscErrorCode FsiSolidCellData(FsiSolid s, PetscInt c, Vec loc, PetscRea
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[], SolidElementInfo *info)
+static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[],
+                            SolidElementInfo *info)
 {
-  if (s->ectx.form == SOLID_FORM_MIXED) SolidElementMixedTet(&s->ectx, X, u, R, K, info);
-  else SolidElementDisplacement(&s->ectx, s->nen, X, u, R, K, info);
+  if (s->ectx.form == SOLID_FORM_MIXED)
+    SolidElementMixedTet(&s->ectx, X, u, R, K, info);
+  else
+    SolidElementDisplacement(&s->ectx, s->nen, X, u, R, K, info);
 }
 
 /* Internal force vector Fint(Y) (global) and, if K, the tangent stiffness; energy if wanted. */
 static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, PetscReal *energy)
 {
-  PetscReal       X[3 * SOLID_MAX_NEN], u[SOLID_MAX_EDOF], Re[SOLID_MAX_EDOF], *Ke = NULL, minJ = PETSC_MAX_REAL, e = 0;
-  PetscInt        badcell = PETSC_MAX_INT, gbad;
+  PetscReal X[3 * SOLID_MAX_NEN], u[SOLID_MAX_EDOF], Re[SOLID_MAX_EDOF], *Ke = NULL, minJ = PETSC_MAX_REAL, e = 0;
+  PetscInt badcell = PETSC_MAX_INT, gbad;
   const PetscInt *cgid;
 
   PetscFunctionBeginUser;
@@ -269,7 +295,9 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
   }
   PetscCall(PetscFree(Ke));
   PetscCall(MPIU_Allreduce(&badcell, &gbad, 1, MPIU_INT, MPI_MIN, s->comm));
-  PetscCheck(gbad == PETSC_MAX_INT, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: volume element %" PetscInt_FMT " of %s turned inside out by the load (det F = %g%s)", gbad, s->mesh_file, (double)(gbad == badcell ? minJ : 0), gbad == badcell ? "" : " on another rank");
+  PetscCheck(gbad == PETSC_MAX_INT, s->comm, PETSC_ERR_NOT_CONVERGED,
+             "solid: volume element %" PetscInt_FMT " of %s turned inside out by the load (det F = %g%s)", gbad,
+             s->mesh_file, (double)(gbad == badcell ? minJ : 0), gbad == badcell ? "" : " on another rank");
   if (Fint) {
     PetscCall(VecZeroEntries(Fint));
     PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, Fint));
@@ -286,7 +314,7 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
 static PetscErrorCode FsiSolidAssembleMass(FsiSolid s)
 {
   PetscReal X[3 * SOLID_MAX_NEN], Me[SOLID_MAX_NEN * SOLID_MAX_NEN], Ke[SOLID_MAX_EDOF * SOLID_MAX_EDOF];
-  PetscInt  n = s->nen * s->ndof;
+  PetscInt n = s->nen * s->ndof;
 
   PetscFunctionBeginUser;
   PetscCall(MatZeroEntries(s->M));
@@ -307,7 +335,7 @@ static PetscErrorCode FsiSolidAssembleMass(FsiSolid s)
 /* Pressure on the group's faces (reference configuration, dead load), pushing into the wall. */
 static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s)
 {
-  PetscInt  nfaces, *faces;
+  PetscInt nfaces, *faces;
   PetscReal X[3 * SOLID_MAX_NEN], f[3 * 4];
 
   PetscFunctionBeginUser;
@@ -316,14 +344,15 @@ static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s)
   PetscCall(FsiMeshGetGroupFaces(s->dm, s->pressure_group, &nfaces, &faces));
   PetscCall(VecZeroEntries(s->Gloc));
   for (PetscInt i = 0; i < nfaces; i++) {
-    PetscInt        nv, verts[SOLID_MAX_NEN], nsupp, cv;
+    PetscInt nv, verts[SOLID_MAX_NEN], nsupp, cv;
     const PetscInt *supp;
-    PetscReal       n[3], fc[3], Xc[3 * SOLID_MAX_NEN], cc[3] = {0, 0, 0}, dot = 0, sign;
-    PetscScalar     vals[SOLID_MAX_EDOF];
+    PetscReal n[3], fc[3], Xc[3 * SOLID_MAX_NEN], cc[3] = {0, 0, 0}, dot = 0, sign;
+    PetscScalar vals[SOLID_MAX_EDOF];
     PetscCall(FsiMeshGetPointVertices(s->dm, faces[i], &nv, verts, X));
     PetscCall(DMPlexGetSupportSize(s->dm, faces[i], &nsupp));
     PetscCall(DMPlexGetSupport(s->dm, faces[i], &supp));
-    PetscCheck(nsupp == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "solid: pressure group %s contains an interior face", s->pressure_group);
+    PetscCheck(nsupp == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "solid: pressure group %s contains an interior face",
+               s->pressure_group);
     PetscCall(FsiMeshGetPointVertices(s->dm, supp[0], &cv, NULL, Xc));
     for (PetscInt a = 0; a < cv; a++)
       for (PetscInt d = 0; d < 3; d++) cc[d] += Xc[3 * a + d] / cv;
@@ -352,11 +381,11 @@ static PetscErrorCode FsiSolidInitialCondition(FsiSolid s)
   PetscCall(VecZeroEntries(s->Vn));
   PetscCall(VecZeroEntries(s->An));
   if (s->have_sine) {
-    Vec                Xl;
-    PetscSection       cs;
+    Vec Xl;
+    PetscSection cs;
     const PetscScalar *x;
-    PetscScalar       *y;
-    PetscInt           dir = (PetscInt)s->sine[2];
+    PetscScalar *y;
+    PetscInt dir = (PetscInt)s->sine[2];
     PetscCall(DMGetCoordinatesLocal(s->dm, &Xl));
     PetscCall(DMGetCoordinateSection(s->dm, &cs));
     PetscCall(VecGetArrayRead(Xl, &x));
@@ -396,9 +425,9 @@ static PetscErrorCode FsiSolidCreateKSP(FsiSolid s, const char prefix[], KSP *ks
 PetscErrorCode FsiSolidSetUp(FsiSolid s)
 {
   const char *groups[4 * SOLID_MAX_GROUPS + 2];
-  PetscInt    ngroups = 0, ct_local, ct_min, ct_max;
-  PetscReal   vol = 0, gvol;
-  PetscInt    ncells;
+  PetscInt ngroups = 0, ct_local, ct_min, ct_max;
+  PetscReal vol    = 0, gvol;
+  PetscInt ncells;
 
   PetscFunctionBeginUser;
   PetscCheck(s->mesh_file[0], s->comm, PETSC_ERR_USER_INPUT, "solid: no mesh given (option solid_mesh)");
@@ -423,18 +452,26 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ct_min, 1, MPIU_INT, MPI_MIN, s->comm));
   ct_max = ct_local;
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ct_max, 1, MPIU_INT, MPI_MAX, s->comm));
-  PetscCheck(ct_min == ct_max, s->comm, PETSC_ERR_USER_INPUT, "solid: mesh %s mixes tetrahedra and hexahedra; use one cell type", s->mesh_file);
+  PetscCheck(ct_min == ct_max, s->comm, PETSC_ERR_USER_INPUT,
+             "solid: mesh %s mixes tetrahedra and hexahedra; use one cell type", s->mesh_file);
   s->ct  = (DMPolytopeType)ct_min;
   s->nen = s->ct == DM_POLYTOPE_TETRAHEDRON ? 4 : 8;
-  if (s->ectx.form == SOLID_FORM_AUTO) s->ectx.form = s->nen == 8 ? SOLID_FORM_SRI : SOLID_FORM_MIXED;
-  PetscCheck(!(s->ectx.form == SOLID_FORM_MIXED && s->nen == 8), s->comm, PETSC_ERR_USER_INPUT, "solid: formulation mixed is for tetrahedra; use sri on hexahedra");
-  PetscCheck(!(s->ectx.form == SOLID_FORM_SRI && s->nen == 4), s->comm, PETSC_ERR_USER_INPUT, "solid: formulation sri is for hexahedra; use mixed on tetrahedra");
+  /* auto: SRI on hexahedra; on tetrahedra the mixed form where locking matters (nu > 0.25), plain
+     P1 below (the mixed form needs lambda > 0) */
+  if (s->ectx.form == SOLID_FORM_AUTO)
+    s->ectx.form = s->nen == 8 ? SOLID_FORM_SRI : (s->nu > 0.25 ? SOLID_FORM_MIXED : SOLID_FORM_STANDARD);
+  PetscCheck(!(s->ectx.form == SOLID_FORM_MIXED && !(s->ectx.lambda > 0)), s->comm, PETSC_ERR_USER_INPUT,
+             "solid: formulation mixed needs nu > 0 (nu = %g)", (double)s->nu);
+  PetscCheck(!(s->ectx.form == SOLID_FORM_MIXED && s->nen == 8), s->comm, PETSC_ERR_USER_INPUT,
+             "solid: formulation mixed is for tetrahedra; use sri on hexahedra");
+  PetscCheck(!(s->ectx.form == SOLID_FORM_SRI && s->nen == 4), s->comm, PETSC_ERR_USER_INPUT,
+             "solid: formulation sri is for hexahedra; use mixed on tetrahedra");
   s->ndof = s->ectx.form == SOLID_FORM_MIXED ? 4 : 3;
 
   /* mesh size: pressure scaling of the mixed element and the default absolute tolerance */
   for (PetscInt c = s->cStart; c < s->cEnd; c++) {
     PetscReal X[3 * SOLID_MAX_NEN], xi = 0;
-    PetscInt  nv;
+    PetscInt nv;
     PetscCall(FsiMeshGetPointVertices(s->dm, c, &nv, NULL, X));
     xi = FsiMeshCellMinJacobian(s->ct, X);
     vol += s->nen == 4 ? xi / 6.0 : xi * 8.0;
@@ -468,7 +505,9 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscCall(VecDuplicate(s->Yloc, &s->Gloc));
   PetscCall(FsiSolidAssembleMass(s));
   PetscCall(FsiSolidAssemblePressure(s));
-  if (s->interface_group[0]) PetscCall(FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
+  if (s->interface_group[0])
+    PetscCall(
+        FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
   PetscCall(FsiSolidInitialCondition(s));
   PetscCall(FsiSolidCreateKSP(s, "solid_", &s->ksp));
   if (!s->is_static) PetscCall(FsiSolidCreateKSP(s, "solid_mass_", &s->ksp_mass));
@@ -535,7 +574,7 @@ static PetscErrorCode FsiSolidInitialAcceleration(FsiSolid s)
     Mat Mp;
     PetscCall(MatDuplicate(s->M, MAT_COPY_VALUES, &Mp));
     if (s->ndof == 4) { /* no inertia on the pressure: identity rows there, zero right-hand side */
-      Vec          mask;
+      Vec mask;
       PetscScalar *m;
       PetscCall(VecZeroEntries(s->Gloc));
       PetscCall(VecGetArray(s->Gloc, &m));
@@ -564,8 +603,8 @@ static PetscErrorCode FsiSolidInitialAcceleration(FsiSolid s)
 
 PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
 {
-  PetscReal          c0 = 0, c1 = 0, r0 = 0, rnorm = 0;
-  PetscInt           it;
+  PetscReal c0 = 0, c1 = 0, r0 = 0, rnorm = 0;
+  PetscInt it;
   KSPConvergedReason reason;
 
   PetscFunctionBeginUser;
@@ -589,10 +628,13 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
     PetscCall(VecAXPY(s->G, -1.0, s->Fif));
     if (!s->is_static) PetscCall(MatMultAdd(s->M, s->A, s->G, s->G));
     PetscCall(VecNorm(s->G, NORM_2, &rnorm));
-    PetscCheck(!PetscIsInfOrNanReal(rnorm), s->comm, PETSC_ERR_FP, "solid: the residual is not a number (Newton iteration %" PetscInt_FMT ")", it);
+    PetscCheck(!PetscIsInfOrNanReal(rnorm), s->comm, PETSC_ERR_FP,
+               "solid: the residual is not a number (Newton iteration %" PetscInt_FMT ")", it);
     if (it == 0) r0 = rnorm;
     if (rnorm <= s->newton_atol || rnorm <= s->newton_rtol * r0) break;
-    PetscCheck(it < s->newton_max_it, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: Newton did not converge in %" PetscInt_FMT " iterations (residual %g from %g)", it, (double)rnorm, (double)r0);
+    PetscCheck(it < s->newton_max_it, s->comm, PETSC_ERR_NOT_CONVERGED,
+               "solid: Newton did not converge in %" PetscInt_FMT " iterations (residual %g from %g)", it,
+               (double)rnorm, (double)r0);
     PetscCall(FsiSolidAssemble(s, s->Y, NULL, s->J, NULL));
     if (!s->is_static) PetscCall(MatAXPY(s->J, c0, s->M, SAME_NONZERO_PATTERN));
     PetscCall(PetscLogEventBegin(s->ev_solve, 0, 0, 0, 0));
@@ -600,7 +642,8 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
     PetscCall(KSPSolve(s->ksp, s->G, s->dY));
     PetscCall(PetscLogEventEnd(s->ev_solve, 0, 0, 0, 0));
     PetscCall(KSPGetConvergedReason(s->ksp, &reason));
-    PetscCheck(reason >= 0, s->comm, PETSC_ERR_NOT_CONVERGED, "solid: linear solve failed (%s) in Newton iteration %" PetscInt_FMT, KSPConvergedReasons[reason], it);
+    PetscCheck(reason >= 0, s->comm, PETSC_ERR_NOT_CONVERGED,
+               "solid: linear solve failed (%s) in Newton iteration %" PetscInt_FMT, KSPConvergedReasons[reason], it);
     PetscCall(VecAXPY(s->Y, -1.0, s->dY));
   }
   if (!s->is_static) { /* V = Vn + dt ((1 - gamma) An + gamma A) */
@@ -612,10 +655,10 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
   s->stats.residual_norm     = rnorm;
   {
     const PetscScalar *y;
-    PetscReal          umax = 0;
+    PetscReal umax = 0;
     PetscCall(VecGetArrayRead(s->Yloc, &y)); /* Yloc holds Y from the last residual assembly */
     for (PetscInt v = s->vStart; v < s->vEnd; v++) {
-      PetscInt  off;
+      PetscInt off;
       PetscReal u2 = 0;
       PetscCall(PetscSectionGetOffset(s->section, v, &off));
       for (PetscInt d = 0; d < 3; d++) u2 += PetscSqr(PetscRealPart(y[off + d]));
@@ -658,16 +701,16 @@ PetscErrorCode FsiSolidGetStats(FsiSolid s, FsiSolidStats *st)
 
 PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, PetscReal *value)
 {
-  Vec                Xl;
-  PetscSection       cs;
+  Vec Xl;
+  PetscSection cs;
   const PetscScalar *x, *y;
-  const PetscInt    *gid;
+  const PetscInt *gid;
   struct {
     double d;
-    int    gid;
-  } best = {PETSC_MAX_REAL, PETSC_MAX_INT}, gbest;
-  PetscReal val = 0;
-  PetscInt  bestv = -1;
+    int gid;
+  } best         = {PETSC_MAX_REAL, PETSC_MAX_INT}, gbest;
+  PetscReal val  = 0;
+  PetscInt bestv = -1;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
@@ -675,7 +718,7 @@ PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, Pe
   PetscCall(DMGetCoordinateSection(s->dm, &cs));
   PetscCall(VecGetArrayRead(Xl, &x));
   for (PetscInt v = s->vStart; v < s->vEnd; v++) {
-    PetscInt  off;
+    PetscInt off;
     PetscReal d = 0;
     PetscBool owned;
     PetscCall(FsiMeshIsVertexOwned(s->dm, v, &owned));
@@ -703,10 +746,11 @@ PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, Pe
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscReal *mean, PetscReal *min, PetscReal *max)
+PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscReal *mean, PetscReal *min,
+                                          PetscReal *max)
 {
-  PetscInt           n, *verts;
-  PetscReal         *xyz, sum[2] = {0, 0}, gsum[2], mn = PETSC_MAX_REAL, mx = -PETSC_MAX_REAL;
+  PetscInt n, *verts;
+  PetscReal *xyz, sum[2] = {0, 0}, gsum[2], mn = PETSC_MAX_REAL, mx = -PETSC_MAX_REAL;
   const PetscScalar *y;
 
   PetscFunctionBeginUser;
@@ -715,7 +759,7 @@ PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscR
   PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc));
   PetscCall(VecGetArrayRead(s->Yloc, &y));
   for (PetscInt i = 0; i < n; i++) {
-    PetscInt  off;
+    PetscInt off;
     PetscReal r = PetscSqrtReal(xyz[3 * i] * xyz[3 * i] + xyz[3 * i + 1] * xyz[3 * i + 1]), ur;
     PetscCall(PetscSectionGetOffset(s->section, verts[i], &off));
     ur = (PetscRealPart(y[off]) * xyz[3 * i] + PetscRealPart(y[off + 1]) * xyz[3 * i + 1]) / r;
@@ -736,8 +780,15 @@ PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscR
 
 PetscErrorCode FsiSolidOutputOpen(FsiSolid s, const char dir[])
 {
-  const char *cols[] = {"step", "time", "max_displacement_m", "newton_iterations", "residual_norm", "kinetic_energy_j", "strain_energy_j", "wall_seconds"};
-  char        path[PETSC_MAX_PATH_LEN];
+  const char *cols[] = {"step",
+                        "time",
+                        "max_displacement_m",
+                        "newton_iterations",
+                        "residual_norm",
+                        "kinetic_energy_j",
+                        "strain_energy_j",
+                        "wall_seconds"};
+  char path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
   PetscCall(FsiOutputCreate(s->dm, dir, "solid", &s->out));
@@ -769,8 +820,8 @@ PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, Pe
     PetscCall(FsiCsvWriteRow(s->csv, row));
   }
   if (fields) {
-    PetscInt           nv = s->vEnd - s->vStart, nc = s->cEnd - s->cStart;
-    PetscReal         *u, *vel, *p = NULL, *stress, *mean;
+    PetscInt nv = s->vEnd - s->vStart, nc = s->cEnd - s->cStart;
+    PetscReal *u, *vel, *p = NULL, *stress, *mean;
     const PetscScalar *y;
     PetscCall(PetscMalloc4(3 * nv, &u, 3 * nv, &vel, 6 * nc + 1, &stress, nc + 1, &mean));
     if (s->ndof == 4) PetscCall(PetscMalloc1(nv, &p));
@@ -794,7 +845,7 @@ PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, Pe
     }
     PetscCall(VecRestoreArrayRead(s->Yloc, &y));
     for (PetscInt c = s->cStart; c < s->cEnd; c++) {
-      PetscReal        X[3 * SOLID_MAX_NEN], ue[SOLID_MAX_EDOF];
+      PetscReal X[3 * SOLID_MAX_NEN], ue[SOLID_MAX_EDOF];
       SolidElementInfo info;
       PetscCall(FsiSolidCellData(s, c, s->Yloc, X, ue));
       FsiSolidElement(s, X, ue, NULL, NULL, &info);
@@ -833,9 +884,9 @@ PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group)
 
 PetscErrorCode FsiSolidGetNodalDisplacement(FsiSolid s, PetscInt *n, PetscInt **gids, PetscReal **u)
 {
-  const PetscInt    *gid;
+  const PetscInt *gid;
   const PetscScalar *y;
-  PetscInt           k = 0;
+  PetscInt k = 0;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
@@ -852,7 +903,7 @@ PetscErrorCode FsiSolidGetNodalDisplacement(FsiSolid s, PetscInt *n, PetscInt **
   PetscCall(VecGetArrayRead(s->Yloc, &y));
   for (PetscInt v = s->vStart; v < s->vEnd; v++) {
     PetscBool owned;
-    PetscInt  off;
+    PetscInt off;
     PetscCall(FsiMeshIsVertexOwned(s->dm, v, &owned));
     if (!owned) continue;
     PetscCall(PetscSectionGetOffset(s->section, v, &off));

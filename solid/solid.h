@@ -22,15 +22,15 @@
 #include "solidelement.h"
 
 #if PETSC_VERSION_LT(3, 19, 0) && !defined(PETSC_SUCCESS)
-  #define PETSC_SUCCESS 0
+#define PETSC_SUCCESS 0
 #endif
 
 typedef struct _p_FsiSolid *FsiSolid;
 
 typedef struct {
-  PetscInt  newton_iterations; /* of the last solve */
-  PetscReal residual_norm;     /* final residual of the last solve */
-  PetscReal max_displacement;  /* max over nodes of |u| (current iterate) */
+  PetscInt newton_iterations; /* of the last solve */
+  PetscReal residual_norm;    /* final residual of the last solve */
+  PetscReal max_displacement; /* max over nodes of |u| (current iterate) */
   PetscReal kinetic_energy, strain_energy;
 } FsiSolidStats;
 
@@ -58,7 +58,8 @@ PetscErrorCode FsiSolidComputeEnergy(FsiSolid s, PetscReal *kinetic, PetscReal *
 /* Displacement component `comp` at the vertex nearest to X (reference), the same on all ranks. */
 PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, PetscReal *value);
 /* Radial displacement (about the z axis) over the nodes of a group: mean, min and max. */
-PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscReal *mean, PetscReal *min, PetscReal *max);
+PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscReal *mean, PetscReal *min,
+                                          PetscReal *max);
 
 /* Output: HDF5/XDMF fields (displacement, velocity, pressure for the mixed form; Cauchy stress and
    mean stress per cell) under dir, and a CSV row per call to FsiSolidWriteCSV. */

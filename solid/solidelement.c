@@ -2,19 +2,12 @@
 #include "solidelement.h"
 
 const char *const SolidModelNames[]       = {"svk", "linear", "SolidModel", "SOLID_MODEL_", NULL};
-const char *const SolidFormulationNames[] = {"auto", "standard", "sri", "mixed", "SolidFormulation", "SOLID_FORM_", NULL};
+const char *const SolidFormulationNames[] = {"auto",        "standard", "sri", "mixed", "SolidFormulation",
+                                             "SOLID_FORM_", NULL};
 
 /* DMPlex reference hexahedron corners, closure order */
-static const PetscReal hex_corner[8][3] = {
-  {-1, -1, -1},
-  {-1, 1,  -1},
-  {1,  1,  -1},
-  {1,  -1, -1},
-  {-1, -1, 1 },
-  {1,  -1, 1 },
-  {1,  1,  1 },
-  {-1, 1,  1 }
-};
+static const PetscReal hex_corner[8][3] = {{-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}, {1, -1, -1},
+                                           {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
 
 typedef struct {
   PetscReal N[SOLID_MAX_NEN], g[SOLID_MAX_NEN][3]; /* shape functions and their reference gradients */
@@ -69,7 +62,8 @@ static PetscReal ShapeAt(PetscInt nen, const PetscReal X[], const PetscReal xi[3
       for (PetscInt d = 0; d < 3; d++) J[i * 3 + d] += X[a * 3 + i] * dN[a][d];
   det = Inv3(J, Ji);
   for (PetscInt a = 0; a < nen; a++)
-    for (PetscInt j = 0; j < 3; j++) g[a][j] = dN[a][0] * Ji[0 * 3 + j] + dN[a][1] * Ji[1 * 3 + j] + dN[a][2] * Ji[2 * 3 + j];
+    for (PetscInt j = 0; j < 3; j++)
+      g[a][j] = dN[a][0] * Ji[0 * 3 + j] + dN[a][1] * Ji[1 * 3 + j] + dN[a][2] * Ji[2 * 3 + j];
   return PetscAbsReal(det);
 }
 
@@ -87,8 +81,8 @@ static PetscInt Quadrature(const SolidElementCtx *ctx, PetscInt nen, const Petsc
   }
   {
     const PetscReal gp = 1.0 / PetscSqrtReal(3.0);
-    PetscReal       vol = 0;
-    PetscBool       sri = ctx->form == SOLID_FORM_SRI ? PETSC_TRUE : PETSC_FALSE;
+    PetscReal vol      = 0;
+    PetscBool sri      = ctx->form == SOLID_FORM_SRI ? PETSC_TRUE : PETSC_FALSE;
     for (PetscInt a = 0; a < 8; a++) {
       PetscReal xi[3] = {gp * hex_corner[a][0], gp * hex_corner[a][1], gp * hex_corner[a][2]};
       q[nq].w         = ShapeAt(8, X, xi, q[nq].N, q[nq].g);
@@ -111,7 +105,8 @@ static PetscInt Quadrature(const SolidElementCtx *ctx, PetscInt nen, const Petsc
 
 /* Pointwise material: H = grad_X u. P (first Piola-Kirchhoff), A = dP/dF (81, A[((i*3+J)*3+k)*3+L]),
    psi (stored energy density), sigma (Cauchy), detF. extraS is added to S (mixed pressure). */
-static void PointMaterial(SolidModel model, PetscReal lam, PetscReal mu, PetscReal extraS, const PetscReal H[9], PetscReal P[9], PetscReal A[81], PetscReal *psi, PetscReal sigma[9], PetscReal *detF)
+static void PointMaterial(SolidModel model, PetscReal lam, PetscReal mu, PetscReal extraS, const PetscReal H[9],
+                          PetscReal P[9], PetscReal A[81], PetscReal *psi, PetscReal sigma[9], PetscReal *detF)
 {
   PetscReal F[9], E[9], S[9], tr = 0, EE = 0;
 
@@ -137,7 +132,9 @@ static void PointMaterial(SolidModel model, PetscReal lam, PetscReal mu, PetscRe
       for (PetscInt i = 0; i < 3; i++)
         for (PetscInt J = 0; J < 3; J++)
           for (PetscInt k = 0; k < 3; k++)
-            for (PetscInt L = 0; L < 3; L++) A[((i * 3 + J) * 3 + k) * 3 + L] = lam * (i == J) * (k == L) + mu * ((i == k) * (J == L) + (i == L) * (k == J));
+            for (PetscInt L = 0; L < 3; L++)
+              A[((i * 3 + J) * 3 + k) * 3 + L] =
+                  lam * (i == J) * (k == L) + mu * ((i == k) * (J == L) + (i == L) * (k == J));
     if (sigma)
       for (PetscInt i = 0; i < 9; i++) sigma[i] = S[i];
     if (detF) *detF = 1.0;
@@ -161,7 +158,8 @@ static void PointMaterial(SolidModel model, PetscReal lam, PetscReal mu, PetscRe
       for (PetscInt J = 0; J < 3; J++)
         for (PetscInt k = 0; k < 3; k++)
           for (PetscInt L = 0; L < 3; L++)
-            A[((i * 3 + J) * 3 + k) * 3 + L] = (i == k) * S[J * 3 + L] + lam * F[i * 3 + J] * F[k * 3 + L] + mu * (FFt[i * 3 + k] * (J == L) + F[i * 3 + L] * F[k * 3 + J]);
+            A[((i * 3 + J) * 3 + k) * 3 + L] = (i == k) * S[J * 3 + L] + lam * F[i * 3 + J] * F[k * 3 + L] +
+                                               mu * (FFt[i * 3 + k] * (J == L) + F[i * 3 + L] * F[k * 3 + J]);
   }
   {
     PetscReal d = Det3(F);
@@ -190,10 +188,12 @@ static void Sym6(const PetscReal s[9], PetscReal v[6])
 }
 
 /* Adds the contribution of one point with material part (lam, mu) to R and K; dof stride ndof. */
-static void AddPoint(const SolidElementCtx *ctx, PetscInt nen, PetscInt ndof, const PetscReal g[][3], PetscReal w, PetscReal lam, PetscReal mu, PetscReal extraS, const PetscReal H[9], PetscReal R[], PetscReal K[], SolidElementInfo *info)
+static void AddPoint(const SolidElementCtx *ctx, PetscInt nen, PetscInt ndof, const PetscReal g[][3], PetscReal w,
+                     PetscReal lam, PetscReal mu, PetscReal extraS, const PetscReal H[9], PetscReal R[], PetscReal K[],
+                     SolidElementInfo *info)
 {
   PetscReal P[9], A[81], psi, detF;
-  PetscInt  n = nen * ndof;
+  PetscInt n = nen * ndof;
 
   PointMaterial(ctx->model, lam, mu, extraS, H, P, K ? A : NULL, &psi, NULL, &detF);
   if (info) {
@@ -202,7 +202,8 @@ static void AddPoint(const SolidElementCtx *ctx, PetscInt nen, PetscInt ndof, co
   }
   if (R)
     for (PetscInt a = 0; a < nen; a++)
-      for (PetscInt i = 0; i < 3; i++) R[a * ndof + i] += w * (P[i * 3 + 0] * g[a][0] + P[i * 3 + 1] * g[a][1] + P[i * 3 + 2] * g[a][2]);
+      for (PetscInt i = 0; i < 3; i++)
+        R[a * ndof + i] += w * (P[i * 3 + 0] * g[a][0] + P[i * 3 + 1] * g[a][1] + P[i * 3 + 2] * g[a][2]);
   if (K)
     for (PetscInt a = 0; a < nen; a++) {
       PetscReal B[3][3][3]; /* B[i][k][L] = sum_J g_aJ A_iJkL */
@@ -215,14 +216,16 @@ static void AddPoint(const SolidElementCtx *ctx, PetscInt nen, PetscInt ndof, co
           }
       for (PetscInt b = 0; b < nen; b++)
         for (PetscInt i = 0; i < 3; i++)
-          for (PetscInt k = 0; k < 3; k++) K[(a * ndof + i) * n + b * ndof + k] += B[i][k][0] * g[b][0] + B[i][k][1] * g[b][1] + B[i][k][2] * g[b][2];
+          for (PetscInt k = 0; k < 3; k++)
+            K[(a * ndof + i) * n + b * ndof + k] += B[i][k][0] * g[b][0] + B[i][k][1] * g[b][1] + B[i][k][2] * g[b][2];
     }
 }
 
-void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[], SolidElementInfo *info)
+void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const PetscReal X[], const PetscReal u[],
+                              PetscReal R[], PetscReal K[], SolidElementInfo *info)
 {
   SolidQPoint q[9];
-  PetscInt    nq = Quadrature(ctx, nen, X, q), n = 3 * nen;
+  PetscInt nq = Quadrature(ctx, nen, X, q), n = 3 * nen;
 
   if (R)
     for (PetscInt i = 0; i < n; i++) R[i] = 0;
@@ -249,20 +252,22 @@ void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const Pe
   }
 }
 
-void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], PetscReal R[], PetscReal K[], SolidElementInfo *info)
+void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], PetscReal R[],
+                          PetscReal K[], SolidElementInfo *info)
 {
   PetscReal xi[3] = {0.25, 0.25, 0.25}, N[4], g[4][3], V, H[9], F[9], pbar = 0, tr = 0, h, tau, s = ctx->pscale;
   PetscReal E[9], P[9], sigma[9], detF, psi;
   const PetscInt n = 16;
 
-  V = ShapeAt(4, X, xi, N, g) / 6.0;
+  V   = ShapeAt(4, X, xi, N, g) / 6.0;
   h   = PetscCbrtReal(6.0 * PetscSqrtReal(2.0) * V); /* edge of the regular tetrahedron of volume V */
   tau = ctx->stab_alpha * h * h / (2 * ctx->mu);
   for (PetscInt a = 0; a < 4; a++) pbar += 0.25 * s * uq[a * 4 + 3];
   GradU(4, 4, uq, (const PetscReal(*)[3])g, H);
   for (PetscInt i = 0; i < 9; i++) F[i] = (ctx->model == SOLID_MODEL_LINEAR ? 0.0 : H[i]) + ((i % 4) == 0 ? 1.0 : 0.0);
   /* tr E (or tr eps) */
-  if (ctx->model == SOLID_MODEL_LINEAR) tr = H[0] + H[4] + H[8];
+  if (ctx->model == SOLID_MODEL_LINEAR)
+    tr = H[0] + H[4] + H[8];
   else {
     for (PetscInt i = 0; i < 3; i++)
       for (PetscInt j = 0; j < 3; j++) {
@@ -289,7 +294,8 @@ void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const
     if (R) {
       PetscReal rp = 0.25 * V * tr;
       for (PetscInt b = 0; b < 4; b++) {
-        PetscReal pb = s * uq[b * 4 + 3], mab = V / 20.0 * (a == b ? 2.0 : 1.0), gg = g[a][0] * g[b][0] + g[a][1] * g[b][1] + g[a][2] * g[b][2];
+        PetscReal pb = s * uq[b * 4 + 3], mab = V / 20.0 * (a == b ? 2.0 : 1.0),
+                  gg = g[a][0] * g[b][0] + g[a][1] * g[b][1] + g[a][2] * g[b][2];
         rp -= mab * pb / ctx->lambda + tau * V * gg * pb;
       }
       R[a * 4 + 3] = s * rp;
@@ -324,7 +330,7 @@ void SolidElementMass(PetscInt nen, PetscReal rho, const PetscReal X[], PetscRea
     for (PetscInt i = 0; i < 64; i++) Me[i] = 0;
     for (PetscInt k = 0; k < 8; k++) {
       PetscReal xi[3] = {gp * hex_corner[k][0], gp * hex_corner[k][1], gp * hex_corner[k][2]}, N[8], g[8][3], w;
-      w = ShapeAt(8, X, xi, N, g);
+      w               = ShapeAt(8, X, xi, N, g);
       for (PetscInt a = 0; a < 8; a++)
         for (PetscInt b = 0; b < 8; b++) Me[a * 8 + b] += rho * w * N[a] * N[b];
     }
@@ -373,7 +379,7 @@ void SolidFacePressure(PetscInt nv, const PetscReal X[], PetscReal p, PetscReal 
       PetscReal xi = gp * cs[q][0], eta = gp * cs[q][1], xx[3] = {0}, xe[3] = {0}, n[3], N[4];
       for (PetscInt a = 0; a < 4; a++) {
         PetscReal dxi = 0.25 * cs[a][0] * (1 + cs[a][1] * eta), deta = 0.25 * cs[a][1] * (1 + cs[a][0] * xi);
-        N[a]          = 0.25 * (1 + cs[a][0] * xi) * (1 + cs[a][1] * eta);
+        N[a] = 0.25 * (1 + cs[a][0] * xi) * (1 + cs[a][1] * eta);
         for (PetscInt d = 0; d < 3; d++) xx[d] += X[a * 3 + d] * dxi, xe[d] += X[a * 3 + d] * deta;
       }
       Cross(xx, xe, n);

@@ -28,27 +28,29 @@ extern const char *const SolidModelNames[];
 extern const char *const SolidFormulationNames[];
 
 typedef struct {
-  SolidModel       model;
+  SolidModel model;
   SolidFormulation form;
-  PetscReal        lambda, mu, rho;
-  PetscReal        stab_alpha; /* MIXED: tau = stab_alpha h^2 / (2 mu) */
-  PetscReal        pscale;     /* MIXED: pressure = pscale * dof */
+  PetscReal lambda, mu, rho;
+  PetscReal stab_alpha; /* MIXED: tau = stab_alpha h^2 / (2 mu) */
+  PetscReal pscale;     /* MIXED: pressure = pscale * dof */
 } SolidElementCtx;
 
 typedef struct {
-  PetscReal energy;     /* stored energy of the element */
-  PetscReal min_detF;   /* smallest det F over the quadrature points */
-  PetscReal volume;     /* reference volume */
-  PetscReal stress[6];  /* volume-averaged Cauchy stress xx yy zz xy yz xz */
+  PetscReal energy;    /* stored energy of the element */
+  PetscReal min_detF;  /* smallest det F over the quadrature points */
+  PetscReal volume;    /* reference volume */
+  PetscReal stress[6]; /* volume-averaged Cauchy stress xx yy zz xy yz xz */
 } SolidElementInfo;
 
 /* Displacement element (STANDARD or SRI), nen = 4 (tetrahedron) or 8 (hexahedron) in DMPlex closure
    order. X: reference coordinates (3 per node), u: displacement (3 per node). R (3 nen) and K
    ((3 nen)^2, row-major) are overwritten when not NULL; info when not NULL. */
-void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[], SolidElementInfo *info);
+void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const PetscReal X[], const PetscReal u[],
+                              PetscReal R[], PetscReal K[], SolidElementInfo *info);
 
 /* Mixed tetrahedron: dofs per node (ux, uy, uz, q); R (16) and K (256). */
-void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], PetscReal R[], PetscReal K[], SolidElementInfo *info);
+void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], PetscReal R[],
+                          PetscReal K[], SolidElementInfo *info);
 
 /* Consistent mass matrix for one displacement component, nen x nen (the same for x, y, z). */
 void SolidElementMass(PetscInt nen, PetscReal rho, const PetscReal X[], PetscReal Me[]);

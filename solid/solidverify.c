@@ -7,19 +7,19 @@ typedef enum { VERIFY_NONE = 0, VERIFY_LAME, VERIFY_BAR } VerifyKind;
 static const char *const VerifyKindNames[] = {"none", "lame", "bar", "VerifyKind", "VERIFY_", NULL};
 
 struct _p_FsiSolidVerify {
-  FsiSolid   s;
+  FsiSolid s;
   VerifyKind kind;
-  PetscReal  radii[2];
-  PetscReal  sine[3];
-  PetscReal  max_disp;
+  PetscReal radii[2];
+  PetscReal sine[3];
+  PetscReal max_disp;
   /* bar */
-  PetscReal  probe_X[3], last_u, last_t, first_cross, last_cross, E0, drift, E_last, t_last;
-  PetscInt   ncross;
-  PetscBool  have_last;
+  PetscReal probe_X[3], last_u, last_t, first_cross, last_cross, E0, drift, E_last, t_last;
+  PetscInt ncross;
+  PetscBool have_last;
   /* figures */
-  PetscInt    n;
+  PetscInt n;
   const char *keys[VERIFY_MAX_FIGURES];
-  PetscReal   values[VERIFY_MAX_FIGURES];
+  PetscReal values[VERIFY_MAX_FIGURES];
 };
 
 static void VerifySet(FsiSolidVerify v, const char *key, PetscReal value)
@@ -38,21 +38,25 @@ static void VerifySet(FsiSolidVerify v, const char *key, PetscReal value)
 PetscErrorCode FsiSolidVerifyCreate(FsiSolid s, FsiSolidVerify *vp)
 {
   FsiSolidVerify v;
-  PetscInt       nr = 2, ns = 3;
-  PetscBool      has_r = PETSC_FALSE, has_s = PETSC_FALSE;
+  PetscInt nr = 2, ns = 3;
+  PetscBool has_r = PETSC_FALSE, has_s = PETSC_FALSE;
 
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&v));
   v->s = s;
   PetscOptionsBegin(PETSC_COMM_WORLD, "solid_", "Verification against analytic solutions", NULL);
-  PetscCall(PetscOptionsEnum("-verify", "Analytic solution to compare with", NULL, VerifyKindNames, (PetscEnum)v->kind, (PetscEnum *)&v->kind, NULL));
+  PetscCall(PetscOptionsEnum("-verify", "Analytic solution to compare with", NULL, VerifyKindNames, (PetscEnum)v->kind,
+                             (PetscEnum *)&v->kind, NULL));
   PetscCall(PetscOptionsRealArray("-lame_radii", "Inner and outer radius a,b (m)", NULL, v->radii, &nr, &has_r));
   PetscOptionsEnd();
   /* the bar's length comes from the initial condition (queried by the solid too) */
   PetscCall(PetscOptionsGetRealArray(NULL, "solid_", "-initial_displacement_sine", v->sine, &ns, &has_s));
-  if (v->kind == VERIFY_LAME) PetscCheck(has_r && nr == 2 && v->radii[0] > 0 && v->radii[1] > v->radii[0], PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "solid: verify lame needs lame_radii a,b with 0 < a < b");
+  if (v->kind == VERIFY_LAME)
+    PetscCheck(has_r && nr == 2 && v->radii[0] > 0 && v->radii[1] > v->radii[0], PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+               "solid: verify lame needs lame_radii a,b with 0 < a < b");
   if (v->kind == VERIFY_BAR) {
-    PetscCheck(has_s && ns == 3, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "solid: verify bar needs initial_displacement_sine A,L,d");
+    PetscCheck(has_s && ns == 3, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+               "solid: verify bar needs initial_displacement_sine A,L,d");
     v->probe_X[(PetscInt)v->sine[2]] = v->sine[1];
     {
       PetscReal kin, strain;
@@ -67,7 +71,7 @@ PetscErrorCode FsiSolidVerifyCreate(FsiSolid s, FsiSolidVerify *vp)
 PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal time)
 {
   FsiSolidStats st;
-  PetscReal     E, nu, rho;
+  PetscReal E, nu, rho;
 
   PetscFunctionBeginUser;
   PetscCall(FsiSolidGetStats(v->s, &st));
@@ -75,7 +79,7 @@ PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal tim
   v->max_disp = PetscMax(v->max_disp, st.max_displacement);
   VerifySet(v, "max_displacement_m", v->max_disp);
   if (v->kind == VERIFY_LAME) {
-    PetscReal   p, a = v->radii[0], b = v->radii[1], K, exact, mean, mn, mx;
+    PetscReal p, a = v->radii[0], b = v->radii[1], K, exact, mean, mn, mx;
     const char *group;
     PetscCall(FsiSolidGetPressure(v->s, &p, &group));
     K     = p * a * a / (b * b - a * a);
@@ -84,7 +88,8 @@ PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal tim
     VerifySet(v, "ur_inner_m", mean);
     VerifySet(v, "ur_exact_m", exact);
     VerifySet(v, "displacement_error_rel", PetscAbsReal(mean - exact) / PetscAbsReal(exact));
-    VerifySet(v, "displacement_error_rel_max", PetscMax(PetscAbsReal(mn - exact), PetscAbsReal(mx - exact)) / PetscAbsReal(exact));
+    VerifySet(v, "displacement_error_rel_max",
+              PetscMax(PetscAbsReal(mn - exact), PetscAbsReal(mx - exact)) / PetscAbsReal(exact));
   }
   if (v->kind == VERIFY_BAR) {
     PetscReal u, kin, strain, Et, fexact = PetscSqrtReal(E / rho) / (4 * v->sine[1]);
@@ -113,7 +118,8 @@ PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal tim
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode FsiSolidVerifyGetFigures(FsiSolidVerify v, PetscInt *n, const char *const **keys, const PetscReal **values)
+PetscErrorCode FsiSolidVerifyGetFigures(FsiSolidVerify v, PetscInt *n, const char *const **keys,
+                                        const PetscReal **values)
 {
   PetscFunctionBeginUser;
   *n      = v->n;

@@ -21,5 +21,6 @@ PetscErrorCode FsiSolidVerifyCreate(FsiSolid s, FsiSolidVerify *v);
 /* After each accepted step (time = t_{n+1}). */
 PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal time);
 /* Figures computed so far; borrowed arrays. */
-PetscErrorCode FsiSolidVerifyGetFigures(FsiSolidVerify v, PetscInt *n, const char *const **keys, const PetscReal **values);
+PetscErrorCode FsiSolidVerifyGetFigures(FsiSolidVerify v, PetscInt *n, const char *const **keys,
+                                        const PetscReal **values);
 PetscErrorCode FsiSolidVerifyDestroy(FsiSolidVerify *v);

@@ -85,3 +85,13 @@ foreach(t lame_hex lame_tet bar ranks bad_nu_half bad_nu_above bad_E_zero bad_E_
     TIMEOUT 120)
 endforeach()
 set_tests_properties(solid_case_ranks PROPERTIES FIXTURES_REQUIRED "lame_hex4;lame_tet4;bar" PROCESSORS 2)
+
+# Coupled path: nodal forces on the interface group (0.01 N x 4 nodes on the bar's free end) give
+# the bar's exact stretch F L / (E A) = 4e-5 m at every interface node, on 1 and 2 ranks.
+foreach(np 1 2)
+  add_test(NAME solid_interface_force_np${np}
+    COMMAND ${FSI_MPIRUN} -np ${np} $<TARGET_FILE:solid_run> -solid_mesh ${SOLID_TEST_DIR}/bar.msh -solid_fixed clamped
+            -solid_nu 0 -solid_model linear -solid_static -solid_interface free -interface_force 0.01,0,0
+            -expect_interface interface_ux_max:4.000001e-5 -expect_min_interface interface_ux_min:3.999999e-5)
+  set_tests_properties(solid_interface_force_np${np} PROPERTIES FIXTURES_REQUIRED bar TIMEOUT 60)
+endforeach()

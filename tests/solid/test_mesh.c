@@ -7,11 +7,11 @@
 
 int main(int argc, char **argv)
 {
-  char        file[PETSC_MAX_PATH_LEN] = "", dir[PETSC_MAX_PATH_LEN] = ".";
-  DM          dm, serial;
+  char file[PETSC_MAX_PATH_LEN] = "", dir[PETSC_MAX_PATH_LEN] = ".";
+  DM dm, serial;
   const char *groups[] = {"wall", "inner", "outer", "xsym", "ysym", "bottom", "top"};
-  PetscInt    n, *gids, nglobal, ntotal;
-  PetscReal  *xyz;
+  PetscInt n, *gids, nglobal, ntotal;
+  PetscReal *xyz;
   PetscMPIInt rank;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
@@ -25,7 +25,7 @@ int main(int argc, char **argv)
 
   /* group geometry: inner at r = a, outer at r = b, planes */
   {
-    const char *g[]   = {"inner", "outer", "xsym", "ysym", "bottom"};
+    const char *g[] = {"inner", "outer", "xsym", "ysym", "bottom"};
     for (int k = 0; k < 5; k++) {
       PetscReal maxerr = 0, lmax;
       PetscCall(FsiMeshGetGroupNodes(dm, g[k], &n, NULL, &gids, &xyz));
@@ -39,19 +39,20 @@ int main(int argc, char **argv)
         maxerr = PetscMax(maxerr, e);
       }
       PetscCall(MPIU_Allreduce(&maxerr, &lmax, 1, MPIU_REAL, MPI_MAX, PETSC_COMM_WORLD));
-      PetscCheck(lmax < 1e-9, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "group %s: node off its surface by %g", g[k], (double)lmax);
+      PetscCheck(lmax < 1e-9, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "group %s: node off its surface by %g", g[k],
+                 (double)lmax);
       PetscCall(PetscFree(gids));
       PetscCall(PetscFree(xyz));
     }
   }
   /* all vertices: owned once, gid coordinates equal the serial mesh's */
   {
-    PetscInt        vStart, vEnd, sStart, owned = 0;
+    PetscInt vStart, vEnd, sStart, owned = 0;
     const PetscInt *gid;
-    Vec             X, XS;
-    PetscSection    cs, css;
+    Vec X, XS;
+    PetscSection cs, css;
     const PetscScalar *x, *xs;
-    PetscReal       maxerr = 0, gmax;
+    PetscReal maxerr = 0, gmax;
     PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
     PetscCall(DMPlexGetDepthStratum(serial, 0, &sStart, NULL));
     PetscCall(FsiMeshGetVertexGlobalIds(dm, &gid));
@@ -63,7 +64,7 @@ int main(int argc, char **argv)
     PetscCall(VecGetArrayRead(XS, &xs));
     for (PetscInt v = vStart; v < vEnd; v++) {
       PetscBool o;
-      PetscInt  off, soff;
+      PetscInt off, soff;
       PetscCall(FsiMeshIsVertexOwned(dm, v, &o));
       owned += o;
       PetscCall(PetscSectionGetOffset(cs, v, &off));
@@ -74,15 +75,17 @@ int main(int argc, char **argv)
     PetscCall(VecRestoreArrayRead(XS, &xs));
     PetscCall(MPIU_Allreduce(&owned, &ntotal, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
     PetscCall(MPIU_Allreduce(&maxerr, &gmax, 1, MPIU_REAL, MPI_MAX, PETSC_COMM_WORLD));
-    PetscCheck(ntotal == nglobal, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "%" PetscInt_FMT " owned vertices, mesh has %" PetscInt_FMT, ntotal, nglobal);
-    PetscCheck(gmax == 0, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "vertex ids differ from the serial mesh (coordinate mismatch %g)", (double)gmax);
+    PetscCheck(ntotal == nglobal, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+               "%" PetscInt_FMT " owned vertices, mesh has %" PetscInt_FMT, ntotal, nglobal);
+    PetscCheck(gmax == 0, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+               "vertex ids differ from the serial mesh (coordinate mismatch %g)", (double)gmax);
   }
   /* output: coordinates as a nodal field, cell ids as a cell field */
   {
-    FsiOutput       out;
-    PetscInt        vStart, vEnd, cStart, cEnd;
-    PetscReal      *u, *cf;
-    Vec             X;
+    FsiOutput out;
+    PetscInt vStart, vEnd, cStart, cEnd;
+    PetscReal *u, *cf;
+    Vec X;
     const PetscScalar *x;
     const PetscInt *cgid;
     PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
@@ -104,7 +107,8 @@ int main(int argc, char **argv)
     PetscCall(FsiOutputDestroy(&out));
     PetscCall(PetscFree2(u, cf));
   }
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mesh %s: %" PetscInt_FMT " vertices, ids and groups consistent\n", file, nglobal));
+  PetscCall(
+      PetscPrintf(PETSC_COMM_WORLD, "mesh %s: %" PetscInt_FMT " vertices, ids and groups consistent\n", file, nglobal));
   PetscCall(DMDestroy(&serial));
   PetscCall(DMDestroy(&dm));
   PetscCall(PetscFinalize());

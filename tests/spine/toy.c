@@ -14,31 +14,31 @@
 #include <string.h>
 
 #ifdef TOY_ROLE_FLUID
-  #define ROLE   FSI_ROLE_FLUID
-  #define NAME   "toy-fluid"
-  #define PREFIX "-fluid_"
-  #define READS  "area"
-  #define WRITES "pressure"
+#define ROLE FSI_ROLE_FLUID
+#define NAME "toy-fluid"
+#define PREFIX "-fluid_"
+#define READS "area"
+#define WRITES "pressure"
 #else
-  #define ROLE   FSI_ROLE_SOLID
-  #define NAME   "toy-solid"
-  #define PREFIX "-solid_"
-  #define READS  "pressure"
-  #define WRITES "area"
+#define ROLE FSI_ROLE_SOLID
+#define NAME "toy-solid"
+#define PREFIX "-solid_"
+#define READS "pressure"
+#define WRITES "area"
 #endif
 
 typedef struct {
-  PetscInt  n, nlocal, start, die_at_step;
+  PetscInt n, nlocal, start, die_at_step;
   PetscReal coef, work;
-  char      die_mode[16];
+  char die_mode[16];
   PetscReal *z, *in, *out;
 } Toy;
 
 static PetscErrorCode ToySetUp(Toy *toy, FsiParticipant p)
 {
   PetscMPIInt rank, size;
-  PetscInt   *gids;
-  PetscReal  *xyz;
+  PetscInt *gids;
+  PetscReal *xyz;
 
   PetscFunctionBeginUser;
   toy->n           = 10;
@@ -51,14 +51,16 @@ static PetscErrorCode ToySetUp(Toy *toy, FsiParticipant p)
   /* seconds of busy computation per iteration, to measure what the waiting peers cost */
   PetscCall(PetscOptionsGetReal(NULL, NULL, PREFIX "work", &toy->work, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, PREFIX "die_mode", toy->die_mode, sizeof toy->die_mode, NULL));
-  PetscCheck(toy->n > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "%snodes = %" PetscInt_FMT " must be positive", PREFIX + 1, toy->n);
+  PetscCheck(toy->n > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "%snodes = %" PetscInt_FMT " must be positive",
+             PREFIX + 1, toy->n);
   PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
   /* a block of the nodes on each rank, in reverse order on odd ranks so that the coupler's
      matching by coordinates is exercised */
   toy->start  = toy->n * rank / size;
   toy->nlocal = toy->n * (rank + 1) / size - toy->start;
-  PetscCall(PetscMalloc5(toy->nlocal, &gids, 3 * toy->nlocal, &xyz, toy->nlocal, &toy->z, toy->nlocal, &toy->in, toy->nlocal, &toy->out));
+  PetscCall(PetscMalloc5(toy->nlocal, &gids, 3 * toy->nlocal, &xyz, toy->nlocal, &toy->z, toy->nlocal, &toy->in,
+                         toy->nlocal, &toy->out));
   for (PetscInt i = 0; i < toy->nlocal; i++) {
     PetscInt g = rank % 2 ? toy->start + toy->nlocal - 1 - i : toy->start + i;
     gids[i]    = g;
@@ -79,17 +81,18 @@ static void ToyDie(const char *mode)
   if (!strcmp(mode, "abort")) abort();
   if (!strcmp(mode, "segv")) raise(SIGSEGV);
   if (!strcmp(mode, "hang"))
-    for (;;) {}
+    for (;;) {
+    }
   exit(3);
 }
 
 static PetscErrorCode ToyRun(void)
 {
   FsiParticipant p;
-  Toy            toy;
-  FsiAction      action;
-  FsiStepInfo    s;
-  PetscBool      coupled;
+  Toy toy;
+  FsiAction action;
+  FsiStepInfo s;
+  PetscBool coupled;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMemzero(&toy, sizeof toy));
@@ -109,7 +112,7 @@ static PetscErrorCode ToyRun(void)
     PetscCall(FsiParticipantReadField(p, READS, toy.in));
     if (toy.work > 0) {
       volatile double acc = 0;
-      double          t0  = MPI_Wtime();
+      double t0           = MPI_Wtime();
       while (MPI_Wtime() - t0 < toy.work) acc += 1e-9;
     }
     for (PetscInt i = 0; i < toy.nlocal; i++) {
@@ -120,7 +123,8 @@ static PetscErrorCode ToyRun(void)
 #endif
     }
     /* die_mode nan: hand the coupler garbage instead of dying */
-    if (s.step == toy.die_at_step && s.iteration == 1 && !strcmp(toy.die_mode, "nan") && toy.nlocal) toy.out[toy.nlocal - 1] = NAN;
+    if (s.step == toy.die_at_step && s.iteration == 1 && !strcmp(toy.die_mode, "nan") && toy.nlocal)
+      toy.out[toy.nlocal - 1] = NAN;
     PetscCall(FsiParticipantWriteField(p, WRITES, toy.out));
   }
 #ifndef TOY_ROLE_FLUID
