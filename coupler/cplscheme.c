@@ -49,17 +49,24 @@ static void CplAbortHook(const char *reason, int sig, void *ctx)
   (void)FsiWriteSummaryJSON(cpl.ex.outdir, "failed", reason, cpl.steps_done, MPI_Wtime() - cpl.t0, extra);
 }
 
-static PetscErrorCode CplBroadcast(FsiCommand command, PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
+static FsiCommandMsg CplCommandMsg(FsiCommand command, PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
 {
   FsiCommandMsg cmd;
 
-  PetscFunctionBeginUser;
-  PetscCall(PetscMemzero(&cmd, sizeof cmd));
+  memset(&cmd, 0, sizeof cmd);
   cmd.command   = command;
   cmd.step      = (int)step;
   cmd.time      = t;
   cmd.dt        = dt;
   cmd.iteration = (int)k;
+  return cmd;
+}
+
+static PetscErrorCode CplBroadcast(FsiCommand command, PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
+{
+  FsiCommandMsg cmd = CplCommandMsg(command, step, t, dt, k);
+
+  PetscFunctionBeginUser;
   for (int r = 1; r < FSI_NUM_ROLES; r++)
     if (cpl.ex.comp[r].present) PetscCall(CplExchangeSendCommand(&cpl.ex, (FsiRole)r, &cmd));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -69,16 +76,10 @@ static PetscErrorCode CplBroadcast(FsiCommand command, PetscInt step, PetscReal 
 static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, PetscInt k)
 {
   static const FsiRole order[] = {FSI_ROLE_MESHMOTION, FSI_ROLE_FLUID};
-  FsiCommandMsg cmd;
+  FsiCommandMsg cmd            = CplCommandMsg(FSI_CMD_ITERATE, step, t, dt, k);
   char what[64];
 
   PetscFunctionBeginUser;
-  PetscCall(PetscMemzero(&cmd, sizeof cmd));
-  cmd.command   = FSI_CMD_ITERATE;
-  cmd.step      = (int)step;
-  cmd.time      = t;
-  cmd.dt        = dt;
-  cmd.iteration = (int)k;
   snprintf(what, sizeof what, "iteration %" PetscInt_FMT, k);
   for (int i = 0; i < 2; i++)
     if (cpl.ex.comp[order[i]].present) PetscCall(CplExchangeSendCommand(&cpl.ex, order[i], &cmd));
