@@ -93,9 +93,9 @@ static void FsiReport(const char *what, const char *extra_where)
     if (*c == '\n' || *c == '\r') *c = ' ';
   for (size_t n = strlen(clean); n > 0 && clean[n - 1] == ' '; n--) clean[n - 1] = 0;
   if (extra_where && extra_where[0])
-    snprintf(line, sizeof line, "error: %s: %s (%s, %s)", fsi.name, clean, where, extra_where);
+    snprintf(line, sizeof line, "error: %s: %.380s (%.40s, %.60s)", fsi.name, clean, where, extra_where);
   else
-    snprintf(line, sizeof line, "error: %s: %s (%s)", fsi.name, clean, where);
+    snprintf(line, sizeof line, "error: %s: %.400s (%.40s)", fsi.name, clean, where);
   snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
   fprintf(stderr, "%s\n", line);
   fflush(stderr);

@@ -41,7 +41,7 @@ PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm 
       }
     }
     PetscCheck(MPI_Wtime() - t0 < timeout, PETSC_COMM_SELF, PETSC_ERR_LIB,
-               "no answer after %g s while waiting for %s: a peer hangs (raise -cpl_timeout if it is only slow)",
+               "no answer after %.1f s while waiting for %s: a peer hangs (raise -cpl_timeout if it is only slow)",
                (double)timeout, what);
     {
       struct timespec ts = {0, sleep_ns};

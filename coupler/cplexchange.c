@@ -366,7 +366,7 @@ PetscErrorCode CplExchangeReceiveWritten(CplExchange *ex, FsiRole role, const ch
   PetscCall(PetscMalloc1(c->nranks, &rq));
   for (int f = 0; f < c->hello.nfields; f++) {
     CplField *fl = NULL;
-    char msg[128];
+    char msg[256];
     if (c->hello.field_dir[f] != FSI_FIELD_WRITE) continue;
     for (int g = 0; g < ex->nfields; g++)
       if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) fl = &ex->fields[g];

@@ -59,8 +59,8 @@ static PetscErrorCode ToySetUp(Toy *toy, FsiParticipant p)
      matching by coordinates is exercised */
   toy->start  = toy->n * rank / size;
   toy->nlocal = toy->n * (rank + 1) / size - toy->start;
-  PetscCall(PetscMalloc5(toy->nlocal, &gids, 3 * toy->nlocal, &xyz, toy->nlocal, &toy->z, toy->nlocal, &toy->in,
-                         toy->nlocal, &toy->out));
+  PetscCall(PetscMalloc2(toy->nlocal, &gids, 3 * toy->nlocal, &xyz));
+  PetscCall(PetscMalloc3(toy->nlocal, &toy->z, toy->nlocal, &toy->in, toy->nlocal, &toy->out));
   for (PetscInt i = 0; i < toy->nlocal; i++) {
     PetscInt g = rank % 2 ? toy->start + toy->nlocal - 1 - i : toy->start + i;
     gids[i]    = g;
@@ -142,6 +142,7 @@ static PetscErrorCode ToyRun(void)
   }
 #endif
   PetscCall(FsiParticipantDestroy(&p));
+  PetscCall(PetscFree3(toy.z, toy.in, toy.out));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
