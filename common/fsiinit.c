@@ -83,7 +83,7 @@ static void FsiWhere(char where[], size_t len)
 /* Prints `error: <name>: <what> (<where>)` once per process; remembers the line for summary.json. */
 static void FsiReport(const char *what, const char *extra_where)
 {
-  char where[256], line[FSI_REASON_LEN], clean[FSI_REASON_LEN];
+  char where[256], line[1024], clean[FSI_REASON_LEN];
   if (fsi.reported) return;
   fsi.reported = PETSC_TRUE;
   FsiWhere(where, sizeof where);
@@ -93,10 +93,10 @@ static void FsiReport(const char *what, const char *extra_where)
     if (*c == '\n' || *c == '\r') *c = ' ';
   for (size_t n = strlen(clean); n > 0 && clean[n - 1] == ' '; n--) clean[n - 1] = 0;
   if (extra_where && extra_where[0])
-    snprintf(line, sizeof line, "error: %s: %.380s (%.40s, %.60s)", fsi.name, clean, where, extra_where);
+    snprintf(line, sizeof line, "error: %s: %s (%s, %s)", fsi.name, clean, where, extra_where);
   else
-    snprintf(line, sizeof line, "error: %s: %.400s (%.40s)", fsi.name, clean, where);
-  snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
+    snprintf(line, sizeof line, "error: %s: %s (%s)", fsi.name, clean, where);
+  memcpy(fsi.last_error, line, sizeof fsi.last_error - 1); /* truncates a very long line for summary.json */
   fprintf(stderr, "%s\n", line);
   fflush(stderr);
 }
