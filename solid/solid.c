@@ -20,6 +20,9 @@ struct _p_FsiSolid {
   PetscBool is_static, compute_energy;
   PetscReal newton_rtol, newton_atol;
   PetscInt newton_max_it, output_every;
+  PetscInt tangent; /* 0 full Newton, 1 tangent once per solve, 2 frozen while dt stays */
+  PetscBool have_factor;
+  PetscReal factor_dt;
   PetscReal sine[3]; /* amplitude, length, direction of the initial quarter-sine displacement */
   PetscBool have_sine;
 
@@ -112,6 +115,14 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
                              &s->newton_atol, NULL));
   PetscCall(
       PetscOptionsInt("-newton_max_it", "Newton: maximum iterations", NULL, s->newton_max_it, &s->newton_max_it, NULL));
+  {
+    static const char *const tangents[] = {"full", "step", "frozen", "SolidTangent", "SOLID_TANGENT_", NULL};
+    PetscCall(PetscOptionsEnum(
+        "-newton_tangent",
+        "Tangent: new every iteration (full), once per step solve (step), or kept while dt stays (frozen: "
+        "exact for the linear model)",
+        NULL, tangents, (PetscEnum)s->tangent, (PetscEnum *)&s->tangent, NULL));
+  }
   PetscCall(PetscOptionsInt("-output_every", "Write fields every n steps (0: at the end only)", NULL, s->output_every,
                             &s->output_every, NULL));
   PetscCall(PetscOptionsBool("-energy", "Compute the energy every step (CSV)", NULL, s->compute_energy,
@@ -603,7 +614,7 @@ static PetscErrorCode FsiSolidInitialAcceleration(FsiSolid s)
 
 PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
 {
-  PetscReal c0 = 0, c1 = 0, r0 = 0, rnorm = 0;
+  PetscReal c0 = 0, c1 = 0, r0 = 0, rnorm = 0, rprev = 0;
   PetscInt it;
   KSPConvergedReason reason;
 
@@ -635,10 +646,19 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
     PetscCheck(it < s->newton_max_it, s->comm, PETSC_ERR_NOT_CONVERGED,
                "solid: Newton did not converge in %" PetscInt_FMT " iterations (residual %g from %g)", it,
                (double)rnorm, (double)r0);
-    PetscCall(FsiSolidAssemble(s, s->Y, NULL, s->J, NULL));
-    if (!s->is_static) PetscCall(MatAXPY(s->J, c0, s->M, SAME_NONZERO_PATTERN));
+    /* a reused tangent (modified Newton) is refreshed when the residual stops falling fast */
+    if (s->tangent == 0 || !s->have_factor || dt != s->factor_dt || (s->tangent == 1 && it == 0) ||
+        (it > 0 && rnorm > 0.5 * rprev)) {
+      PetscCall(FsiSolidAssemble(s, s->Y, NULL, s->J, NULL));
+      if (!s->is_static) PetscCall(MatAXPY(s->J, c0, s->M, SAME_NONZERO_PATTERN));
+      PetscCall(KSPSetOperators(s->ksp, s->J, s->J));
+      PetscCall(KSPSetReusePreconditioner(s->ksp, PETSC_FALSE));
+      s->have_factor = PETSC_TRUE;
+      s->factor_dt   = dt;
+    } else
+      PetscCall(KSPSetReusePreconditioner(s->ksp, PETSC_TRUE));
+    rprev = rnorm;
     PetscCall(PetscLogEventBegin(s->ev_solve, 0, 0, 0, 0));
-    PetscCall(KSPSetOperators(s->ksp, s->J, s->J));
     PetscCall(KSPSolve(s->ksp, s->G, s->dY));
     PetscCall(PetscLogEventEnd(s->ev_solve, 0, 0, 0, 0));
     PetscCall(KSPGetConvergedReason(s->ksp, &reason));
