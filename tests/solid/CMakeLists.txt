@@ -95,3 +95,13 @@ foreach(np 1 2)
             -expect_interface interface_ux_max:4.000001e-5 -expect_min_interface interface_ux_min:3.999999e-5)
   set_tests_properties(solid_interface_force_np${np} PROPERTIES FIXTURES_REQUIRED bar TIMEOUT 60)
 endforeach()
+
+# fsi-solid coupled through the real coupler to a stand-in fluid (force = 0.01 N - k d per node).
+add_executable(stub-fluid stub_fluid.c)
+target_link_libraries(stub-fluid PRIVATE fsicommon)
+foreach(t coupled coupled_ranks)
+  add_test(NAME solid_case_${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_solid_cases.py ${t})
+  set_tests_properties(solid_case_${t} PROPERTIES
+    ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};SOLID_RUN=$<TARGET_FILE:solid_run>;SOLID_MESHES=${SOLID_TEST_DIR}"
+    TIMEOUT 120 PROCESSORS 2)
+endforeach()

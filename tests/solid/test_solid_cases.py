@@ -116,6 +116,16 @@ def bad(what):
     check(expect in lines[0], f"{what}: the line says '{expect}'")
 
 
+def coupled(ranks=1):
+    here = os.path.dirname(os.path.abspath(__file__))
+    mesh = case("bar-vibration", "bar.msh")
+    r = fsirun(os.path.join(here, "coupled-bar.yaml"), "-fluid_mesh", mesh, "-solid_mesh", mesh, "-launch_solid_ranks", str(ranks))
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"coupled with the solid on {ranks} rank(s): status ok")
+    u = r.summary["max_displacement_m"]
+    check(abs(u - 2e-5) <= 1e-9 * 2e-5, f"coupled equilibrium u = 0.01 N / (250 + 250) N/m = 2e-5 m ({u:.10g})")
+    print("coupling iterations per step:", r.summary.get("coupling_iterations_mean"))
+
+
 if __name__ == "__main__":
     name = sys.argv[1]
     if name == "lame_hex":
@@ -126,6 +136,10 @@ if __name__ == "__main__":
         bar()
     elif name == "ranks":
         ranks()
+    elif name == "coupled":
+        coupled(1)
+    elif name == "coupled_ranks":
+        coupled(2)
     elif name.startswith("bad_"):
         bad(name[4:])
     else:
