@@ -4,6 +4,7 @@
  * Usage: test_mesh -mesh FILE [-output DIR] */
 #include "fsimesh.h"
 #include "fsioutput.h"
+#include <hdf5.h>
 
 int main(int argc, char **argv)
 {
@@ -105,6 +106,61 @@ int main(int argc, char **argv)
       PetscCall(FsiOutputEndStep(out));
     }
     PetscCall(FsiOutputDestroy(&out));
+    {
+      /* the mesh file read back: the shapes the XDMF index states, connectivity within the vertices */
+      PetscMPIInt rank;
+      PetscInt ncells, nlocal = cEnd - cStart, bad = 0;
+      PetscCall(MPIU_Allreduce(&nlocal, &ncells, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
+      PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+      if (!rank) {
+        char path[PETSC_MAX_PATH_LEN];
+        hid_t f, ds, sp;
+        hsize_t dims[2];
+        int *conn;
+        PetscCall(PetscSNPrintf(path, sizeof(path), "%s/meshtest-mesh.h5", dir));
+        f  = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+        ds = H5Dopen2(f, "coordinates", H5P_DEFAULT);
+        sp = H5Dget_space(ds);
+        H5Sget_simple_extent_dims(sp, dims, NULL);
+        bad += (dims[0] != (hsize_t)nglobal || dims[1] != 3);
+        H5Sclose(sp);
+        H5Dclose(ds);
+        ds = H5Dopen2(f, "connectivity", H5P_DEFAULT);
+        sp = H5Dget_space(ds);
+        H5Sget_simple_extent_dims(sp, dims, NULL);
+        bad += (dims[0] != (hsize_t)ncells || (dims[1] != 4 && dims[1] != 8));
+        PetscCall(PetscMalloc1(dims[0] * dims[1], &conn));
+        H5Dread(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, conn);
+        for (hsize_t i = 0; i < dims[0] * dims[1]; i++) bad += (conn[i] < 0 || conn[i] >= nglobal);
+        {
+          /* VTK/XDMF orientation: det(p1 - p0, p2 - p0, p3 - p0) > 0 (tetrahedron), det(p1 - p0,
+             p3 - p0, p4 - p0) > 0 (hexahedron) */
+          double *x;
+          hid_t dc = H5Dopen2(f, "coordinates", H5P_DEFAULT);
+          PetscCall(PetscMalloc1(3 * nglobal, &x));
+          H5Dread(dc, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x);
+          H5Dclose(dc);
+          for (hsize_t c = 0; !bad && c < dims[0]; c++) {
+            const int *r = &conn[c * dims[1]];
+            int q[3]     = {r[1], dims[1] == 4 ? r[2] : r[3], dims[1] == 4 ? r[3] : r[4]};
+                double e[3][3], det;
+            for (int k = 0; k < 3; k++)
+              for (int d = 0; d < 3; d++) e[k][d] = x[3 * q[k] + d] - x[3 * r[0] + d];
+            det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                  e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) + e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+            bad += !(det > 0);
+          }
+          PetscCall(PetscFree(x));
+        }
+        PetscCall(PetscFree(conn));
+        H5Sclose(sp);
+        H5Dclose(ds);
+        H5Fclose(f);
+      }
+      PetscCallMPI(MPI_Bcast(&bad, 1, MPIU_INT, 0, PETSC_COMM_WORLD));
+      PetscCheck(!bad, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+                 "meshtest-mesh.h5 does not have the shapes of the XDMF index, or a cell is not in VTK orientation");
+    }
     PetscCall(PetscFree2(u, cf));
   }
   PetscCall(
