@@ -624,10 +624,21 @@ PetscErrorCode MeshMotionSolve(MeshMotion mm, const PetscReal wall_displacement[
   PetscCall(KSPSolve(mm->ksp, mm->b, mm->du));
   PetscCall(KSPGetConvergedReason(mm->ksp, &reason));
   PetscCall(KSPGetIterationNumber(mm->ksp, &its));
-  PetscCheck(reason > 0, mm->comm, PETSC_ERR_NOT_CONVERGED,
-             "the mesh-motion solve did not converge (%s after %" PetscInt_FMT
-             " iterations; options -meshmotion_ksp_*, -meshmotion_pc_*)",
-             KSPConvergedReasons[reason], its);
+  if (reason == KSP_DIVERGED_INDEFINITE_PC || reason == KSP_DIVERGED_INDEFINITE_MAT) {
+    /* a strongly distorted (still valid) mesh: GAMG's Chebyshev smoothers, set up from eigenvalue
+       estimates, can lose definiteness; GMRES does not need it. From now on, for this run. */
+    PetscBool cg;
+    PetscCall(PetscObjectTypeCompare((PetscObject)mm->ksp, KSPCG, &cg));
+    if (cg) {
+      PetscCall(PetscPrintf(mm->comm, "fsi-meshmotion: CG stopped on %s in step %" PetscInt_FMT " (a strongly distorted mesh); GMRES from now on\n", KSPConvergedReasons[reason], FsiGetCurrentStep()));
+      PetscCall(KSPSetType(mm->ksp, KSPGMRES));
+      PetscCall(VecCopy(mm->xbc, mm->du));
+      PetscCall(KSPSolve(mm->ksp, mm->b, mm->du));
+      PetscCall(KSPGetConvergedReason(mm->ksp, &reason));
+      PetscCall(KSPGetIterationNumber(mm->ksp, &its));
+    }
+  }
+  PetscCheck(reason > 0, mm->comm, PETSC_ERR_NOT_CONVERGED, "the mesh-motion solve did not converge (%s after %" PetscInt_FMT " iterations; options -meshmotion_ksp_*, -meshmotion_pc_*)", KSPConvergedReasons[reason], its);
   mm->last.ksp_iterations = its;
   mm->last.solve_seconds  = MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(mm->ev_solve, 0, 0, 0, 0));
@@ -659,14 +670,8 @@ PetscErrorCode MeshMotionCheckValid(MeshMotion mm)
   const MeshMotionStats *s = &mm->last;
 
   PetscFunctionBeginUser;
-  PetscCheck(
-      !s->inverted, mm->comm, PETSC_ERR_ARG_OUTOFRANGE,
-      "step %" PetscInt_FMT ": the moved mesh has %" PetscInt_FMT
-      " inverted element%s; the worst, element %" PetscInt_FMT
-      " of %s at (%.4g, %.4g, %.4g) m, has J/J_initial = %.3g: the wall motion is too large for this mesh (chi = %g)",
-      FsiGetCurrentStep(), s->inverted, s->inverted > 1 ? "s" : "", s->worst_cell, mm->mesh_file,
-      (double)s->worst_centroid[0], (double)s->worst_centroid[1], (double)s->worst_centroid[2],
-      (double)s->min_jacobian_ratio, (double)mm->elas.chi);
+  PetscCheck(!s->inverted, mm->comm, PETSC_ERR_ARG_OUTOFRANGE, "the moved mesh has %" PetscInt_FMT " inverted element%s; the worst, element %" PetscInt_FMT " of %s at (%.4g, %.4g, %.4g) m, has J/J_initial = %.3g: the wall motion is too large for this mesh (meshmotion_chi = %g)", s->inverted, s->inverted > 1 ? "s" : "",
+             s->worst_cell, mm->mesh_file, (double)s->worst_centroid[0], (double)s->worst_centroid[1], (double)s->worst_centroid[2], (double)s->min_jacobian_ratio, (double)mm->elas.chi);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -16,11 +16,7 @@
 #include <fsimeshlink.h>
 #include <fsioutput.h>
 
-static const char *const MMColumns[] = {"step",           "time",
-                                        "ksp_iterations", "min_quality",
-                                        "min_jacobian",   "min_jacobian_ratio",
-                                        "inverted",       "max_displacement",
-                                        "solve_seconds"};
+static const char *const MMColumns[] = {"step", "time", "ksp_iterations", "min_quality", "min_quality_ratio", "min_jacobian", "min_jacobian_ratio", "inverted", "max_displacement", "solve_seconds"};
 
 typedef struct {
   PetscReal min_quality, min_quality_ratio, min_jacobian, min_jacobian_ratio, max_displacement, solve_seconds;
@@ -45,7 +41,7 @@ static PetscErrorCode MMWriteRow(FsiCsv csv, const FsiStepInfo *s, const MeshMot
   PetscReal row[10];
 
   PetscFunctionBeginUser;
-  row[0] = (PetscReal)(s->step + 1);
+  row[0] = (PetscReal)s->step; /* the coupler's numbering: step n ends at t_{n+1} */
   row[1] = s->time + s->dt;
   row[2] = (PetscReal)iterations;
   row[3] = st->min_quality;
@@ -165,6 +161,7 @@ PetscErrorCode MeshMotionRun(void)
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_chi", chi));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality_initial", st0.min_quality));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality", tot.solves ? tot.min_quality : st0.min_quality));
+  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality_ratio", tot.solves ? tot.min_quality_ratio : 1));
   PetscCall(
       FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_m3", tot.solves ? tot.min_jacobian : st0.min_jacobian));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_ratio", tot.solves ? tot.min_jacobian_ratio : 1));
