@@ -1,0 +1,70 @@
+/* fsi-fluid: the DSD/SST space-time Navier-Stokes solver on a DMPlex (seed section 2.1), with its
+ * boundary conditions (Dirichlet inflow profiles, no-slip walls that move with the mesh, zero-traction
+ * and RC/RCR Windkessel outlets), wall shear stress and the consistent interface force.
+ *
+ *   FluidSolver fs;
+ *   FluidSolverCreate(PETSC_COMM_WORLD, &fs);
+ *   FluidSolverSetFromOptions(fs);            // options -fluid_*: mesh, physics, boundary conditions
+ *   FluidSolverSetUp(fs);                     // matrix, SNES/KSP (prefix fluid_), initial condition
+ *   for each step:
+ *     FluidSolverBeginStep(fs, t_n, dt);      // state at t_n is kept; mesh at t_{n+1} = mesh at t_n
+ *     [FluidSolverSetMeshDisplacement(fs, d)] // coupled / prescribed motion: positions at t_{n+1}
+ *     FluidSolverSolveStep(fs);               // Newton on the slab (may be called again: iterations)
+ *     FluidSolverGetWallForce(fs, f);         // nodal force of the fluid on the wall nodes, N
+ *     FluidSolverAcceptStep(fs);              // t_{n+1} becomes t_n, post-processing, output
+ *   FluidSolverDestroy(&fs);
+ *
+ * Unknowns: 8 per mesh vertex, block size 8, in stkernel.h's layout (u, p at t_n^+ then t_{n+1}^-).
+ * Dirichlet rows (velocity at inlet and wall nodes, both time levels) are replaced by identity rows,
+ * so the block structure survives. Windkessel outlets add one rank-one term per outlet to the Newton
+ * Jacobian (p^{n+1} depends on the outlet flux); the operator is then a shell (assembled part plus
+ * the rank-one terms) and the preconditioner is built from the assembled part.
+ *
+ * All functions are collective on the solver's communicator.
+ */
+#pragma once
+#include <petscsnes.h>
+#include "fsiparticipant.h"
+
+#define FLUID_MAX_OUTLETS 16
+
+typedef struct _p_FluidSolver *FluidSolver;
+
+/* What the last accepted step produced (values valid on every rank). */
+typedef struct {
+  PetscInt  step;
+  PetscReal time; /* t_{n+1} */
+  PetscReal inlet_flow;
+  PetscInt  noutlets;
+  PetscReal outlet_flow[FLUID_MAX_OUTLETS], outlet_pressure[FLUID_MAX_OUTLETS];
+  PetscReal max_wss;                    /* Pa, over the wall nodes */
+  PetscInt  newton_iterations, linear_iterations;
+  PetscReal seconds;                    /* wall time of the step's solves */
+  /* verification against the straight-pipe analytic solution (-fluid_verify pipe), else -1 */
+  PetscReal velocity_error_rel, wss_error_rel, wss_error_rms_rel, pressure_gradient_error_rel;
+} FluidStepReport;
+
+PetscErrorCode FluidSolverCreate(MPI_Comm comm, FluidSolver *fs);
+PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs);
+PetscErrorCode FluidSolverSetUp(FluidSolver fs);
+PetscErrorCode FluidSolverBeginStep(FluidSolver fs, PetscReal t, PetscReal dt);
+/* Displacement of every local vertex (3 per vertex, index v - vStart, from the mesh file's positions)
+   at t_{n+1}. */
+PetscErrorCode FluidSolverSetMeshDisplacement(FluidSolver fs, const PetscReal disp[]);
+PetscErrorCode FluidSolverSolveStep(FluidSolver fs);
+PetscErrorCode FluidSolverAcceptStep(FluidSolver fs, FluidStepReport *report);
+PetscErrorCode FluidSolverDestroy(FluidSolver *fs);
+
+/* The mesh (DMPlex from FsiMeshLoad) and the number of local vertices. */
+PetscErrorCode FluidSolverGetDM(FluidSolver fs, DM *dm, PetscInt *nvertices);
+/* The wall nodes this rank owns (sorted by global id): local vertex points, global ids, coordinates.
+   Borrowed arrays. */
+PetscErrorCode FluidSolverGetWallNodes(FluidSolver fs, PetscInt *n, const PetscInt **vertices, const PetscInt **gids,
+                                       const PetscReal **coords);
+/* Force of the fluid on each owned wall node (3 per node, in GetWallNodes' order), N, slab mean. */
+PetscErrorCode FluidSolverGetWallForce(FluidSolver fs, PetscReal force[]);
+/* Local copy of the velocity at t_{n+1}^- (3 per local vertex). Borrowed until the next solve. */
+PetscErrorCode FluidSolverGetVelocity(FluidSolver fs, Vec *U);
+
+/* The run: participant loop, CSV, HDF5 output and summary (fluidrun.c). */
+PetscErrorCode FluidRun(void);

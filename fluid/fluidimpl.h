@@ -1,0 +1,89 @@
+/* Private to the fluid library: the solver's data, shared by fluidsolver.c, fluidpost.c, fluidrun.c. */
+#pragma once
+#include "fluid.h"
+#include "stkernel.h"
+#include "waveform.h"
+#include "windkessel.h"
+#include "womersley.h"
+
+typedef enum { FLUID_INLET_PLUG = 0, FLUID_INLET_PARABOLIC, FLUID_INLET_WOMERSLEY } FluidInletProfile;
+typedef enum { FLUID_OUTLET_TRACTION = 0, FLUID_OUTLET_RC, FLUID_OUTLET_RCR } FluidOutletModel;
+typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW } FluidInitial;
+typedef enum { FLUID_VERIFY_NONE = 0, FLUID_VERIFY_PIPE } FluidVerify;
+typedef enum { FLUID_MOTION_NONE = 0, FLUID_MOTION_INTERIOR, FLUID_MOTION_RADIAL } FluidMotion;
+typedef enum { FLUID_BC_NONE = 0, FLUID_BC_INLET, FLUID_BC_WALL } FluidBC;
+extern const char *const FluidInletProfiles[], *const FluidOutletModels[], *const FluidInitials[], *const FluidVerifyModes[],
+  *const FluidMotions[];
+
+typedef struct {
+  FluidInletProfile profile;
+  PetscReal         q_mean, period, radius, ramp_time, area;
+  PetscReal         centre[3], normal[3]; /* area centroid, unit outward normal */
+  PetscReal         flux_scale;           /* nodal profile factor that makes the discrete inflow Q */
+  PetscInt          nmodes;
+  PetscBool         have_waveform, scale_flux;
+  FsiWaveform       wave;
+  FsiWomersley      wom;
+  PetscComplex     *uhat; /* Womersley radial profile per local vertex (nmodes + 1 each) */
+  Vec               c;    /* outward flux weights: Q_out = c . U (level t_{n+1}) */
+} FluidInlet;
+
+typedef struct {
+  char               name[64];
+  FluidOutletModel   model;
+  FsiWindkessel      wk;
+  FsiWindkesselState state_n, state_next;
+  PetscReal          p_n, p_next, dpdq, q_next;
+  Vec                c;      /* flux weights at t_{n+1}: Q = c . U */
+  Vec                b0, b1; /* residual += p^n b0 + p^{n+1} b1 (the traction -p n over the slab) */
+} FluidOutlet;
+
+struct _p_FluidSolver {
+  MPI_Comm    comm;
+  PetscMPIInt rank, size;
+  char        mesh_file[PETSC_MAX_PATH_LEN], inlet_group[64], wall_group[64], mat_type[64];
+  DM          dm, dmU;
+  PetscInt    vStart, vEnd, nv, cStart, cEnd, ncells, nen;
+  StElementType etype;
+  PetscInt   *conn;            /* nen local vertex indices per cell, kernel order */
+  PetscReal  *X0, *Xn, *Xn1;   /* positions: mesh file, t_n, t_{n+1} (3 per local vertex) */
+  PetscBool  *owned, *on_outlet, *on_inlet;
+  PetscInt   *bc;              /* FluidBC per local vertex */
+  PetscInt   *row;             /* local row of the vertex's first unknown in the global vector, -1 if not owned */
+  StContext   ctx;
+  PetscReal   rho, mu;
+  PetscBool   lsic, freeze_tau;
+  FluidInlet  inlet;
+  PetscInt    noutlets;
+  FluidOutlet outlet[FLUID_MAX_OUTLETS];
+  PetscInt    ndir, *dir_local, *dir_row, *dir_global; /* owned Dirichlet unknowns */
+  PetscReal  *gval;                                     /* Dirichlet values, 8 per local vertex */
+  Mat         A, J;
+  SNES        snes;
+  Vec         U, F, Fraw, Uloc, Floc, Uprev;
+  PetscReal   t, dt, start_time, length;
+  PetscInt    step;
+  FluidInitial initial;
+  FluidMotion  motion;
+  PetscReal    motion_amplitude, motion_period;
+  /* wall */
+  PetscInt   nwall, *wall_vertices, *wall_gids;
+  PetscReal *wall_coords, *force, *wss, *wall_weights; /* force: 3 per owned wall node; wss: 3 per local vertex */
+  PetscReal  max_wss;
+  /* verification */
+  FluidVerify verify;
+  PetscReal   verify_margin, verify_start;
+  /* counters of the current step */
+  PetscInt       newton_step, linear_step;
+  PetscLogDouble seconds_step;
+  PetscLogEvent  ev_residual, ev_jacobian, ev_solve, ev_post;
+};
+
+PetscErrorCode FluidFormFunction(SNES, Vec, Vec, void *);
+PetscErrorCode FluidVertexSum(FluidSolver fs, PetscInt ncomp, PetscReal values[]);
+PetscErrorCode FluidProfileVelocity(FluidSolver fs, PetscReal r, const PetscComplex uhat[], PetscReal t, PetscReal *u);
+void           FluidPipeCoordinates(FluidSolver fs, const PetscReal x[3], PetscReal *r, PetscReal *s);
+PetscErrorCode FluidWallPost(FluidSolver fs);
+PetscErrorCode FluidGroupWeights(FluidSolver fs, const char group[], const PetscReal X[], PetscReal wn[], PetscReal wa[]);
+PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep);
+PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs);

@@ -1,0 +1,1042 @@
+/* The space-time slab problem of fsi-fluid: set-up from options, assembly with the stkernel.h kernels,
+ * Newton (PETSc SNES, prefix fluid_) per slab, boundary conditions and the post-processing that needs
+ * the assembled residual (interface force, WSS). See fluid.h for the design. */
+#include "fluidimpl.h"
+#include "fsimesh.h"
+#include <petscsf.h>
+#include <string.h>
+
+const char *const FluidInletProfiles[] = {"plug", "parabolic", "womersley", "FluidInletProfile", "FLUID_INLET_", NULL};
+const char *const FluidOutletModels[]  = {"traction", "rc", "rcr", "FluidOutletModel", "FLUID_OUTLET_", NULL};
+const char *const FluidInitials[]      = {"zero", "inflow", "FluidInitial", "FLUID_INITIAL_", NULL};
+const char *const FluidVerifyModes[]   = {"none", "pipe", "FluidVerify", "FLUID_VERIFY_", NULL};
+const char *const FluidMotions[]       = {"none", "interior", "radial", "FluidMotion", "FLUID_MOTION_", NULL};
+
+/* ------------------------------------------------------------------ small geometry helpers */
+static void Cross(const PetscReal a[3], const PetscReal b[3], PetscReal c[3])
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+static PetscReal Dot(const PetscReal a[3], const PetscReal b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Nodal weights of a boundary face with vertex positions x (3 or 4, cyclic): wn[a] = int N_a n dA and
+   wa[a] = int N_a dA, n the unit normal of the vertex order's right-hand rule (oriented by the caller). */
+static void FaceWeights(PetscInt nfv, const PetscReal x[][3], PetscReal wn[][3], PetscReal wa[])
+{
+  for (PetscInt a = 0; a < nfv; a++) wa[a] = wn[a][0] = wn[a][1] = wn[a][2] = 0;
+  if (nfv == 3) {
+    PetscReal e1[3], e2[3], n[3];
+    for (PetscInt d = 0; d < 3; d++) {
+      e1[d] = x[1][d] - x[0][d];
+      e2[d] = x[2][d] - x[0][d];
+    }
+    Cross(e1, e2, n); /* 2 A n */
+    for (PetscInt a = 0; a < 3; a++) {
+      for (PetscInt d = 0; d < 3; d++) wn[a][d] = n[d] / 6;
+      wa[a] = PetscSqrtReal(Dot(n, n)) / 6;
+    }
+  } else { /* bilinear quadrilateral, 2x2 Gauss: exact for int N_a n dA of a bilinear surface */
+    const PetscReal g = 1 / PetscSqrtReal(3.0), sv[4] = {-1, 1, 1, -1}, tv[4] = {-1, -1, 1, 1};
+    for (PetscInt q = 0; q < 4; q++) {
+      PetscReal s = sv[q] * g, t = tv[q] * g, xs[3] = {0, 0, 0}, xt[3] = {0, 0, 0}, n[3], N[4];
+      for (PetscInt a = 0; a < 4; a++) {
+        N[a] = (1 + sv[a] * s) * (1 + tv[a] * t) / 4;
+        for (PetscInt d = 0; d < 3; d++) {
+          xs[d] += sv[a] * (1 + tv[a] * t) / 4 * x[a][d];
+          xt[d] += tv[a] * (1 + sv[a] * s) / 4 * x[a][d];
+        }
+      }
+      Cross(xs, xt, n);
+      for (PetscInt a = 0; a < 4; a++) {
+        for (PetscInt d = 0; d < 3; d++) wn[a][d] += N[a] * n[d];
+        wa[a] += N[a] * PetscSqrtReal(Dot(n, n));
+      }
+    }
+  }
+}
+
+/* The weights of boundary face f at positions X (3 per local vertex), oriented out of the fluid.
+   verts: local vertex indices (v - vStart). */
+static PetscErrorCode FluidFaceWeights(FluidSolver fs, PetscInt f, const PetscReal X[], PetscInt *nfv, PetscInt verts[],
+                                       PetscReal wn[][3], PetscReal wa[])
+{
+  PetscInt        nv, pv[FSI_MESH_MAX_CELL_VERTICES], ncv, cv[FSI_MESH_MAX_CELL_VERTICES], ssize;
+  PetscReal       xc[FSI_MESH_MAX_CELL_VERTICES * 3], x[4][3], fc[3] = {0, 0, 0}, cc[3] = {0, 0, 0}, tot[3] = {0, 0, 0};
+  const PetscInt *supp;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetPointVertices(fs->dm, f, &nv, pv, xc));
+  PetscCheck(nv == 3 || nv == 4, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: boundary face with %" PetscInt_FMT " vertices", fs->mesh_file, nv);
+  PetscCall(DMPlexGetSupportSize(fs->dm, f, &ssize));
+  PetscCall(DMPlexGetSupport(fs->dm, f, &supp));
+  PetscCheck(ssize == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s: a face of a boundary group is not on the boundary (it has %" PetscInt_FMT " cells)", fs->mesh_file, ssize);
+  PetscCall(FsiMeshGetPointVertices(fs->dm, supp[0], &ncv, cv, xc));
+  for (PetscInt a = 0; a < nv; a++) {
+    verts[a] = pv[a] - fs->vStart;
+    for (PetscInt d = 0; d < 3; d++) {
+      x[a][d] = X[3 * verts[a] + d];
+      fc[d] += x[a][d] / nv;
+    }
+  }
+  for (PetscInt a = 0; a < ncv; a++)
+    for (PetscInt d = 0; d < 3; d++) cc[d] += X[3 * (cv[a] - fs->vStart) + d] / ncv;
+  FaceWeights(nv, (const PetscReal(*)[3])x, wn, wa);
+  for (PetscInt a = 0; a < nv; a++)
+    for (PetscInt d = 0; d < 3; d++) tot[d] += wn[a][d];
+  for (PetscInt d = 0; d < 3; d++) fc[d] -= cc[d];
+  if (Dot(tot, fc) < 0)
+    for (PetscInt a = 0; a < nv; a++)
+      for (PetscInt d = 0; d < 3; d++) wn[a][d] = -wn[a][d];
+  *nfv = nv;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Sum per-vertex values (ncomp per local vertex) over the ranks that share a vertex, so that every
+   copy holds the total. */
+PetscErrorCode FluidVertexSum(FluidSolver fs, PetscInt ncomp, PetscReal values[])
+{
+  PetscSF    sf;
+  PetscInt   pStart, pEnd;
+  PetscReal *root, *leaf;
+
+  PetscFunctionBeginUser;
+  if (fs->size == 1) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(DMGetPointSF(fs->dm, &sf));
+  PetscCall(DMPlexGetChart(fs->dm, &pStart, &pEnd));
+  PetscCall(PetscCalloc2(pEnd - pStart, &root, pEnd - pStart, &leaf));
+  for (PetscInt c = 0; c < ncomp; c++) {
+    for (PetscInt p = 0; p < pEnd - pStart; p++) root[p] = leaf[p] = 0;
+    for (PetscInt v = 0; v < fs->nv; v++) root[fs->vStart + v - pStart] = leaf[fs->vStart + v - pStart] = values[ncomp * v + c];
+    PetscCall(PetscSFReduceBegin(sf, MPIU_REAL, leaf, root, MPI_SUM));
+    PetscCall(PetscSFReduceEnd(sf, MPIU_REAL, leaf, root, MPI_SUM));
+    PetscCall(PetscSFBcastBegin(sf, MPIU_REAL, root, leaf, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(sf, MPIU_REAL, root, leaf, MPI_REPLACE));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscInt  p     = fs->vStart + v - pStart;
+      PetscBool owned = fs->owned[v];
+      values[ncomp * v + c] = owned ? root[p] : leaf[p];
+    }
+  }
+  PetscCall(PetscFree2(root, leaf));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Marks (flag, 1 per local vertex) the vertices of a group's faces on every rank that shares them. */
+static PetscErrorCode FluidMarkGroup(FluidSolver fs, const char group[], PetscReal mark[])
+{
+  PetscInt nfaces, *faces;
+
+  PetscFunctionBeginUser;
+  for (PetscInt v = 0; v < fs->nv; v++) mark[v] = 0;
+  PetscCall(FsiMeshGetGroupFaces(fs->dm, group, &nfaces, &faces));
+  for (PetscInt i = 0; i < nfaces; i++) {
+    PetscInt  nv, pv[FSI_MESH_MAX_CELL_VERTICES];
+    PetscReal xc[3 * FSI_MESH_MAX_CELL_VERTICES];
+    PetscCall(FsiMeshGetPointVertices(fs->dm, faces[i], &nv, pv, xc));
+    for (PetscInt a = 0; a < nv; a++) mark[pv[a] - fs->vStart] = 1;
+  }
+  PetscCall(PetscFree(faces));
+  PetscCall(FluidVertexSum(fs, 1, mark));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Assembled per-vertex face weights of a group at positions X: wn (3 per vertex) and wa (1), summed
+   over ranks. Any of wn, wa may be NULL. */
+PetscErrorCode FluidGroupWeights(FluidSolver fs, const char group[], const PetscReal X[], PetscReal wn[], PetscReal wa[])
+{
+  PetscInt   nfaces, *faces;
+  PetscReal *w;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscCalloc1(4 * fs->nv, &w));
+  PetscCall(FsiMeshGetGroupFaces(fs->dm, group, &nfaces, &faces));
+  for (PetscInt i = 0; i < nfaces; i++) {
+    PetscInt  nfv = 0, verts[4];
+    PetscReal fwn[4][3], fwa[4];
+    PetscCall(FluidFaceWeights(fs, faces[i], X, &nfv, verts, fwn, fwa));
+    for (PetscInt a = 0; a < nfv; a++) {
+      for (PetscInt d = 0; d < 3; d++) w[4 * verts[a] + d] += fwn[a][d];
+      w[4 * verts[a] + 3] += fwa[a];
+    }
+  }
+  PetscCall(PetscFree(faces));
+  PetscCall(FluidVertexSum(fs, 4, w));
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    if (wn)
+      for (PetscInt d = 0; d < 3; d++) wn[3 * v + d] = w[4 * v + d];
+    if (wa) wa[v] = w[4 * v + 3];
+  }
+  PetscCall(PetscFree(w));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* A global vector with per-vertex 3-vectors put at the velocity slots of level `level` (0, 1), times
+   scale[level]; owned vertices only (the values are already summed over ranks). */
+static PetscErrorCode FluidSetVelocitySlots(FluidSolver fs, const PetscReal wn[], const PetscReal scale[2], Vec V)
+{
+  PetscScalar *v;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecSet(V, 0));
+  PetscCall(VecGetArray(V, &v));
+  for (PetscInt i = 0; i < fs->nv; i++) {
+    if (!fs->owned[i]) continue;
+    for (PetscInt l = 0; l < 2; l++)
+      for (PetscInt d = 0; d < 3; d++) v[fs->row[i] + 4 * l + d] = scale[l] * wn[3 * i + d];
+  }
+  PetscCall(VecRestoreArray(V, &v));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ------------------------------------------------------------------ inflow profile */
+static PetscReal FluidRamp(FluidSolver fs, PetscReal t)
+{
+  if (fs->inlet.ramp_time <= 0 || t >= fs->inlet.ramp_time) return 1;
+  if (t <= 0) return 0;
+  return (1 - PetscCosReal(PETSC_PI * t / fs->inlet.ramp_time)) / 2;
+}
+
+/* Q(t) of the inlet, m^3/s, without ramp (physical time). */
+static PetscErrorCode FluidInletFlowRate(FluidSolver fs, PetscReal t, PetscReal *q)
+{
+  PetscReal s = 1;
+
+  PetscFunctionBeginUser;
+  if (fs->inlet.have_waveform) PetscCall(FsiWaveformEval(&fs->inlet.wave, t, &s));
+  *q = fs->inlet.q_mean * s;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The analytic axial velocity of the inflow profile at radius r, time t (physical), unscaled,
+   ramp included. uhat: the vertex's Womersley profile (or NULL to compute it). */
+PetscErrorCode FluidProfileVelocity(FluidSolver fs, PetscReal r, const PetscComplex uhat[], PetscReal t, PetscReal *u)
+{
+  FluidInlet *in = &fs->inlet;
+  PetscReal   q, R = in->radius, s = PetscMin(r / R, 1.0);
+
+  PetscFunctionBeginUser;
+  switch (in->profile) {
+  case FLUID_INLET_PLUG:
+    PetscCall(FluidInletFlowRate(fs, t, &q));
+    *u = q / (PETSC_PI * R * R);
+    break;
+  case FLUID_INLET_PARABOLIC:
+    PetscCall(FluidInletFlowRate(fs, t, &q));
+    *u = 2 * q / (PETSC_PI * R * R) * (1 - s * s);
+    break;
+  case FLUID_INLET_WOMERSLEY:
+    if (uhat) PetscCall(FsiWomersleyProfileEval(&in->wom, uhat, t, u));
+    else PetscCall(FsiWomersleyVelocity(&in->wom, PetscMin(r, R), t, u));
+    break;
+  }
+  *u *= FluidRamp(fs, t - fs->start_time);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Radius and axial distance (from the inlet centre, along the inflow direction) of a point. */
+void FluidPipeCoordinates(FluidSolver fs, const PetscReal x[3], PetscReal *r, PetscReal *s)
+{
+  PetscReal d[3], e[3], a, r2 = 0;
+  for (PetscInt k = 0; k < 3; k++) {
+    d[k] = x[k] - fs->inlet.centre[k];
+    e[k] = -fs->inlet.normal[k];
+  }
+  a = Dot(d, e);
+  for (PetscInt k = 0; k < 3; k++) r2 += PetscSqr(d[k] - a * e[k]);
+  *r = PetscSqrtReal(r2);
+  *s = a;
+}
+
+/* Inflow velocity at local vertex v, time t (physical): -normal * u * flux_scale. */
+static PetscErrorCode FluidInletVelocity(FluidSolver fs, PetscInt v, PetscReal t, PetscReal u[3])
+{
+  PetscReal r, s, w;
+
+  PetscFunctionBeginUser;
+  FluidPipeCoordinates(fs, &fs->X0[3 * v], &r, &s);
+  PetscCall(FluidProfileVelocity(fs, r, fs->inlet.uhat ? &fs->inlet.uhat[v * (fs->inlet.wom.nmodes + 1)] : NULL, t, &w));
+  for (PetscInt d = 0; d < 3; d++) u[d] = -fs->inlet.normal[d] * w * fs->inlet.flux_scale;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ------------------------------------------------------------------ options */
+static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
+{
+  char      prefix[128], key[160];
+  PetscReal r = 0, c = 0, rp = 0, rd = 0, pd = 0, p0 = PETSC_MIN_REAL;
+  PetscBool set;
+  FsiWindkesselScheme scheme = FSI_WINDKESSEL_TRAPEZOIDAL;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(prefix, sizeof prefix, "fluid_%s_", o->name));
+  o->model = FLUID_OUTLET_TRACTION;
+  PetscOptionsBegin(fs->comm, prefix, "Outlet", NULL);
+  PetscCall(PetscOptionsEnum("-model", "Outlet model", NULL, FluidOutletModels, (PetscEnum)o->model, (PetscEnum *)&o->model, NULL));
+  PetscCall(PetscOptionsReal("-resistance", "RC: resistance R (Pa s/m^3)", NULL, r, &r, NULL));
+  PetscCall(PetscOptionsReal("-capacitance", "RC/RCR: compliance C (m^3/Pa)", NULL, c, &c, NULL));
+  PetscCall(PetscOptionsReal("-proximal_resistance", "RCR: R_p (Pa s/m^3)", NULL, rp, &rp, NULL));
+  PetscCall(PetscOptionsReal("-distal_resistance", "RCR: R_d (Pa s/m^3)", NULL, rd, &rd, NULL));
+  PetscCall(PetscOptionsReal("-distal_pressure", "RC/RCR: p_d (Pa)", NULL, pd, &pd, NULL));
+  PetscCall(PetscOptionsReal("-initial_pressure", "RC/RCR: outlet pressure at t = 0 (Pa; default p_d)", NULL, p0, &p0, &set));
+  PetscCall(PetscOptionsEnum("-scheme", "Windkessel time scheme", NULL, FsiWindkesselSchemes, (PetscEnum)scheme, (PetscEnum *)&scheme, NULL));
+  PetscOptionsEnd();
+  PetscCall(PetscSNPrintf(key, sizeof key, "-%s", prefix));
+  if (o->model == FLUID_OUTLET_RC) {
+    PetscCheck(rp == 0 && rd == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rc in %s: give resistance and capacitance (proximal/distal_resistance are for rcr)", key, FsiCaseFile() ? FsiCaseFile() : "the options");
+    PetscCall(FsiWindkesselSetUp(FSI_WINDKESSEL_RC, 0, c, r, pd, scheme, key, &o->wk));
+  } else if (o->model == FLUID_OUTLET_RCR) {
+    PetscCheck(r == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rcr in %s: give proximal_resistance, distal_resistance and capacitance (resistance is for rc)", key, FsiCaseFile() ? FsiCaseFile() : "the options");
+    PetscCall(FsiWindkesselSetUp(FSI_WINDKESSEL_RCR, rp, c, rd, pd, scheme, key, &o->wk));
+  }
+  if (o->model != FLUID_OUTLET_TRACTION) {
+    PetscCall(FsiWindkesselStateSetPressure(&o->wk, 0, set ? p0 : pd, &o->state_n));
+    PetscCall(FsiWindkesselPressure(&o->wk, &o->state_n, &o->p_n));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverCreate(MPI_Comm comm, FluidSolver *fs)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscNew(fs));
+  (*fs)->comm = comm;
+  PetscCallMPI(MPI_Comm_rank(comm, &(*fs)->rank));
+  PetscCallMPI(MPI_Comm_size(comm, &(*fs)->size));
+  PetscCall(PetscLogEventRegister("FluidResidual", DM_CLASSID, &(*fs)->ev_residual));
+  PetscCall(PetscLogEventRegister("FluidJacobian", DM_CLASSID, &(*fs)->ev_jacobian));
+  PetscCall(PetscLogEventRegister("FluidSolve", DM_CLASSID, &(*fs)->ev_solve));
+  PetscCall(PetscLogEventRegister("FluidPost", DM_CLASSID, &(*fs)->ev_post));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
+{
+  char        mesh[PETSC_MAX_PATH_LEN] = "", wave[PETSC_MAX_PATH_LEN] = "", *outlets[FLUID_MAX_OUTLETS];
+  PetscInt    noutlets = FLUID_MAX_OUTLETS;
+  PetscBool   set, wave_set;
+  const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
+  FluidInlet *in = &fs->inlet;
+
+  PetscFunctionBeginUser;
+  fs->rho = 1000;
+  fs->mu  = 4e-3;
+  fs->freeze_tau = PETSC_FALSE;
+  fs->lsic = PETSC_FALSE;
+  PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
+  PetscCall(PetscStrncpy(fs->wall_group, "wall", sizeof fs->wall_group));
+  PetscCall(PetscStrncpy(fs->mat_type, MATBAIJ, sizeof fs->mat_type));
+  in->profile   = FLUID_INLET_PARABOLIC;
+  in->nmodes    = PETSC_DETERMINE;
+  in->scale_flux = PETSC_TRUE;
+  fs->initial   = FLUID_INITIAL_ZERO;
+  fs->verify    = FLUID_VERIFY_NONE;
+  fs->motion    = FLUID_MOTION_NONE;
+  fs->verify_margin = -1;
+  in->radius    = 0;
+  PetscOptionsBegin(fs->comm, "fluid_", "fsi-fluid", NULL);
+  PetscCall(PetscOptionsString("-mesh", "Gmsh mesh file", NULL, mesh, mesh, sizeof mesh, &set));
+  PetscCheck(set && mesh[0], fs->comm, PETSC_ERR_USER_INPUT, "no fluid mesh: key fluid: {mesh: FILE} missing in %s", cf);
+  PetscCall(PetscOptionsReal("-density", "rho (kg/m^3)", NULL, fs->rho, &fs->rho, NULL));
+  PetscCall(PetscOptionsReal("-viscosity", "dynamic viscosity mu (Pa s)", NULL, fs->mu, &fs->mu, NULL));
+  PetscCall(PetscOptionsBool("-lsic", "add the LSIC term", NULL, fs->lsic, &fs->lsic, NULL));
+  PetscCall(PetscOptionsBool("-freeze_tau", "Jacobian with frozen stabilisation parameters (Newton-like)", NULL, fs->freeze_tau, &fs->freeze_tau, NULL));
+  PetscCall(PetscOptionsString("-mat_type", "matrix type (baij, aij)", NULL, fs->mat_type, fs->mat_type, sizeof fs->mat_type, NULL));
+  PetscCall(PetscOptionsString("-inlet_group", "physical group of the inlet", NULL, fs->inlet_group, fs->inlet_group, sizeof fs->inlet_group, NULL));
+  PetscCall(PetscOptionsString("-wall_group", "physical group of the wall", NULL, fs->wall_group, fs->wall_group, sizeof fs->wall_group, NULL));
+  PetscCall(PetscOptionsStringArray("-outlets", "physical groups of the outlets, comma-separated", NULL, outlets, &noutlets, &set));
+  if (!set) {
+    PetscCall(PetscStrallocpy("outlet", &outlets[0]));
+    noutlets = 1;
+  }
+  PetscCall(PetscOptionsEnum("-inlet_type", "inflow profile (plug, parabolic, womersley)", NULL, FluidInletProfiles, (PetscEnum)in->profile, (PetscEnum *)&in->profile, NULL));
+  PetscCall(PetscOptionsReal("-inlet_flow", "mean flow rate Q_mean (m^3/s)", NULL, in->q_mean, &in->q_mean, &set));
+  PetscCheck(set, fs->comm, PETSC_ERR_USER_INPUT, "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s", cf);
+  PetscCall(PetscOptionsString("-inlet_waveform_file", "normalised Fourier waveform q(t)", NULL, wave, wave, sizeof wave, &wave_set));
+  PetscCall(PetscOptionsInt("-inlet_modes", "Fourier modes of the waveform to keep (default all)", NULL, in->nmodes, &in->nmodes, NULL));
+  PetscCall(PetscOptionsReal("-inlet_period", "period T (s), overrides the file's", NULL, in->period, &in->period, NULL));
+  PetscCall(PetscOptionsReal("-inlet_radius", "radius R of the inlet (m; default from the mesh)", NULL, in->radius, &in->radius, NULL));
+  PetscCall(PetscOptionsReal("-inlet_ramp_time", "smooth start of the inflow over this time (s)", NULL, in->ramp_time, &in->ramp_time, NULL));
+  PetscCall(PetscOptionsBool("-inlet_scale_flux", "scale the nodal profile so that the discrete inflow is Q", NULL, in->scale_flux, &in->scale_flux, NULL));
+  PetscCall(PetscOptionsEnum("-initial", "initial velocity", NULL, FluidInitials, (PetscEnum)fs->initial, (PetscEnum *)&fs->initial, NULL));
+  PetscCall(PetscOptionsReal("-start_time", "physical time of step 0 (s)", NULL, fs->start_time, &fs->start_time, NULL));
+  PetscCall(PetscOptionsEnum("-verify", "compare with an analytic solution", NULL, FluidVerifyModes, (PetscEnum)fs->verify, (PetscEnum *)&fs->verify, NULL));
+  PetscCall(PetscOptionsReal("-verify_margin", "verification: distance from inlet and outlet left out (m)", NULL, fs->verify_margin, &fs->verify_margin, NULL));
+  PetscCall(PetscOptionsReal("-verify_start", "verification: errors counted from this physical time (s)", NULL, fs->verify_start, &fs->verify_start, NULL));
+  PetscCall(PetscOptionsEnum("-motion", "prescribed mesh motion (rigid and prescribed scenes)", NULL, FluidMotions, (PetscEnum)fs->motion, (PetscEnum *)&fs->motion, NULL));
+  PetscCall(PetscOptionsReal("-motion_amplitude", "prescribed motion: amplitude (m)", NULL, fs->motion_amplitude, &fs->motion_amplitude, NULL));
+  PetscCall(PetscOptionsReal("-motion_period", "prescribed motion: period (s)", NULL, fs->motion_period, &fs->motion_period, NULL));
+  PetscOptionsEnd();
+  PetscCheck(fs->rho > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_density = %g in %s: must be positive", (double)fs->rho, cf);
+  PetscCheck(fs->mu > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_viscosity = %g in %s: must be positive (dynamic viscosity, Pa s)", (double)fs->mu, cf);
+  PetscCheck(in->q_mean == in->q_mean, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_flow in %s is not a number", cf);
+  PetscCheck(in->radius >= 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_radius = %g in %s: must be positive", (double)in->radius, cf);
+  PetscCheck(in->profile != FLUID_INLET_WOMERSLEY || wave_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = womersley in %s needs fluid: {inlet: {waveform_file: FILE}}", cf);
+  PetscCheck(noutlets <= FLUID_MAX_OUTLETS, fs->comm, PETSC_ERR_USER_INPUT, "fluid_outlets in %s: at most %d outlets", cf, FLUID_MAX_OUTLETS);
+  PetscCall(FsiResolvePath(mesh, fs->mesh_file, sizeof fs->mesh_file));
+  if (wave_set) {
+    char path[PETSC_MAX_PATH_LEN];
+    PetscCall(FsiResolvePath(wave, path, sizeof path));
+    PetscCall(FsiWaveformLoad(fs->comm, path, in->nmodes, in->period, &in->wave));
+    in->have_waveform = PETSC_TRUE;
+  }
+  fs->noutlets = noutlets;
+  for (PetscInt i = 0; i < noutlets; i++) {
+    PetscCall(PetscStrncpy(fs->outlet[i].name, outlets[i], sizeof fs->outlet[i].name));
+    PetscCall(PetscFree(outlets[i]));
+    PetscCall(FluidOutletSetFromOptions(fs, &fs->outlet[i]));
+  }
+  fs->ctx.rho                    = fs->rho;
+  fs->ctx.mu                     = fs->mu;
+  fs->ctx.include_lsic           = fs->lsic ? 1 : 0;
+  fs->ctx.freeze_tau_in_jacobian = fs->freeze_tau ? 1 : 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ------------------------------------------------------------------ assembly */
+static PetscErrorCode FluidKernelCheck(FluidSolver fs, int code, PetscInt cell)
+{
+  PetscFunctionBeginUser;
+  if (code) {
+    const PetscInt *cg;
+    PetscCall(FsiMeshGetCellGlobalIds(fs->dm, &cg));
+    SETERRQ(PETSC_COMM_SELF, code == ST_ERR_INVERTED ? PETSC_ERR_USER_INPUT : PETSC_ERR_ARG_WRONG, "mesh %s, cell %" PetscInt_FMT " (0-based, file order), step %" PetscInt_FMT ": %s", fs->mesh_file, cg[cell], fs->step, StErrorString(code));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static void FluidGather(FluidSolver fs, PetscInt c, const PetscScalar *u, const PetscScalar *up, PetscReal xn[][3], PetscReal xn1[][3], PetscReal Ue[], PetscReal upe[])
+{
+  const PetscInt *cv = &fs->conn[fs->nen * c];
+  for (PetscInt a = 0; a < fs->nen; a++) {
+    PetscInt v = cv[a];
+    for (PetscInt d = 0; d < 3; d++) {
+      xn[a][d]  = fs->Xn[3 * v + d];
+      xn1[a][d] = fs->Xn1[3 * v + d];
+    }
+    if (u)
+      for (PetscInt i = 0; i < 8; i++) Ue[8 * a + i] = PetscRealPart(u[8 * v + i]);
+    if (up)
+      for (PetscInt d = 0; d < 3; d++) upe[3 * a + d] = PetscRealPart(up[8 * v + 4 + d]);
+  }
+}
+
+PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
+{
+  FluidSolver        fs = (FluidSolver)ctx;
+  const PetscScalar *u, *up, *ug;
+  PetscScalar       *f;
+
+  PetscFunctionBeginUser;
+  (void)snes;
+  PetscCall(PetscLogEventBegin(fs->ev_residual, 0, 0, 0, 0));
+  PetscCall(DMGlobalToLocal(fs->dmU, U, INSERT_VALUES, fs->Uloc));
+  PetscCall(VecSet(fs->Floc, 0));
+  PetscCall(VecGetArrayRead(fs->Uloc, &u));
+  PetscCall(VecGetArrayRead(fs->Uprev, &up));
+  PetscCall(VecGetArray(fs->Floc, &f));
+  for (PetscInt c = 0; c < fs->ncells; c++) {
+    PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], upe[3 * ST_MAX_NODES], Re[ST_MAX_DOF];
+    FluidGather(fs, c, u, up, xn, xn1, Ue, upe);
+    PetscCall(FluidKernelCheck(fs, StElementResidual(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, Re), c));
+    for (PetscInt a = 0; a < fs->nen; a++)
+      for (PetscInt i = 0; i < 8; i++) f[8 * fs->conn[fs->nen * c + a] + i] += Re[8 * a + i];
+  }
+  PetscCall(VecRestoreArray(fs->Floc, &f));
+  PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
+  PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
+  PetscCall(VecSet(F, 0));
+  PetscCall(DMLocalToGlobal(fs->dmU, fs->Floc, ADD_VALUES, F));
+  /* Windkessel outlets: + int w . p n over the slab, p linear in time from p^n to p^{n+1}(Q^{n+1}) */
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    FluidOutlet *out = &fs->outlet[o];
+    PetscScalar  q;
+    if (out->model == FLUID_OUTLET_TRACTION) continue;
+    PetscCall(VecDot(U, out->c, &q));
+    out->q_next = PetscRealPart(q);
+    PetscCall(FsiWindkesselStep(&out->wk, &out->state_n, out->q_next, fs->dt, &out->p_next, &out->dpdq, &out->state_next));
+    PetscCall(VecAXPY(F, out->p_n, out->b0));
+    PetscCall(VecAXPY(F, out->p_next, out->b1));
+  }
+  PetscCall(VecCopy(F, fs->Fraw));
+  /* Dirichlet rows: U - g */
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(VecGetArrayRead(U, &ug));
+  for (PetscInt i = 0; i < fs->ndir; i++) f[fs->dir_row[i]] = ug[fs->dir_row[i]] - fs->gval[fs->dir_local[i]];
+  PetscCall(VecRestoreArrayRead(U, &ug));
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(PetscLogEventEnd(fs->ev_residual, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ctx)
+{
+  FluidSolver        fs = (FluidSolver)ctx;
+  const PetscScalar *u;
+
+  PetscFunctionBeginUser;
+  (void)snes;
+  PetscCall(PetscLogEventBegin(fs->ev_jacobian, 0, 0, 0, 0));
+  PetscCall(DMGlobalToLocal(fs->dmU, U, INSERT_VALUES, fs->Uloc));
+  PetscCall(MatZeroEntries(P));
+  PetscCall(VecGetArrayRead(fs->Uloc, &u));
+  for (PetscInt c = 0; c < fs->ncells; c++) {
+    PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], Je[ST_MAX_DOF * ST_MAX_DOF];
+    PetscInt  idx[ST_MAX_DOF];
+    FluidGather(fs, c, u, NULL, xn, xn1, Ue, NULL);
+    PetscCall(FluidKernelCheck(fs, StElementJacobian(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, NULL, NULL, Je), c));
+    for (PetscInt a = 0; a < fs->nen; a++)
+      for (PetscInt i = 0; i < 8; i++) idx[8 * a + i] = 8 * fs->conn[fs->nen * c + a] + i;
+    PetscCall(MatSetValuesLocal(P, 8 * fs->nen, idx, 8 * fs->nen, idx, Je, ADD_VALUES));
+  }
+  PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
+  PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatZeroRows(P, fs->ndir, fs->dir_global, 1.0, NULL, NULL));
+  if (J != P) {
+    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  }
+  PetscCall(PetscLogEventEnd(fs->ev_jacobian, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The Newton operator with Windkessel outlets: A x + sum_o (dp/dQ)_o (c_o . x) b1_o, identity rows kept. */
+static PetscErrorCode FluidJacobianMult(Mat J, Vec x, Vec y)
+{
+  FluidSolver        fs;
+  PetscScalar       *yy;
+  const PetscScalar *xx;
+
+  PetscFunctionBeginUser;
+  PetscCall(MatShellGetContext(J, &fs));
+  PetscCall(MatMult(fs->A, x, y));
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    FluidOutlet *out = &fs->outlet[o];
+    PetscScalar  q;
+    if (out->model == FLUID_OUTLET_TRACTION) continue;
+    PetscCall(VecDot(x, out->c, &q));
+    PetscCall(VecAXPY(y, out->dpdq * q, out->b1));
+  }
+  PetscCall(VecGetArray(y, &yy));
+  PetscCall(VecGetArrayRead(x, &xx));
+  for (PetscInt i = 0; i < fs->ndir; i++) yy[fs->dir_row[i]] = xx[fs->dir_row[i]];
+  PetscCall(VecRestoreArrayRead(x, &xx));
+  PetscCall(VecRestoreArray(y, &yy));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ------------------------------------------------------------------ set-up */
+static PetscErrorCode FluidSetUpMesh(FluidSolver fs)
+{
+  const char  *groups[2 + FLUID_MAX_OUTLETS];
+  PetscSection s;
+  PetscInt     pStart, pEnd;
+  DMPolytopeType ct;
+
+  PetscFunctionBeginUser;
+  groups[0] = fs->inlet_group;
+  groups[1] = fs->wall_group;
+  for (PetscInt o = 0; o < fs->noutlets; o++) groups[2 + o] = fs->outlet[o].name;
+  PetscCall(FsiMeshLoad(fs->comm, fs->mesh_file, 2 + fs->noutlets, groups, &fs->dm));
+  PetscCall(DMPlexGetDepthStratum(fs->dm, 0, &fs->vStart, &fs->vEnd));
+  PetscCall(DMPlexGetHeightStratum(fs->dm, 0, &fs->cStart, &fs->cEnd));
+  fs->nv     = fs->vEnd - fs->vStart;
+  fs->ncells = fs->cEnd - fs->cStart;
+  if (fs->ncells > 0) {
+    PetscCall(DMPlexGetCellType(fs->dm, fs->cStart, &ct));
+  } else ct = DM_POLYTOPE_UNKNOWN;
+  {
+    PetscInt ict = (PetscInt)ct, gct;
+    PetscCall(MPIU_Allreduce(&ict, &gct, 1, MPIU_INT, MPI_MIN, fs->comm));
+    ct = (DMPolytopeType)gct;
+  }
+  PetscCheck(ct == DM_POLYTOPE_TETRAHEDRON || ct == DM_POLYTOPE_HEXAHEDRON, fs->comm, PETSC_ERR_USER_INPUT, "mesh %s: fsi-fluid needs tetrahedra or hexahedra", fs->mesh_file);
+  fs->etype = ct == DM_POLYTOPE_TETRAHEDRON ? ST_TET4 : ST_HEX8;
+  fs->nen   = ct == DM_POLYTOPE_TETRAHEDRON ? 4 : 8;
+
+  /* connectivity in the kernel's vertex order: DMPlex's tetrahedron is negatively oriented (swap 1, 2);
+     its hexahedron lists the bottom face the other way round (see fsimesh.h and stkernel.h) */
+  {
+    const PetscInt tet[4] = {0, 2, 1, 3}, hex[8] = {0, 3, 2, 1, 4, 5, 6, 7};
+    const PetscInt *perm = fs->nen == 4 ? tet : hex;
+    PetscCall(PetscMalloc1(fs->nen * fs->ncells, &fs->conn));
+    for (PetscInt c = 0; c < fs->ncells; c++) {
+      PetscInt  nv, pv[FSI_MESH_MAX_CELL_VERTICES];
+      PetscReal xc[3 * FSI_MESH_MAX_CELL_VERTICES];
+      PetscCall(DMPlexGetCellType(fs->dm, fs->cStart + c, &ct));
+      PetscCheck((fs->nen == 4 && ct == DM_POLYTOPE_TETRAHEDRON) || (fs->nen == 8 && ct == DM_POLYTOPE_HEXAHEDRON), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh %s mixes cell types: fsi-fluid needs only tetrahedra or only hexahedra", fs->mesh_file);
+      PetscCall(FsiMeshGetPointVertices(fs->dm, fs->cStart + c, &nv, pv, xc));
+      for (PetscInt a = 0; a < fs->nen; a++) fs->conn[fs->nen * c + a] = pv[perm[a]] - fs->vStart;
+    }
+  }
+  /* coordinates */
+  {
+    Vec                X;
+    PetscSection       cs;
+    const PetscScalar *x;
+    PetscCall(PetscMalloc4(3 * fs->nv, &fs->X0, 3 * fs->nv, &fs->Xn, 3 * fs->nv, &fs->Xn1, fs->nv, &fs->owned));
+    PetscCall(DMGetCoordinatesLocal(fs->dm, &X));
+    PetscCall(DMGetCoordinateSection(fs->dm, &cs));
+    PetscCall(VecGetArrayRead(X, &x));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscInt off;
+      PetscCall(PetscSectionGetOffset(cs, fs->vStart + v, &off));
+      for (PetscInt d = 0; d < 3; d++) fs->X0[3 * v + d] = fs->Xn[3 * v + d] = fs->Xn1[3 * v + d] = PetscRealPart(x[off + d]);
+      PetscCall(FsiMeshIsVertexOwned(fs->dm, fs->vStart + v, &fs->owned[v]));
+    }
+    PetscCall(VecRestoreArrayRead(X, &x));
+  }
+  /* 8 unknowns per vertex */
+  PetscCall(DMClone(fs->dm, &fs->dmU));
+  PetscCall(DMPlexGetChart(fs->dm, &pStart, &pEnd));
+  PetscCall(PetscSectionCreate(fs->comm, &s));
+  PetscCall(PetscSectionSetChart(s, pStart, pEnd));
+  for (PetscInt v = fs->vStart; v < fs->vEnd; v++) PetscCall(PetscSectionSetDof(s, v, 8));
+  PetscCall(PetscSectionSetUp(s));
+  PetscCall(DMSetLocalSection(fs->dmU, s));
+  PetscCall(PetscSectionDestroy(&s));
+  PetscCall(DMSetBasicAdjacency(fs->dmU, PETSC_FALSE, PETSC_TRUE));
+  PetscCall(DMSetMatType(fs->dmU, fs->mat_type));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FluidSetUpBoundary(FluidSolver fs)
+{
+  PetscReal *mark, *wall, *wn, *wa;
+  FluidInlet *in = &fs->inlet;
+  ISLocalToGlobalMapping ltog;
+  PetscInt   rstart;
+  const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc2(fs->nv, &mark, fs->nv, &wall));
+  PetscCall(PetscMalloc3(fs->nv, &fs->bc, fs->nv, &fs->on_outlet, fs->nv, &fs->on_inlet));
+  for (PetscInt v = 0; v < fs->nv; v++) fs->on_outlet[v] = PETSC_FALSE;
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    PetscCall(FluidMarkGroup(fs, fs->outlet[o].name, mark));
+    for (PetscInt v = 0; v < fs->nv; v++)
+      if (mark[v] > 0) fs->on_outlet[v] = PETSC_TRUE;
+  }
+  PetscCall(FluidMarkGroup(fs, fs->wall_group, wall));
+  PetscCall(FluidMarkGroup(fs, fs->inlet_group, mark));
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    fs->bc[v] = wall[v] > 0 ? FLUID_BC_WALL : (mark[v] > 0 ? FLUID_BC_INLET : FLUID_BC_NONE);
+    fs->on_inlet[v] = mark[v] > 0 ? PETSC_TRUE : PETSC_FALSE;
+  }
+
+  /* global rows of the owned vertices */
+  PetscCall(DMGetLocalToGlobalMapping(fs->dmU, &ltog));
+  PetscCall(VecGetOwnershipRange(fs->U, &rstart, NULL));
+  PetscCall(PetscMalloc1(fs->nv, &fs->row));
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    PetscInt l = 8 * v, g;
+    PetscCall(ISLocalToGlobalMappingApply(ltog, 1, &l, &g));
+    fs->row[v] = fs->owned[v] ? g - rstart : -1;
+  }
+  fs->ndir = 0;
+  for (PetscInt v = 0; v < fs->nv; v++)
+    if (fs->owned[v] && fs->bc[v] != FLUID_BC_NONE) fs->ndir += 6;
+  PetscCall(PetscMalloc3(fs->ndir, &fs->dir_local, fs->ndir, &fs->dir_row, fs->ndir, &fs->dir_global));
+  PetscCall(PetscCalloc1(8 * fs->nv, &fs->gval));
+  fs->ndir = 0;
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    if (!fs->owned[v] || fs->bc[v] == FLUID_BC_NONE) continue;
+    for (PetscInt l = 0; l < 2; l++)
+      for (PetscInt d = 0; d < 3; d++) {
+        fs->dir_local[fs->ndir]  = 8 * v + 4 * l + d;
+        fs->dir_row[fs->ndir]    = fs->row[v] + 4 * l + d;
+        fs->dir_global[fs->ndir] = fs->row[v] + 4 * l + d + rstart;
+        fs->ndir++;
+      }
+  }
+
+  /* inlet geometry: centre, outward normal, radius */
+  PetscCall(PetscMalloc2(3 * fs->nv, &wn, fs->nv, &wa));
+  PetscCall(FluidGroupWeights(fs, fs->inlet_group, fs->X0, wn, wa));
+  {
+    PetscReal loc[7] = {0, 0, 0, 0, 0, 0, 0}, glob[7], rmax = 0, grmax, smax = 0, gsmax, nn;
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      if (!fs->owned[v] || mark[v] == 0) continue;
+      for (PetscInt d = 0; d < 3; d++) {
+        loc[d] += wn[3 * v + d];
+        loc[3 + d] += wa[v] * fs->X0[3 * v + d];
+      }
+      loc[6] += wa[v];
+    }
+    PetscCall(MPIU_Allreduce(loc, glob, 7, MPIU_REAL, MPIU_SUM, fs->comm));
+    nn = PetscSqrtReal(Dot(glob, glob));
+    PetscCheck(glob[6] > 0 && nn > 0.99 * glob[6], fs->comm, PETSC_ERR_USER_INPUT, "mesh %s: the inlet group \"%s\" is not a plane surface (|int n dA| = %g of area %g)", fs->mesh_file, fs->inlet_group, (double)nn, (double)glob[6]);
+    for (PetscInt d = 0; d < 3; d++) {
+      in->normal[d] = glob[d] / nn;
+      in->centre[d] = glob[3 + d] / glob[6];
+    }
+    in->area = glob[6];
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal r, s;
+      FluidPipeCoordinates(fs, &fs->X0[3 * v], &r, &s);
+      if (mark[v] > 0) rmax = PetscMax(rmax, r);
+      smax = PetscMax(smax, s);
+    }
+    PetscCall(MPIU_Allreduce(&rmax, &grmax, 1, MPIU_REAL, MPIU_MAX, fs->comm));
+    PetscCall(MPIU_Allreduce(&smax, &gsmax, 1, MPIU_REAL, MPIU_MAX, fs->comm));
+    if (in->radius == 0) in->radius = grmax;
+    fs->length = gsmax;
+    if (fs->verify_margin < 0) fs->verify_margin = 2 * in->radius;
+  }
+  PetscCall(VecDuplicate(fs->U, &in->c));
+  {
+    const PetscReal scale[2] = {0, 1};
+    PetscCall(FluidSetVelocitySlots(fs, wn, scale, in->c));
+  }
+  if (in->profile == FLUID_INLET_WOMERSLEY) {
+    PetscCall(FsiWomersleySetUp(&in->wave, in->q_mean, in->radius, fs->mu / fs->rho, fs->rho, &in->wom));
+    PetscCall(PetscCalloc1((in->wom.nmodes + 1) * fs->nv, &in->uhat));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal r, s;
+      if (fs->initial != FLUID_INITIAL_INFLOW && mark[v] == 0) continue;
+      FluidPipeCoordinates(fs, &fs->X0[3 * v], &r, &s);
+      PetscCall(FsiWomersleyProfile(&in->wom, PetscMin(r, in->radius), &in->uhat[(in->wom.nmodes + 1) * v]));
+    }
+  }
+  /* the nodal steady profile's discrete flux, for the flux scaling */
+  in->flux_scale = 1;
+  {
+    PetscReal          loc = 0, glob, q, R = in->radius;
+    const PetscScalar *c;
+    PetscCall(VecGetArrayRead(in->c, &c));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal r, s, u;
+      if (!fs->owned[v] || fs->bc[v] != FLUID_BC_INLET) continue;
+      FluidPipeCoordinates(fs, &fs->X0[3 * v], &r, &s);
+      r = PetscMin(r / R, 1);
+      u = in->profile == FLUID_INLET_PLUG ? in->q_mean / (PETSC_PI * R * R) : 2 * in->q_mean / (PETSC_PI * R * R) * (1 - r * r);
+      for (PetscInt d = 0; d < 3; d++) loc += -PetscRealPart(c[fs->row[v] + 4 + d]) * -in->normal[d] * u;
+    }
+    PetscCall(VecRestoreArrayRead(in->c, &c));
+    PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_REAL, MPIU_SUM, fs->comm));
+    q = in->q_mean;
+    if (in->scale_flux && q != 0) {
+      PetscCheck(glob != 0, fs->comm, PETSC_ERR_USER_INPUT, "mesh %s: the inlet \"%s\" has no free node (every node is also on the wall)", fs->mesh_file, fs->inlet_group);
+      in->flux_scale = q / glob;
+    }
+  }
+  PetscCall(PetscFree2(wn, wa));
+
+  /* outlets: flux weights at t_{n+1} (built in FluidOutletGeometry) */
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    PetscCall(VecDuplicate(fs->U, &fs->outlet[o].c));
+    PetscCall(VecDuplicate(fs->U, &fs->outlet[o].b0));
+    PetscCall(VecDuplicate(fs->U, &fs->outlet[o].b1));
+  }
+  /* wall nodes this rank owns */
+  PetscCall(FsiMeshGetGroupNodes(fs->dm, fs->wall_group, &fs->nwall, &fs->wall_vertices, &fs->wall_gids, &fs->wall_coords));
+  PetscCall(PetscCalloc3(3 * fs->nwall, &fs->force, 3 * fs->nv, &fs->wss, 4 * fs->nv, &fs->wall_weights));
+  PetscCall(PetscFree2(mark, wall));
+  (void)cf;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Outlet flux and traction vectors at the current t_{n+1} geometry. */
+static PetscErrorCode FluidOutletGeometry(FluidSolver fs)
+{
+  PetscReal *wn;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(3 * fs->nv, &wn));
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    FluidOutlet    *out = &fs->outlet[o];
+    const PetscReal sc[2] = {0, 1}, s0[2] = {fs->dt / 3, fs->dt / 6}, s1[2] = {fs->dt / 6, fs->dt / 3};
+    PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, wn, NULL));
+    PetscCall(FluidSetVelocitySlots(fs, wn, sc, out->c));
+    PetscCall(FluidSetVelocitySlots(fs, wn, s0, out->b0));
+    PetscCall(FluidSetVelocitySlots(fs, wn, s1, out->b1));
+  }
+  PetscCall(PetscFree(wn));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Initial velocity (the previous slab's t_n^- values) */
+static PetscErrorCode FluidSetInitial(FluidSolver fs)
+{
+  PetscScalar *up;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecSet(fs->Uprev, 0));
+  if (fs->initial == FLUID_INITIAL_INFLOW) {
+    PetscCall(VecGetArray(fs->Uprev, &up));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal u[3];
+      if (fs->bc[v] == FLUID_BC_WALL) continue;
+      PetscCall(FluidInletVelocity(fs, v, fs->start_time, u));
+      for (PetscInt d = 0; d < 3; d++) up[8 * v + 4 + d] = up[8 * v + d] = u[d];
+    }
+    PetscCall(VecRestoreArray(fs->Uprev, &up));
+  }
+  PetscCall(DMLocalToGlobal(fs->dmU, fs->Uprev, INSERT_VALUES, fs->U));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverSetUp(FluidSolver fs)
+{
+  KSP  ksp;
+  PC   pc;
+  PetscBool windkessel = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  PetscCall(FluidSetUpMesh(fs));
+  PetscCall(DMCreateGlobalVector(fs->dmU, &fs->U));
+  PetscCall(VecDuplicate(fs->U, &fs->F));
+  PetscCall(VecDuplicate(fs->U, &fs->Fraw));
+  PetscCall(DMCreateLocalVector(fs->dmU, &fs->Uloc));
+  PetscCall(VecDuplicate(fs->Uloc, &fs->Floc));
+  PetscCall(VecDuplicate(fs->Uloc, &fs->Uprev));
+  PetscCall(FluidSetUpBoundary(fs));
+  PetscCall(DMCreateMatrix(fs->dmU, &fs->A));
+  PetscCall(MatSetOption(fs->A, MAT_KEEP_NONZERO_PATTERN, PETSC_TRUE));
+  PetscCall(MatSetOption(fs->A, MAT_NO_OFF_PROC_ZERO_ROWS, PETSC_TRUE));
+  PetscCall(MatSetOption(fs->A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  for (PetscInt o = 0; o < fs->noutlets; o++) windkessel = windkessel || fs->outlet[o].model != FLUID_OUTLET_TRACTION;
+  if (windkessel) {
+    PetscInt m, n, M, N;
+    PetscCall(MatGetLocalSize(fs->A, &m, &n));
+    PetscCall(MatGetSize(fs->A, &M, &N));
+    PetscCall(MatCreateShell(fs->comm, m, n, M, N, fs, &fs->J));
+    PetscCall(MatShellSetOperation(fs->J, MATOP_MULT, (void (*)(void))FluidJacobianMult));
+  } else {
+    PetscCall(PetscObjectReference((PetscObject)fs->A));
+    fs->J = fs->A;
+  }
+  PetscCall(FluidSetInitial(fs));
+
+  PetscCall(SNESCreate(fs->comm, &fs->snes));
+  PetscCall(SNESSetOptionsPrefix(fs->snes, "fluid_"));
+  PetscCall(SNESSetFunction(fs->snes, fs->F, FluidFormFunction, fs));
+  PetscCall(SNESSetJacobian(fs->snes, fs->J, fs->A, FluidFormJacobian, fs));
+  PetscCall(SNESSetTolerances(fs->snes, 1e-14, 1e-6, 1e-12, 20, -1));
+  PetscCall(SNESGetKSP(fs->snes, &ksp));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp, 200));
+  PetscCall(KSPSetTolerances(ksp, 1e-6, 1e-50, PETSC_DEFAULT, 1000));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCASM));
+  PetscCall(PCASMSetOverlap(pc, 1));
+  PetscCall(SNESSetFromOptions(fs->snes));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Queries the sub-solver options (-fluid_sub_*) that PETSc only reads when the preconditioner is
+   built, so that FsiCheckOptionsLeft sees them: one Jacobian assembly and PCSetUp at t = 0. */
+PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs)
+{
+  KSP ksp;
+
+  PetscFunctionBeginUser;
+  PetscCall(FluidSolverBeginStep(fs, 0, 1));
+  PetscCall(SNESGetKSP(fs->snes, &ksp));
+  PetscCall(FluidFormJacobian(fs->snes, fs->U, fs->J, fs->A, fs));
+  PetscCall(KSPSetOperators(ksp, fs->J, fs->A));
+  PetscCall(KSPSetUp(ksp));
+  PetscCall(KSPSetUpOnBlocks(ksp));
+  fs->dt = 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ------------------------------------------------------------------ the step */
+static PetscErrorCode FluidSetDirichletValues(FluidSolver fs)
+{
+  PetscFunctionBeginUser;
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    if (fs->bc[v] == FLUID_BC_WALL) {
+      for (PetscInt l = 0; l < 2; l++)
+        for (PetscInt d = 0; d < 3; d++) fs->gval[8 * v + 4 * l + d] = (fs->Xn1[3 * v + d] - fs->Xn[3 * v + d]) / fs->dt;
+    } else if (fs->bc[v] == FLUID_BC_INLET) {
+      PetscReal u[3];
+      for (PetscInt l = 0; l < 2; l++) {
+        PetscCall(FluidInletVelocity(fs, v, fs->start_time + fs->t + l * fs->dt, u));
+        for (PetscInt d = 0; d < 3; d++) fs->gval[8 * v + 4 * l + d] = u[d];
+      }
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Prescribed motions (tests of the space-time geometry): displacement of vertex v at time t. */
+static void FluidMotionDisplacement(FluidSolver fs, PetscInt v, PetscReal t, PetscReal d[3])
+{
+  const PetscReal *x = &fs->X0[3 * v], A = fs->motion_amplitude, T = fs->motion_period > 0 ? fs->motion_period : 1;
+  PetscReal        r, s;
+  d[0] = d[1] = d[2] = 0;
+  if (fs->motion == FLUID_MOTION_INTERIOR) { /* interior nodes move smoothly and arbitrarily; boundary nodes stay */
+    if (fs->bc[v] != FLUID_BC_NONE || fs->on_outlet[v]) return;
+    for (PetscInt k = 0; k < 3; k++) d[k] = A * PetscSinReal(2 * PETSC_PI * t / T + 1.7 * k) * PetscSinReal(4321.0 * x[(k + 1) % 3] / (fs->inlet.radius) + 13.0 * x[(k + 2) % 3] / fs->inlet.radius + k);
+  } else if (fs->motion == FLUID_MOTION_RADIAL) { /* the wall moves radially by A sin(2 pi t/T) sin(pi s/L); every node scales with r/R */
+    PetscReal e[3], amp;
+    FluidPipeCoordinates(fs, x, &r, &s);
+    amp = A * PetscSinReal(2 * PETSC_PI * t / T) * PetscSinReal(PETSC_PI * PetscClipInterval(s / fs->length, 0, 1)) / fs->inlet.radius;
+    for (PetscInt k = 0; k < 3; k++) e[k] = x[k] - fs->inlet.centre[k] + s * fs->inlet.normal[k]; /* radial vector */
+    for (PetscInt k = 0; k < 3; k++) d[k] = amp * e[k];
+  }
+}
+
+PetscErrorCode FluidSolverBeginStep(FluidSolver fs, PetscReal t, PetscReal dt)
+{
+  const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
+
+  PetscFunctionBeginUser;
+  PetscCheck(dt > 0, fs->comm, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: must be positive", (double)dt, cf);
+  fs->t      = t;
+  fs->dt     = dt;
+  fs->ctx.dt = dt;
+  fs->newton_step = fs->linear_step = 0;
+  fs->seconds_step = 0;
+  PetscCall(PetscArraycpy(fs->Xn1, fs->Xn, 3 * fs->nv));
+  if (fs->motion != FLUID_MOTION_NONE) {
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal d[3];
+      FluidMotionDisplacement(fs, v, fs->start_time + t + dt, d);
+      for (PetscInt k = 0; k < 3; k++) fs->Xn1[3 * v + k] = fs->X0[3 * v + k] + d[k];
+    }
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverSetMeshDisplacement(FluidSolver fs, const PetscReal disp[])
+{
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < 3 * fs->nv; i++) fs->Xn1[i] = fs->X0[i] + disp[i];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverSolveStep(FluidSolver fs)
+{
+  SNESConvergedReason reason;
+  PetscInt            its, lits;
+  PetscScalar        *u;
+  const PetscScalar  *up;
+  PetscLogDouble      t0, t1;
+  PetscReal           fnorm;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscTime(&t0));
+  PetscCall(PetscLogEventBegin(fs->ev_solve, 0, 0, 0, 0));
+  PetscCall(FluidSetDirichletValues(fs));
+  PetscCall(FluidOutletGeometry(fs));
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    FluidOutlet *out = &fs->outlet[o];
+    if (out->model != FLUID_OUTLET_TRACTION) PetscCall(FsiWindkesselStep(&out->wk, &out->state_n, 0, fs->dt, NULL, &out->dpdq, NULL));
+  }
+  /* initial guess: both levels = the previous slab's t_n^- values, Dirichlet values imposed */
+  PetscCall(VecGetArrayRead(fs->Uprev, &up));
+  PetscCall(VecGetArray(fs->Uloc, &u));
+  for (PetscInt v = 0; v < fs->nv; v++)
+    for (PetscInt l = 0; l < 2; l++)
+      for (PetscInt c = 0; c < 4; c++) {
+        PetscInt i = 8 * v + 4 * l + c;
+        u[i]       = (c < 3 && fs->bc[v] != FLUID_BC_NONE) ? fs->gval[i] : up[8 * v + 4 + c];
+      }
+  PetscCall(VecRestoreArray(fs->Uloc, &u));
+  PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
+  PetscCall(DMLocalToGlobal(fs->dmU, fs->Uloc, INSERT_VALUES, fs->U));
+  PetscCall(SNESSolve(fs->snes, NULL, fs->U));
+  PetscCall(SNESGetConvergedReason(fs->snes, &reason));
+  PetscCall(SNESGetIterationNumber(fs->snes, &its));
+  PetscCall(SNESGetLinearSolveIterations(fs->snes, &lits));
+  PetscCall(SNESGetFunctionNorm(fs->snes, &fnorm));
+  PetscCheck(reason > 0, fs->comm, PETSC_ERR_NOT_CONVERGED, "Newton on the space-time slab did not converge at step %" PetscInt_FMT " (t = %g s): %s after %" PetscInt_FMT " iterations, residual %g (options -fluid_snes_*, -fluid_ksp_*)", fs->step, (double)(fs->start_time + fs->t), SNESConvergedReasons[reason], its, (double)fnorm);
+  PetscCheck(!PetscIsInfOrNanReal(fnorm), fs->comm, PETSC_ERR_FP, "NaN in the fluid residual at step %" PetscInt_FMT, fs->step);
+  fs->newton_step += its;
+  fs->linear_step += lits;
+  /* the residual at the solution, for the reaction force (and the Windkessel state) */
+  PetscCall(FluidFormFunction(fs->snes, fs->U, fs->F, fs));
+  PetscCall(DMGlobalToLocal(fs->dmU, fs->U, INSERT_VALUES, fs->Uloc));
+  PetscCall(FluidWallPost(fs));
+  PetscCall(PetscLogEventEnd(fs->ev_solve, 0, 0, 0, 0));
+  PetscCall(PetscTime(&t1));
+  fs->seconds_step += t1 - t0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverGetWallForce(FluidSolver fs, PetscReal force[])
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscArraycpy(force, fs->force, 3 * fs->nwall));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverGetWallNodes(FluidSolver fs, PetscInt *n, const PetscInt **vertices, const PetscInt **gids, const PetscReal **coords)
+{
+  PetscFunctionBeginUser;
+  if (n) *n = fs->nwall;
+  if (vertices) *vertices = fs->wall_vertices;
+  if (gids) *gids = fs->wall_gids;
+  if (coords) *coords = fs->wall_coords;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverGetDM(FluidSolver fs, DM *dm, PetscInt *nv)
+{
+  PetscFunctionBeginUser;
+  if (dm) *dm = fs->dm;
+  if (nv) *nv = fs->nv;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverAcceptStep(FluidSolver fs, FluidStepReport *rep)
+{
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(fs->Uloc, fs->Uprev));
+  PetscCall(PetscArraycpy(fs->Xn, fs->Xn1, 3 * fs->nv));
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    FluidOutlet *out = &fs->outlet[o];
+    if (out->model == FLUID_OUTLET_TRACTION) continue;
+    out->state_n = out->state_next;
+    out->p_n     = out->p_next;
+  }
+  PetscCall(FluidReport(fs, rep));
+  fs->step++;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
+{
+  FluidSolver fs = *pfs;
+
+  PetscFunctionBeginUser;
+  if (!fs) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(SNESDestroy(&fs->snes));
+  PetscCall(MatDestroy(&fs->J));
+  PetscCall(MatDestroy(&fs->A));
+  PetscCall(VecDestroy(&fs->U));
+  PetscCall(VecDestroy(&fs->F));
+  PetscCall(VecDestroy(&fs->Fraw));
+  PetscCall(VecDestroy(&fs->Uloc));
+  PetscCall(VecDestroy(&fs->Floc));
+  PetscCall(VecDestroy(&fs->Uprev));
+  PetscCall(VecDestroy(&fs->inlet.c));
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    PetscCall(VecDestroy(&fs->outlet[o].c));
+    PetscCall(VecDestroy(&fs->outlet[o].b0));
+    PetscCall(VecDestroy(&fs->outlet[o].b1));
+  }
+  PetscCall(PetscFree(fs->inlet.uhat));
+  PetscCall(PetscFree(fs->conn));
+  PetscCall(PetscFree4(fs->X0, fs->Xn, fs->Xn1, fs->owned));
+  PetscCall(PetscFree3(fs->bc, fs->on_outlet, fs->on_inlet));
+  PetscCall(PetscFree(fs->row));
+  PetscCall(PetscFree3(fs->dir_local, fs->dir_row, fs->dir_global));
+  PetscCall(PetscFree(fs->gval));
+  PetscCall(PetscFree(fs->wall_vertices));
+  PetscCall(PetscFree(fs->wall_gids));
+  PetscCall(PetscFree(fs->wall_coords));
+  PetscCall(PetscFree3(fs->force, fs->wss, fs->wall_weights));
+  PetscCall(DMDestroy(&fs->dmU));
+  PetscCall(DMDestroy(&fs->dm));
+  PetscCall(PetscFree(fs));
+  *pfs = NULL;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
