@@ -35,6 +35,9 @@ struct _p_FsiSolid {
   Vec Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
   PetscBool have_a0;
   PetscInt niface, *iface_vertex, *iface_gid;
+  PetscInt npface, *pface; /* faces of the pressure group and the wall's side of each */
+  PetscReal *psign;
+  PetscBool follower;
   PetscReal *iface_xyz;
   FsiSolidStats stats;
   PetscInt step;
@@ -105,6 +108,10 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
   }
   PetscCall(PetscOptionsReal("-pressure", "Pressure (Pa) on -solid_pressure_group, pushing into the wall", NULL,
                              s->pressure, &s->pressure, NULL));
+  s->follower = s->ectx.model == SOLID_MODEL_SVK ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool("-pressure_follower",
+                             "Pressure on the current configuration (default for svk; dead load for linear)", NULL,
+                             s->follower, &s->follower, NULL));
   PetscCall(PetscOptionsString("-pressure_group", "Surface group loaded by -solid_pressure", NULL, s->pressure_group,
                                s->pressure_group, sizeof(s->pressure_group), NULL));
   PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group,
@@ -343,45 +350,75 @@ static PetscErrorCode FsiSolidAssembleMass(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* Pressure on the group's faces (reference configuration, dead load), pushing into the wall. */
-static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s)
+/* Pressure on the group's faces, pushing into the wall: a dead load on the reference configuration,
+   or (follower) on the current one from Yloc, with its load stiffness subtracted from J if given. */
+static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s, PetscBool current, Mat J)
 {
-  PetscInt nfaces, *faces;
-  PetscReal X[3 * SOLID_MAX_NEN], f[3 * 4];
+  PetscReal X[3 * SOLID_MAX_NEN], f[3 * 4], Kf[144], Ke[SOLID_MAX_EDOF * SOLID_MAX_EDOF];
 
   PetscFunctionBeginUser;
   PetscCall(VecZeroEntries(s->Fext));
   if (!s->pressure_group[0] || s->pressure == 0) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(FsiMeshGetGroupFaces(s->dm, s->pressure_group, &nfaces, &faces));
+  if (!s->pface) { /* the faces and the side the wall is on, once */
+    PetscCall(FsiMeshGetGroupFaces(s->dm, s->pressure_group, &s->npface, &s->pface));
+    PetscCall(PetscMalloc1(s->npface + 1, &s->psign));
+    for (PetscInt i = 0; i < s->npface; i++) {
+      PetscInt nv, nsupp, cv;
+      const PetscInt *supp;
+      PetscReal n[3], fc[3], Xc[3 * SOLID_MAX_NEN], cc[3] = {0, 0, 0}, dot = 0;
+      PetscCall(FsiMeshGetPointVertices(s->dm, s->pface[i], &nv, NULL, X));
+      PetscCall(DMPlexGetSupportSize(s->dm, s->pface[i], &nsupp));
+      PetscCall(DMPlexGetSupport(s->dm, s->pface[i], &supp));
+      PetscCheck(nsupp == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "solid: pressure group %s contains an interior face", s->pressure_group);
+      PetscCall(FsiMeshGetPointVertices(s->dm, supp[0], &cv, NULL, Xc));
+      for (PetscInt a = 0; a < cv; a++)
+        for (PetscInt d = 0; d < 3; d++) cc[d] += Xc[3 * a + d] / cv;
+      SolidFaceAreaVector(nv, X, n, fc);
+      for (PetscInt d = 0; d < 3; d++) dot += n[d] * (fc[d] - cc[d]);
+      s->psign[i] = dot > 0 ? 1.0 : -1.0; /* outward normal of the wall */
+    }
+  }
   PetscCall(VecZeroEntries(s->Gloc));
-  for (PetscInt i = 0; i < nfaces; i++) {
-    PetscInt nv, verts[SOLID_MAX_NEN], nsupp, cv;
-    const PetscInt *supp;
-    PetscReal n[3], fc[3], Xc[3 * SOLID_MAX_NEN], cc[3] = {0, 0, 0}, dot = 0, sign;
-    PetscScalar vals[SOLID_MAX_EDOF];
-    PetscCall(FsiMeshGetPointVertices(s->dm, faces[i], &nv, verts, X));
-    PetscCall(DMPlexGetSupportSize(s->dm, faces[i], &nsupp));
-    PetscCall(DMPlexGetSupport(s->dm, faces[i], &supp));
-    PetscCheck(nsupp == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "solid: pressure group %s contains an interior face",
-               s->pressure_group);
-    PetscCall(FsiMeshGetPointVertices(s->dm, supp[0], &cv, NULL, Xc));
-    for (PetscInt a = 0; a < cv; a++)
-      for (PetscInt d = 0; d < 3; d++) cc[d] += Xc[3 * a + d] / cv;
-    SolidFaceAreaVector(nv, X, n, fc);
-    for (PetscInt d = 0; d < 3; d++) dot += n[d] * (fc[d] - cc[d]);
-    sign = dot > 0 ? 1.0 : -1.0; /* outward normal of the wall */
-    SolidFacePressure(nv, X, s->pressure, sign, f);
+  for (PetscInt i = 0; i < s->npface; i++) {
+    PetscInt nv, verts[SOLID_MAX_NEN], n;
+    PetscScalar vals[3];
+    const PetscScalar *y;
+    PetscCall(FsiMeshGetPointVertices(s->dm, s->pface[i], &nv, verts, X));
+    n = nv * s->ndof;
+    if (current) {
+      PetscCall(VecGetArrayRead(s->Yloc, &y));
+      for (PetscInt a = 0; a < nv; a++) {
+        PetscInt off;
+        PetscCall(PetscSectionGetOffset(s->section, verts[a], &off));
+        for (PetscInt d = 0; d < 3; d++) X[3 * a + d] += PetscRealPart(y[off + d]);
+      }
+      PetscCall(VecRestoreArrayRead(s->Yloc, &y));
+    }
+    SolidFacePressure(nv, X, s->pressure, s->psign[i], f, J ? Kf : NULL);
     for (PetscInt a = 0; a < nv; a++) {
       PetscInt off;
       PetscCall(PetscSectionGetOffset(s->section, verts[a], &off));
       for (PetscInt d = 0; d < 3; d++) vals[d] = f[3 * a + d];
       PetscCall(VecSetValues(s->Gloc, 3, (PetscInt[]){off, off + 1, off + 2}, vals, ADD_VALUES));
     }
+    if (J) { /* G = Fint - F_p: J gets -dF_p/du, in the dof layout of the face closure */
+      for (PetscInt k = 0; k < n * n; k++) Ke[k] = 0;
+      for (PetscInt a = 0; a < nv; a++)
+        for (PetscInt b = 0; b < nv; b++)
+          for (PetscInt d = 0; d < 3; d++)
+            for (PetscInt e = 0; e < 3; e++)
+              Ke[(a * s->ndof + d) * n + b * s->ndof + e] = -Kf[(a * 3 + d) * 3 * nv + b * 3 + e];
+      PetscCall(DMPlexMatSetClosure(s->dm, s->section, NULL, J, s->pface[i], Ke, ADD_VALUES));
+    }
   }
   PetscCall(VecAssemblyBegin(s->Gloc));
   PetscCall(VecAssemblyEnd(s->Gloc));
   PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, s->Fext));
-  PetscCall(PetscFree(faces));
+  if (J) {
+    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -515,7 +552,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscCall(DMCreateLocalVector(s->dm, &s->Yloc));
   PetscCall(VecDuplicate(s->Yloc, &s->Gloc));
   PetscCall(FsiSolidAssembleMass(s));
-  PetscCall(FsiSolidAssemblePressure(s));
+  PetscCall(FsiSolidAssemblePressure(s, PETSC_FALSE, NULL));
   if (s->interface_group[0])
     PetscCall(
         FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
@@ -635,6 +672,7 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
       PetscCall(VecAXPY(s->A, -c1, s->An));
     }
     PetscCall(FsiSolidAssemble(s, s->Y, s->G, NULL, NULL));
+    if (s->follower) PetscCall(FsiSolidAssemblePressure(s, PETSC_TRUE, NULL)); /* Yloc holds Y here */
     PetscCall(VecAXPY(s->G, -1.0, s->Fext));
     PetscCall(VecAXPY(s->G, -1.0, s->Fif));
     if (!s->is_static) PetscCall(MatMultAdd(s->M, s->A, s->G, s->G));
@@ -650,6 +688,7 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
     if (s->tangent == 0 || !s->have_factor || dt != s->factor_dt || (s->tangent == 1 && it == 0) ||
         (it > 0 && rnorm > 0.5 * rprev)) {
       PetscCall(FsiSolidAssemble(s, s->Y, NULL, s->J, NULL));
+      if (s->follower) PetscCall(FsiSolidAssemblePressure(s, PETSC_TRUE, s->J));
       if (!s->is_static) PetscCall(MatAXPY(s->J, c0, s->M, SAME_NONZERO_PATTERN));
       PetscCall(KSPSetOperators(s->ksp, s->J, s->J));
       PetscCall(KSPSetReusePreconditioner(s->ksp, PETSC_FALSE));
@@ -972,6 +1011,8 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(PetscFree(s->iface_vertex));
   PetscCall(PetscFree(s->iface_gid));
   PetscCall(PetscFree(s->iface_xyz));
+  PetscCall(PetscFree(s->pface));
+  PetscCall(PetscFree(s->psign));
   PetscCall(DMDestroy(&s->dm));
   PetscCall(PetscFree(s));
   *sp = NULL;

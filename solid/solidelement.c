@@ -363,28 +363,45 @@ void SolidFaceAreaVector(PetscInt nv, const PetscReal X[], PetscReal n[3], Petsc
   }
 }
 
-void SolidFacePressure(PetscInt nv, const PetscReal X[], PetscReal p, PetscReal sign, PetscReal f[])
+void SolidFacePressure(PetscInt nv, const PetscReal x[], PetscReal p, PetscReal sign, PetscReal f[], PetscReal Kf[])
 {
-  if (nv == 3) {
-    PetscReal n[3], c[3];
-    SolidFaceAreaVector(3, X, n, c);
-    for (PetscInt a = 0; a < 3; a++)
-      for (PetscInt d = 0; d < 3; d++) f[a * 3 + d] = -p * sign * n[d] / 3.0;
-    return;
-  }
-  {
-    const PetscReal gp = 1.0 / PetscSqrtReal(3.0), cs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (PetscInt i = 0; i < 12; i++) f[i] = 0;
-    for (PetscInt q = 0; q < 4; q++) {
-      PetscReal xi = gp * cs[q][0], eta = gp * cs[q][1], xx[3] = {0}, xe[3] = {0}, n[3], N[4];
+  /* f_a = -p sign sum_q w_q N_a (x_xi x x_eta); triangles: one point of the linear map (exact) */
+  const PetscReal gp = 1.0 / PetscSqrtReal(3.0), cs[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  PetscInt nq = nv == 3 ? 1 : 4, n = 3 * nv;
+
+  for (PetscInt i = 0; i < n; i++) f[i] = 0;
+  if (Kf)
+    for (PetscInt i = 0; i < n * n; i++) Kf[i] = 0;
+  for (PetscInt q = 0; q < nq; q++) {
+    PetscReal N[4], dxi[4], deta[4], xx[3] = {0, 0, 0}, xe[3] = {0, 0, 0}, nrm[3], w;
+    if (nv == 3) {
+      N[0] = N[1] = N[2] = 1.0 / 3.0;
+      dxi[0] = -1, dxi[1] = 1, dxi[2] = 0;
+      deta[0] = -1, deta[1] = 0, deta[2] = 1;
+      w = 0.5;
+    } else {
+      PetscReal xi = gp * cs[q][0], eta = gp * cs[q][1];
       for (PetscInt a = 0; a < 4; a++) {
-        PetscReal dxi = 0.25 * cs[a][0] * (1 + cs[a][1] * eta), deta = 0.25 * cs[a][1] * (1 + cs[a][0] * xi);
-        N[a] = 0.25 * (1 + cs[a][0] * xi) * (1 + cs[a][1] * eta);
-        for (PetscInt d = 0; d < 3; d++) xx[d] += X[a * 3 + d] * dxi, xe[d] += X[a * 3 + d] * deta;
+        N[a]    = 0.25 * (1 + cs[a][0] * xi) * (1 + cs[a][1] * eta);
+        dxi[a]  = 0.25 * cs[a][0] * (1 + cs[a][1] * eta);
+        deta[a] = 0.25 * cs[a][1] * (1 + cs[a][0] * xi);
       }
-      Cross(xx, xe, n);
-      for (PetscInt a = 0; a < 4; a++)
-        for (PetscInt d = 0; d < 3; d++) f[a * 3 + d] += -p * sign * N[a] * n[d];
+      w = 1.0;
     }
+    for (PetscInt a = 0; a < nv; a++)
+      for (PetscInt d = 0; d < 3; d++) xx[d] += x[a * 3 + d] * dxi[a], xe[d] += x[a * 3 + d] * deta[a];
+    Cross(xx, xe, nrm);
+    for (PetscInt a = 0; a < nv; a++)
+      for (PetscInt d = 0; d < 3; d++) f[a * 3 + d] += -p * sign * w * N[a] * nrm[d];
+    if (Kf) /* d nrm / d x_b = -dxi_b [x_eta]_x + deta_b [x_xi]_x */
+      for (PetscInt b = 0; b < nv; b++) {
+        PetscReal D[3][3], ce[3][3] = {{0, -xe[2], xe[1]}, {xe[2], 0, -xe[0]}, {-xe[1], xe[0], 0}};
+        PetscReal cx[3][3] = {{0, -xx[2], xx[1]}, {xx[2], 0, -xx[0]}, {-xx[1], xx[0], 0}};
+        for (PetscInt i = 0; i < 3; i++)
+          for (PetscInt k = 0; k < 3; k++) D[i][k] = -dxi[b] * ce[i][k] + deta[b] * cx[i][k];
+        for (PetscInt a = 0; a < nv; a++)
+          for (PetscInt i = 0; i < 3; i++)
+            for (PetscInt k = 0; k < 3; k++) Kf[(a * 3 + i) * n + b * 3 + k] += -p * sign * w * N[a] * D[i][k];
+      }
   }
 }

@@ -55,8 +55,10 @@ void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const
 /* Consistent mass matrix for one displacement component, nen x nen (the same for x, y, z). */
 void SolidElementMass(PetscInt nen, PetscReal rho, const PetscReal X[], PetscReal Me[]);
 
-/* Nodal forces of a pressure p on a reference face (3 or 4 vertices, quadrilateral in cyclic order)
-   whose normal (right-hand rule over the vertex order) is multiplied by `sign`: f_a = -p int N_a n dA. */
-void SolidFacePressure(PetscInt nv, const PetscReal X[], PetscReal p, PetscReal sign, PetscReal f[]);
+/* Nodal forces of a pressure p on a face (3 or 4 vertices, quadrilateral in cyclic order) with
+   coordinates x (reference for a dead load, current for a follower load), whose normal (right-hand
+   rule over the vertex order) is multiplied by `sign`: f_a = -p int N_a n dA. Kf (when not NULL,
+   (3 nv)^2 row-major) = d f / d x, the load stiffness of the follower pressure. */
+void SolidFacePressure(PetscInt nv, const PetscReal x[], PetscReal p, PetscReal sign, PetscReal f[], PetscReal Kf[]);
 /* Area vector (right-hand rule) and centroid of a face. */
 void SolidFaceAreaVector(PetscInt nv, const PetscReal X[], PetscReal n[3], PetscReal centroid[3]);
