@@ -1,0 +1,164 @@
+"""Geometry tests (issue 6): regenerate a case's coarse fluid and wall meshes with gmsh in a scratch
+folder, check them with meshcheck.py, and load them with the solvers' reader (geo_load, through
+FsiMeshLoad) on 1 and 2 ranks.
+
+    python3 test_geometry.py CASE --gmsh GMSH --workdir DIR [--loader GEO_LOAD --mpirun RUN_MPI]
+
+CASE: pulse-tube-tet, pulse-tube-hex, pulse-tube-msh22, ica-tet, ica-hex, stl-artery, committed.
+Exit code 77 (ctest's SKIP_RETURN_CODE) when gmsh is missing."""
+import argparse
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, HERE)
+import meshcheck  # noqa: E402
+
+FLUID = ",".join(meshcheck.FLUID_GROUPS)
+SOLID = ",".join(meshcheck.SOLID_GROUPS)
+
+# Pulse tube: L = 5 cm, R = 0.5 cm, h = 0.1 cm; ICA: R = 2 mm, h = 0.4 mm, centreline 49.5147 mm
+# (printed by vessel.geo; a tube's volume is its section times its centreline length, Pappus).
+TUBE = dict(L=0.05, R=0.005, h=0.001)
+ICA = dict(L=0.0495147, R=2e-3, h=0.4e-3)
+
+
+def tube_volumes(g):
+    return math.pi * g["R"] ** 2 * g["L"], math.pi * ((g["R"] + g["h"]) ** 2 - g["R"] ** 2) * g["L"]
+
+
+def run(cmd, timeout=120):
+    t0 = time.time()
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=timeout)
+    dt = time.time() - t0
+    if p.returncode != 0 or "Error" in p.stdout:
+        print(p.stdout)
+        meshcheck.check(False, "%s exits 0 without errors" % " ".join(cmd))
+    return p.stdout, dt
+
+
+def gmsh_case(gmsh, geo, outdir, *settings):
+    cmd = [gmsh, "-v", "4", "-setstring", "outdir", outdir]
+    for k, v in settings:
+        cmd += ["-setnumber", k, str(v)]
+    out, dt = run(cmd + [geo, "-parse_and_exit"])
+    meshcheck.check(dt < 60, "gmsh %s %s: %.1f s < 60 s" % (os.path.basename(geo), " ".join("%s=%s" % s for s in settings), dt))
+    return out
+
+
+def load(args, path, groups, counts):
+    """The solvers' reader accepts the file and sees the same nodes as the Python reader."""
+    if not args.loader:
+        print("note: no geo_load given, the FsiMeshLoad check is left out")
+        return
+    for np in (1, 2):
+        out, _ = run([args.mpirun, "-np", str(np), args.loader, "-mesh", path, "-groups", groups])
+        got = {}
+        for line in out.splitlines():
+            v = line.split()
+            if v and v[0] == "nodes":
+                got["nodes"] = int(v[1])
+            elif v and v[0] == "group":
+                got[v[1]] = int(v[2])
+        want = {k: counts[k] for k in counts}
+        meshcheck.check(got == want, "FsiMeshLoad on %d rank(s) reads %s: %s" % (np, os.path.basename(path), got))
+
+
+def check_case(args, fluid, solid, geom, fluid_nodes, solid_nodes):
+    vf, vs = tube_volumes(geom)
+    fig = meshcheck.check_pair(fluid, solid, fluid_nodes, solid_nodes, vf, vs, 0.02)
+    for path, label, groups in ((fluid, "fluid", meshcheck.FLUID_GROUPS), (solid, "solid", meshcheck.SOLID_GROUPS)):
+        counts = {"nodes": fig[label + "_nodes"]}
+        for g in groups[1:]:
+            counts[g] = fig["%s_%s_nodes" % (label, g)]
+        counts[groups[0]] = fig[label + "_nodes"]
+        load(args, path, ",".join(groups), counts)
+    print("figures: " + ", ".join("%s %s" % (k, v) for k, v in fig.items()))
+    return fig
+
+
+def straight_tube_positions(fluid, solid, g):
+    """Straight tube: the groups lie where the geometry says (radius, end planes)."""
+    import mshread
+    f, s = mshread.read(fluid), mshread.read(solid)
+
+    def worst(mesh, group, fn):
+        return max(abs(fn(mesh.nodes[t])) for t in mesh.group_nodes(group))
+
+    def r(p):
+        return math.hypot(p[0], p[1])
+    tol = 1e-9
+    for mesh, group, fn in ((f, "wall", lambda p: r(p) - g["R"]), (f, "inlet", lambda p: p[2]),
+                            (f, "outlet", lambda p: p[2] - g["L"]), (s, "interface", lambda p: r(p) - g["R"]),
+                            (s, "outer", lambda p: r(p) - g["R"] - g["h"]), (s, "fixed_inlet", lambda p: p[2]),
+                            (s, "fixed_outlet", lambda p: p[2] - g["L"])):
+        e = worst(mesh, group, fn)
+        meshcheck.check(e < tol, "straight tube: %s on its surface (%.2g m)" % (group, e))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case")
+    ap.add_argument("--gmsh", default="")
+    ap.add_argument("--workdir", required=True)
+    ap.add_argument("--loader", default="")
+    ap.add_argument("--mpirun", default="")
+    args = ap.parse_args()
+    if args.case != "committed" and (not args.gmsh or not os.path.exists(args.gmsh)):
+        print("SKIP: gmsh not found (install the Debian package gmsh); the geometry tests need it")
+        return 77
+    work = os.path.join(args.workdir, args.case)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    tube_geo = os.path.join(SOURCE, "cases", "pulse-tube", "pulse-tube.geo")
+    ica_geo = os.path.join(SOURCE, "cases", "ica", "ica.geo")
+    try:
+        if args.case == "pulse-tube-tet":
+            gmsh_case(args.gmsh, tube_geo, work)
+            f, s = (os.path.join(work, "tet-coarse-%s.msh" % k) for k in ("fluid", "solid"))
+            straight_tube_positions(f, s, TUBE)
+            check_case(args, f, s, TUBE, (2000, 5000), (3000, 7000))
+        elif args.case == "pulse-tube-hex":
+            gmsh_case(args.gmsh, tube_geo, work, ("hex", 1))
+            f, s = (os.path.join(work, "hex-coarse-%s.msh" % k) for k in ("fluid", "solid"))
+            straight_tube_positions(f, s, TUBE)
+            # 24 around, 40 layers, 3 node rings through the wall: 24 * 3 * 41 wall nodes
+            check_case(args, f, s, TUBE, (5945, 5945), (2952, 2952))
+        elif args.case == "pulse-tube-msh22":
+            gmsh_case(args.gmsh, tube_geo, work, ("msh22", 1))
+            f, s = (os.path.join(work, "tet-coarse-%s.msh" % k) for k in ("fluid", "solid"))
+            meshcheck.check(open(f).read(64).split()[1] == "2.2", "MSH 2.2 written")
+            check_case(args, f, s, TUBE, (2000, 5000), (3000, 7000))
+        elif args.case == "ica-tet":
+            out = gmsh_case(args.gmsh, ica_geo, work)
+            meshcheck.check("centreline length 0.0495147 m" in out, "ICA centreline length 49.5 mm")
+            f, s = (os.path.join(work, "tet-coarse-%s.msh" % k) for k in ("fluid", "solid"))
+            check_case(args, f, s, ICA, (3000, 7000), (4000, 9000))
+        elif args.case == "ica-hex":
+            gmsh_case(args.gmsh, ica_geo, work, ("hex", 1))
+            f, s = (os.path.join(work, "hex-coarse-%s.msh" % k) for k in ("fluid", "solid"))
+            check_case(args, f, s, ICA, (4992, 4992), (3120, 3120))
+        elif args.case == "committed":
+            # the meshes in the repository pass the same checks (they are what a case file points at)
+            for d, geom, names in (("pulse-tube", TUBE, ("tet-coarse", "hex-coarse")),
+                                   ("ica", ICA, ("tet-coarse", "hex-coarse"))):
+                for n in names:
+                    f, s = (os.path.join(SOURCE, "cases", d, "%s-%s.msh" % (n, k)) for k in ("fluid", "solid"))
+                    meshcheck.check(os.path.exists(f) and os.path.exists(s), "cases/%s/%s-{fluid,solid}.msh exist" % (d, n))
+                    check_case(args, f, s, geom, None, None)
+        else:
+            print("unknown case " + args.case)
+            return 2
+    except meshcheck.Failure:
+        return 1
+    print("PASS " + args.case)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
