@@ -76,8 +76,9 @@ def chi_table(motion, amplitude, what):
             r = meshmotion(c, f"-meshmotion_motion_{motion}", str(amplitude), "-meshmotion_chi", str(chi))
             check(r.rc == 0 and r.summary["status"] == "ok", f"{kind}, chi = {chi}: {what} runs")
             rows[kind, chi] = figures(r)
-            # interior nodes may move further than the wall: with chi > 0 they also slide axially
-            check(rows[kind, chi]["max_displacement_m"] >= (1 - 1e-9) * abs(amplitude), f"{kind}, chi = {chi}: the wall moved by {abs(amplitude) * 1e3:.2f} mm (largest mesh displacement {rows[kind, chi]['max_displacement_m'] * 1e3:.3f} mm)")
+            # interior nodes may move further than the wall: with chi > 0 they also slide axially; the
+            # hex mesh has no node layer exactly at mid-length (largest bend sin(pi 12/25) = 0.998)
+            check(rows[kind, chi]["max_displacement_m"] >= 0.99 * abs(amplitude), f"{kind}, chi = {chi}: the wall moved by {abs(amplitude) * 1e3:.2f} mm (largest mesh displacement {rows[kind, chi]['max_displacement_m'] * 1e3:.3f} mm)")
     print(f"\n{what}: minimum element quality (mean ratio) at the largest motion")
     print("mesh chi  q_min_initial  q_min   q_min/q_initial  min_e(q_e/q_e0)  min_e(J_e/J_e0)  CG-its/solve")
     for (kind, chi), f in rows.items():

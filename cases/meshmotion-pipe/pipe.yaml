@@ -1,0 +1,26 @@
+# Prescribed wall motion on a straight pipe (R = 2 mm, L = 20 mm): the wall expands by 20% of R and
+# the axis bends so that the mid-section moves by 20% of the diameter, both with the sine profile
+# (peak at t = 0.25 s). First make the mesh beside this file:
+#   gmsh -3 -format msh41 pipe.geo -o pipe.msh
+# then: build/bin/fsirun cases/meshmotion-pipe/pipe.yaml
+# Until fsi-fluid takes the mesh displacement, the fluid role is mm-fluid-stub (tests/meshmotion),
+# which receives it over the mesh link and prints the moved volume; drop the launch: fluid line to
+# run the real fluid.
+scene: prescribed
+output: out/meshmotion-pipe
+time:
+  dt: 0.025
+  steps: 10
+launch:
+  fluid: {exe: mm-fluid-stub, ranks: 1}
+  meshmotion: {ranks: 1}
+fluid:
+  mesh: pipe.msh
+meshmotion:
+  chi: 1
+  slip: inlet,outlet
+  motion_type: sine
+  motion_period: 1
+  motion_radial: 0.4e-3
+  motion_bend: 0.8e-3
+  ksp_rtol: 1.0e-10
