@@ -45,7 +45,96 @@ def poiseuille():
     print(f"max WSS {s['max_wss_pa']:.4f} Pa (Poiseuille 0.16 Pa; the inlet corner adds its own shear)")
 
 
-TESTS = {f.__name__: f for f in (poiseuille,)}
+Q = 1.2566370614359172e-6
+
+
+def coarse_pipe():
+    return gmsh(PIPE_GEO, hex=1, n=4, nr=2, nz=12)
+
+
+def windkessel():
+    mesh = coarse_pipe()
+    wk = case("windkessel", "windkessel.yaml")
+    r = fsirun(wk, "-fluid_mesh", mesh)
+    ok(r, "RC outlet")
+    s = r.summary
+    p_ref = Q * 3.3e9
+    check(abs(s["outlet_pressure"] / p_ref - 1) < 1e-5, f"RC: outlet pressure {s['outlet_pressure']:.4f} Pa -> Q R = {p_ref:.4f} Pa")
+    check(s["fluid_newton_iterations_mean"] <= 3, f"the implicit outlet keeps Newton at {s['fluid_newton_iterations_mean']} iterations per slab with R = 3.3e9 Pa s/m^3")
+    r = fsirun(wk, "-fluid_mesh", mesh, "-fluid_outlet_model", "rcr", "-fluid_outlet_proximal_resistance", "1.0e9",
+               "-fluid_outlet_distal_resistance", "2.3e9", "-fluid_outlet_distal_pressure", "1000", "-fluid_outlet_resistance", "0",
+               "-time_steps", "14")
+    ok(r, "RCR outlet")
+    s = r.summary
+    p_ref = 1000 + Q * 3.3e9
+    check(abs(s["outlet_pressure"] / p_ref - 1) < 1e-5, f"RCR: outlet pressure {s['outlet_pressure']:.4f} Pa -> p_d + Q (R_p + R_d) = {p_ref:.4f} Pa")
+
+
+def read_velocity(run):
+    rows = run.csv("fluid-velocity.csv")
+    return {int(r["gid"]): [float(r[k]) for k in ("ux", "uy", "uz")] for r in rows}
+
+
+def ranks():
+    mesh = coarse_pipe()
+    wk = case("windkessel", "windkessel.yaml")
+    opts = ("-fluid_mesh", mesh, "-fluid_write_velocity_csv", "true", "-fluid_snes_rtol", "1e-12", "-fluid_snes_atol", "1e-20",
+            "-fluid_ksp_rtol", "1e-13", "-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", case("womersley", "ica-flow-fourier.txt"),
+            "-time_dt", "0.005")
+    r1 = fsirun(wk, *opts)
+    r2 = fsirun(wk, *opts, "-launch_fluid_ranks", "2")
+    ok(r1, "1 rank")
+    ok(r2, "2 ranks")
+    check(r2.summary["fluid_ranks"] == 2, "the second run has 2 fluid ranks")
+    u1, u2 = read_velocity(r1), read_velocity(r2)
+    check(len(u1) == len(u2) == r1.summary["fluid_nodes"], f"both runs report all {len(u1)} nodes")
+    num = sum((a - b) ** 2 for g in u1 for a, b in zip(u1[g], u2[g])) ** 0.5
+    den = sum(a * a for g in u1 for a in u1[g]) ** 0.5
+    check(num / den < 1e-8, f"velocity after 10 steps on 1 and 2 ranks agrees: relative difference {num / den:.2e} < 1e-8")
+
+
+def bad_input():
+    mesh = coarse_pipe()
+    wk = case("windkessel", "windkessel.yaml")
+    bad_wave = os.path.join(tempfile.mkdtemp(prefix="fsiwave-"), "broken.txt")
+    with open(bad_wave, "w") as f:
+        f.write("# Period T = 1 s\n1 0.1 0.2\n2 zero 0.1\n")
+    # an inverted element: the first hexahedron of the mesh file with its bottom and top faces swapped
+    # (a valid topology, negative volume)
+    inverted = os.path.join(tempfile.mkdtemp(prefix="fsimesh-"), "inverted.msh")
+    lines = open(mesh).read().split("\n")
+    i = lines.index("$Elements") + 2
+    while True:
+        dim, tag, etype, n = map(int, lines[i].split())
+        if etype == 5:
+            t = lines[i + 1].split()
+            t = t[:1] + t[5:9] + t[1:5]
+            lines[i + 1] = " ".join(t)
+            break
+        i += n + 1
+    open(inverted, "w").write("\n".join(lines))
+    cases = [
+        (("-fluid_outlets", "outflow"), "outflow"),
+        (("-fluid_density", "0"), "fluid_density"),
+        (("-fluid_viscosity", "-1"), "fluid_viscosity"),
+        (("-time_dt", "0"), "dt"),
+        (("-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", bad_wave), "broken.txt"),
+        (("-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", case("womersley", "ica-flow-fourier.txt"), "-fluid_inlet_modes", "25"), "modes"),
+        (("-fluid_inlet_type", "womersley"), "waveform_file"),
+        (("-fluid_inlet_typo", "1"), "fluid_inlet_typo"),
+        (("-fluid_outlet_model", "rcr"), "outlet"),
+    ]
+    for opts, word in cases:
+        r = fsirun(wk, "-fluid_mesh", mesh, *opts, timeout=60)
+        errs = r.error_lines()
+        check(r.rc != 0 and len(errs) >= 1 and word in errs[0], f"{' '.join(opts)}: non-zero exit, one error line naming {word!r}: {errs[:1]}")
+        check(not os.path.exists(os.path.join(r.outdir, "fluid-velocity.csv")), "no field output left behind")
+    r = fsirun(wk, "-fluid_mesh", inverted, timeout=60)
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) >= 1 and "inverted" in errs[0], f"inverted element: one error line: {errs[:1]}")
+
+
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
