@@ -3,7 +3,9 @@
  * will, checks meshmotion's vertex ids against its own partition, then receives the mesh displacement
  * of each step and prints the volume of the moved mesh (tetrahedra) and the largest displacement:
  *   mm-fluid-stub: step N t T volume V max_displacement U
- * It writes no summary.json (meshmotion does, in the same folder). */
+ * It writes no summary.json (meshmotion does, in the same folder).
+ * Built a second time with STUB_ROLE_SOLID as mm-solid-stub: in the elastic scene (real coupler) the
+ * pair stands in for fluid and solid around the real fsi-meshmotion (StubCoupled). */
 #include <fsimeshlink.h>
 
 static PetscErrorCode StubVolume(DM dm, const PetscReal u[], PetscReal *vol, PetscReal *umax)
@@ -33,39 +35,106 @@ static PetscErrorCode StubVolume(DM dm, const PetscReal u[], PetscReal *vol, Pet
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The wall nodes this rank owns and, for the solid stand-in, the displacement it answers with:
+   the wall pushed out radially by `radial` sin(2 pi t) (the prescribed motion of the tests). */
+static PetscErrorCode StubInterface(FsiParticipant p, DM dm, PetscInt *n, PetscReal **xyz)
+{
+  PetscInt *gids;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetGroupNodes(dm, "wall", n, NULL, &gids, xyz));
+  PetscCall(FsiParticipantSetInterface(p, *n, gids, *xyz));
+  PetscCall(PetscFree(gids));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Coupled (elastic scene with the real coupler): the fluid stand-in receives the mesh displacement
+   of every block iteration and writes a zero force; the solid stand-in reads the force and writes a
+   wall displacement that does not depend on it, so the coupler converges in its second iteration. */
+static PetscErrorCode StubCoupled(FsiParticipant p, MPI_Comm mm, DM dm, PetscInt nwall, const PetscReal xyz[], PetscReal *u)
+{
+  FsiAction   a;
+  FsiStepInfo s;
+  PetscReal  *w, radial = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-solid_stub_radial", &radial, NULL));
+  PetscCall(PetscCalloc1(3 * nwall, &w));
+  PetscCall(FsiParticipantInitialize(p));
+  for (;;) {
+    PetscCall(FsiParticipantNextAction(p, &a, &s));
+    if (a == FSI_ACTION_FINISH) break;
+    if (a != FSI_ACTION_ITERATE) continue;
+#ifdef STUB_ROLE_SOLID
+    PetscCall(FsiParticipantReadField(p, "force", w));
+    for (PetscInt i = 0; i < nwall; i++) {
+      PetscReal r = PetscSqrtReal(xyz[3 * i] * xyz[3 * i] + xyz[3 * i + 1] * xyz[3 * i + 1]);
+      for (PetscInt d = 0; d < 2; d++) w[3 * i + d] = radial * PetscSinReal(2 * PETSC_PI * (s.time + s.dt)) * xyz[3 * i + d] / r;
+      w[3 * i + 2] = 0;
+    }
+    PetscCall(FsiParticipantWriteField(p, "displacement", w));
+#else
+    PetscReal vol, umax;
+    PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, s.step, s.iteration, u));
+    PetscCall(StubVolume(dm, u, &vol, &umax));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " iteration %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", s.step, s.iteration, (double)(s.time + s.dt), (double)vol, (double)umax));
+    PetscCall(FsiParticipantWriteField(p, "force", w));
+#endif
+  }
+  PetscCall(PetscFree(w));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode StubRun(void)
 {
   FsiParticipant p;
-  MPI_Comm       mm;
+  MPI_Comm       mm = MPI_COMM_NULL;
   DM             dm;
   char           file[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN];
-  PetscInt       steps = 0, vStart, vEnd;
-  PetscReal      dt = 0, vol, umax, *u;
-  PetscBool      set;
+  PetscInt       steps = 0, vStart, vEnd, nwall;
+  PetscReal      dt = 0, vol = 0, umax = 0, *u, *xyz;
+  PetscBool      set, coupled;
 
   PetscFunctionBeginUser;
   PetscCall(FsiParticipantCreate(PETSC_COMM_WORLD, &p));
-  PetscCall(FsiParticipantSetUp(p));
-  PetscCall(FsiParticipantGetPeerComm(p, FSI_ROLE_MESHMOTION, &mm));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mesh", file, sizeof file, &set));
-  PetscCheck(set, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "mm-fluid-stub needs the key fluid: {mesh: FILE}");
+  PetscCheck(set, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "the stand-ins need the key fluid: {mesh: FILE}");
   PetscCall(FsiResolvePath(file, path, sizeof path));
   PetscCall(FsiMeshLoad(PETSC_COMM_WORLD, path, 0, NULL, &dm));
+  PetscCall(StubInterface(p, dm, &nwall, &xyz));
+#ifdef STUB_ROLE_SOLID
+  PetscCall(FsiParticipantAddField(p, "force", 3, FSI_FIELD_READ));
+  PetscCall(FsiParticipantAddField(p, "displacement", 3, FSI_FIELD_WRITE));
+#else
+  PetscCall(FsiParticipantAddField(p, "force", 3, FSI_FIELD_WRITE));
+#endif
+  PetscCall(FsiParticipantSetUp(p));
+  PetscCall(FsiParticipantIsCoupled(p, &coupled));
+#ifndef STUB_ROLE_SOLID
+  PetscCall(FsiParticipantGetPeerComm(p, FSI_ROLE_MESHMOTION, &mm));
+  PetscCheck(mm != MPI_COMM_NULL, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "mm-fluid-stub runs with fsi-meshmotion (prescribed or elastic scene)");
+#endif
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &steps, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, NULL));
   PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
   PetscCall(PetscCalloc1(3 * (vEnd - vStart), &u));
+#ifndef STUB_ROLE_SOLID
   PetscCall(StubVolume(dm, u, &vol, &umax));
   PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step -1 t 0 volume %.17g max_displacement 0\n", (double)vol));
-  PetscCheck(mm != MPI_COMM_NULL, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "mm-fluid-stub runs in the prescribed scene, with fsi-meshmotion");
   PetscCall(FsiMeshLinkCheckVertexIds(p, mm, dm));
-  for (PetscInt n = 0; n < steps; n++) {
-    FsiSetCurrentStep(n);
-    PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, n, 0, u));
-    PetscCall(StubVolume(dm, u, &vol, &umax));
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", n, (double)((n + 1) * dt), (double)vol, (double)umax));
-  }
+#endif
+  if (coupled) PetscCall(StubCoupled(p, mm, dm, nwall, xyz, u));
+  else
+    for (PetscInt n = 0; n < steps; n++) {
+      /* prescribed scene: one displacement per step; no NextAction loop, so that this stand-in
+         writes no summary.json over meshmotion's */
+      FsiSetCurrentStep(n);
+      PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, n, 0, u));
+      PetscCall(StubVolume(dm, u, &vol, &umax));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", n, (double)((n + 1) * dt), (double)vol, (double)umax));
+    }
   PetscCall(PetscFree(u));
+  PetscCall(PetscFree(xyz));
   PetscCall(DMDestroy(&dm));
   PetscCall(FsiParticipantDestroy(&p));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -73,7 +142,11 @@ static PetscErrorCode StubRun(void)
 
 int main(int argc, char **argv)
 {
+#ifdef STUB_ROLE_SOLID
+  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_SOLID, "mm-solid-stub", "stand-in solid for the coupled mesh-motion test\n");
+#else
   PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "mm-fluid-stub", "stand-in fluid for the mesh-link tests\n");
+#endif
   if (!ierr) ierr = StubRun();
   if (ierr) FsiAbort(ierr);
   return FsiFinalize() ? 1 : 0;

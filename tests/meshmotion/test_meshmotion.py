@@ -168,6 +168,40 @@ def scene():
     check(r.rc != 0 and any("same number of ranks" in e for e in errs), f"fluid on 1 rank, meshmotion on 2: a clear error: {errs[:1]}")
 
 
+def coupled():
+    # the real coupler between stand-ins for fluid and solid (mmfluidstub.c): the solid answers with
+    # the wall expanded by 0.2 R sin(2 pi t), meshmotion reads it as its interface field
+    c = write_case(f"""scene: elastic
+output: out
+time: {{dt: 0.0625, steps: 4}}
+launch:
+  fluid: {{exe: mm-fluid-stub, ranks: 2}}
+  solid: {{exe: mm-solid-stub, ranks: 1}}
+  meshmotion: {{ranks: 2}}
+fluid:
+  mesh: {mesh("tet")}
+solid:
+  stub_radial: {0.2 * R}
+meshmotion:
+  output_interval: 0
+  ksp_rtol: 1.0e-12
+""")
+    r = fsirun(c, timeout=120)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "elastic scene: coupler, stand-in fluid and solid, fsi-meshmotion on 2 ranks")
+    check(r.summary["meshmotion_solves"] == r.summary["coupling_iterations_total"], f"one mesh-motion solve per block iteration ({r.summary['meshmotion_solves']:.0f})")
+    last, v0 = {}, None
+    for line in r.out.splitlines():
+        w = line.split()
+        if line.startswith("mm-fluid-stub: step -1"):
+            v0 = float(w[6])
+        elif line.startswith("mm-fluid-stub: step"):
+            last[int(w[2])] = (int(w[4]), float(w[6]), float(w[8]))  # iteration, t, volume
+    import math
+    check(sorted(last) == [0, 1, 2, 3] and v0, "the fluid received the mesh of every block iteration")
+    err = max(abs(v / v0 - ((R + 0.2 * R * math.sin(2 * math.pi * t)) / R) ** 2) for _, t, v in last.values())
+    check(err < 1e-9, f"the converged iteration's mesh has the volume of the expanded pipe (error {err:.1e})")
+
+
 def bad_input():
     c = case("tet", steps=1)
     for opts, words in ((("-meshmotion_chii", "1"), ("meshmotion_chii",)),
@@ -183,7 +217,7 @@ def bad_input():
     check(r.rc != 0 and len(errs) == 1 and "no wall motion" in errs[0], f"alone without a prescribed motion: {errs}")
 
 
-TESTS = {f.__name__: f for f in (expand, bend, ranks, invert, scene, bad_input)}
+TESTS = {f.__name__: f for f in (expand, bend, ranks, invert, scene, coupled, bad_input)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
