@@ -134,7 +134,18 @@ def bad_input():
     check(r.rc != 0 and len(errs) >= 1 and "inverted" in errs[0], f"inverted element: one error line: {errs[:1]}")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input)}
+def womersley():
+    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    wom = case("womersley", "womersley.yaml")
+    for name, opts in (("peak systole (t = 0.1085 s)", ()), ("end diastole (t = 0.938 s)", ("-fluid_start_time", "0.89", "-fluid_verify_start", "0.92"))):
+        r = fsirun(wom, "-fluid_mesh", mesh, *opts)
+        ok(r, f"Womersley on hexahedra, {name}")
+        s = r.summary
+        check(s["velocity_error_rel"] < 0.03, f"{name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
+        check(s["wss_error_rel"] < 0.05, f"{name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
+
+
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
