@@ -4,7 +4,9 @@ FsiMeshLoad) on 1 and 2 ranks.
 
     python3 test_geometry.py CASE --gmsh GMSH --workdir DIR [--loader GEO_LOAD --mpirun RUN_MPI]
 
-CASE: pulse-tube-tet, pulse-tube-hex, pulse-tube-msh22, ica-tet, ica-hex, stl-artery, committed.
+CASE: pulse-tube-tet, pulse-tube-hex, pulse-tube-msh22, ica-tet, ica-hex, stl-artery (the sample
+STL, open ends; MSH 4.1 and 2.2), stl-closed (the same surface closed by flat caps, found by gmsh's
+feature angle), committed (the meshes in the repository).
 Exit code 77 (ctest's SKIP_RETURN_CODE) when gmsh is missing."""
 import argparse
 import math
@@ -82,6 +84,45 @@ def check_case(args, fluid, solid, geom, fluid_nodes, solid_nodes):
     return fig
 
 
+def stl_sample_volumes(t=0.4e-3, n=2000):
+    """Lumen and wall volumes of the sample (cases/stl-artery/make_sample_stl.py): the integral of
+    pi r(s)^2 and pi ((r + t)^2 - r^2) along the arc centreline (exact for an arc, Pappus)."""
+    sys.path.insert(0, os.path.join(SOURCE, "cases", "stl-artery"))
+    import make_sample_stl as sample
+    S = sample.RC * sample.ANGLE
+    vf = vs = 0.0
+    for i in range(n):
+        s = (i + 0.5) * S / n
+        r = sample.R * (1 - 0.15 * math.exp(-((s - S / 2) / 4e-3) ** 2))
+        vf += math.pi * r * r * S / n
+        vs += math.pi * ((r + t) ** 2 - r * r) * S / n
+    return vf, vs
+
+
+STL_TOOL = os.path.join(SOURCE, "tools", "geometry", "stl2meshes")
+STL_ARGS = ["--thickness", "0.4e-3", "--size", "0.5e-3", "--inlet", "0,0,0"]
+
+
+def stl_case(args, stl, prefix, *extra):
+    out, dt = run([sys.executable, STL_TOOL, stl] + STL_ARGS + ["--gmsh", args.gmsh, "--out-prefix", prefix] +
+                  list(extra))
+    print(out)
+    meshcheck.check(dt < 60, "stl2meshes %s: %.1f s < 60 s" % (os.path.basename(stl), dt))
+    vf, vs = stl_sample_volumes()
+    f, s = prefix + "-fluid.msh", prefix + "-solid.msh"
+    fig = meshcheck.check_pair(f, s, (3000, 8000), (5000, 12000), vf, vs, 0.02)
+    for path, label, groups in ((f, "fluid", meshcheck.FLUID_GROUPS), (s, "solid", meshcheck.SOLID_GROUPS)):
+        counts = {"nodes": fig[label + "_nodes"], groups[0]: fig[label + "_nodes"]}
+        for g in groups[1:]:
+            counts[g] = fig["%s_%s_nodes" % (label, g)]
+        load(args, path, ",".join(groups), counts)
+    import mshread
+    inlet = mshread.read(f)
+    z = max(abs(inlet.nodes[t][2]) for t in inlet.group_nodes("inlet"))
+    meshcheck.check(z < 1e-9, "the inlet is the cap at z = 0 (--inlet 0,0,0): |z| <= %.2g" % z)
+    return fig
+
+
 def straight_tube_positions(fluid, solid, g):
     """Straight tube: the groups lie where the geometry says (radius, end planes)."""
     import mshread
@@ -143,6 +184,36 @@ def main():
             gmsh_case(args.gmsh, ica_geo, work, ("hex", 1))
             f, s = (os.path.join(work, "hex-coarse-%s.msh" % k) for k in ("fluid", "solid"))
             check_case(args, f, s, ICA, (4992, 4992), (3120, 3120))
+        elif args.case == "stl-artery":
+            stl = os.path.join(work, "lumen.stl")
+            run([sys.executable, os.path.join(SOURCE, "cases", "stl-artery", "make_sample_stl.py"), stl])
+            committed = os.path.join(SOURCE, "cases", "stl-artery", "lumen.stl")
+            meshcheck.check(open(stl, "rb").read() == open(committed, "rb").read(),
+                            "make_sample_stl.py writes the committed lumen.stl byte for byte")
+            stl_case(args, stl, os.path.join(work, "coarse"))
+            stl_case(args, stl, os.path.join(work, "coarse22"), "--msh22")
+            meshcheck.check(open(os.path.join(work, "coarse22-fluid.msh")).read(64).split()[1] == "2.2", "MSH 2.2 written")
+        elif args.case == "stl-closed":
+            # the sample closed by flat caps, in millimetres (--scale 1e-3): caps from the feature angle
+            sys.path.insert(0, os.path.join(SOURCE, "cases", "stl-artery"))
+            import importlib.machinery
+            import importlib.util
+            loader = importlib.machinery.SourceFileLoader("stl2meshes", STL_TOOL)
+            spec = importlib.util.spec_from_loader("stl2meshes", loader)
+            tool = importlib.util.module_from_spec(spec)
+            loader.exec_module(tool)
+            v, faces, _ = tool.merge_vertices(tool.read_stl(os.path.join(SOURCE, "cases", "stl-artery", "lumen.stl")))
+            v, caps = tool.cap_open_ends(v, faces, tool.boundary_loops(faces))
+            v = [tuple(1e3 * c for c in p) for p in v]
+            stl = os.path.join(work, "closed-mm.stl")
+            tool.write_stl_ascii(stl, v, [("lumen", faces + [t for c in caps for t in c[3]])])
+            out, dt = run([sys.executable, STL_TOOL, stl, "--thickness", "0.4", "--size", "0.5", "--inlet", "0,0,0",
+                           "--scale", "1e-3", "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "closed")])
+            print(out)
+            meshcheck.check("closed surface" in out, "the STL is taken as closed")
+            vf, vs = stl_sample_volumes()
+            meshcheck.check_pair(os.path.join(work, "closed-fluid.msh"), os.path.join(work, "closed-solid.msh"),
+                                 (3000, 8000), (5000, 12000), vf, vs, 0.02)
         elif args.case == "committed":
             # the meshes in the repository pass the same checks (they are what a case file points at)
             for d, geom, names in (("pulse-tube", TUBE, ("tet-coarse", "hex-coarse")),
@@ -151,6 +222,9 @@ def main():
                     f, s = (os.path.join(SOURCE, "cases", d, "%s-%s.msh" % (n, k)) for k in ("fluid", "solid"))
                     meshcheck.check(os.path.exists(f) and os.path.exists(s), "cases/%s/%s-{fluid,solid}.msh exist" % (d, n))
                     check_case(args, f, s, geom, None, None)
+            f, s = (os.path.join(SOURCE, "cases", "stl-artery", "coarse-%s.msh" % k) for k in ("fluid", "solid"))
+            vf, vs = stl_sample_volumes()
+            meshcheck.check_pair(f, s, None, None, vf, vs, 0.02)
         else:
             print("unknown case " + args.case)
             return 2
