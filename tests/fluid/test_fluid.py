@@ -145,7 +145,27 @@ def womersley():
         check(s["wss_error_rel"] < 0.05, f"{name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley)}
+def moving():
+    import math
+    r = fsirun(case("fluid-moving", "radial.yaml"), "-fluid_mesh", coarse_pipe())
+    ok(r, "radially moving wall")
+    R, L, A, T, dt = 2e-3, 12e-3, 1e-4, 0.1, 0.005
+    f = 16 / (2 * math.pi) * math.sin(2 * math.pi / 16)  # area of the mesh's 16-gon over pi R^2
+
+    def volume(t):
+        a = A * math.sin(2 * math.pi * t / T)
+        return f * math.pi * (R * R * L + 4 * R * a * L / math.pi + a * a * L / 2)
+
+    rows = r.csv("fluid.csv")
+    check(len(rows) == 5, "5 steps")
+    for row in rows:
+        n = int(float(row["step"]))
+        want = -(volume((n + 1) * dt) - volume(n * dt)) / dt
+        got = float(row["outlet_flow"])
+        check(abs(got - want) < 0.01 * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within 1% ({100 * (got / want - 1):+.2f}%)")
+
+
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
