@@ -388,12 +388,14 @@ static void FsiJSONString(FILE *f, const char *s)
 PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const char *reason, PetscInt steps,
                                    PetscReal wall_seconds, const char *extra_json)
 {
-  char path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 8];
+  char path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 32];
   FILE *f;
 
   PetscFunctionBeginUser;
   snprintf(path, sizeof path, "%s/summary.json", dir);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  /* a file of its own per process, then an atomic rename: several ranks that fail together leave
+     one whole summary.json, never a mixture */
+  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
   f = fopen(tmp, "w");
   PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s: %s", tmp, strerror(errno));
   fprintf(f, "{\n  \"status\": \"%s\",\n  \"steps\": %" PetscInt_FMT ",\n  \"wall_seconds\": %.6g", status, steps,

@@ -499,7 +499,35 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
       PetscCall(FsiWaitAll(p, 2, reqs, "the coupler to take the summary"));
     }
   } else if (!p->coupled && p->last == FSI_ACTION_FINISH && !p->rank) {
-    PetscCall(FsiWriteSummaryJSON(p->outdir, "ok", NULL, p->nsteps, MPI_Wtime() - p->t_start, p->summary));
+    /* without a coupler, the fluid writes summary.json (with the figures of a meshmotion beside it);
+       a component alone writes its own */
+    MPI_Comm mm = p->role == FSI_ROLE_FLUID ? p->peer[FSI_ROLE_MESHMOTION] : MPI_COMM_NULL;
+    if (p->role == FSI_ROLE_MESHMOTION && p->peer[FSI_ROLE_FLUID] != MPI_COMM_NULL) {
+      int         len = (int)p->summary_len;
+      MPI_Request reqs[2];
+      PetscCallMPI(MPI_Isend(&len, 1, MPI_INT, 0, FSI_TAG_SUMMARY, p->peer[FSI_ROLE_FLUID], &reqs[0]));
+      PetscCallMPI(MPI_Isend(p->summary ? p->summary : "", len, MPI_CHAR, 0, FSI_TAG_SUMMARY, p->peer[FSI_ROLE_FLUID], &reqs[1]));
+      PetscCall(FsiWaitAll(p, 2, reqs, "the fluid to take the summary"));
+    } else {
+      if (mm != MPI_COMM_NULL) {
+        int         len = 0;
+        MPI_Request req;
+        char       *other;
+        PetscCallMPI(MPI_Irecv(&len, 1, MPI_INT, 0, FSI_TAG_SUMMARY, mm, &req));
+        PetscCall(FsiWaitAll(p, 1, &req, "the meshmotion's summary"));
+        PetscCall(PetscCalloc1(len + 1, &other));
+        PetscCallMPI(MPI_Irecv(other, len, MPI_CHAR, 0, FSI_TAG_SUMMARY, mm, &req));
+        PetscCall(FsiWaitAll(p, 1, &req, "the meshmotion's summary"));
+        if (len) {
+          p->summary_cap = p->summary_len + (size_t)len + 4;
+          PetscCall(PetscRealloc(p->summary_cap, &p->summary));
+          snprintf(p->summary + p->summary_len, p->summary_cap - p->summary_len, "%s%s", p->summary_len ? ",\n" : "", other);
+          p->summary_len = strlen(p->summary);
+        }
+        PetscCall(PetscFree(other));
+      }
+      PetscCall(FsiWriteSummaryJSON(p->outdir, "ok", NULL, p->nsteps, MPI_Wtime() - p->t_start, p->summary));
+    }
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "%s: done, %" PetscInt_FMT " steps in %.1f s; output in %s\n", FsiGetName(),
                           p->nsteps, MPI_Wtime() - p->t_start, p->outdir));
   }

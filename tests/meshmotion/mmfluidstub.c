@@ -3,7 +3,7 @@
  * will, checks meshmotion's vertex ids against its own partition, then receives the mesh displacement
  * of each step and prints the volume of the moved mesh (tetrahedra) and the largest displacement:
  *   mm-fluid-stub: step N t T volume V max_displacement U
- * It writes no summary.json (meshmotion does, in the same folder).
+ * Without a coupler it writes summary.json, with meshmotion's figures in it (as fsi-fluid does).
  * Built a second time with STUB_ROLE_SOLID as mm-solid-stub: in the elastic scene (real coupler) the
  * pair stands in for fluid and solid around the real fsi-meshmotion (StubCoupled). */
 #include <fsimeshlink.h>
@@ -124,15 +124,21 @@ static PetscErrorCode StubRun(void)
   PetscCall(FsiMeshLinkCheckVertexIds(p, mm, dm));
 #endif
   if (coupled) PetscCall(StubCoupled(p, mm, dm, nwall, xyz, u));
-  else
-    for (PetscInt n = 0; n < steps; n++) {
-      /* prescribed scene: one displacement per step; no NextAction loop, so that this stand-in
-         writes no summary.json over meshmotion's */
-      FsiSetCurrentStep(n);
-      PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, n, 0, u));
+  else {
+    /* prescribed scene: the participant drives the steps; one displacement per step; at the end
+       this stand-in writes summary.json with meshmotion's figures in it */
+    FsiAction   a;
+    FsiStepInfo s;
+    PetscCall(FsiParticipantInitialize(p));
+    for (;;) {
+      PetscCall(FsiParticipantNextAction(p, &a, &s));
+      if (a == FSI_ACTION_FINISH) break;
+      if (a != FSI_ACTION_ITERATE) continue;
+      PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, s.step, 0, u));
       PetscCall(StubVolume(dm, u, &vol, &umax));
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", n, (double)((n + 1) * dt), (double)vol, (double)umax));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", s.step, (double)(s.time + s.dt), (double)vol, (double)umax));
     }
+  }
   PetscCall(PetscFree(u));
   PetscCall(PetscFree(xyz));
   PetscCall(DMDestroy(&dm));

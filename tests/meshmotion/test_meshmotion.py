@@ -151,8 +151,8 @@ def scene():
     check(r.rc == 0, "the prescribed scene runs: fsirun starts mm-fluid-stub and fsi-meshmotion, 2 ranks each")
     vols = {}
     for line in r.out.splitlines():
-        if line.startswith("mm-fluid-stub: step"):
-            w = line.split()
+        w = line.split()
+        if line.startswith("mm-fluid-stub: step") and "volume" in w:  # not the progress lines
             vols[int(w[2])] = (float(w[4]), float(w[6]))  # t, volume
     check(sorted(vols) == [-1, 0, 1, 2, 3], f"the fluid received the vertex ids and a displacement every step: {sorted(vols)}")
     # wall nodes lie on the cylinder and move radially, the ends slide in their planes: the moved
@@ -161,7 +161,7 @@ def scene():
     v0 = vols[-1][1]
     err = max(abs(vols[n][1] / v0 - ((R + 0.2 * R * math.sin(2 * math.pi * t)) / R) ** 2) for n, (t, _) in vols.items() if n >= 0)
     check(err < 1e-9, f"the fluid's moved mesh has the volume of the expanded pipe (error {err:.1e})")
-    check(r.summary and r.summary["status"] == "ok" and r.summary["meshmotion_min_quality"] > 0, "summary.json (written by meshmotion) says ok")
+    check(r.summary and r.summary["status"] == "ok" and r.summary["meshmotion_min_quality"] > 0, "summary.json (the fluid's, with meshmotion's figures) says ok")
     bad = write_case(text.replace("fluid: {exe: mm-fluid-stub, ranks: 2}", "fluid: {exe: mm-fluid-stub, ranks: 1}"))
     r = fsirun(bad, timeout=60)
     errs = r.error_lines()
