@@ -78,8 +78,8 @@ def read_velocity(run):
 def ranks():
     mesh = coarse_pipe()
     wk = case("windkessel", "windkessel.yaml")
-    opts = ("-fluid_mesh", mesh, "-fluid_write_velocity_csv", "true", "-fluid_snes_rtol", "1e-12", "-fluid_snes_atol", "1e-20",
-            "-fluid_ksp_rtol", "1e-13", "-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", case("womersley", "ica-flow-fourier.txt"),
+    opts = ("-fluid_mesh", mesh, "-fluid_write_velocity_csv", "true", "-fluid_snes_rtol", "1e-10", "-fluid_snes_atol", "1e-20",
+            "-fluid_ksp_rtol", "1e-11", "-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", case("womersley", "ica-flow-fourier.txt"),
             "-time_dt", "0.005")
     r1 = fsirun(wk, *opts)
     r2 = fsirun(wk, *opts, "-launch_fluid_ranks", "2")
