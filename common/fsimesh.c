@@ -485,15 +485,32 @@ PetscErrorCode FsiMeshGetGroupNodes(DM dm, const char group[], PetscInt *n, Pets
   PetscCall(FsiMeshCheckGroupFile(dm, info->file, group));
   PetscCall(FsiMeshGroupPoints(dm, group, &npoints, &points));
   PetscCall(PetscCalloc1(info->vEnd - info->vStart, &mark));
-  for (PetscInt i = 0; i < npoints; i++) {
-    PetscInt *closure = NULL, nclosure;
-    PetscCall(DMPlexGetTransitiveClosure(dm, points[i], PETSC_TRUE, &nclosure, &closure));
-    for (PetscInt j = 0; j < nclosure; j++) {
-      PetscInt q = closure[2 * j];
-      if (q >= info->vStart && q < info->vEnd && info->vertex_owned[q - info->vStart])
-        mark[q - info->vStart] = PETSC_TRUE;
+  {
+    /* a vertex of the group may be owned by a rank that holds none of the group's faces around it:
+       mark on every rank that sees a face, then hand the marks to the owners over the point SF */
+    PetscSF  sf;
+    PetscInt pStart, pEnd, nroots;
+    int     *leaf, *root;
+    PetscCall(DMPlexGetChart(dm, &pStart, &pEnd));
+    PetscCall(PetscCalloc2(pEnd - pStart, &leaf, pEnd - pStart, &root));
+    for (PetscInt i = 0; i < npoints; i++) {
+      PetscInt *closure = NULL, nclosure;
+      PetscCall(DMPlexGetTransitiveClosure(dm, points[i], PETSC_TRUE, &nclosure, &closure));
+      for (PetscInt j = 0; j < nclosure; j++) {
+        PetscInt q = closure[2 * j];
+        if (q >= info->vStart && q < info->vEnd) leaf[q - pStart] = root[q - pStart] = 1;
+      }
+      PetscCall(DMPlexRestoreTransitiveClosure(dm, points[i], PETSC_TRUE, &nclosure, &closure));
     }
-    PetscCall(DMPlexRestoreTransitiveClosure(dm, points[i], PETSC_TRUE, &nclosure, &closure));
+    PetscCall(DMGetPointSF(dm, &sf));
+    PetscCall(PetscSFGetGraph(sf, &nroots, NULL, NULL, NULL));
+    if (nroots >= 0) {
+      PetscCall(PetscSFReduceBegin(sf, MPI_INT, leaf, root, MPI_MAX));
+      PetscCall(PetscSFReduceEnd(sf, MPI_INT, leaf, root, MPI_MAX));
+    }
+    for (PetscInt v = info->vStart; v < info->vEnd; v++)
+      if (root[v - pStart] && info->vertex_owned[v - info->vStart]) mark[v - info->vStart] = PETSC_TRUE;
+    PetscCall(PetscFree2(leaf, root));
   }
   for (PetscInt v = 0; v < info->vEnd - info->vStart; v++) nv += mark[v] ? 1 : 0;
   PetscCall(PetscMalloc2(nv, &verts, nv, &key));
