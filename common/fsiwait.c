@@ -47,7 +47,13 @@ PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm 
       struct timespec ts = {0, sleep_ns};
       nanosleep(&ts, NULL);
     }
-    if (++iter > 4 && sleep_ns < sleep_max_ns) sleep_ns = sleep_ns * 2 > sleep_max_ns ? sleep_max_ns : sleep_ns * 2;
+    if (++iter > 4) {
+      /* a long wait may sleep longer: at most 1% of the time waited so far (up to 10 ms), so that
+         the latency added stays a percent of the wait and the polls cost next to nothing */
+      long cap = (long)(1e7 * (MPI_Wtime() - t0)); /* 1% of the elapsed time, in ns */
+      cap      = PetscMin(PetscMax(cap, sleep_max_ns), 10000000L);
+      sleep_ns = PetscMin(sleep_ns * 2, cap);
+    }
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -13,3 +13,5 @@ foreach(t toy_iqnils toy_ranks toy_accels gauss_seidel_diverges die_exit die_abo
     ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}"
     PROCESSORS 2 TIMEOUT 300)
 endforeach()
+# these measure time or CPU: alone on the machine, so that a parallel ctest (-j2) cannot disturb them
+set_tests_properties(spine-die_exit spine-die_abort spine-die_segv spine-hang spine-wait_cpu PROPERTIES RUN_SERIAL TRUE)

@@ -34,3 +34,4 @@ foreach(t tight standard aitken_vs_iqnils gauss_seidel ranks swap dies)
     ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}"
     PROCESSORS 2 TIMEOUT 300)
 endforeach()
+set_tests_properties(tube1d-coupled-dies PROPERTIES RUN_SERIAL TRUE)
