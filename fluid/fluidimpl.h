@@ -6,7 +6,7 @@
 #include "windkessel.h"
 #include "womersley.h"
 
-typedef enum { FLUID_INLET_PLUG = 0, FLUID_INLET_PARABOLIC, FLUID_INLET_WOMERSLEY } FluidInletProfile;
+typedef enum { FLUID_INLET_PLUG = 0, FLUID_INLET_PARABOLIC, FLUID_INLET_WOMERSLEY, FLUID_INLET_TRACTION } FluidInletProfile;
 typedef enum { FLUID_OUTLET_TRACTION = 0, FLUID_OUTLET_RC, FLUID_OUTLET_RCR } FluidOutletModel;
 typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW } FluidInitial;
 typedef enum { FLUID_VERIFY_NONE = 0, FLUID_VERIFY_PIPE } FluidVerify;
@@ -26,6 +26,10 @@ typedef struct {
   FsiWomersley      wom;
   PetscComplex     *uhat; /* Womersley radial profile per local vertex (nmodes + 1 each) */
   Vec               c;    /* outward flux weights: Q_out = c . U (level t_{n+1}) */
+  /* traction inlet: the traction -p(t) n with p = pressure for start_time + t < pressure_duration
+     (for ever if pressure_duration <= 0), then 0; natural boundary, no velocity prescribed */
+  PetscReal         pressure, pressure_duration;
+  Vec               bt; /* residual += bt: the slab integral of w . p n over the inlet (t_{n+1} geometry) */
 } FluidInlet;
 
 typedef struct {

@@ -3,66 +3,139 @@
 #include "fluidimpl.h"
 #include "fsimesh.h"
 #include "fsioutput.h"
+#include "fsimeshlink.h"
 
-/* The mesh-motion message (fsi-meshmotion rank r -> fsi-fluid rank r over their intercommunicator,
- * tag FLUID_MESH_TAG, MPI_DOUBLE): a header {step, iteration, n} then n records {gid, dx, dy, dz}: the
- * displacement at t_{n+1}, from the mesh file's positions, of every vertex local to rank r (owned or
- * shared), in any order. Both components load the same mesh on the same number of ranks with
- * FsiMeshLoad, so rank r of each holds the same vertices; a mismatch is an error. */
-#define FLUID_MESH_TAG 7301
-
+/* The mesh motion from fsi-meshmotion arrives over the direct intercommunicator with the message of
+ * common/fsimeshlink.h: once the global ids of the local vertices (checked against this rank's mesh),
+ * then at every ITERATE the displacement at t_{n+1} (from the mesh file's positions) of every local
+ * vertex, in local vertex order. */
 typedef struct {
   FsiParticipant p;
   MPI_Comm       motion; /* intercommunicator to fsi-meshmotion, or MPI_COMM_NULL */
-  PetscInt      *gid_sorted, *gid_vertex; /* local vertices sorted by global id */
-  PetscReal     *buf, *disp;
+  PetscReal     *disp;   /* 3 per local vertex */
 } FluidMotionLink;
 
 static PetscErrorCode FluidMotionLinkSetUp(FluidSolver fs, FluidMotionLink *l)
 {
-  DM              dm;
-  PetscInt        nv;
-  const PetscInt *gids;
-  int             rsize, size;
+  DM       dm;
+  PetscInt nv;
 
   PetscFunctionBeginUser;
   PetscCall(FsiParticipantGetPeerComm(l->p, FSI_ROLE_MESHMOTION, &l->motion));
   if (l->motion == MPI_COMM_NULL) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCallMPI(MPI_Comm_remote_size(l->motion, &rsize));
-  PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
-  PetscCheck(rsize == size, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "fsi-meshmotion runs on %d ranks, fsi-fluid on %d: the volume displacement is exchanged rank to rank, give both the same number (launch: {fluid: {ranks}, meshmotion: {ranks}})", rsize, size);
   PetscCall(FluidSolverGetDM(fs, &dm, &nv));
-  PetscCall(FsiMeshGetVertexGlobalIds(dm, &gids));
-  PetscCall(PetscMalloc4(nv, &l->gid_sorted, nv, &l->gid_vertex, 3 + 4 * nv, &l->buf, 3 * nv, &l->disp));
-  for (PetscInt v = 0; v < nv; v++) {
-    l->gid_sorted[v] = gids[v];
-    l->gid_vertex[v] = v;
-  }
-  PetscCall(PetscSortIntWithArray(nv, l->gid_sorted, l->gid_vertex));
+  PetscCall(FsiMeshLinkCheckVertexIds(l->p, l->motion, dm));
+  PetscCall(PetscCalloc1(3 * nv, &l->disp));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode FluidMotionReceive(FluidSolver fs, FluidMotionLink *l, const FsiStepInfo *info)
 {
-  DM          dm;
-  PetscInt    nv;
-  MPI_Request req;
-  PetscMPIInt rank;
+  DM dm;
 
   PetscFunctionBeginUser;
-  PetscCall(FluidSolverGetDM(fs, &dm, &nv));
-  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
-  PetscCallMPI(MPI_Irecv(l->buf, (int)(3 + 4 * nv), MPI_DOUBLE, rank, FLUID_MESH_TAG, l->motion, &req));
-  PetscCall(FsiWaitAll(l->p, 1, &req, "fsi-meshmotion's volume displacement"));
-  PetscCheck((PetscInt)l->buf[0] == info->step && (PetscInt)l->buf[1] == info->iteration && (PetscInt)l->buf[2] == nv, PETSC_COMM_SELF, PETSC_ERR_PLIB, "mesh motion message for step %d iteration %d with %d vertices, expected step %" PetscInt_FMT " iteration %" PetscInt_FMT " with %" PetscInt_FMT " (rank %d)", (int)l->buf[0], (int)l->buf[1], (int)l->buf[2], info->step, info->iteration, nv, rank);
-  for (PetscInt i = 0; i < nv; i++) {
-    PetscInt gid = (PetscInt)l->buf[3 + 4 * i], k;
-    PetscCall(PetscFindInt(gid, nv, l->gid_sorted, &k));
-    PetscCheck(k >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "mesh motion: vertex %" PetscInt_FMT " is not on fluid rank %d: fsi-meshmotion and fsi-fluid must load the same mesh file", gid, rank);
-    for (PetscInt d = 0; d < 3; d++) l->disp[3 * l->gid_vertex[k] + d] = l->buf[3 + 4 * i + 1 + d];
-  }
+  PetscCall(FluidSolverGetDM(fs, &dm, NULL));
+  PetscCall(FsiMeshLinkReceiveDisplacement(l->p, l->motion, dm, info->step, info->iteration, l->disp));
   PetscCall(FluidSolverSetMeshDisplacement(fs, l->disp));
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Wall probes (option wall_probes: axial positions s from the inlet centre along the inflow axis, m):
+ * the mean radial displacement, from the mesh file's positions, of the wall nodes within probe_width
+ * of each station (inlet and outlet rims left out), per accepted step. It is the displacement the
+ * fluid received from fsi-meshmotion, i.e. the solid's interface displacement in an elastic scene.
+ * From the times at which the probes peak, the pulse speed (first to last probe). */
+#define FLUID_MAX_PROBES 8
+typedef struct {
+  PetscInt   n, nsteps, cap;
+  PetscReal  s[FLUID_MAX_PROBES], width;
+  PetscReal *hist; /* nsteps x (1 + n): time, then the probes */
+} FluidProbes;
+
+/* max |u| over the wall nodes and the probes' mean radial displacements at the accepted step */
+static PetscErrorCode FluidWallDisplacement(FluidSolver fs, FluidProbes *pr, PetscReal *umax, PetscReal radial[])
+{
+  PetscReal loc[2 * FLUID_MAX_PROBES] = {0}, glob[2 * FLUID_MAX_PROBES], m = 0;
+
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < fs->nwall; i++) {
+    PetscInt         v = fs->wall_vertices[i] - fs->vStart;
+    const PetscReal *X = &fs->X0[3 * v];
+    PetscReal        u[3], r, s, uu = 0;
+    for (PetscInt d = 0; d < 3; d++) {
+      u[d] = fs->Xn[3 * v + d] - X[d];
+      uu += u[d] * u[d];
+    }
+    m = PetscMax(m, PetscSqrtReal(uu));
+    if (fs->on_inlet[v] || fs->on_outlet[v] || pr->n == 0) continue;
+    FluidPipeCoordinates(fs, X, &r, &s);
+    if (r <= 0) continue;
+    for (PetscInt k = 0; k < pr->n; k++) {
+      PetscReal ur = 0;
+      if (PetscAbsReal(s - pr->s[k]) > pr->width) continue;
+      for (PetscInt d = 0; d < 3; d++) ur += u[d] * (X[d] - fs->inlet.centre[d] + s * fs->inlet.normal[d]) / r;
+      loc[2 * k] += ur;
+      loc[2 * k + 1] += 1;
+    }
+  }
+  PetscCall(MPIU_Allreduce(&m, umax, 1, MPIU_REAL, MPIU_MAX, fs->comm));
+  if (pr->n == 0) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(MPIU_Allreduce(loc, glob, (PetscMPIInt)(2 * pr->n), MPIU_REAL, MPIU_SUM, fs->comm));
+  for (PetscInt k = 0; k < pr->n; k++) {
+    PetscCheck(glob[2 * k + 1] > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_wall_probes: no wall node within probe_width = %g m of s = %g m (mesh %s)", (double)pr->width, (double)pr->s[k], fs->mesh_file);
+    radial[k] = glob[2 * k] / glob[2 * k + 1];
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode FluidProbesRecord(FluidProbes *pr, PetscReal t, const PetscReal radial[])
+{
+  PetscFunctionBeginUser;
+  if (pr->n == 0) PetscFunctionReturn(PETSC_SUCCESS);
+  if (pr->nsteps == pr->cap) {
+    PetscReal *h;
+    pr->cap = PetscMax(64, 2 * pr->cap);
+    PetscCall(PetscMalloc1(pr->cap * (1 + pr->n), &h));
+    if (pr->nsteps) PetscCall(PetscArraycpy(h, pr->hist, pr->nsteps * (1 + pr->n)));
+    PetscCall(PetscFree(pr->hist));
+    pr->hist = h;
+  }
+  pr->hist[(1 + pr->n) * pr->nsteps] = t;
+  for (PetscInt k = 0; k < pr->n; k++) pr->hist[(1 + pr->n) * pr->nsteps + 1 + k] = radial[k];
+  pr->nsteps++;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Time of probe k's largest radial displacement (parabola through the largest sample and its two
+   neighbours), its value, and the time its displacement first reaches half of that (linear
+   interpolation). PETSC_FALSE when the peak is the first or the last sample (not resolved). */
+static PetscBool FluidProbePeak(const FluidProbes *pr, PetscInt k, PetscReal *tpeak, PetscReal *upeak, PetscReal *thalf)
+{
+  const PetscInt   w = 1 + pr->n;
+  const PetscReal *h = pr->hist;
+  PetscInt         im = 0;
+  PetscReal        a, b, c, dt, x = 0;
+
+  for (PetscInt i = 1; i < pr->nsteps; i++)
+    if (h[w * i + 1 + k] > h[w * im + 1 + k]) im = i;
+  if (im == 0 || im == pr->nsteps - 1 || h[w * im + 1 + k] <= 0) return PETSC_FALSE;
+  a  = h[w * (im - 1) + 1 + k];
+  b  = h[w * im + 1 + k];
+  c  = h[w * (im + 1) + 1 + k];
+  dt = (h[w * (im + 1)] - h[w * (im - 1)]) / 2;
+  if (a - 2 * b + c < 0) x = 0.5 * (a - c) / (a - 2 * b + c);
+  *tpeak = h[w * im] + x * dt;
+  *upeak = b - 0.25 * (a - c) * x;
+  *thalf = h[w * im];
+  for (PetscInt i = 0; i <= im; i++) {
+    PetscReal ui = h[w * i + 1 + k];
+    if (ui >= 0.5 * (*upeak)) {
+      PetscReal u0 = i ? h[w * (i - 1) + 1 + k] : 0, t0 = i ? h[w * (i - 1)] : h[0] - dt;
+      *thalf = t0 + (0.5 * (*upeak) - u0) / (ui - u0) * (h[w * i] - t0);
+      break;
+    }
+  }
+  return PETSC_TRUE;
 }
 
 /* velocity.csv: gid, u, p at t_{n+1} of every vertex, by global id (rank 0 writes). For comparisons
@@ -163,10 +236,12 @@ PetscErrorCode FluidRun(void)
   FsiCsv          csv;
   FsiOutput       out = NULL;
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
-  const char     *cols[16 + 2 * FLUID_MAX_OUTLETS];
+  const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscReal      *force, max_wss = 0, seconds = 0, err[4] = {0, 0, 0, 0}, avg_start = 0, avg_time = 0;
-  PetscReal      *tau_int, *tau_abs, last_time = 0;
+  PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0;
+  FluidProbes     probes = {0};
+  char            probe_names[FLUID_MAX_PROBES][64];
   const PetscInt *gids;
   const PetscReal *coords;
 
@@ -176,6 +251,14 @@ PetscErrorCode FluidRun(void)
   PetscCall(PetscOptionsGetInt(NULL, "fluid_", "-output_interval", &interval, NULL));
   PetscCall(PetscOptionsGetBool(NULL, "fluid_", "-write_velocity_csv", &write_csv, NULL));
   PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-wss_average_start", &avg_start, NULL));
+  probes.n     = FLUID_MAX_PROBES;
+  probes.width = 1e-3;
+  {
+    PetscBool set;
+    PetscCall(PetscOptionsGetRealArray(NULL, "fluid_", "-wall_probes", probes.s, &probes.n, &set));
+    if (!set) probes.n = 0;
+  }
+  PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-probe_width", &probes.width, NULL));
   PetscCall(FluidSolverSetUp(fs));
   PetscCall(FluidSolverGetWallNodes(fs, &nwall, NULL, &gids, &coords));
   PetscCall(PetscMalloc1(3 * nwall, &force));
@@ -209,6 +292,11 @@ PetscErrorCode FluidRun(void)
   cols[ncols++] = "wss_error_rel";
   cols[ncols++] = "wss_error_rms_rel";
   cols[ncols++] = "pressure_gradient_error_rel";
+  cols[ncols++] = "max_wall_displacement_m";
+  for (PetscInt k = 0; k < probes.n; k++) {
+    PetscCall(PetscSNPrintf(probe_names[k], sizeof probe_names[k], "probe_%" PetscInt_FMT "_radial_m", k));
+    cols[ncols++] = probe_names[k];
+  }
   PetscCall(PetscSNPrintf(path, sizeof path, "%s/fluid.csv", dir));
   PetscCall(FsiCsvCreate(PETSC_COMM_WORLD, path, ncols, cols, &csv));
   if (interval > 0) PetscCall(FsiOutputCreate(fs->dm, dir, "fluid", &out));
@@ -232,9 +320,12 @@ PetscErrorCode FluidRun(void)
         PetscCall(FsiParticipantWriteField(link.p, "force", force));
       }
     } else if (action == FSI_ACTION_ACCEPT) {
-      PetscReal row[16 + 2 * FLUID_MAX_OUTLETS];
+      PetscReal row[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES], umax, radial[FLUID_MAX_PROBES];
       PetscInt  k = 0;
       PetscCall(FluidSolverAcceptStep(fs, &rep));
+      PetscCall(FluidWallDisplacement(fs, &probes, &umax, radial));
+      PetscCall(FluidProbesRecord(&probes, rep.time, radial));
+      max_wall_disp = PetscMax(max_wall_disp, umax);
       steps++;
       newton += rep.newton_iterations;
       linear += rep.linear_iterations;
@@ -256,6 +347,8 @@ PetscErrorCode FluidRun(void)
       row[k++] = rep.wss_error_rel;
       row[k++] = rep.wss_error_rms_rel;
       row[k++] = rep.pressure_gradient_error_rel;
+      row[k++] = umax;
+      for (PetscInt j = 0; j < probes.n; j++) row[k++] = radial[j];
       PetscCall(FsiCsvWriteRow(csv, row));
       if (fs->verify != FLUID_VERIFY_NONE && rep.time >= fs->verify_start - 1e-12) {
         err[0] = PetscMax(err[0], rep.velocity_error_rel);
@@ -311,6 +404,28 @@ PetscErrorCode FluidRun(void)
       PetscCall(PetscSNPrintf(key, sizeof key, "%s_pressure", fs->outlet[o].name));
       PetscCall(FsiParticipantSummaryAdd(link.p, key, rep.outlet_pressure[o]));
     }
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wall_displacement_m", max_wall_disp));
+    if (probes.n > 0) {
+      PetscReal tp[FLUID_MAX_PROBES], up[FLUID_MAX_PROBES], th[FLUID_MAX_PROBES];
+      PetscBool all = PETSC_TRUE;
+      for (PetscInt j = 0; j < probes.n; j++) {
+        char key[64];
+        if (!FluidProbePeak(&probes, j, &tp[j], &up[j], &th[j])) {
+          all = PETSC_FALSE;
+          continue;
+        }
+        PetscCall(PetscSNPrintf(key, sizeof key, "probe_%" PetscInt_FMT "_peak_time_s", j));
+        PetscCall(FsiParticipantSummaryAdd(link.p, key, tp[j]));
+        PetscCall(PetscSNPrintf(key, sizeof key, "probe_%" PetscInt_FMT "_peak_radial_m", j));
+        PetscCall(FsiParticipantSummaryAdd(link.p, key, up[j]));
+        PetscCall(PetscSNPrintf(key, sizeof key, "probe_%" PetscInt_FMT "_half_peak_time_s", j));
+        PetscCall(FsiParticipantSummaryAdd(link.p, key, th[j]));
+      }
+      if (all && probes.n > 1 && tp[probes.n - 1] != tp[0]) {
+        PetscCall(FsiParticipantSummaryAdd(link.p, "wave_speed_m_s", (probes.s[probes.n - 1] - probes.s[0]) / (tp[probes.n - 1] - tp[0])));
+        if (th[probes.n - 1] != th[0]) PetscCall(FsiParticipantSummaryAdd(link.p, "wave_speed_half_peak_m_s", (probes.s[probes.n - 1] - probes.s[0]) / (th[probes.n - 1] - th[0])));
+      }
+    }
     if (nverified > 0) {
       PetscCall(FsiParticipantSummaryAdd(link.p, "velocity_error_rel", err[0]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "wss_error_rel", err[1]));
@@ -319,7 +434,8 @@ PetscErrorCode FluidRun(void)
     }
   }
   PetscCall(FsiParticipantDestroy(&link.p));
-  if (link.gid_sorted) PetscCall(PetscFree4(link.gid_sorted, link.gid_vertex, link.buf, link.disp));
+  PetscCall(PetscFree(link.disp));
+  PetscCall(PetscFree(probes.hist));
   PetscCall(PetscFree(force));
   PetscCall(PetscFree2(tau_int, tau_abs));
   PetscCall(FluidSolverDestroy(&fs));

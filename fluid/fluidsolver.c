@@ -6,7 +6,7 @@
 #include <petscsf.h>
 #include <string.h>
 
-const char *const FluidInletProfiles[] = {"plug", "parabolic", "womersley", "FluidInletProfile", "FLUID_INLET_", NULL};
+const char *const FluidInletProfiles[] = {"plug", "parabolic", "womersley", "traction", "FluidInletProfile", "FLUID_INLET_", NULL};
 const char *const FluidOutletModels[]  = {"traction", "rc", "rcr", "FluidOutletModel", "FLUID_OUTLET_", NULL};
 const char *const FluidInitials[]      = {"zero", "inflow", "FluidInitial", "FLUID_INITIAL_", NULL};
 const char *const FluidVerifyModes[]   = {"none", "pipe", "FluidVerify", "FLUID_VERIFY_", NULL};
@@ -217,7 +217,7 @@ static PetscErrorCode FluidInletFlowRate(FluidSolver fs, PetscReal t, PetscReal 
 PetscErrorCode FluidProfileVelocity(FluidSolver fs, PetscReal r, const PetscComplex uhat[], PetscReal t, PetscReal *u)
 {
   FluidInlet *in = &fs->inlet;
-  PetscReal   q, R = in->radius, s = PetscMin(r / R, 1.0);
+  PetscReal   q = 0, R = in->radius, s = PetscMin(r / R, 1.0);
 
   PetscFunctionBeginUser;
   switch (in->profile) {
@@ -232,6 +232,9 @@ PetscErrorCode FluidProfileVelocity(FluidSolver fs, PetscReal r, const PetscComp
   case FLUID_INLET_WOMERSLEY:
     if (uhat) PetscCall(FsiWomersleyProfileEval(&in->wom, uhat, t, u));
     else PetscCall(FsiWomersleyVelocity(&in->wom, PetscMin(r, R), t, u));
+    break;
+  case FLUID_INLET_TRACTION:
+    *u = 0;
     break;
   }
   *u *= FluidRamp(fs, t - fs->start_time);
@@ -353,9 +356,15 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCall(PetscStrallocpy("outlet", &outlets[0]));
     noutlets = 1;
   }
-  PetscCall(PetscOptionsEnum("-inlet_type", "inflow profile (plug, parabolic, womersley)", NULL, FluidInletProfiles, (PetscEnum)in->profile, (PetscEnum *)&in->profile, NULL));
-  PetscCall(PetscOptionsReal("-inlet_flow", "mean flow rate Q_mean (m^3/s)", NULL, in->q_mean, &in->q_mean, &set));
-  PetscCheck(set, fs->comm, PETSC_ERR_USER_INPUT, "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s", cf);
+  PetscCall(PetscOptionsEnum("-inlet_type", "inflow profile (plug, parabolic, womersley) or a prescribed pressure (traction)", NULL, FluidInletProfiles, (PetscEnum)in->profile, (PetscEnum *)&in->profile, NULL));
+  if (in->profile == FLUID_INLET_TRACTION) {
+    PetscCall(PetscOptionsReal("-inlet_pressure", "traction inlet: pressure p (Pa), traction -p n", NULL, in->pressure, &in->pressure, &set));
+    PetscCheck(set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = traction in %s needs fluid: {inlet: {pressure: P}} (Pa)", cf);
+    PetscCall(PetscOptionsReal("-inlet_pressure_duration", "traction inlet: the pressure acts for physical times below this (s); <= 0: always", NULL, in->pressure_duration, &in->pressure_duration, NULL));
+  } else {
+    PetscCall(PetscOptionsReal("-inlet_flow", "mean flow rate Q_mean (m^3/s)", NULL, in->q_mean, &in->q_mean, &set));
+    PetscCheck(set, fs->comm, PETSC_ERR_USER_INPUT, "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s", cf);
+  }
   PetscCall(PetscOptionsString("-inlet_waveform_file", "normalised Fourier waveform q(t)", NULL, wave, wave, sizeof wave, &wave_set));
   PetscCall(PetscOptionsInt("-inlet_modes", "Fourier modes of the waveform to keep (default all)", NULL, in->nmodes, &in->nmodes, NULL));
   PetscCall(PetscOptionsReal("-inlet_period", "period T (s), overrides the file's", NULL, in->period, &in->period, NULL));
@@ -462,6 +471,7 @@ PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
     PetscCall(VecAXPY(F, out->p_n, out->b0));
     PetscCall(VecAXPY(F, out->p_next, out->b1));
   }
+  if (fs->inlet.profile == FLUID_INLET_TRACTION) PetscCall(VecAXPY(F, 1.0, fs->inlet.bt));
   PetscCall(VecCopy(F, fs->Fraw));
   /* Dirichlet rows: U - g */
   PetscCall(VecGetArray(F, &f));
@@ -625,7 +635,7 @@ static PetscErrorCode FluidSetUpBoundary(FluidSolver fs)
   PetscCall(FluidMarkGroup(fs, fs->wall_group, wall));
   PetscCall(FluidMarkGroup(fs, fs->inlet_group, mark));
   for (PetscInt v = 0; v < fs->nv; v++) {
-    fs->bc[v] = wall[v] > 0 ? FLUID_BC_WALL : (mark[v] > 0 ? FLUID_BC_INLET : FLUID_BC_NONE);
+    fs->bc[v] = wall[v] > 0 ? FLUID_BC_WALL : (mark[v] > 0 && in->profile != FLUID_INLET_TRACTION ? FLUID_BC_INLET : FLUID_BC_NONE);
     fs->on_inlet[v] = mark[v] > 0 ? PETSC_TRUE : PETSC_FALSE;
   }
 
@@ -689,6 +699,7 @@ static PetscErrorCode FluidSetUpBoundary(FluidSolver fs)
     if (fs->verify_margin < 0) fs->verify_margin = 2 * in->radius;
   }
   PetscCall(VecDuplicate(fs->U, &in->c));
+  if (in->profile == FLUID_INLET_TRACTION) PetscCall(VecDuplicate(fs->U, &in->bt));
   {
     const PetscReal scale[2] = {0, 1};
     PetscCall(FluidSetVelocitySlots(fs, wn, scale, in->c));
@@ -755,6 +766,16 @@ static PetscErrorCode FluidOutletGeometry(FluidSolver fs)
     PetscCall(FluidSetVelocitySlots(fs, wn, sc, out->c));
     PetscCall(FluidSetVelocitySlots(fs, wn, s0, out->b0));
     PetscCall(FluidSetVelocitySlots(fs, wn, s1, out->b1));
+  }
+  if (fs->inlet.profile == FLUID_INLET_TRACTION) {
+    /* int over the slab of N_l(t) p(t), N_0 = 1 - theta, N_1 = theta, p = P for theta < theta_e */
+    FluidInlet *in = &fs->inlet;
+    PetscReal   te = 1, sc[2];
+    if (in->pressure_duration > 0) te = PetscClipInterval((in->pressure_duration - (fs->start_time + fs->t)) / fs->dt, 0, 1);
+    sc[0] = in->pressure * fs->dt * (te - te * te / 2);
+    sc[1] = in->pressure * fs->dt * te * te / 2;
+    PetscCall(FluidGroupWeights(fs, fs->inlet_group, fs->Xn1, wn, NULL));
+    PetscCall(FluidSetVelocitySlots(fs, wn, sc, in->bt));
   }
   PetscCall(PetscFree(wn));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -1018,6 +1039,7 @@ PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
   PetscCall(VecDestroy(&fs->Floc));
   PetscCall(VecDestroy(&fs->Uprev));
   PetscCall(VecDestroy(&fs->inlet.c));
+  PetscCall(VecDestroy(&fs->inlet.bt));
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     PetscCall(VecDestroy(&fs->outlet[o].c));
     PetscCall(VecDestroy(&fs->outlet[o].b0));

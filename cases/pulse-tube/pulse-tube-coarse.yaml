@@ -1,0 +1,40 @@
+# The pressure-pulse tube of pulse-tube.yaml, short: the first 1 ms (10 steps of 1e-4 s, the pulse
+# entering the tube) on the committed hex-coarse meshes. ctest (tests/fsi, fsi-pulse_tube) runs this
+# file on a coarser pair made by gmsh at test time (16 around, 2 + 2 radial, 2.5 mm layers):
+#   gmsh -setnumber hex 1 -setnumber n 4 -setnumber nrf 2 -setnumber nrw 2 -setnumber dz 2.5e-3 \
+#        -setstring outdir DIR -setstring name x pulse-tube.geo -parse_and_exit
+#   build/bin/fsirun cases/pulse-tube/pulse-tube-coarse.yaml -fluid_mesh DIR/x-fluid.msh -solid_mesh DIR/x-solid.msh
+scene: elastic
+output: out/pulse-tube-coarse
+time:
+  dt: 1.0e-4
+  steps: 10
+launch:
+  fluid: {ranks: 1}
+  solid: {ranks: 1}
+  meshmotion: {ranks: 1}
+cpl:
+  accel_type: iqnils
+  accel_relaxation: 0.1
+  rtol: 1.0e-4
+  max_iterations: 60
+fluid:
+  mesh: hex-coarse-fluid.msh
+  density: 1000
+  viscosity: 0.003
+  inlet:
+    type: traction
+    pressure: 1333.2
+    pressure_duration: 3.0e-3
+  outlets: outlet
+  output_interval: 0
+  wall_probes: 0.005,0.0125
+solid:
+  mesh: hex-coarse-solid.msh
+  E: 3.0e5
+  nu: 0.3
+  rho: 1200
+  fixed: fixed_inlet,fixed_outlet
+  interface: interface
+meshmotion:
+  output_interval: 0

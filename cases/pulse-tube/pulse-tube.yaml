@@ -1,0 +1,43 @@
+# The pressure pulse in a straight compliant tube (Formaggia et al. 2001; REFERENCES.md): the standard
+# 3D FSI test with strong added mass (rho_f / rho_s = 0.83). Tube along +z, L = 5 cm, inner radius
+# R = 0.5 cm, wall h = 0.1 cm (meshes and groups: README.md). Wall: St.Venant-Kirchhoff, E = 3e5 Pa,
+# nu = 0.3, rho_s = 1200 kg/m^3, both end rings clamped. Blood: rho = 1000 kg/m^3, mu = 0.003 Pa s.
+# Inlet: traction -p n with p = 1333.2 Pa (10 mmHg) for t < 3 ms, then 0; outlet: zero traction.
+# dt = 1e-4 s to 20 ms (200 steps). The fluid records the wall's mean radial displacement at
+# z = 12.5 mm and 37.5 mm (the mesh displacement it receives) and puts the pulse speed from the times
+# of their peaks into summary.json (wave_speed_m_s); Moens-Korteweg c = sqrt(E h / (2 rho R)) = 5.48 m/s.
+#   build/bin/fsirun cases/pulse-tube/pulse-tube.yaml
+scene: elastic
+output: out/pulse-tube
+time:
+  dt: 1.0e-4
+  steps: 200
+launch:
+  fluid: {ranks: 1}
+  solid: {ranks: 1}
+  meshmotion: {ranks: 1}
+cpl:
+  accel_type: iqnils
+  accel_relaxation: 0.1
+  rtol: 1.0e-4
+  max_iterations: 60
+fluid:
+  mesh: hex-coarse-fluid.msh
+  density: 1000
+  viscosity: 0.003
+  inlet:
+    type: traction
+    pressure: 1333.2
+    pressure_duration: 3.0e-3
+  outlets: outlet
+  output_interval: 0
+  wall_probes: 0.0125,0.0375
+solid:
+  mesh: hex-coarse-solid.msh
+  E: 3.0e5
+  nu: 0.3
+  rho: 1200
+  fixed: fixed_inlet,fixed_outlet
+  interface: interface
+meshmotion:
+  output_interval: 0

@@ -1,0 +1,14 @@
+# The four executables together (issue 6): the pressure-pulse tube, coupled, on a coarse hexahedral
+# pair made by gmsh at test time.
+find_program(PYTHON3 python3 REQUIRED)
+find_program(GMSH gmsh)
+if(GMSH)
+  foreach(t pulse_tube ranks traction_inlet mismatch)
+    add_test(NAME fsi-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsi.py ${t})
+    set_tests_properties(fsi-${t} PROPERTIES
+      ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"
+      PROCESSORS 2 TIMEOUT 300 RESOURCE_LOCK fsi-pulse-tube-meshes)
+  endforeach()
+else()
+  message(STATUS "gmsh not found: the fsi tests are not registered")
+endif()

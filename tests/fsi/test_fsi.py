@@ -1,0 +1,134 @@
+"""The four executables together (issue 6): fsi-coupler, fsi-fluid, fsi-solid and fsi-meshmotion on
+the pressure-pulse tube (cases/pulse-tube, Formaggia et al. 2001; REFERENCES.md), on a hexahedral
+mesh pair coarser than the committed one, made by gmsh from cases/pulse-tube/pulse-tube.geo at test
+time (16 around, 2 + 2 radial, 2.5 mm layers: 1,281 fluid nodes, 336 interface nodes).
+
+  pulse_tube     8 coupled steps: every step converges with IQN-ILS, the three components' interface
+                 nodes are matched by the coupler, the wall moves (the fluid sees the solid's
+                 displacement through the mesh motion), inflow driven by the traction inlet
+  ranks          fluid and meshmotion on 2 ranks against 1: the same wall motion to the coupling
+                 tolerance after 3 steps
+  traction_inlet the fluid alone (rigid scene) with the traction inlet: the flow accelerates as
+                 A p / (rho L) at the start; a traction inlet without a pressure is one error line
+  mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
+"""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from fsitest import case, check, fail, fsirun, write_case  # noqa: E402
+
+COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
+GEO = case("pulse-tube", "pulse-tube.geo")
+L, R, P, RHO = 0.05, 0.005, 1333.2, 1000.0
+
+
+def meshes():
+    """The coarse hexahedral fluid/solid pair (made once per build folder)."""
+    d = os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-pulse-tube-meshes")
+    os.makedirs(d, exist_ok=True)
+    f, s = os.path.join(d, "x-fluid.msh"), os.path.join(d, "x-solid.msh")
+    if not (os.path.exists(f) and os.path.exists(s)):
+        tmp = tempfile.mkdtemp(dir=d)
+        cmd = [os.environ.get("GMSH", "gmsh"), "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2",
+               "-setnumber", "nrw", "2", "-setnumber", "dz", "2.5e-3", "-setstring", "outdir", tmp, "-setstring", "name", "x",
+               GEO, "-parse_and_exit"]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        if p.returncode != 0:
+            fail("gmsh failed: " + p.stderr[-500:])
+        os.replace(os.path.join(tmp, "x-solid.msh"), s)
+        os.replace(os.path.join(tmp, "x-fluid.msh"), f)
+    return ["-fluid_mesh", f, "-solid_mesh", s]
+
+
+def converged(r, steps, rtol=1e-4, max_it=60):
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the coupled run ends ok ({r.summary and r.summary.get('reason', '')})")
+    rows = r.csv("coupling.csv")
+    check(len(rows) == steps, f"{steps} steps in coupling.csv")
+    its = [int(x["iterations"]) for x in rows]
+    bad = [(x["step"], x["iterations"]) for x in rows if int(x["iterations"]) >= max_it
+           or float(x["force_residual_rel"]) > rtol or float(x["displacement_residual_rel"]) > rtol]
+    check(not bad, f"every step converged with IQN-ILS below rtol {rtol}: iterations {its} (mean {sum(its) / len(its):.2f}, max {max(its)})")
+    return rows
+
+
+def pulse_tube():
+    steps = 8
+    r = fsirun(COARSE, *meshes(), "-time_steps", str(steps), timeout=240)
+    rows = converged(r, steps)
+    check(not r.error_lines(), "no error line (no interface mismatch)")
+    check("336 interface nodes" in r.out, "the coupler matched the 336 interface nodes of fluid, solid and meshmotion")
+    s = r.summary
+    check(s["meshmotion_solves"] == s["coupling_iterations_total"], f"one mesh-motion solve per block iteration ({s['meshmotion_solves']:.0f})")
+    fl = r.csv("fluid.csv")
+    check(len(fl) == steps, "fluid.csv has a row per step")
+    umax = s["max_wall_displacement_m"]
+    check(1e-6 < umax < 1e-3, f"the wall moves: largest wall displacement the fluid received {umax:.3e} m")
+    rel = abs(umax - s["max_displacement_m"]) / s["max_displacement_m"]
+    check(rel < 0.05, f"it is the solid's displacement (solid {s['max_displacement_m']:.4e} m, difference {rel:.1e})")
+    pr = [float(x["probe_0_radial_m"]) for x in fl]
+    check(pr[-1] > 1e-7 and pr[-1] > pr[2], f"the wall 5 mm from the inlet bulges outwards as the pulse enters: {pr[-1]:.3e} m")
+    q = [float(x["inlet_flow"]) for x in fl]
+    check(all(v > 0 for v in q), f"the traction inlet drives an inflow ({q[-1]:.3e} m^3/s at 0.8 ms)")
+    check(abs(float(fl[-1]["outlet_flow"])) < q[-1], "less flows out than in: the compliant wall stores volume")
+    print(f"figures: coupling iterations mean {s['coupling_iterations_mean']:.2f} max {s['coupling_iterations_max']:.0f}, "
+          f"fluid {s['fluid_seconds_per_step']:.2f} s/step, wall {r.seconds:.1f} s")
+
+
+def ranks():
+    opts = meshes() + ["-time_steps", "3"]
+    one = fsirun(COARSE, *opts, timeout=200)
+    converged(one, 3)
+    two = fsirun(COARSE, *opts, "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=200)
+    converged(two, 3)
+    check(two.summary["fluid_ranks"] == 2, "the fluid ran on 2 ranks")
+    a, b = one.csv("fluid.csv"), two.csv("fluid.csv")
+    for key in ("max_wall_displacement_m", "probe_0_radial_m", "inlet_flow"):
+        x, y = float(a[-1][key]), float(b[-1][key])
+        rel = abs(x - y) / abs(x)
+        check(rel < 2e-3, f"{key} at step 3: 1 rank {x:.6e}, 2 ranks {y:.6e} (difference {rel:.1e}, coupling rtol 1e-4)")
+
+
+def traction_inlet():
+    m = meshes()
+    rigid = write_case(f"""scene: rigid
+output: out
+time: {{dt: 1.0e-4, steps: 2}}
+fluid:
+  mesh: {m[1]}
+  density: {RHO}
+  viscosity: 0.003
+  inlet: {{type: traction, pressure: {P}, pressure_duration: 1.0e-4}}
+  output_interval: 0
+""")
+    r = fsirun(rigid, timeout=120)
+    check(r.rc == 0 and r.summary["status"] == "ok", "rigid pulse tube with a traction inlet runs")
+    q = [float(x["inlet_flow"]) for x in r.csv("fluid.csv")]
+    ideal = math.pi * R * R * P / (RHO * L) * 1e-4  # the inviscid start: dQ/dt = A p / (rho L)
+    # coarse: a 16-sided section (area -2.6%) whose wall ring carries no flow (the no-slip nodes)
+    check(abs(q[0] / ideal - 1) < 0.15, f"Q(0.1 ms) = {q[0]:.4e} m^3/s against A p dt/(rho L) = {ideal:.4e} ({q[0] / ideal - 1:+.1%}: polygonal section, no-slip wall nodes)")
+    # the pressure acts in slab 1 only: in slab 2 the flow only decays (viscous wall friction)
+    check(0.8 * q[0] < q[1] < q[0], f"pressure off after 0.1 ms: Q(0.2 ms) = {q[1]:.4e} m^3/s, a little below Q(0.1 ms)")
+    bad = write_case(open(rigid).read().replace(f"pressure: {P}, ", ""))
+    r = fsirun(bad, timeout=60)
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "fluid_inlet_type = traction" in errs[0] and "pressure" in errs[0], f"a traction inlet without a pressure: {errs}")
+
+
+def mismatch():
+    m = meshes()
+    r = fsirun(COARSE, m[0], m[1], "-solid_mesh", case("pulse-tube", "tet-coarse-solid.msh"), "-time_steps", "1", timeout=120)
+    errs = r.error_lines()
+    check(r.rc != 0 and errs and "interface" in errs[0], f"a solid whose interface is not the fluid's wall is refused: {errs[:1]}")
+    check(r.summary and r.summary["status"] == "failed", "summary.json says failed")
+
+
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, traction_inlet, mismatch)}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
+        fail("usage: test_fsi.py " + " | ".join(TESTS))
+    TESTS[sys.argv[1]]()
