@@ -32,6 +32,8 @@ struct _p_FsiSolid {
   DMPolytopeType ct;
   Mat J, M;
   KSP ksp, ksp_mass;
+  PetscInt lu_max_size; /* default tangent solver: LU up to this many unknowns, AMG above */
+  IS is_u, is_p;        /* mixed form: displacement and pressure dofs (for fieldsplit) */
   Vec Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
   PetscBool have_a0;
   PetscInt niface, *iface_vertex, *iface_gid;
@@ -62,6 +64,7 @@ PetscErrorCode FsiSolidCreate(MPI_Comm comm, FsiSolid *sp)
   s->newton_rtol     = 1e-9;
   s->newton_atol     = -1; /* default: scaled with E h^2 at setup */
   s->newton_max_it   = 25;
+  s->lu_max_size     = 10000;
   s->compute_energy  = PETSC_TRUE;
   s->ectx.model      = SOLID_MODEL_SVK;
   s->ectx.form       = SOLID_FORM_AUTO;
@@ -130,6 +133,11 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
         "exact for the linear model)",
         NULL, tangents, (PetscEnum)s->tangent, (PetscEnum *)&s->tangent, NULL));
   }
+  PetscCall(
+      PetscOptionsInt("-lu_max_size",
+                      "Default tangent solver: LU (MUMPS) up to this many unknowns, GMRES + AMG on the rigid-body "
+                      "modes above (displacement forms; the mixed form always gets LU)",
+                      NULL, s->lu_max_size, &s->lu_max_size, NULL));
   PetscCall(PetscOptionsInt("-output_every", "Write fields every n steps (0: at the end only)", NULL, s->output_every,
                             &s->output_every, NULL));
   PetscCall(PetscOptionsBool("-energy", "Compute the energy every step (CSV)", NULL, s->compute_energy,
@@ -455,18 +463,191 @@ static PetscErrorCode FsiSolidInitialCondition(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The six rigid-body modes (3 translations, 3 rotations about the centroid) in the global layout,
+   orthonormalised: the near-null space of the elasticity operator that smoothed aggregation (GAMG)
+   needs to build good coarse spaces. Written by hand instead of MatNullSpaceCreateRigidBody() because
+   nodes with some components fixed (symmetry planes) keep the others in the global system, so the
+   layout is not blocked by 3 everywhere; the pressure of the mixed form is zero in every mode. */
+static PetscErrorCode FsiSolidRigidBodyModes(FsiSolid s, Vec modes[6], PetscInt *nmodes)
+{
+  PetscSection gsec, cs;
+  Vec Xl;
+  const PetscScalar *x;
+  PetscScalar *m[6];
+  PetscReal c[4] = {0, 0, 0, 0};
+  PetscInt rstart;
+
+  PetscFunctionBeginUser;
+  PetscCall(DMGetGlobalSection(s->dm, &gsec));
+  PetscCall(DMGetCoordinatesLocal(s->dm, &Xl));
+  PetscCall(DMGetCoordinateSection(s->dm, &cs));
+  PetscCall(VecGetArrayRead(Xl, &x));
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) { /* centroid of the owned nodes */
+    PetscInt goff, coff;
+    PetscCall(PetscSectionGetOffset(gsec, v, &goff));
+    if (goff < 0) continue;
+    PetscCall(PetscSectionGetOffset(cs, v, &coff));
+    for (PetscInt d = 0; d < 3; d++) c[d] += PetscRealPart(x[coff + d]);
+    c[3] += 1;
+  }
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, c, 4, MPIU_REAL, MPI_SUM, s->comm));
+  for (PetscInt d = 0; d < 3; d++) c[d] /= PetscMax(c[3], 1);
+  for (PetscInt k = 0; k < 6; k++) {
+    PetscCall(DMCreateGlobalVector(s->dm, &modes[k]));
+    PetscCall(VecZeroEntries(modes[k]));
+    PetscCall(VecGetArray(modes[k], &m[k]));
+  }
+  PetscCall(VecGetOwnershipRange(modes[0], &rstart, NULL));
+  for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+    PetscInt goff, coff, ncon, k = 0;
+    const PetscInt *con = NULL;
+    PetscReal r[3];
+    PetscCall(PetscSectionGetOffset(gsec, v, &goff));
+    if (goff < 0) continue; /* not owned */
+    PetscCall(PetscSectionGetOffset(cs, v, &coff));
+    for (PetscInt d = 0; d < 3; d++) r[d] = PetscRealPart(x[coff + d]) - c[d];
+    PetscCall(PetscSectionGetConstraintDof(s->section, v, &ncon));
+    if (ncon) PetscCall(PetscSectionGetConstraintIndices(s->section, v, &con));
+    for (PetscInt d = 0; d < s->ndof; d++) { /* free components are numbered in order from goff */
+      PetscBool fixed = PETSC_FALSE;
+      PetscInt i;
+      for (PetscInt j = 0; j < ncon; j++) fixed = fixed || con[j] == d ? PETSC_TRUE : PETSC_FALSE;
+      if (fixed) continue;
+      i = goff + k++ - rstart;
+      if (d == 3) continue; /* pressure */
+      m[d][i] = 1.0;
+      m[3][i] = d == 0 ? -r[1] : (d == 1 ? r[0] : 0); /* about z */
+      m[4][i] = d == 1 ? -r[2] : (d == 2 ? r[1] : 0); /* about x */
+      m[5][i] = d == 2 ? -r[0] : (d == 0 ? r[2] : 0); /* about y */
+    }
+  }
+  PetscCall(VecRestoreArrayRead(Xl, &x));
+  for (PetscInt k = 0; k < 6; k++) PetscCall(VecRestoreArray(modes[k], &m[k]));
+  *nmodes = 0; /* modified Gram-Schmidt; a mode removed entirely by the constraints is dropped */
+  for (PetscInt k = 0; k < 6; k++) {
+    PetscReal n0, n;
+    PetscCall(VecNorm(modes[k], NORM_2, &n0));
+    for (PetscInt j = 0; j < *nmodes; j++) {
+      PetscScalar dot;
+      PetscCall(VecDot(modes[k], modes[j], &dot));
+      PetscCall(VecAXPY(modes[k], -dot, modes[j]));
+    }
+    PetscCall(VecNorm(modes[k], NORM_2, &n));
+    if (n > 1e-10 * n0 && n0 > 0) {
+      PetscCall(VecScale(modes[k], 1.0 / n));
+      if (k != *nmodes) {
+        Vec t          = modes[*nmodes];
+        modes[*nmodes] = modes[k];
+        modes[k]       = t;
+      }
+      (*nmodes)++;
+    }
+  }
+  for (PetscInt k = *nmodes; k < 6; k++) PetscCall(VecDestroy(&modes[k]));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The near-null space on the tangent (GAMG and hypre find it there); for the mixed form also the
+   displacement and pressure index sets, so that -solid_pc_type fieldsplit works without new code. */
+static PetscErrorCode FsiSolidSetUpNullSpace(FsiSolid s)
+{
+  Vec modes[6];
+  PetscInt nmodes;
+  MatNullSpace nsp;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiSolidRigidBodyModes(s, modes, &nmodes));
+  PetscCall(MatNullSpaceCreate(s->comm, PETSC_FALSE, nmodes, modes, &nsp));
+  PetscCall(MatSetNearNullSpace(s->J, nsp));
+  PetscCall(MatNullSpaceDestroy(&nsp));
+  if (s->ndof == 4) {
+    PetscSection gsec;
+    PetscInt nlocal, rstart, nu = 0, np = 0, *iu, *ip;
+    Vec sub[6];
+    PetscCall(DMGetGlobalSection(s->dm, &gsec));
+    PetscCall(VecGetLocalSize(modes[0], &nlocal));
+    PetscCall(VecGetOwnershipRange(modes[0], &rstart, NULL));
+    PetscCall(PetscMalloc2(nlocal, &iu, nlocal, &ip));
+    for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+      PetscInt goff, gdof, gcdof;
+      PetscCall(PetscSectionGetOffset(gsec, v, &goff));
+      if (goff < 0) continue;
+      PetscCall(PetscSectionGetDof(gsec, v, &gdof));
+      PetscCall(PetscSectionGetConstraintDof(gsec, v, &gcdof));
+      for (PetscInt k = 0; k < gdof - gcdof - 1; k++) iu[nu++] = goff + k;
+      ip[np++] = goff + gdof - gcdof - 1; /* the pressure is never fixed: the last free dof */
+    }
+    PetscCall(ISCreateGeneral(s->comm, nu, iu, PETSC_COPY_VALUES, &s->is_u));
+    PetscCall(ISCreateGeneral(s->comm, np, ip, PETSC_COPY_VALUES, &s->is_p));
+    PetscCall(PetscFree2(iu, ip));
+    for (PetscInt k = 0; k < nmodes; k++) {
+      Vec part;
+      PetscCall(VecGetSubVector(modes[k], s->is_u, &part));
+      PetscCall(VecDuplicate(part, &sub[k]));
+      PetscCall(VecCopy(part, sub[k]));
+      PetscCall(VecRestoreSubVector(modes[k], s->is_u, &part));
+    }
+    PetscCall(MatNullSpaceCreate(s->comm, PETSC_FALSE, nmodes, sub, &nsp));
+    PetscCall(PetscObjectCompose((PetscObject)s->is_u, "nearnullspace", (PetscObject)nsp));
+    PetscCall(MatNullSpaceDestroy(&nsp));
+    for (PetscInt k = 0; k < nmodes; k++) PetscCall(VecDestroy(&sub[k]));
+  }
+  for (PetscInt k = 0; k < nmodes; k++) PetscCall(VecDestroy(&modes[k]));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Defaults, all overridable by -<prefix>ksp_type / -<prefix>pc_type:
+   - the tangent of a small system (up to -solid_lu_max_size unknowns, 10,000 by default): LU with
+     MUMPS, exact and faster than any AMG setup there (the 4000-step bar: 24 s with LU, 44 s with AMG);
+   - the tangent of the displacement forms above that size: GMRES (the follower pressure makes the
+     tangent non-symmetric), relative tolerance 1e-8, preconditioned by smoothed-aggregation AMG on
+     the rigid-body modes: ML (38 iterations on the seed-size wall, 42 and 44 on its two refinements;
+     its SOR smoother copes with nu = 0.49 better than GAMG's Jacobi-Chebyshev, which needs 125), or
+     GAMG where PETSc was built without ML;
+   - the tangent of the mixed tetrahedron: LU with MUMPS (symmetric indefinite saddle point; AMG on
+     the whole system is not robust; -solid_pc_type fieldsplit gets the u/p index sets);
+   - the mass matrix (initial acceleration): CG with Jacobi, spectrally equivalent to its diagonal.
+   An LU or Cholesky chosen by option gets MUMPS unless -<prefix>pc_factor_mat_solver_type says
+   otherwise (PETSc's own LU is serial only). */
 static PetscErrorCode FsiSolidCreateKSP(FsiSolid s, const char prefix[], KSP *ksp)
 {
   PC pc;
+  PetscBool mass, isfactor, islu, ischol, isfs, solver_set;
+  PetscInt N;
 
   PetscFunctionBeginUser;
+  PetscCall(PetscStrcmp(prefix, "solid_mass_", &mass));
+  PetscCall(MatGetSize(s->J, &N, NULL));
   PetscCall(KSPCreate(s->comm, ksp));
   PetscCall(KSPSetOptionsPrefix(*ksp, prefix));
-  PetscCall(KSPSetType(*ksp, KSPPREONLY));
   PetscCall(KSPGetPC(*ksp, &pc));
-  PetscCall(PCSetType(pc, PCLU));
-  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  if (mass) {
+    PetscCall(KSPSetType(*ksp, KSPCG));
+    PetscCall(PCSetType(pc, PCJACOBI));
+    PetscCall(KSPSetTolerances(*ksp, 1e-12, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
+  } else if (s->ndof == 3 && N > s->lu_max_size) {
+    PetscBool has_ml;
+    PetscCall(KSPSetType(*ksp, KSPGMRES));
+    PetscCall(KSPGMRESSetRestart(*ksp, 100));
+    PetscCall(KSPSetTolerances(*ksp, 1e-8, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
+    PetscCall(PetscHasExternalPackage("ml", &has_ml));
+    PetscCall(PCSetType(pc, has_ml ? PCML : PCGAMG));
+    if (!has_ml) PetscCall(PCGAMGSetReuseInterpolation(pc, PETSC_TRUE));
+  } else {
+    PetscCall(KSPSetType(*ksp, KSPPREONLY));
+    PetscCall(PCSetType(pc, PCLU));
+  }
   PetscCall(KSPSetFromOptions(*ksp));
+  PetscCall(PetscOptionsHasName(NULL, prefix, "-pc_factor_mat_solver_type", &solver_set));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCLU, &islu));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCCHOLESKY, &ischol));
+  isfactor = islu || ischol ? PETSC_TRUE : PETSC_FALSE;
+  if (isfactor && !solver_set) PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCFIELDSPLIT, &isfs));
+  if (isfs && s->is_u) {
+    PetscCall(PCFieldSplitSetIS(pc, "u", s->is_u));
+    PetscCall(PCFieldSplitSetIS(pc, "p", s->is_p));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -557,6 +738,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
     PetscCall(
         FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
   PetscCall(FsiSolidInitialCondition(s));
+  PetscCall(FsiSolidSetUpNullSpace(s));
   PetscCall(FsiSolidCreateKSP(s, "solid_", &s->ksp));
   if (!s->is_static) PetscCall(FsiSolidCreateKSP(s, "solid_mass_", &s->ksp_mass));
   s->setup = PETSC_TRUE;
@@ -995,6 +1177,8 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(MatDestroy(&s->M));
   PetscCall(KSPDestroy(&s->ksp));
   PetscCall(KSPDestroy(&s->ksp_mass));
+  PetscCall(ISDestroy(&s->is_u));
+  PetscCall(ISDestroy(&s->is_p));
   PetscCall(VecDestroy(&s->Y));
   PetscCall(VecDestroy(&s->Yn));
   PetscCall(VecDestroy(&s->V));

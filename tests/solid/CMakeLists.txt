@@ -52,6 +52,16 @@ add_test(NAME solid_lame_hex4_linear
   COMMAND $<TARGET_FILE:solid_run> -solid_mesh ${SOLID_TEST_DIR}/lame-hex4.msh ${LAME_OPTS} -solid_model linear -expect displacement_error_rel:0.01)
 set_tests_properties(solid_lame_hex4_linear PROPERTIES FIXTURES_REQUIRED lame_hex4 TIMEOUT 60)
 
+# The iterative tangent solver (GMRES + AMG on the rigid-body modes, the default above
+# -solid_lu_max_size unknowns) forced on the small mesh, whose symmetry planes fix single components
+# (not a 3-blocked layout): the same accuracy on 1 and 2 ranks.
+foreach(np 1 2)
+  add_test(NAME solid_lame_hex4_amg_np${np}
+    COMMAND ${FSI_MPIRUN} -np ${np} $<TARGET_FILE:solid_run> -solid_mesh ${SOLID_TEST_DIR}/lame-hex4.msh ${LAME_OPTS}
+            -solid_lu_max_size 0 -expect displacement_error_rel:0.01,displacement_error_rel_max:0.01)
+  set_tests_properties(solid_lame_hex4_amg_np${np} PROPERTIES FIXTURES_REQUIRED lame_hex4 TIMEOUT 60)
+endforeach()
+
 # No locking at nu = 0.49: refinement sequence beside plain linear elements.
 foreach(kind hex tet)
   add_test(NAME solid_locking_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/locking.sh $<TARGET_FILE:solid_run> ${SOLID_TEST_DIR} ${kind})

@@ -58,6 +58,8 @@ def ranks():
     runs = {
         "Lame hexahedra, St.Venant-Kirchhoff at 13.3 kPa": ["-solid_mesh", os.path.join(MESHES, "lame-hex4.msh"), *lame],
         "Lame tetrahedra (mixed), St.Venant-Kirchhoff at 13.3 kPa": ["-solid_mesh", os.path.join(MESHES, "lame-tet4.msh"), *lame],
+        "Lame hexahedra at 13.3 kPa, GMRES + AMG": ["-solid_mesh", os.path.join(MESHES, "lame-hex4.msh"), *lame,
+                                                   "-solid_lu_max_size", "0"],
         "bar, 50 dynamic steps": ["-solid_mesh", os.path.join(MESHES, "bar.msh"), "-solid_fixed", "clamped", "-solid_nu", "0",
                                   "-solid_initial_displacement_sine", "1e-5,0.1,0", "-time_dt", "3.16227766e-4", "-time_steps", "50"],
     }
