@@ -3,8 +3,9 @@
  *
  * Own element loops on DMPlex topology (solidelement.[ch]); one field on the vertices (3 dofs, or 4
  * with the mixed tetrahedron's pressure); fixed groups are constrained dofs of the PetscSection, so
- * they vanish from the global system. The linear systems go to a KSP with prefix solid_ (default
- * preonly + LU with MUMPS, so that any -solid_ksp_type / -solid_pc_type applies).
+ * they vanish from the global system. The linear systems go to a KSP with prefix solid_, so that any
+ * -solid_ksp_type / -solid_pc_type applies; default: MUMPS LU up to -solid_lu_max_size unknowns and
+ * for the mixed form, GMRES + AMG (ML, else GAMG) on the rigid-body near-null space above.
  *
  *   FsiSolidCreate(comm, &s); FsiSolidSetFromOptions(s); FsiSolidSetUp(s);
  *   loop: FsiSolidSetInterfaceForce(s, f); FsiSolidSolveStep(s, t_n, dt); FsiSolidGetInterfaceDisplacement(s, d);
@@ -12,8 +13,8 @@
  *
  * Options (prefix solid_): mesh, E, nu, rho, model (svk|linear), formulation (auto|standard|sri|mixed),
  * stabilization, newmark_beta, newmark_gamma, static, fixed, fixed_x, fixed_y, fixed_z, pressure,
- * pressure_group, pressure_follower, interface, newton_rtol, newton_atol, newton_max_it, newton_tangent, initial_displacement_sine,
- * output_every. See FsiSolidSetFromOptions() in solid.c for their meaning and defaults.
+ * pressure_group, pressure_follower, interface, newton_rtol, newton_atol, newton_max_it, newton_tangent,
+ * lu_max_size, initial_displacement_sine, output_every. See FsiSolidSetFromOptions() in solid.c for their meaning and defaults.
  * All functions are collective on the solid's communicator.
  */
 #pragma once

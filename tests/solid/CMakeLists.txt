@@ -62,6 +62,16 @@ foreach(np 1 2)
   set_tests_properties(solid_lame_hex4_amg_np${np} PROPERTIES FIXTURES_REQUIRED lame_hex4 TIMEOUT 60)
 endforeach()
 
+# The mixed tetrahedron through a Schur fieldsplit (AMG on the displacement block with the rigid-body
+# modes the solver attaches to its index set), the option for tet walls too large for LU.
+add_test(NAME solid_lame_tet4_fieldsplit
+  COMMAND $<TARGET_FILE:solid_run> -solid_mesh ${SOLID_TEST_DIR}/lame-tet4.msh ${LAME_OPTS}
+          -solid_ksp_type fgmres -solid_ksp_rtol 1e-8 -solid_pc_type fieldsplit -solid_pc_fieldsplit_type schur
+          -solid_pc_fieldsplit_schur_fact_type full -solid_pc_fieldsplit_schur_precondition selfp
+          -solid_fieldsplit_u_ksp_type preonly -solid_fieldsplit_u_pc_type gamg -solid_fieldsplit_p_ksp_type preonly
+          -solid_fieldsplit_p_pc_type jacobi -expect displacement_error_rel:0.01,displacement_error_rel_max:0.01)
+set_tests_properties(solid_lame_tet4_fieldsplit PROPERTIES FIXTURES_REQUIRED lame_tet4 TIMEOUT 60)
+
 # No locking at nu = 0.49: refinement sequence beside plain linear elements.
 foreach(kind hex tet)
   add_test(NAME solid_locking_${kind} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/locking.sh $<TARGET_FILE:solid_run> ${SOLID_TEST_DIR} ${kind})
