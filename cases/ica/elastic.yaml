@@ -1,0 +1,71 @@
+# The seed's example (Torii et al. 2006, section 3) on the siphon-like ICA of this folder (README.md),
+# elastic wall: fsirun starts fsi-coupler, fsi-fluid, fsi-solid and fsi-meshmotion. Wall (seed 2.2,
+# 3.3): Total-Lagrangian St.Venant-Kirchhoff, E = 1.0 MPa, Poisson 0.49, rho = 1000 kg/m^3, Newmark
+# beta = 0.3225, gamma = 0.6, both end rings fixed; mesh motion chi = 1 (seed 2.3). The wall starts
+# unloaded, and so does the Windkessel (initial_pressure 0: the pressure builds up over R C = 0.5 s;
+# starting at 10.9 kPa on the unloaded wall made Newton stall in the first step's block iterations).
+# Measured (coarse hex, 2026-12-13, loaded 2-core machine): step 1 converges in 3 block iterations;
+# step 2 stops in the solid (MUMPS "DIVERGED_BREAKDOWN" in its Newton iteration 2): open, see the
+# report of issue 6. Blood: rho = 1000 kg/m^3, nu = 4.0e-6 m^2/s (mu = 4 mPa s).
+# Inflow: Womersley profile (seed eq. 16) from the ICA waveform (../womersley/ica-flow-fourier.txt,
+# T = 0.951 s, 20 modes) scaled to the mean flow Q_mean = 4.0 mL/s (mean velocity 0.318 m/s in the
+# 4 mm lumen, Re 318, alpha_1 = 2.57), ramped in over the first 0.1 s from rest.
+# Outlet: RC Windkessel (seed eq. 18). R = 3.4e9 Pa s/m^3 gives the mean pressure Q_mean R = 102 mmHg;
+# C = 1.5e-10 m^3/Pa is chosen from the periodic RC response to the 20 harmonics of the waveform,
+# p_k = Q_k R / (1 + i k w R C): it swings from 80.3 to 119.5 mmHg (R C = 0.51 s); the periodic state
+# is 10906 Pa at t = 0, the initial pressure. Steps of 0.01 s (the benchmark's step).
+#   build/bin/fsirun cases/ica/elastic.yaml                     # 3 steps
+#   build/bin/fsirun cases/ica/elastic.yaml -time_steps 95      # a cycle
+scene: elastic
+output: out/ica-elastic
+launch:
+  fluid: {ranks: 1}
+  solid: {ranks: 1}
+  meshmotion: {ranks: 1}
+cpl:
+  accel_type: iqnils
+  accel_relaxation: 0.1
+  rtol: 1.0e-4
+  max_iterations: 60
+time:
+  dt: 0.01
+  steps: 3
+fluid:
+  mesh: hex-coarse-fluid.msh
+  density: 1000
+  viscosity: 4.0e-3
+  inlet:
+    type: womersley
+    flow: 4.0e-6
+    waveform_file: ../womersley/ica-flow-fourier.txt
+    modes: 20
+    ramp_time: 0.1
+  outlets: outlet
+  outlet:
+    model: rc
+    resistance: 3.4e9
+    capacitance: 1.5e-10
+    initial_pressure: 0
+  initial: zero
+  # Newton to 1e-5 relative or 1e-9 absolute: from rest the first steps' residuals are small, and
+  # GMRES/ILU cannot reduce them by 1e-6 more (breakdown near round-off)
+  snes_rtol: 1.0e-5
+  # Newton-like Jacobian with frozen stabilisation parameters: the exact one is ill-behaved at the
+  # near-stagnant start (d h_RGN / dU ~ 1/|u|, stkernel.h) and the line search stalls at step 1
+  freeze_tau: true
+  snes_linesearch_type: basic
+  snes_atol: 1.0e-9
+  output_interval: 5
+solid:
+  mesh: hex-coarse-solid.msh
+  E: 1.0e6
+  nu: 0.49
+  rho: 1000
+  newmark_beta: 0.3225
+  newmark_gamma: 0.6
+  fixed: fixed_inlet,fixed_outlet
+  interface: interface
+  newton_atol: 1.0e-12    # the default 1e-14 E h^2 is below round-off for the first steps' tiny loads
+meshmotion:
+  chi: 1
+  output_interval: 5

@@ -1,0 +1,41 @@
+# The seed's example (Torii et al. 2006, section 3) on the siphon-like ICA of this folder (README.md),
+# rigid wall: fsirun starts fsi-fluid alone. Blood: rho = 1000 kg/m^3, nu = 4.0e-6 m^2/s (mu = 4 mPa s).
+# Inflow: Womersley profile (seed eq. 16) from the ICA waveform (../womersley/ica-flow-fourier.txt,
+# T = 0.951 s, 20 modes) scaled to the mean flow Q_mean = 4.0 mL/s (mean velocity 0.318 m/s in the
+# 4 mm lumen, Re 318, alpha_1 = 2.57), ramped in over the first 0.1 s from rest.
+# Outlet: RC Windkessel (seed eq. 18). R = 3.4e9 Pa s/m^3 gives the mean pressure Q_mean R = 102 mmHg;
+# C = 1.5e-10 m^3/Pa is chosen from the periodic RC response to the 20 harmonics of the waveform,
+# p_k = Q_k R / (1 + i k w R C): it swings from 80.3 to 119.5 mmHg (R C = 0.51 s); the periodic state
+# is 10906 Pa at t = 0, the initial pressure. Steps of 0.01 s (the benchmark's step).
+#   build/bin/fsirun cases/ica/rigid.yaml                       # 10 steps
+#   build/bin/fsirun cases/ica/rigid.yaml -time_steps 190       # two cycles (0.951 s = 95 steps)
+scene: rigid
+output: out/ica-rigid
+time:
+  dt: 0.01
+  steps: 10
+fluid:
+  mesh: hex-coarse-fluid.msh
+  density: 1000
+  viscosity: 4.0e-3
+  inlet:
+    type: womersley
+    flow: 4.0e-6
+    waveform_file: ../womersley/ica-flow-fourier.txt
+    modes: 20
+    ramp_time: 0.1
+  outlets: outlet
+  outlet:
+    model: rc
+    resistance: 3.4e9
+    capacitance: 1.5e-10
+    initial_pressure: 10906
+  initial: zero
+  # Newton to 1e-5 relative or 1e-9 absolute: from rest the first steps' residuals are small, and
+  # GMRES/ILU cannot reduce them by 1e-6 more (breakdown near round-off)
+  snes_rtol: 1.0e-5
+  # Newton-like Jacobian with frozen stabilisation parameters: the exact one is ill-behaved at the
+  # near-stagnant start (d h_RGN / dU ~ 1/|u|, stkernel.h) and the line search stalls at step 1
+  freeze_tau: true
+  snes_atol: 1.0e-9
+  output_interval: 5
