@@ -14,7 +14,8 @@
  * Options (prefix solid_): mesh, E, nu, rho, model (svk|linear), formulation (auto|standard|sri|mixed),
  * stabilization, newmark_beta, newmark_gamma, static, fixed, fixed_x, fixed_y, fixed_z, pressure,
  * pressure_group, pressure_follower, interface, newton_rtol, newton_atol, newton_max_it, newton_tangent,
- * lu_max_size, initial_displacement_sine, output_every. See FsiSolidSetFromOptions() in solid.c for their meaning and defaults.
+ * lu_max_size, initial_displacement_sine, output_every. See FsiSolidSetFromOptions() in solid.c for their
+ * meaning and defaults.
  * All functions are collective on the solid's communicator.
  */
 #pragma once
