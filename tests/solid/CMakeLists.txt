@@ -27,12 +27,13 @@ foreach(m hex2 tet2)
   foreach(np 1 2)
     add_test(NAME solid_mesh_io_${m}_np${np}
       COMMAND ${FSI_MPIRUN} -np ${np} $<TARGET_FILE:test_solid_mesh> -mesh ${SOLID_TEST_DIR}/lame-${m}.msh -output ${SOLID_TEST_DIR})
-    set_tests_properties(solid_mesh_io_${m}_np${np} PROPERTIES FIXTURES_REQUIRED lame_${m} TIMEOUT 60)
+    # all of them write their files into ${SOLID_TEST_DIR}: never two at once under ctest -j
+    set_tests_properties(solid_mesh_io_${m}_np${np} PROPERTIES FIXTURES_REQUIRED lame_${m} TIMEOUT 60 RESOURCE_LOCK solid_test_dir_io)
   endforeach()
 endforeach()
 add_test(NAME solid_mesh_io_hex2_msh22_np2
   COMMAND ${FSI_MPIRUN} -np 2 $<TARGET_FILE:test_solid_mesh> -mesh ${SOLID_TEST_DIR}/lame-hex2-v22.msh -output ${SOLID_TEST_DIR})
-set_tests_properties(solid_mesh_io_hex2_msh22_np2 PROPERTIES FIXTURES_REQUIRED lame_hex2_v22 TIMEOUT 60)
+set_tests_properties(solid_mesh_io_hex2_msh22_np2 PROPERTIES FIXTURES_REQUIRED lame_hex2_v22 TIMEOUT 60 RESOURCE_LOCK solid_test_dir_io)
 
 add_executable(solid_run solid_run.c)
 target_link_libraries(solid_run PRIVATE fsisolid)
