@@ -9,7 +9,7 @@
 typedef enum { FLUID_INLET_PLUG = 0, FLUID_INLET_PARABOLIC, FLUID_INLET_WOMERSLEY, FLUID_INLET_TRACTION } FluidInletProfile;
 typedef enum { FLUID_OUTLET_TRACTION = 0, FLUID_OUTLET_RC, FLUID_OUTLET_RCR } FluidOutletModel;
 typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW } FluidInitial;
-typedef enum { FLUID_VERIFY_NONE = 0, FLUID_VERIFY_PIPE } FluidVerify;
+typedef enum { FLUID_VERIFY_NONE = 0, FLUID_VERIFY_PIPE, FLUID_VERIFY_UNIFORM } FluidVerify;
 typedef enum { FLUID_MOTION_NONE = 0, FLUID_MOTION_INTERIOR, FLUID_MOTION_RADIAL } FluidMotion;
 typedef enum { FLUID_BC_NONE = 0, FLUID_BC_INLET, FLUID_BC_WALL } FluidBC;
 extern const char *const FluidInletProfiles[], *const FluidOutletModels[], *const FluidInitials[], *const FluidVerifyModes[],
@@ -70,6 +70,7 @@ struct _p_FluidSolver {
   FluidInitial initial;
   FluidMotion  motion;
   PetscReal    motion_amplitude, motion_period;
+  PetscReal    wall_velocity[3]; /* added to the mesh velocity on the wall nodes (sliding wall), m/s */
   /* wall */
   PetscInt   nwall, *wall_vertices, *wall_gids;
   PetscReal *wall_coords, *force, *wss, *wall_weights; /* force: 3 per owned wall node; wss: 3 per local vertex */

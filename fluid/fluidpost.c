@@ -117,6 +117,34 @@ static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* Deviation from the uniform flow U = fluid_wall_velocity (prescribed on every velocity boundary, and
+ * the initial field): max over the owned nodes and both levels of the slab of |u - U| / |U|, and the
+ * pressure's spread (max - min over the same) over rho |U|^2. */
+static PetscErrorCode FluidVerifyUniform(FluidSolver fs, FluidStepReport *rep)
+{
+  const PetscReal   *U = fs->wall_velocity, u2 = U[0] * U[0] + U[1] * U[1] + U[2] * U[2];
+  const PetscScalar *u;
+  PetscReal          loc[3] = {0, PETSC_MIN_REAL, PETSC_MIN_REAL}, glob[3]; /* max |u - U|^2, max p, max -p */
+
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayRead(fs->Uloc, &u));
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    if (!fs->owned[v]) continue;
+    for (PetscInt l = 0; l < 2; l++) {
+      PetscReal e = 0, p = PetscRealPart(u[8 * v + 4 * l + 3]);
+      for (PetscInt d = 0; d < 3; d++) e += PetscSqr(PetscRealPart(u[8 * v + 4 * l + d]) - U[d]);
+      loc[0] = PetscMax(loc[0], e);
+      loc[1] = PetscMax(loc[1], p);
+      loc[2] = PetscMax(loc[2], -p);
+    }
+  }
+  PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
+  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, fs->comm));
+  rep->uniform_deviation_rel          = PetscSqrtReal(glob[0] / u2);
+  rep->uniform_pressure_deviation_rel = (glob[1] + glob[2]) / (fs->rho * u2);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep)
 {
   PetscScalar q;
@@ -154,6 +182,18 @@ PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep)
   rep->linear_iterations = fs->linear_step;
   rep->seconds           = fs->seconds_step;
   rep->velocity_error_rel = rep->wss_error_rel = rep->wss_error_rms_rel = rep->pressure_gradient_error_rel = -1;
+  rep->uniform_deviation_rel = rep->uniform_pressure_deviation_rel = -1;
+  {
+    PetscReal m = 0;
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal e = 0;
+      for (PetscInt d = 0; d < 3; d++) e += PetscSqr(fs->Xn1[3 * v + d] - fs->X0[3 * v + d]);
+      m = PetscMax(m, e);
+    }
+    m = PetscSqrtReal(m);
+    PetscCall(MPIU_Allreduce(&m, &rep->max_mesh_displacement, 1, MPIU_REAL, MPIU_MAX, fs->comm));
+  }
   if (fs->verify == FLUID_VERIFY_PIPE) PetscCall(FluidVerifyPipe(fs, rep));
+  if (fs->verify == FLUID_VERIFY_UNIFORM) PetscCall(FluidVerifyUniform(fs, rep));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

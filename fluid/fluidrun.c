@@ -238,8 +238,8 @@ PetscErrorCode FluidRun(void)
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
-  PetscReal      *force, max_wss = 0, seconds = 0, err[4] = {0, 0, 0, 0}, avg_start = 0, avg_time = 0;
-  PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0;
+  PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
+  PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0;
   FluidProbes     probes = {0};
   char            probe_names[FLUID_MAX_PROBES][64];
   const PetscInt *gids;
@@ -292,6 +292,8 @@ PetscErrorCode FluidRun(void)
   cols[ncols++] = "wss_error_rel";
   cols[ncols++] = "wss_error_rms_rel";
   cols[ncols++] = "pressure_gradient_error_rel";
+  cols[ncols++] = "uniform_deviation_rel";
+  cols[ncols++] = "uniform_pressure_deviation_rel";
   cols[ncols++] = "max_wall_displacement_m";
   for (PetscInt k = 0; k < probes.n; k++) {
     PetscCall(PetscSNPrintf(probe_names[k], sizeof probe_names[k], "probe_%" PetscInt_FMT "_radial_m", k));
@@ -326,6 +328,7 @@ PetscErrorCode FluidRun(void)
       PetscCall(FluidWallDisplacement(fs, &probes, &umax, radial));
       PetscCall(FluidProbesRecord(&probes, rep.time, radial));
       max_wall_disp = PetscMax(max_wall_disp, umax);
+      max_mesh_disp = PetscMax(max_mesh_disp, rep.max_mesh_displacement);
       steps++;
       newton += rep.newton_iterations;
       linear += rep.linear_iterations;
@@ -347,6 +350,8 @@ PetscErrorCode FluidRun(void)
       row[k++] = rep.wss_error_rel;
       row[k++] = rep.wss_error_rms_rel;
       row[k++] = rep.pressure_gradient_error_rel;
+      row[k++] = rep.uniform_deviation_rel;
+      row[k++] = rep.uniform_pressure_deviation_rel;
       row[k++] = umax;
       for (PetscInt j = 0; j < probes.n; j++) row[k++] = radial[j];
       PetscCall(FsiCsvWriteRow(csv, row));
@@ -355,6 +360,8 @@ PetscErrorCode FluidRun(void)
         err[1] = PetscMax(err[1], rep.wss_error_rel);
         err[2] = PetscMax(err[2], rep.wss_error_rms_rel);
         err[3] = PetscMax(err[3], rep.pressure_gradient_error_rel);
+        err[4] = PetscMax(err[4], rep.uniform_deviation_rel);
+        err[5] = PetscMax(err[5], rep.uniform_pressure_deviation_rel);
         nverified++;
       }
       if (rep.time > avg_start) { /* WSS time average and oscillatory shear index */
@@ -405,6 +412,7 @@ PetscErrorCode FluidRun(void)
       PetscCall(FsiParticipantSummaryAdd(link.p, key, rep.outlet_pressure[o]));
     }
     PetscCall(FsiParticipantSummaryAdd(link.p, "max_wall_displacement_m", max_wall_disp));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_mesh_displacement_m", max_mesh_disp));
     if (probes.n > 0) {
       PetscReal tp[FLUID_MAX_PROBES], up[FLUID_MAX_PROBES], th[FLUID_MAX_PROBES];
       PetscBool all = PETSC_TRUE;
@@ -426,11 +434,15 @@ PetscErrorCode FluidRun(void)
         if (th[probes.n - 1] != th[0]) PetscCall(FsiParticipantSummaryAdd(link.p, "wave_speed_half_peak_m_s", (probes.s[probes.n - 1] - probes.s[0]) / (th[probes.n - 1] - th[0])));
       }
     }
-    if (nverified > 0) {
+    if (nverified > 0 && fs->verify == FLUID_VERIFY_PIPE) {
       PetscCall(FsiParticipantSummaryAdd(link.p, "velocity_error_rel", err[0]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "wss_error_rel", err[1]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "wss_error_rms_rel", err[2]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "pressure_drop_error_rel", err[3]));
+    }
+    if (nverified > 0 && fs->verify == FLUID_VERIFY_UNIFORM) {
+      PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_deviation_rel", err[4]));
+      PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_pressure_deviation_rel", err[5]));
     }
   }
   PetscCall(FsiParticipantDestroy(&link.p));

@@ -9,7 +9,7 @@
 const char *const FluidInletProfiles[] = {"plug", "parabolic", "womersley", "traction", "FluidInletProfile", "FLUID_INLET_", NULL};
 const char *const FluidOutletModels[]  = {"traction", "rc", "rcr", "FluidOutletModel", "FLUID_OUTLET_", NULL};
 const char *const FluidInitials[]      = {"zero", "inflow", "FluidInitial", "FLUID_INITIAL_", NULL};
-const char *const FluidVerifyModes[]   = {"none", "pipe", "FluidVerify", "FLUID_VERIFY_", NULL};
+const char *const FluidVerifyModes[]   = {"none", "pipe", "uniform", "FluidVerify", "FLUID_VERIFY_", NULL};
 const char *const FluidMotions[]       = {"none", "interior", "radial", "FluidMotion", "FLUID_MOTION_", NULL};
 
 /* ------------------------------------------------------------------ small geometry helpers */
@@ -379,7 +379,14 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsEnum("-motion", "prescribed mesh motion (rigid and prescribed scenes)", NULL, FluidMotions, (PetscEnum)fs->motion, (PetscEnum *)&fs->motion, NULL));
   PetscCall(PetscOptionsReal("-motion_amplitude", "prescribed motion: amplitude (m)", NULL, fs->motion_amplitude, &fs->motion_amplitude, NULL));
   PetscCall(PetscOptionsReal("-motion_period", "prescribed motion: period (s)", NULL, fs->motion_period, &fs->motion_period, NULL));
+  {
+    PetscInt n = 3;
+    PetscCall(PetscOptionsRealArray("-wall_velocity", "velocity added to the mesh velocity on the wall nodes: ux,uy,uz (m/s)", NULL, fs->wall_velocity, &n, &set));
+    PetscCheck(!set || n == 3, fs->comm, PETSC_ERR_USER_INPUT, "fluid_wall_velocity in %s: three components ux,uy,uz (m/s), got %" PetscInt_FMT, cf, n);
+  }
   PetscOptionsEnd();
+  PetscCheck(fs->verify != FLUID_VERIFY_UNIFORM || fs->wall_velocity[0] != 0 || fs->wall_velocity[1] != 0 || fs->wall_velocity[2] != 0, fs->comm, PETSC_ERR_USER_INPUT,
+             "fluid_verify = uniform in %s needs the uniform velocity as fluid_wall_velocity (ux,uy,uz, m/s)", cf);
   PetscCheck(fs->rho > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_density = %g in %s: must be positive", (double)fs->rho, cf);
   PetscCheck(fs->mu > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_viscosity = %g in %s: must be positive (dynamic viscosity, Pa s)", (double)fs->mu, cf);
   PetscCheck(in->q_mean == in->q_mean, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_flow in %s is not a number", cf);
@@ -792,7 +799,10 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
     PetscCall(VecGetArray(fs->Uprev, &up));
     for (PetscInt v = 0; v < fs->nv; v++) {
       PetscReal u[3];
-      if (fs->bc[v] == FLUID_BC_WALL) continue;
+      if (fs->bc[v] == FLUID_BC_WALL) { /* at rest: the prescribed wall velocity */
+        for (PetscInt d = 0; d < 3; d++) up[8 * v + 4 + d] = up[8 * v + d] = fs->wall_velocity[d];
+        continue;
+      }
       PetscCall(FluidInletVelocity(fs, v, fs->start_time, u));
       for (PetscInt d = 0; d < 3; d++) up[8 * v + 4 + d] = up[8 * v + d] = u[d];
     }
@@ -874,7 +884,7 @@ static PetscErrorCode FluidSetDirichletValues(FluidSolver fs)
   for (PetscInt v = 0; v < fs->nv; v++) {
     if (fs->bc[v] == FLUID_BC_WALL) {
       for (PetscInt l = 0; l < 2; l++)
-        for (PetscInt d = 0; d < 3; d++) fs->gval[8 * v + 4 * l + d] = (fs->Xn1[3 * v + d] - fs->Xn[3 * v + d]) / fs->dt;
+        for (PetscInt d = 0; d < 3; d++) fs->gval[8 * v + 4 * l + d] = (fs->Xn1[3 * v + d] - fs->Xn[3 * v + d]) / fs->dt + fs->wall_velocity[d];
     } else if (fs->bc[v] == FLUID_BC_INLET) {
       PetscReal u[3];
       for (PetscInt l = 0; l < 2; l++) {

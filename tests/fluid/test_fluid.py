@@ -1,4 +1,5 @@
-"""fsi-fluid verification cases through fsirun: Poiseuille, Womersley, Windkessel steady limits,
+"""fsi-fluid verification cases through fsirun: Poiseuille, Womersley, Windkessel steady limits and
+the ICA waveform into an RC outlet, moving meshes (radial wall, uniform flow on moving interior nodes),
 1 vs 2 ranks, bad input. Meshes are generated at test time from the cases' .geo scripts with gmsh
 (the case files name them; the test passes -fluid_mesh). Usage: test_fluid.py TEST"""
 import json
@@ -165,7 +166,64 @@ def moving():
         check(abs(got - want) < 0.01 * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within 1% ({100 * (got / want - 1):+.2f}%)")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving)}
+def uniform():
+    """Geometric conservation: the uniform flow U on a pipe whose interior nodes move arbitrarily
+    (cases/fluid-moving/uniform.yaml), hexahedra and tetrahedra. One Newton step is forced per slab
+    and solved to round-off, so that the slab's system is solved, not only its residual checked."""
+    tight = ("-fluid_snes_force_iteration", "true", "-fluid_snes_rtol", "1e-12", "-fluid_ksp_rtol", "1e-14")
+    uni = case("fluid-moving", "uniform.yaml")
+    A = 4e-5
+    for name, mesh in (("hexahedra", coarse_pipe()), ("tetrahedra", gmsh(PIPE_GEO, hex=0, n=4))):
+        r = fsirun(uni, "-fluid_mesh", mesh, *tight)
+        ok(r, f"uniform flow, moving interior nodes, {name}")
+        s = r.summary
+        check(A <= s["max_mesh_displacement_m"] < 2 * A, f"{name}: the interior nodes move (largest displacement {1e6 * s['max_mesh_displacement_m']:.1f} um, amplitude {1e6 * A:.0f} um per component)")
+        check(s["fluid_newton_iterations_mean"] >= 1, f"{name}: Newton iterates ({s['fluid_newton_iterations_mean']} per slab)")
+        check(s["uniform_flow_deviation_rel"] < 1e-10, f"{name}: max |u - U| / |U| over 5 slabs = {s['uniform_flow_deviation_rel']:.2e} < 1e-10")
+        check(s["uniform_flow_pressure_deviation_rel"] < 1e-10, f"{name}: pressure constant, (max p - min p) / (rho U^2) = {s['uniform_flow_pressure_deviation_rel']:.2e} < 1e-10")
+    # control: the measure sees a non-uniform flow (the wall 1% slower than the inflow)
+    r = fsirun(uni, "-fluid_mesh", coarse_pipe(), "-fluid_wall_velocity", "0,0,0.099", *tight)
+    ok(r, "control run")
+    check(r.summary["uniform_flow_deviation_rel"] > 1e-3, f"control: a wall at 0.99 U gives deviation {r.summary['uniform_flow_deviation_rel']:.2e}")
+
+
+MMHG = 133.322387415
+
+
+def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=1.5e-10):
+    """The RC Windkessel's periodic pressure under the ICA waveform's 20 harmonics (the formula of
+    cases/windkessel/ica-pipe.yaml): p = Q R + sum_k Re(Q (a_k - i b_k) R / (1 + i k w R C) e^{i k w t})."""
+    import cmath
+    import math
+    rows = [l.split() for l in open(case("womersley", "ica-flow-fourier.txt")) if l.strip() and not l.startswith("#")]
+    w = 2 * math.pi / 0.951
+    p = q_mean * R
+    for k, a, b in ((int(r[0]), float(r[1]), float(r[2])) for r in rows):
+        p += (q_mean * (a - 1j * b) * R / (1 + 1j * k * w * R * C) * cmath.exp(1j * k * w * t)).real
+    return p
+
+
+def windkessel_ica():
+    """One cardiac cycle (40 steps of T/40) of the ICA waveform into a short pipe with the RC outlet of
+    cases/ica (R = 3.4e9, C = 1.5e-10), started in the periodic state: 80-120 mmHg after 0.2 s."""
+    r = fsirun(case("windkessel", "ica-pipe.yaml"), "-fluid_mesh", coarse_pipe())
+    ok(r, "ICA waveform into an RC outlet")
+    rows = r.csv("fluid.csv")
+    check(len(rows) == 40, "40 steps of T / 40: one cycle")
+    t = [float(x["time"]) for x in rows]
+    p = [float(x["outlet_pressure"]) for x in rows]
+    later = [pi for ti, pi in zip(t, p) if ti >= 0.2]
+    lo, hi = min(later) / MMHG, max(later) / MMHG
+    print(f"outlet pressure over the cycle: {min(p) / MMHG:.2f} to {max(p) / MMHG:.2f} mmHg; RC formula 80.29 to 119.46 mmHg")
+    check(80 <= lo and hi <= 120, f"outlet pressure within 80-120 mmHg from t = 0.2 s: {lo:.2f} to {hi:.2f} mmHg")
+    dev = max(abs(pi / rc_periodic_pressure(ti) - 1) for ti, pi in zip(t, p))
+    check(dev < 0.03, f"within 3% of the RC model's periodic response at every step ({100 * dev:.2f}% max)")
+    p0 = 10906
+    check(abs(p[-1] / p0 - 1) < 0.01, f"periodic: p(T) = {p[-1]:.0f} Pa vs p(0) = {p0} Pa ({100 * (p[-1] / p0 - 1):+.2f}%)")
+    print(f"{r.seconds:.1f} s for the cycle, {r.summary['fluid_newton_iterations_mean']:.2f} Newton iterations per slab")
+
+
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
