@@ -217,7 +217,35 @@ def bad_input():
     check(r.rc != 0 and len(errs) == 1 and "no wall motion" in errs[0], f"alone without a prescribed motion: {errs}")
 
 
-TESTS = {f.__name__: f for f in (expand, bend, ranks, invert, scene, coupled, bad_input)}
+def fluid():
+    """The prescribed scene with the real fsi-fluid (the fluid issue's test 3): the wall expands by
+    a(t) = A sin(2 pi t / T), moved by fsi-meshmotion; with no inflow the outlet flow must be -dV/dt."""
+    import math
+    geo = os.path.join(SOURCE, "cases", "poiseuille", "pipe.geo")
+    msh = os.path.join(WORK, "pipe-coarse.msh")
+    cmd = [GMSH, "-3", geo, "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nr", "2", "-setnumber", "nz", "12", "-format", "msh41", "-o", msh]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        fail("gmsh failed: " + " ".join(cmd) + "\n" + p.stdout[-2000:] + p.stderr[-2000:])
+    r = fsirun(os.path.join(SOURCE, "cases", "meshmotion-pipe", "fluid-radial.yaml"), "-fluid_mesh", msh, timeout=300)
+    check(r.rc == 0 and r.summary["status"] == "ok", "prescribed scene: fsirun starts fsi-fluid and fsi-meshmotion, the fluid takes the moved mesh")
+    R, L, A, T, dt = 2e-3, 12e-3, 1e-4, 0.1, 0.005
+    f = 16 / (2 * math.pi) * math.sin(2 * math.pi / 16)  # the mesh's 16-gon section over pi R^2
+
+    def volume(t):
+        return f * math.pi * (R + A * math.sin(2 * math.pi * t / T)) ** 2 * L
+
+    rows = r.csv("fluid.csv")
+    check(len(rows) == 5, "5 steps")
+    for row in rows:
+        n = int(float(row["step"]))
+        want = -(volume((n + 1) * dt) - volume(n * dt)) / dt
+        got = float(row["outlet_flow"])
+        check(abs(got - want) < 0.01 * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within 1% ({100 * (got / want - 1):+.2f}%)")
+    check("meshmotion_min_quality" in r.summary, "summary.json (the fluid's) carries meshmotion's figures")
+
+
+TESTS = {f.__name__: f for f in (expand, bend, ranks, invert, scene, coupled, bad_input, fluid)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
