@@ -418,3 +418,10 @@ double FsiCPUSeconds(void)
   return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
          1e-6 * (double)ru.ru_stime.tv_usec;
 }
+
+void FsiFormatSeconds(double s, char buf[], size_t len)
+{
+  if (s < 100) snprintf(buf, len, "%.2g s", s);
+  else if (s < 6000) snprintf(buf, len, "%.1f min", s / 60);
+  else snprintf(buf, len, "%.1f h", s / 3600);
+}

@@ -310,16 +310,6 @@ PetscErrorCode FsiParticipantInitialize(FsiParticipant p)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static void FsiFormatSeconds(double s, char buf[], size_t len)
-{
-  if (s < 100)
-    snprintf(buf, len, "%.1f s", s);
-  else if (s < 6000)
-    snprintf(buf, len, "%.1f min", s / 60);
-  else
-    snprintf(buf, len, "%.1f h", s / 3600);
-}
-
 /* Standalone: the participant is its own coupler, one iteration per step. */
 static PetscErrorCode FsiStandaloneNext(FsiParticipant p, FsiAction *action)
 {

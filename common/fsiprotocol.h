@@ -88,3 +88,5 @@ PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const c
                                    PetscReal wall_seconds, const char *extra_json);
 /* CPU time (user + system) of this process so far, in seconds. */
 double FsiCPUSeconds(void);
+/* A duration for a progress line: "0.35 s", "12.5 min", "2.1 h". */
+void FsiFormatSeconds(double s, char buf[], size_t len);

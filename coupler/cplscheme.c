@@ -90,16 +90,6 @@ static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, Petsc
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static void CplFormatSeconds(double s, char buf[], size_t len)
-{
-  if (s < 100)
-    snprintf(buf, len, "%.2g s", s);
-  else if (s < 6000)
-    snprintf(buf, len, "%.1f min", s / 60);
-  else
-    snprintf(buf, len, "%.1f h", s / 3600);
-}
-
 PetscErrorCode CplRun(void)
 {
   CplExchange *ex = &cpl.ex;
@@ -293,8 +283,8 @@ PetscErrorCode CplRun(void)
       }
       fprintf(csv, ",%.6g\n", wall);
       fflush(csv);
-      CplFormatSeconds(wall, a, sizeof a);
-      CplFormatSeconds(left, b, sizeof b);
+      FsiFormatSeconds(wall, a, sizeof a);
+      FsiFormatSeconds(left, b, sizeof b);
       if (!quiet)
         PetscCall(PetscPrintf(PETSC_COMM_SELF,
                               "coupler: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  iterations %2" PetscInt_FMT

@@ -68,3 +68,14 @@ def write_case(text, name="case.yaml"):
     with open(path, "w") as f:
         f.write(text)
     return path
+
+
+def check_outflow_volume(rows, volume, dt, tol=0.01):
+    """With no inflow, the outlet flow of each step in fluid.csv must be what the volume change
+    demands: Q_out = -(V(t_{n+1}) - V(t_n)) / dt, within the relative tolerance."""
+    check(len(rows) > 0, f"{len(rows)} steps in fluid.csv")
+    for row in rows:
+        n = int(float(row["step"]))
+        want = -(volume((n + 1) * dt) - volume(n * dt)) / dt
+        got = float(row["outlet_flow"])
+        check(abs(got - want) < tol * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within {100 * tol:g}% ({100 * (got / want - 1):+.2f}%)")

@@ -10,7 +10,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import case, check, fail, fsirun, write_case  # noqa: E402
+from fsitest import case, check, check_outflow_volume, fail, fsirun, write_case  # noqa: E402
 
 PIPE_GEO = case("poiseuille", "pipe.geo")
 
@@ -159,11 +159,7 @@ def moving():
 
     rows = r.csv("fluid.csv")
     check(len(rows) == 5, "5 steps")
-    for row in rows:
-        n = int(float(row["step"]))
-        want = -(volume((n + 1) * dt) - volume(n * dt)) / dt
-        got = float(row["outlet_flow"])
-        check(abs(got - want) < 0.01 * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within 1% ({100 * (got / want - 1):+.2f}%)")
+    check_outflow_volume(rows, volume, dt)
 
 
 def uniform():

@@ -12,7 +12,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import BIN, SOURCE, Run, check, fail, fsirun, write_case  # noqa: E402
+from fsitest import BIN, SOURCE, Run, check, check_outflow_volume, fail, fsirun, write_case  # noqa: E402
 
 R, L = 2e-3, 20e-3
 GEO = os.path.join(SOURCE, "cases", "meshmotion-pipe", "pipe.geo")
@@ -237,11 +237,7 @@ def fluid():
 
     rows = r.csv("fluid.csv")
     check(len(rows) == 5, "5 steps")
-    for row in rows:
-        n = int(float(row["step"]))
-        want = -(volume((n + 1) * dt) - volume(n * dt)) / dt
-        got = float(row["outlet_flow"])
-        check(abs(got - want) < 0.01 * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within 1% ({100 * (got / want - 1):+.2f}%)")
+    check_outflow_volume(rows, volume, dt)
     check("meshmotion_min_quality" in r.summary, "summary.json (the fluid's) carries meshmotion's figures")
 
 
