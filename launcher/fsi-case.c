@@ -22,6 +22,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <fcntl.h>
 
 typedef enum { SCENE_RIGID, SCENE_ELASTIC, SCENE_PRESCRIBED, SCENE_SOLID } Scene;
 static const char *const SceneNames[] = {"rigid", "elastic", "prescribed", "solid", "Scene", "SCENE_", NULL};
@@ -224,7 +225,10 @@ static PetscErrorCode Run(int argc, char **argv)
   /* the command: mpirun [switches] -np N exe case [options] : ... */
   {
     char casepath[PETSC_MAX_PATH_LEN];
-    FILE *o = stdout;
+    /* the command goes to file descriptor 3 when fsirun opened it, so that whatever PETSc prints on
+       stdout (-log_view, -memory_view, ... at PetscFinalize) never becomes part of the command */
+    FILE *o = fcntl(3, F_GETFD) != -1 ? fdopen(3, "w") : stdout;
+    PetscCheck(o, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot write the command");
     if (FsiCaseFile()[0] == '/')
       snprintf(casepath, sizeof casepath, "%s", FsiCaseFile());
     else {
@@ -246,6 +250,7 @@ static PetscErrorCode Run(int argc, char **argv)
         if (strcmp(argv[a], FsiCaseFile())) fprintf(o, "%s%c", argv[a], 0);
     }
     fflush(o);
+    if (o != stdout) fclose(o);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -98,6 +98,10 @@ def dry_run():
     s = json.load(open(os.path.join(r.outdir, "summary.json")))
     ref = fsirun(TOY)
     check(p.returncode == 0 and s["status"] == "ok", "the printed line runs")
+    # a PETSc option that prints at exit (here in fsi-case itself) must not leak into the command
+    r2 = fsirun(TOY, "-memory_view", dry_run=True)
+    l2 = r2.out.strip().splitlines()
+    check(r2.rc == 0 and len(l2) == 1 and l2[0].endswith("-memory_view") and "Memory" not in l2[0], f"a printing option last on the line stays an option: {l2}")
     check(s["coupling_iterations_total"] == ref.summary["coupling_iterations_total"] and s["area_error_max"] == ref.summary["area_error_max"], "and gives the same run as fsirun")
 
 
