@@ -3,9 +3,9 @@
 # (peak at t = 0.25 s). First make the mesh beside this file:
 #   gmsh -3 -format msh41 pipe.geo -o pipe.msh
 # then: build/bin/fsirun cases/meshmotion-pipe/pipe.yaml
-# Until fsi-fluid takes the mesh displacement, the fluid role is mm-fluid-stub (tests/meshmotion),
-# which receives it over the mesh link and prints the moved volume; drop the launch: fluid line to
-# run the real fluid.
+# The fluid role here is mm-fluid-stub (tests/meshmotion), which receives the mesh displacement over
+# the mesh link and prints the moved volume; fluid-radial.yaml beside this file runs the real
+# fsi-fluid on a moving pipe.
 scene: prescribed
 output: out/meshmotion-pipe
 time:
