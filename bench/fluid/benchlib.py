@@ -88,7 +88,7 @@ def run(bindir, case, rundir, extra=(), timeout=3600):
     argv = shlex.split(line)
     out = []
     for a in argv:
-        if a.startswith("/") and os.path.basename(a) in ("fsi-fluid", "fsi-meshmotion", "mm-fluid-stub"):
+        if a.startswith("/") and os.path.basename(a) in ("fsi-fluid", "fsi-meshmotion", "mm-fluid-standin"):
             out += [wrap, rundir]
         out.append(a)
     t0 = time.time()

@@ -2,9 +2,9 @@
 """fsi-meshmotion benchmark (issue 5): time per mesh-motion solve against a fluid slab on the same mesh.
 
     python3 bench/meshmotion/bench.py [--bin build-bench/bin] [--work build-bench/bench-meshmotion]
-                                      [--level 2] [--ranks 1] [--steps 2] [--fluid fsi-fluid|mm-fluid-stub]
+                                      [--level 2] [--ranks 1] [--steps 2] [--fluid fsi-fluid|mm-fluid-standin]
 
-Prescribed scene: fsi-fluid (the real one: mm-fluid-stub measures tetrahedra only) + fsi-meshmotion
+Prescribed scene: fsi-fluid (the real one: mm-fluid-standin measures tetrahedra only) + fsi-meshmotion
 on the ~30k-node hexahedral straight pipe of bench/fluid (cases/poiseuille/pipe.geo, n 12, nr 6,
 nz 65), the fluid as in bench/fluid (Womersley from the analytic field), the wall moved radially by
 0.05 mm sin(2 pi t / 1 s), inlet and outlet slip, chi = 1, rtol 1e-10 (cases/meshmotion-pipe).

@@ -3,7 +3,7 @@
 # (peak at t = 0.25 s). First make the mesh beside this file:
 #   gmsh -3 -format msh41 pipe.geo -o pipe.msh
 # then: build/bin/fsirun cases/meshmotion-pipe/pipe.yaml
-# The fluid role here is mm-fluid-stub (tests/meshmotion), which receives the mesh displacement over
+# The fluid role here is mm-fluid-standin (tests/meshmotion), which receives the mesh displacement over
 # the mesh link and prints the moved volume; fluid-radial.yaml beside this file runs the real
 # fsi-fluid on a moving pipe.
 scene: prescribed
@@ -12,7 +12,7 @@ time:
   dt: 0.025
   steps: 10
 launch:
-  fluid: {exe: mm-fluid-stub, ranks: 1}
+  fluid: {exe: mm-fluid-standin, ranks: 1}
   meshmotion: {ranks: 1}
 fluid:
   mesh: pipe.msh

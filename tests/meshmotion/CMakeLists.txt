@@ -1,10 +1,10 @@
 # fsi-meshmotion: pipe meshes made by gmsh from cases/meshmotion-pipe/pipe.geo at test time; the
-# prescribed scene with a stand-in fluid that checks the mesh link (mmfluidstub.c).
-add_executable(mm-fluid-stub mmfluidstub.c)
-target_link_libraries(mm-fluid-stub PRIVATE fsicommon)
-add_executable(mm-solid-stub mmfluidstub.c)
-target_compile_definitions(mm-solid-stub PRIVATE STUB_ROLE_SOLID)
-target_link_libraries(mm-solid-stub PRIVATE fsicommon)
+# prescribed scene with a stand-in fluid that checks the mesh link (mmstandin.c).
+add_executable(mm-fluid-standin mmstandin.c)
+target_link_libraries(mm-fluid-standin PRIVATE fsicommon)
+add_executable(mm-solid-standin mmstandin.c)
+target_compile_definitions(mm-solid-standin PRIVATE STANDIN_ROLE_SOLID)
+target_link_libraries(mm-solid-standin PRIVATE fsicommon)
 
 find_program(PYTHON3 python3 REQUIRED)
 find_program(GMSH gmsh)

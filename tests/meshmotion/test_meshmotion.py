@@ -3,7 +3,7 @@ of h/3 at the wall growing to h inside), meshed by gmsh at test time. Usage: tes
 
 The wall motion is the case's prescribed one (meshmotion_motion_*), a sine profile that reaches its
 amplitude at the last step (t = 0.25 s, period 1 s). Runs start fsi-meshmotion with mpirun directly
-(it runs alone without a coupler) or through fsirun in the prescribed scene with mm-fluid-stub."""
+(it runs alone without a coupler) or through fsirun in the prescribed scene with mm-fluid-standin."""
 import csv
 import os
 import subprocess
@@ -145,14 +145,14 @@ def invert():
 
 
 def scene():
-    text = open(case("tet", steps=4)).read() + "launch:\n  fluid: {exe: mm-fluid-stub, ranks: 2}\n  meshmotion: {ranks: 2}\n"
+    text = open(case("tet", steps=4)).read() + "launch:\n  fluid: {exe: mm-fluid-standin, ranks: 2}\n  meshmotion: {ranks: 2}\n"
     c = write_case(text.replace("  motion_period: 1\n", f"  motion_period: 1\n  motion_radial: {0.2 * R}\n"))
     r = fsirun(c, timeout=120)
-    check(r.rc == 0, "the prescribed scene runs: fsirun starts mm-fluid-stub and fsi-meshmotion, 2 ranks each")
+    check(r.rc == 0, "the prescribed scene runs: fsirun starts mm-fluid-standin and fsi-meshmotion, 2 ranks each")
     vols = {}
     for line in r.out.splitlines():
         w = line.split()
-        if line.startswith("mm-fluid-stub: step") and "volume" in w:  # not the progress lines
+        if line.startswith("mm-fluid-standin: step") and "volume" in w:  # not the progress lines
             vols[int(w[2])] = (float(w[4]), float(w[6]))  # t, volume
     check(sorted(vols) == [-1, 0, 1, 2, 3], f"the fluid received the vertex ids and a displacement every step: {sorted(vols)}")
     # wall nodes lie on the cylinder and move radially, the ends slide in their planes: the moved
@@ -162,26 +162,26 @@ def scene():
     err = max(abs(vols[n][1] / v0 - ((R + 0.2 * R * math.sin(2 * math.pi * t)) / R) ** 2) for n, (t, _) in vols.items() if n >= 0)
     check(err < 1e-9, f"the fluid's moved mesh has the volume of the expanded pipe (error {err:.1e})")
     check(r.summary and r.summary["status"] == "ok" and r.summary["meshmotion_min_quality"] > 0, "summary.json (the fluid's, with meshmotion's figures) says ok")
-    bad = write_case(text.replace("fluid: {exe: mm-fluid-stub, ranks: 2}", "fluid: {exe: mm-fluid-stub, ranks: 1}"))
+    bad = write_case(text.replace("fluid: {exe: mm-fluid-standin, ranks: 2}", "fluid: {exe: mm-fluid-standin, ranks: 1}"))
     r = fsirun(bad, timeout=60)
     errs = r.error_lines()
     check(r.rc != 0 and any("same number of ranks" in e for e in errs), f"fluid on 1 rank, meshmotion on 2: a clear error: {errs[:1]}")
 
 
 def coupled():
-    # the real coupler between stand-ins for fluid and solid (mmfluidstub.c): the solid answers with
+    # the real coupler between stand-ins for fluid and solid (mmstandin.c): the solid answers with
     # the wall expanded by 0.2 R sin(2 pi t), meshmotion reads it as its interface field
     c = write_case(f"""scene: elastic
 output: out
 time: {{dt: 0.0625, steps: 4}}
 launch:
-  fluid: {{exe: mm-fluid-stub, ranks: 2}}
-  solid: {{exe: mm-solid-stub, ranks: 1}}
+  fluid: {{exe: mm-fluid-standin, ranks: 2}}
+  solid: {{exe: mm-solid-standin, ranks: 1}}
   meshmotion: {{ranks: 2}}
 fluid:
   mesh: {mesh("tet")}
 solid:
-  stub_radial: {0.2 * R}
+  standin_radial: {0.2 * R}
 meshmotion:
   output_interval: 0
   ksp_rtol: 1.0e-12
@@ -192,9 +192,9 @@ meshmotion:
     last, v0 = {}, None
     for line in r.out.splitlines():
         w = line.split()
-        if line.startswith("mm-fluid-stub: step -1"):
+        if line.startswith("mm-fluid-standin: step -1"):
             v0 = float(w[6])
-        elif line.startswith("mm-fluid-stub: step"):
+        elif line.startswith("mm-fluid-standin: step"):
             last[int(w[2])] = (int(w[4]), float(w[6]), float(w[8]))  # iteration, t, volume
     import math
     check(sorted(last) == [0, 1, 2, 3] and v0, "the fluid received the mesh of every block iteration")

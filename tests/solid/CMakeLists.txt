@@ -118,8 +118,8 @@ foreach(np 1 2)
 endforeach()
 
 # fsi-solid coupled through the real coupler to a stand-in fluid (force = 0.01 N - k d per node).
-add_executable(stub-fluid stub_fluid.c)
-target_link_libraries(stub-fluid PRIVATE fsicommon)
+add_executable(standin-fluid standin_fluid.c)
+target_link_libraries(standin-fluid PRIVATE fsicommon)
 foreach(t coupled coupled_ranks)
   add_test(NAME solid_case_${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_solid_cases.py ${t})
   set_tests_properties(solid_case_${t} PROPERTIES

@@ -1,4 +1,4 @@
-# fsi-solid in an elastic scene with a stand-in fluid (tests/solid/stub_fluid.c): the bar of
+# fsi-solid in an elastic scene with a stand-in fluid (tests/solid/standin_fluid.c): the bar of
 # cases/bar-vibration, clamped, static and linear, loaded on its free end by nodal forces
 # f = (0.01 N, 0, 0) - k d from the "fluid". Coupled equilibrium, the same on each end
 # node u = 0.01 / (E A/(4 L) + k) = 0.01 / (250 + k) m; with k = 250 N/m, u = 2e-5 m.
@@ -9,7 +9,7 @@ time:
   dt: 1.0
   steps: 2
 launch:
-  fluid: {exe: stub-fluid, ranks: 1}
+  fluid: {exe: standin-fluid, ranks: 1}
   meshmotion: {exe: none}
 cpl:
   accel_type: iqnils

@@ -2,13 +2,13 @@
  * (common/fsimeshlink.h) across processes: it loads the fluid mesh (key fluid_mesh) as the fluid
  * will, checks meshmotion's vertex ids against its own partition, then receives the mesh displacement
  * of each step and prints the volume of the moved mesh (tetrahedra) and the largest displacement:
- *   mm-fluid-stub: step N t T volume V max_displacement U
+ *   mm-fluid-standin: step N t T volume V max_displacement U
  * Without a coupler it writes summary.json, with meshmotion's figures in it (as fsi-fluid does).
- * Built a second time with STUB_ROLE_SOLID as mm-solid-stub: in the elastic scene (real coupler) the
- * pair stands in for fluid and solid around the real fsi-meshmotion (StubCoupled). */
+ * Built a second time with STANDIN_ROLE_SOLID as mm-solid-standin: in the elastic scene (real coupler) the
+ * pair stands in for fluid and solid around the real fsi-meshmotion (StandinCoupled). */
 #include <fsimeshlink.h>
 
-static PetscErrorCode StubVolume(DM dm, const PetscReal u[], PetscReal *vol, PetscReal *umax)
+static PetscErrorCode StandinVolume(DM dm, const PetscReal u[], PetscReal *vol, PetscReal *umax)
 {
   PetscInt cStart, cEnd, vStart, vEnd;
   PetscReal v[2] = {0, 0};
@@ -21,7 +21,7 @@ static PetscErrorCode StubVolume(DM dm, const PetscReal u[], PetscReal *vol, Pet
     PetscInt       nv, verts[FSI_MESH_MAX_CELL_VERTICES];
     PetscReal      x[3 * FSI_MESH_MAX_CELL_VERTICES];
     PetscCall(DMPlexGetCellType(dm, c, &ct));
-    PetscCheck(ct == DM_POLYTOPE_TETRAHEDRON, PETSC_COMM_SELF, PETSC_ERR_SUP, "mm-fluid-stub measures tetrahedral meshes only");
+    PetscCheck(ct == DM_POLYTOPE_TETRAHEDRON, PETSC_COMM_SELF, PETSC_ERR_SUP, "mm-fluid-standin measures tetrahedral meshes only");
     PetscCall(FsiMeshGetPointVertices(dm, c, &nv, verts, x));
     for (PetscInt a = 0; a < nv; a++)
       for (PetscInt d = 0; d < 3; d++) x[3 * a + d] += u[3 * (verts[a] - vStart) + d];
@@ -37,7 +37,7 @@ static PetscErrorCode StubVolume(DM dm, const PetscReal u[], PetscReal *vol, Pet
 
 /* The wall nodes this rank owns and, for the solid stand-in, the displacement it answers with:
    the wall pushed out radially by `radial` sin(2 pi t) (the prescribed motion of the tests). */
-static PetscErrorCode StubInterface(FsiParticipant p, DM dm, PetscInt *n, PetscReal **xyz)
+static PetscErrorCode StandinInterface(FsiParticipant p, DM dm, PetscInt *n, PetscReal **xyz)
 {
   PetscInt *gids;
 
@@ -51,21 +51,21 @@ static PetscErrorCode StubInterface(FsiParticipant p, DM dm, PetscInt *n, PetscR
 /* Coupled (elastic scene with the real coupler): the fluid stand-in receives the mesh displacement
    of every block iteration and writes a zero force; the solid stand-in reads the force and writes a
    wall displacement that does not depend on it, so the coupler converges in its second iteration. */
-static PetscErrorCode StubCoupled(FsiParticipant p, MPI_Comm mm, DM dm, PetscInt nwall, const PetscReal xyz[], PetscReal *u)
+static PetscErrorCode StandinCoupled(FsiParticipant p, MPI_Comm mm, DM dm, PetscInt nwall, const PetscReal xyz[], PetscReal *u)
 {
   FsiAction   a;
   FsiStepInfo s;
   PetscReal  *w, radial = 0;
 
   PetscFunctionBeginUser;
-  PetscCall(PetscOptionsGetReal(NULL, NULL, "-solid_stub_radial", &radial, NULL));
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-solid_standin_radial", &radial, NULL));
   PetscCall(PetscCalloc1(3 * nwall, &w));
   PetscCall(FsiParticipantInitialize(p));
   for (;;) {
     PetscCall(FsiParticipantNextAction(p, &a, &s));
     if (a == FSI_ACTION_FINISH) break;
     if (a != FSI_ACTION_ITERATE) continue;
-#ifdef STUB_ROLE_SOLID
+#ifdef STANDIN_ROLE_SOLID
     PetscCall(FsiParticipantReadField(p, "force", w));
     for (PetscInt i = 0; i < nwall; i++) {
       PetscReal r = PetscSqrtReal(xyz[3 * i] * xyz[3 * i] + xyz[3 * i + 1] * xyz[3 * i + 1]);
@@ -76,8 +76,8 @@ static PetscErrorCode StubCoupled(FsiParticipant p, MPI_Comm mm, DM dm, PetscInt
 #else
     PetscReal vol, umax;
     PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, s.step, s.iteration, u));
-    PetscCall(StubVolume(dm, u, &vol, &umax));
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " iteration %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", s.step, s.iteration, (double)(s.time + s.dt), (double)vol, (double)umax));
+    PetscCall(StandinVolume(dm, u, &vol, &umax));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-standin: step %" PetscInt_FMT " iteration %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", s.step, s.iteration, (double)(s.time + s.dt), (double)vol, (double)umax));
     PetscCall(FsiParticipantWriteField(p, "force", w));
 #endif
   }
@@ -85,7 +85,7 @@ static PetscErrorCode StubCoupled(FsiParticipant p, MPI_Comm mm, DM dm, PetscInt
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode StubRun(void)
+static PetscErrorCode StandinRun(void)
 {
   FsiParticipant p;
   MPI_Comm       mm = MPI_COMM_NULL;
@@ -101,8 +101,8 @@ static PetscErrorCode StubRun(void)
   PetscCheck(set, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "the stand-ins need the key fluid: {mesh: FILE}");
   PetscCall(FsiResolvePath(file, path, sizeof path));
   PetscCall(FsiMeshLoad(PETSC_COMM_WORLD, path, 0, NULL, &dm));
-  PetscCall(StubInterface(p, dm, &nwall, &xyz));
-#ifdef STUB_ROLE_SOLID
+  PetscCall(StandinInterface(p, dm, &nwall, &xyz));
+#ifdef STANDIN_ROLE_SOLID
   PetscCall(FsiParticipantAddField(p, "force", 3, FSI_FIELD_READ));
   PetscCall(FsiParticipantAddField(p, "displacement", 3, FSI_FIELD_WRITE));
 #else
@@ -110,20 +110,20 @@ static PetscErrorCode StubRun(void)
 #endif
   PetscCall(FsiParticipantSetUp(p));
   PetscCall(FsiParticipantIsCoupled(p, &coupled));
-#ifndef STUB_ROLE_SOLID
+#ifndef STANDIN_ROLE_SOLID
   PetscCall(FsiParticipantGetPeerComm(p, FSI_ROLE_MESHMOTION, &mm));
-  PetscCheck(mm != MPI_COMM_NULL, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "mm-fluid-stub runs with fsi-meshmotion (prescribed or elastic scene)");
+  PetscCheck(mm != MPI_COMM_NULL, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "mm-fluid-standin runs with fsi-meshmotion (prescribed or elastic scene)");
 #endif
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &steps, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, NULL));
   PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
   PetscCall(PetscCalloc1(3 * (vEnd - vStart), &u));
-#ifndef STUB_ROLE_SOLID
-  PetscCall(StubVolume(dm, u, &vol, &umax));
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step -1 t 0 volume %.17g max_displacement 0\n", (double)vol));
+#ifndef STANDIN_ROLE_SOLID
+  PetscCall(StandinVolume(dm, u, &vol, &umax));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-standin: step -1 t 0 volume %.17g max_displacement 0\n", (double)vol));
   PetscCall(FsiMeshLinkCheckVertexIds(p, mm, dm));
 #endif
-  if (coupled) PetscCall(StubCoupled(p, mm, dm, nwall, xyz, u));
+  if (coupled) PetscCall(StandinCoupled(p, mm, dm, nwall, xyz, u));
   else {
     /* prescribed scene: the participant drives the steps; one displacement per step; at the end
        this stand-in writes summary.json with meshmotion's figures in it */
@@ -135,8 +135,8 @@ static PetscErrorCode StubRun(void)
       if (a == FSI_ACTION_FINISH) break;
       if (a != FSI_ACTION_ITERATE) continue;
       PetscCall(FsiMeshLinkReceiveDisplacement(p, mm, dm, s.step, 0, u));
-      PetscCall(StubVolume(dm, u, &vol, &umax));
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-stub: step %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", s.step, (double)(s.time + s.dt), (double)vol, (double)umax));
+      PetscCall(StandinVolume(dm, u, &vol, &umax));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "mm-fluid-standin: step %" PetscInt_FMT " t %.17g volume %.17g max_displacement %.17g\n", s.step, (double)(s.time + s.dt), (double)vol, (double)umax));
     }
   }
   PetscCall(PetscFree(u));
@@ -148,12 +148,12 @@ static PetscErrorCode StubRun(void)
 
 int main(int argc, char **argv)
 {
-#ifdef STUB_ROLE_SOLID
-  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_SOLID, "mm-solid-stub", "stand-in solid for the coupled mesh-motion test\n");
+#ifdef STANDIN_ROLE_SOLID
+  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_SOLID, "mm-solid-standin", "stand-in solid for the coupled mesh-motion test\n");
 #else
-  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "mm-fluid-stub", "stand-in fluid for the mesh-link tests\n");
+  PetscErrorCode ierr = FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "mm-fluid-standin", "stand-in fluid for the mesh-link tests\n");
 #endif
-  if (!ierr) ierr = StubRun();
+  if (!ierr) ierr = StandinRun();
   if (ierr) FsiAbort(ierr);
   return FsiFinalize() ? 1 : 0;
 }

@@ -6,7 +6,7 @@
 #include <fsiparticipant.h>
 #include "fsimesh.h"
 
-static PetscErrorCode StubRun(void)
+static PetscErrorCode StandinRun(void)
 {
   FsiParticipant p;
   FsiAction action;
@@ -52,8 +52,8 @@ static PetscErrorCode StubRun(void)
 int main(int argc, char **argv)
 {
   PetscErrorCode ierr =
-      FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "stub-fluid", "stand-in fluid for the solid's coupled test\n");
-  if (!ierr) ierr = StubRun();
+      FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "standin-fluid", "stand-in fluid for the solid's coupled test\n");
+  if (!ierr) ierr = StandinRun();
   if (ierr) FsiAbort(ierr);
   return FsiFinalize() ? 1 : 0;
 }
