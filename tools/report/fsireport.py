@@ -1,164 +1,746 @@
 #!/usr/bin/env python3
-"""Turn a rigid and an elastic run (their output folders) into a report folder (issue 6):
+"""Turn a rigid-wall and an elastic-wall run of the same case into a report folder (issue 6):
 
-    python3 tools/report/fsireport.py --rigid out/ica-rigid --elastic out/ica-elastic --out out/ica-report
+    /usr/bin/python3 tools/report/fsireport.py --rigid out/ica-rigid --elastic out/ica-elastic \\
+        --out out/ica-report [--period 0.951] [--peak-time T] [--diameter D]
 
-writes OUT/report.md (a markdown table of the figures the seed reports: maximum wall displacement,
-maximum WSS for each wall and their ratio, outlet pressure range, coupling iterations, time per step
-per component) and, when matplotlib is importable, the PNG plots from the CSV files: inlet flow and
-outlet pressure against time, maximum WSS against time for both walls, maximum wall displacement
-against time, coupling iterations per step, and the wall probes (pulse tube) if the fluid recorded
-them. Either run may be left out (--rigid or --elastic alone). Only the standard library is needed
-for the table; the plots need python3-matplotlib (Debian package), and are skipped with a note in
-report.md without it."""
+writes into OUT
+  report.md            a markdown table of the figures the seed (Torii et al. 2006, section 3) reports
+                       and what they are measured from
+  report.json          the same figures, machine-readable
+  inlet_flow.png, outlet_pressure.png, max_wss.png, max_displacement.png, coupling_iterations.png
+                       (and wall_probes.png when the fluid recorded wall probes)
+  wss-difference.h5/.xdmf   the lumen wall surface with |WSS| of both walls at peak systole, the
+                       time-averaged |WSS| (TAWSS) of both, their differences (elastic minus rigid)
+                       and the elastic wall displacement at peak systole; open the .xdmf in ParaView
+
+Peak systole is the step of largest inlet flow in the last full cardiac cycle of the common time
+range of the two runs (cycles start at t = 0 and last --period seconds); without --period, or when
+the runs are shorter than a cycle, in the whole common time range. The time average is taken over
+the same window. --peak-time picks the step nearest to a given time instead.
+
+Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib, for
+/usr/bin/python3). Either run may be left out (--rigid or --elastic alone): the per-run figures and
+plots are written, the comparison is not."""
 import argparse
 import csv
 import json
+import math
 import os
 import sys
+import xml.etree.ElementTree as ET
 
 MMHG = 133.322
+SEED = {"wss_ratio": 139.0 / 186.0, "displacement_over_diameter": 0.815e-3 / 4.0e-3, "area_change_A": 0.06}
+
+
+class ReportError(Exception):
+    pass
+
+
+def need_modules():
+    try:
+        global np, h5py
+        import numpy as np
+        import h5py
+        import matplotlib
+        matplotlib.use("Agg")
+    except ImportError as e:
+        raise ReportError(f"{e.name} is not importable by {sys.executable}: install the Debian packages python3-numpy "
+                          "python3-h5py python3-matplotlib and run the script with /usr/bin/python3")
 
 
 def read_csv(path):
     if not os.path.exists(path):
-        return []
+        return {}
     with open(path) as f:
-        return [{k: float(v) for k, v in row.items() if v not in ("", None)} for row in csv.DictReader(f)]
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    return {k: np.array([float(r[k]) if r.get(k) not in ("", None) else np.nan for r in rows]) for k in rows[0]}
 
 
-class RunData:
+def read_xdmf(path):
+    """The grids of an XDMF temporal collection written by common/fsioutput.c: a list of
+    (time, {attribute: (h5 file, dataset)}), and the mesh file."""
+    folder = os.path.dirname(path)
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as e:
+        raise ReportError(f"cannot read {path}: {e}")
+    grids, mesh = [], None
+    for g in root.iter("Grid"):
+        if g.get("GridType") != "Uniform":
+            continue
+        t = float(g.find("Time").get("Value"))
+        attrs = {}
+        for a in g.findall("Attribute"):
+            f, d = a.find("DataItem").text.strip().split(":")
+            attrs[a.get("Name")] = (os.path.join(folder, f), d.lstrip("/"))
+        geo = g.find("Geometry/DataItem").text.strip().split(":")[0]
+        mesh = os.path.join(folder, geo)
+        grids.append((t, attrs))
+    return grids, mesh
+
+
+def h5read(path, name):
+    if not os.path.exists(path):
+        raise ReportError(f"{path} is missing (named in the XDMF index of its folder)")
+    with h5py.File(path, "r") as f:
+        if name not in f:
+            raise ReportError(f"{path} has no dataset {name}")
+        return f[name][...]
+
+
+class Mesh:
+    """A mesh file of fsioutput.c, its rows put in the order of the vertex global ids (the mesh file's
+    numbering, the same whatever the partition): self.perm[k] is the file row of sorted node k."""
+
+    def __init__(self, path):
+        gid = h5read(path, "vertex_gid").ravel()
+        self.path = path
+        self.perm = np.argsort(gid, kind="stable")
+        self.gid = gid[self.perm]
+        self.x = h5read(path, "coordinates")[self.perm]
+        inv = np.empty_like(self.perm)
+        inv[self.perm] = np.arange(len(self.perm))
+        self.cells = inv[h5read(path, "connectivity")]  # in sorted node numbers
+        self.size = float(np.max(np.ptp(self.x, axis=0))) if len(self.x) else 1.0
+
+    def field(self, path, name):
+        return h5read(path, name)[self.perm]
+
+    def same_as(self, other):
+        """None when the two meshes are the same, else what differs."""
+        if len(self.gid) != len(other.gid) or len(self.cells) != len(other.cells):
+            return f"{len(self.gid)} nodes / {len(self.cells)} cells against {len(other.gid)} / {len(other.cells)}"
+        if not np.array_equal(self.gid, other.gid):
+            return "different node ids"
+        d = float(np.max(np.abs(self.x - other.x))) if len(self.x) else 0.0
+        if d > 1e-9 * self.size:  # both written from the same mesh file with 17 digits: equal to round-off
+            return f"node coordinates differ by up to {d:.3g} m"
+        a, b = np.sort(self.cells, axis=1), np.sort(other.cells, axis=1)
+        if not np.array_equal(a[np.lexsort(a.T[::-1])], b[np.lexsort(b.T[::-1])]):
+            return "different cells"
+        return None
+
+
+# local faces of a cell in VTK/XDMF vertex order (fsioutput.c), listed so that their normals point out
+FACES = {8: [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)],
+         4: [(0, 2, 1), (0, 1, 3), (1, 2, 3), (0, 3, 2)]}
+
+
+class Boundary:
+    """The boundary faces of a volume mesh and which of them are the lumen wall: a wall face has only
+    wall nodes (the fluid writes a non-zero WSS at wall nodes, zero elsewhere). The other boundary
+    faces are the openings (inlet, outlets); wall nodes on them are the rims, which the fluid leaves
+    out of its max_wss_pa (fluid/fluidpost.c) and so does the report."""
+
+    def __init__(self, mesh, wall_node):
+        nen = mesh.cells.shape[1]
+        if nen not in FACES:
+            raise ReportError(f"{mesh.path}: cells of {nen} vertices are not supported (tetrahedra or hexahedra)")
+        faces = np.concatenate([mesh.cells[:, list(f)] for f in FACES[nen]])
+        owner = np.tile(np.arange(len(mesh.cells)), len(FACES[nen]))
+        key = np.sort(faces, axis=1)
+        _, first, count = np.unique(key, axis=0, return_index=True, return_counts=True)
+        bf = faces[first[count == 1]]
+        bo = owner[first[count == 1]]
+        x = mesh.x
+        # orient every boundary face away from its cell (the table above is for positively oriented cells)
+        centre = x[mesh.cells[bo]].mean(axis=1)
+        fc = x[bf].mean(axis=1)
+        nrm = np.cross(x[bf[:, 1]] - x[bf[:, 0]], x[bf[:, -1]] - x[bf[:, 0]])
+        flip = np.einsum("ij,ij->i", nrm, fc - centre) < 0
+        bf[flip] = bf[flip][:, ::-1]
+        is_wall = wall_node[bf].all(axis=1)
+        self.wall_faces = bf[is_wall]
+        self.open_faces = bf[~is_wall]
+        self.rim = np.zeros(len(x), bool)
+        self.rim[self.open_faces.ravel()] = True
+        self.rim &= wall_node
+        self.wall_node = wall_node
+        # triangles of the wall (quadrilaterals split along a diagonal), outward
+        if bf.shape[1] == 4:
+            f = self.wall_faces
+            self.tri = np.concatenate([f[:, [0, 1, 2]], f[:, [0, 2, 3]]])
+        else:
+            self.tri = self.wall_faces.copy()
+        self.x = x
+        a, b, c = x[self.tri[:, 0]], x[self.tri[:, 1]], x[self.tri[:, 2]]
+        n2 = np.cross(b - a, c - a)
+        self.tri_area = 0.5 * np.linalg.norm(n2, axis=1)
+        self.tri_normal = n2 / np.maximum(2 * self.tri_area, 1e-300)[:, None]
+        self.tri_centre = (a + b + c) / 3
+
+    def opening_diameter(self):
+        """Mean equivalent diameter of the openings (inlet and outlets): 2 sqrt(A / pi) per connected
+        patch of opening faces."""
+        f = self.open_faces
+        if not len(f):
+            return None
+        parent = {}
+
+        def find(i):
+            while parent.setdefault(i, i) != i:
+                parent[i] = parent[parent[i]]
+                i = parent[i]
+            return i
+        for row in f:
+            r = find(int(row[0]))
+            for v in row[1:]:
+                parent[find(int(v))] = r
+        x = self.x
+        area = 0.5 * np.linalg.norm(np.cross(x[f[:, 1]] - x[f[:, 0]], x[f[:, -1]] - x[f[:, 0]]), axis=1)
+        if f.shape[1] == 4:  # a planar quadrilateral: the cross product of its diagonals
+            area = 0.5 * np.linalg.norm(np.cross(x[f[:, 2]] - x[f[:, 0]], x[f[:, 3]] - x[f[:, 1]]), axis=1)
+        patches = {}
+        for row, a in zip(f, area):
+            r = find(int(row[0]))
+            patches[r] = patches.get(r, 0.0) + a
+        return float(np.mean([2 * math.sqrt(a / math.pi) for a in patches.values()]))
+
+    def section(self, p, diameter, u=None):
+        """The cross-section of the lumen through the point p: the plane through p normal to the local
+        axis (the direction the wall normals within one diameter avoid: the eigenvector of the smallest
+        eigenvalue of sum(a n n^T) over those wall triangles; estimated twice, the second time around
+        the first section's centroid), cut with the wall triangles; the closed loop nearest p. Its
+        area in the reference configuration, and with the wall displacement u (per node) the area of
+        the same material section projected on that plane. Returns a dict, or None when the cut is not
+        one closed loop."""
+        centre = np.asarray(p, float)
+        out = None
+        for _ in range(2):
+            near = np.linalg.norm(self.tri_centre - centre, axis=1) < diameter
+            if near.sum() < 3:
+                return None
+            m = self.tri_normal[near]
+            M = (m * self.tri_area[near, None]).T @ m
+            axis = np.linalg.eigh(M)[1][:, 0]
+            out = self._cut(np.asarray(p, float), axis, u)
+            if out is None:
+                return None
+            centre = out["centroid"]
+        return out
+
+    def _cut(self, p, n, u):
+        x = self.x
+        s = (x - p) @ n
+        pos = s >= 0
+        tri = self.tri[(pos[self.tri].sum(axis=1) % 3) != 0]  # crossing triangles
+        tnorm = self.tri_normal[(pos[self.tri].sum(axis=1) % 3) != 0]
+        segs = []
+        for t, m in zip(tri, tnorm):
+            pts = []
+            for i, j in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+                if pos[i] == pos[j]:
+                    continue
+                i, j = (i, j) if i < j else (j, i)
+                w = s[i] / (s[i] - s[j])
+                key = ("n", i) if w == 0 else ("n", j) if w == 1 else ("e", i, j)
+                pts.append((key, i, j, w))
+            a, b = pts
+            if a[0] == b[0]:
+                continue  # the triangle touches the plane at one node
+            xa, xb = (1 - a[3]) * x[a[1]] + a[3] * x[a[2]], (1 - b[3]) * x[b[1]] + b[3] * x[b[2]]
+            if np.dot(xb - xa, np.cross(n, m)) < 0:  # counter-clockwise about n, seen from the lumen
+                a, b = b, a
+            segs.append((a, b))
+        if not segs:
+            return None
+        parent = {}
+
+        def find(k):
+            while parent.setdefault(k, k) != k:
+                parent[k] = parent[parent[k]]
+                k = parent[k]
+            return k
+        for a, b in segs:
+            parent[find(a[0])] = find(b[0])
+        pt = lambda q, X: (1 - q[3]) * X[q[1]] + q[3] * X[q[2]]  # noqa: E731
+        best, dmin = None, np.inf
+        for a, b in segs:
+            d = np.linalg.norm(pt(a, x) - p)
+            if d < dmin:
+                best, dmin = find(a[0]), d
+        loop = [(a, b) for a, b in segs if find(a[0]) == best]
+        # a closed loop: every point starts one segment and ends one
+        starts, ends = {}, {}
+        for a, b in loop:
+            starts[a[0]] = starts.get(a[0], 0) + 1
+            ends[b[0]] = ends.get(b[0], 0) + 1
+        if starts != ends or any(v != 1 for v in starts.values()):
+            return None
+
+        def polygon(X):
+            area, c = 0.0, np.zeros(3)
+            for a, b in loop:
+                pa, pb = pt(a, X) - p, pt(b, X) - p
+                w = 0.5 * np.dot(np.cross(pa, pb), n)
+                area += w
+                c += w * (pa + pb) / 3
+            return area, p + c / area
+        area, centroid = polygon(x)
+        if area < 0:  # the loop ran clockwise about n (inward-facing triangles): turn n round
+            n = -n
+            area = -area
+        res = {"point": p.tolist(), "axis": n.tolist(), "area_m2": area, "centroid": centroid, "points": len(loop)}
+        if u is not None:
+            xd = x + u
+            area_d, centroid_d = polygon(xd)
+            res.update(area_deformed_m2=area_d, area_change=area_d / area - 1,
+                       centroid_shift_m=float(np.linalg.norm(centroid_d - centroid)),
+                       radius_change_m=math.sqrt(area_d / math.pi) - math.sqrt(area / math.pi))
+        return res
+
+
+class Run:
     def __init__(self, folder, label):
         self.folder, self.label = folder, label
+        if not os.path.isdir(folder):
+            raise ReportError(f"{label} run: no folder {folder}")
         path = os.path.join(folder, "summary.json")
         if not os.path.exists(path):
-            sys.exit(f"error: fsireport: no summary.json in {folder} (run the case first)")
-        self.summary = json.load(open(path))
+            raise ReportError(f"{label} run: no summary.json in {folder} (run the case first)")
+        with open(path) as f:
+            self.summary = json.load(f)
         self.fluid = read_csv(os.path.join(folder, "fluid.csv"))
+        if not self.fluid or not len(self.fluid.get("time", [])):
+            raise ReportError(f"{label} run: no steps in {folder}/fluid.csv (status {self.summary.get('status')}"
+                              f"{', ' + self.summary['reason'] if self.summary.get('reason') else ''})")
         self.coupling = read_csv(os.path.join(folder, "coupling.csv"))
-        self.solid = read_csv(os.path.join(folder, "solid.csv"))
-        self.mesh = read_csv(os.path.join(folder, "meshmotion.csv"))
+        self.t = self.fluid["time"]
+        self.dt = float(self.t[1] - self.t[0]) if len(self.t) > 1 else float(self.t[0])
+        self.grids, self.mesh_path = [], None
+        xdmf = os.path.join(folder, "fluid.xdmf")
+        if os.path.exists(xdmf):
+            grids, self.mesh_path = read_xdmf(xdmf)
+            self.grids = [(t, a) for t, a in grids if "tawss" not in a]  # the last one is the run's average
+        self._mesh = None
 
     def get(self, key, default=None):
         return self.summary.get(key, default)
 
-    def column(self, rows, key):
-        return [r[key] for r in rows if key in r]
+    @property
+    def mesh(self):
+        if self._mesh is None:
+            if not self.mesh_path:
+                raise ReportError(f"{self.label} run: no field output in {self.folder} (fluid.xdmf): set "
+                                  "fluid: {output_interval: N} in the case, or -fluid_output_interval 1")
+            self._mesh = Mesh(self.mesh_path)
+        return self._mesh
+
+    def field_times(self):
+        return np.array([t for t, _ in self.grids])
+
+    def wss(self, t):
+        """|WSS| per node (sorted by id) at the output time t."""
+        for tt, attrs in self.grids:
+            if abs(tt - t) <= 1e-3 * self.dt:
+                if "wss" not in attrs:
+                    raise ReportError(f"{self.label} run: the output at t = {t:.6g} s has no wss")
+                return np.linalg.norm(self.mesh.field(*attrs["wss"]), axis=1)
+        ft = self.field_times()
+        raise ReportError(f"{self.label} run: no field output at t = {t:.6g} s in {self.folder}/fluid.xdmf "
+                          f"(fields at {len(ft)} times{', ' + ', '.join(f'{v:.6g}' for v in ft[:8]) if len(ft) else ''}"
+                          f"{' ...' if len(ft) > 8 else ''}): rerun with -fluid_output_interval 1, or pass --peak-time "
+                          "one of these times")
+
+    def step_at(self, t):
+        k = int(np.argmin(np.abs(self.t - t)))
+        return k if abs(self.t[k] - t) <= 0.5 * self.dt else None
 
     def pressure_keys(self):
-        return [k for k in (self.fluid[0] if self.fluid else {}) if k.endswith("_pressure")]
+        return [k for k in self.fluid if k.endswith("_pressure")]
+
+
+class WallDisplacement:
+    """The elastic wall's displacement on the fluid mesh's nodes at the times it was written: from the
+    mesh motion's output (meshmotion/meshmotion.xdmf, the fluid mesh, matched by node id) if there is
+    one, else from the solid's (solid.xdmf, its interface nodes matched to the fluid's wall nodes by
+    coordinates: the two meshes share those points, fsi-coupler matches them the same way)."""
+
+    def __init__(self, run, fluid_mesh, wall_node):
+        self.source, self.items = None, []
+        mm = os.path.join(run.folder, "meshmotion", "meshmotion.xdmf")
+        so = os.path.join(run.folder, "solid.xdmf")
+        if os.path.exists(mm):
+            grids, mesh_path = read_xdmf(mm)
+            grids = [(t, a["mesh_displacement"]) for t, a in grids if "mesh_displacement" in a]
+            if grids:
+                m = Mesh(mesh_path)
+                why = m.same_as(fluid_mesh)
+                if why:
+                    raise ReportError(f"{run.label} run: the mesh motion's mesh {mesh_path} is not the fluid's ({why})")
+                self.source = "mesh motion output (meshmotion/meshmotion.xdmf)"
+                self.items = [(t, lambda a=a, m=m: m.field(*a) * wall_node[:, None]) for t, a in grids]
+                return
+        if os.path.exists(so):
+            grids, mesh_path = read_xdmf(so)
+            grids = [(t, a["displacement"]) for t, a in grids if "displacement" in a]
+            if grids:
+                m = Mesh(mesh_path)
+                tol = 1e-9 * fluid_mesh.size
+                index = {tuple(np.round(xx / tol).astype(np.int64)): k for k, xx in enumerate(m.x)}
+                rows = np.full(len(fluid_mesh.x), -1)
+                for v in np.flatnonzero(wall_node):
+                    rows[v] = index.get(tuple(np.round(fluid_mesh.x[v] / tol).astype(np.int64)), -1)
+                bad = np.flatnonzero(wall_node & (rows < 0))
+                if len(bad):
+                    raise ReportError(f"{run.label} run: {len(bad)} fluid wall nodes are not nodes of the solid mesh "
+                                      f"{mesh_path} (first at {fluid_mesh.x[bad[0]].tolist()}): not the same interface")
+
+                def load(a, m=m, rows=rows):
+                    d = m.field(*a)[np.maximum(rows, 0)]
+                    d[rows < 0] = 0
+                    return d
+                self.source = "solid output (solid.xdmf, interface nodes)"
+                self.items = [(t, lambda a=a: load(a)) for t, a in grids]
+                return
+
+    def at(self, t, dt):
+        for tt, f in self.items:
+            if abs(tt - t) <= 1e-3 * dt:
+                return f()
+        return None
+
+    def maximum(self):
+        """(|u| max, time, node) over all written times."""
+        best = (0.0, None, None)
+        for t, f in self.items:
+            m = np.linalg.norm(f(), axis=1)
+            k = int(np.argmax(m))
+            if m[k] > best[0]:
+                best = (float(m[k]), t, k)
+        return best
+
+
+def window(runs, period):
+    """The common time range of the runs, and in it the window for peak systole and the time average:
+    (start, end, description)."""
+    t_end = min(float(r.t[-1]) for r in runs)
+    t0 = max(float(r.t[0]) - r.dt for r in runs)
+    for r in runs[1:]:
+        a, b = runs[0].t[runs[0].t <= t_end + 1e-9], r.t[r.t <= t_end + 1e-9]
+        if len(a) != len(b) or np.max(np.abs(a - b)) > 1e-3 * runs[0].dt:
+            raise ReportError(f"the runs do not have the same time steps (dt {runs[0].dt:.6g} s, {len(a)} steps, "
+                              f"against {r.dt:.6g} s, {len(b)} steps up to t = {t_end:.6g} s): not two runs of one case")
+    if period:
+        k = math.floor(t_end / period + 1e-6)
+        if k >= 1:
+            return (k - 1) * period, k * period, f"cycle {k} (t in ({(k - 1) * period:.4g}, {k * period:.4g}] s, period {period:g} s)"
+        return t0, t_end, f"the whole common run (t in ({t0:.4g}, {t_end:.4g}] s: shorter than one {period:g} s cycle)"
+    return t0, t_end, f"the whole common run (t in ({t0:.4g}, {t_end:.4g}] s; no --period given)"
+
+
+def peak_systole(runs, ws, we, peak_time):
+    if peak_time is not None:
+        k = [r.step_at(peak_time) for r in runs]
+        if any(v is None for v in k):
+            raise ReportError(f"--peak-time {peak_time:g}: no step at that time in the "
+                              + " and ".join(r.label for r, v in zip(runs, k) if v is None) + " run")
+        return float(runs[0].t[k[0]]), "given (--peak-time)"
+    peaks = []
+    for r in runs:
+        sel = np.flatnonzero((r.t > ws + 1e-3 * r.dt) & (r.t <= we + 1e-3 * r.dt))
+        if not len(sel):
+            raise ReportError(f"{r.label} run: no step in the window ({ws:.6g}, {we:.6g}] s")
+        k = sel[int(np.argmax(r.fluid["inlet_flow"][sel]))]
+        peaks.append((float(r.t[k]), float(r.fluid["inlet_flow"][k])))
+    if max(p[0] for p in peaks) - min(p[0] for p in peaks) > 0.5 * runs[0].dt:
+        raise ReportError("no common peak-systole time: the largest inlet flow is at "
+                          + ", ".join(f"t = {p[0]:.6g} s ({p[1]:.4g} m^3/s) in the {r.label} run" for p, r in zip(peaks, runs))
+                          + ": the runs do not have the same inflow; pass --peak-time T to compare at one time")
+    return peaks[0][0], "largest inlet flow in the window"
 
 
 def fmt(v, spec=".4g"):
-    return "-" if v is None else format(v, spec)
+    return "-" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
 
 
-def table(runs):
-    rows = [("status", lambda r: r.get("status")),
-            ("steps", lambda r: fmt(r.get("steps"), ".0f")),
-            ("wall time (s)", lambda r: fmt(r.get("wall_seconds"), ".1f")),
-            ("max wall displacement (m)", lambda r: fmt(r.get("max_wall_displacement_m", r.get("max_displacement_m")))),
-            ("max wall displacement / lumen diameter", lambda r: fmt(r.get("max_wall_displacement_m") / r.diameter if r.get("max_wall_displacement_m") is not None and r.diameter else None, ".3f")),
-            ("max solid displacement (m)", lambda r: fmt(r.get("max_displacement_m"))),
-            ("max WSS over the run (Pa)", lambda r: fmt(r.get("max_wss_pa"))),
-            ("max WSS at the peak-inflow step (Pa)", lambda r: fmt(r.peak_wss)),
-            ("time of that step (s)", lambda r: fmt(r.peak_time, ".4f")),
-            ("outlet pressure min .. max (mmHg)", lambda r: r.prange),
-            ("coupling iterations mean / max", lambda r: f"{fmt(r.get('coupling_iterations_mean'), '.2f')} / {fmt(r.get('coupling_iterations_max'), '.0f')}" if r.get("coupling_iterations_mean") is not None else "-"),
-            ("fluid s per step", lambda r: fmt(r.per_step("fluid"), ".2f")),
-            ("solid s per step (CPU)", lambda r: fmt(r.per_step("solid"), ".2f")),
-            ("meshmotion s per step (CPU)", lambda r: fmt(r.per_step("meshmotion"), ".2f")),
-            ("coupler s per step (CPU)", lambda r: fmt(r.per_step("coupler"), ".3f")),
-            ("fluid Newton iterations per step (all block iterations)", lambda r: fmt(r.get("fluid_newton_iterations_mean"), ".2f")),
-            ("wave speed, displacement peaks (m/s)", lambda r: fmt(r.get("wave_speed_m_s"), ".3f")),
-            ("wave speed, half-peak arrivals (m/s)", lambda r: fmt(r.get("wave_speed_half_peak_m_s"), ".3f"))]
-    out = ["| figure | " + " | ".join(r.label for r in runs) + " |", "|---|" + "---:|" * len(runs)]
-    for name, f in rows:
-        out.append(f"| {name} | " + " | ".join(str(f(r)) for r in runs) + " |")
-    return "\n".join(out)
+def xyz(p):
+    return "-" if p is None else "(" + ", ".join(f"{1e3 * c:.2f}" for c in p) + ") mm"
 
 
-def prepare(r, diameter):
-    r.diameter = diameter
-    r.peak_wss = r.peak_time = None
-    if r.fluid:
-        q = r.column(r.fluid, "inlet_flow")
-        i = max(range(len(q)), key=lambda k: q[k])
-        r.peak_wss, r.peak_time = r.fluid[i].get("max_wss_pa"), r.fluid[i].get("time")
-    ps = [v for k in r.pressure_keys() for v in r.column(r.fluid, k)]
-    r.prange = f"{min(ps) / MMHG:.1f} .. {max(ps) / MMHG:.1f}" if ps else "-"
-    steps = r.get("steps") or 0
+def write_difference(out, mesh, bd, fields, time):
+    """The wall surface (wall nodes, wall faces) with the given nodal fields, HDF5 + XDMF."""
+    nodes = np.flatnonzero(bd.wall_node)
+    local = np.full(len(mesh.x), -1)
+    local[nodes] = np.arange(len(nodes))
+    conn = local[bd.wall_faces]
+    topo = {4: "Quadrilateral", 3: "Triangle"}[conn.shape[1]]
+    h5 = os.path.join(out, "wss-difference.h5")
+    with h5py.File(h5 + ".tmp", "w") as f:
+        f["coordinates"] = mesh.x[nodes]
+        f["connectivity"] = conn.astype(np.int64)
+        f["vertex_gid"] = mesh.gid[nodes].reshape(-1, 1).astype(np.int64)
+        for name, v in fields.items():
+            v = np.asarray(v)[nodes]
+            f[name] = v.reshape(len(nodes), -1)
+    os.replace(h5 + ".tmp", h5)
+    lines = ['<?xml version="1.0" ?>', '<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>', '<Xdmf Version="3.0">', " <Domain>",
+             '  <Grid Name="wall" GridType="Uniform">', f'   <Time Value="{time:.12g}"/>',
+             f'   <Topology TopologyType="{topo}" NumberOfElements="{len(conn)}">',
+             f'    <DataItem Dimensions="{len(conn)} {conn.shape[1]}" NumberType="Int" Precision="8" Format="HDF">wss-difference.h5:/connectivity</DataItem>',
+             "   </Topology>", '   <Geometry GeometryType="XYZ">',
+             f'    <DataItem Dimensions="{len(nodes)} 3" NumberType="Float" Precision="8" Format="HDF">wss-difference.h5:/coordinates</DataItem>',
+             "   </Geometry>"]
+    for name, v in fields.items():
+        nc = 1 if np.ndim(v) == 1 else np.shape(v)[1]
+        lines += [f'   <Attribute Name="{name}" AttributeType="{"Scalar" if nc == 1 else "Vector"}" Center="Node">',
+                  f'    <DataItem Dimensions="{len(nodes)} {nc}" NumberType="Float" Precision="8" Format="HDF">wss-difference.h5:/{name}</DataItem>',
+                  "   </Attribute>"]
+    lines += ["  </Grid>", " </Domain>", "</Xdmf>"]
+    with open(os.path.join(out, "wss-difference.xdmf"), "w") as f:
+        f.write("\n".join(lines) + "\n")
 
-    def per_step(role):
-        if role == "fluid" and r.get("fluid_seconds_per_step") is not None:
-            return r.get("fluid_seconds_per_step")  # wall time of the step's solves, all block iterations
-        v = r.get(f"cpu_seconds_{role}")
-        return v / steps if v is not None and steps else None
-    r.per_step = per_step
+
+def compare(rigid, elastic, a, fig):
+    """The field figures: fills fig (a dict) and writes the difference field."""
+    why = rigid.mesh.same_as(elastic.mesh)
+    if why:
+        raise ReportError(f"the runs are not on the same fluid mesh ({rigid.mesh.path} against {elastic.mesh.path}: {why})")
+    mesh = rigid.mesh
+    tp = fig["peak_time_s"]
+    w_r, w_e = rigid.wss(tp), elastic.wss(tp)
+    wall = (w_r > 0) | (w_e > 0)
+    if wall.sum() < 3:
+        raise ReportError(f"no wall nodes: the WSS at t = {tp:.6g} s is zero everywhere")
+    bd = Boundary(mesh, wall)
+    inner = wall & ~bd.rim
+    diameter = a.diameter or bd.opening_diameter()
+    fig["diameter_m"] = diameter
+    fig["diameter_source"] = "--diameter" if a.diameter else "mean equivalent diameter of the inlet and outlets"
+    fig["wall_nodes"] = int(wall.sum())
+    # the maxima over the wall without the rims (as the fluid's max_wss_pa)
+    for lab, w in (("rigid", w_r), ("elastic", w_e)):
+        k = int(np.argmax(np.where(inner, w, -1)))
+        fig[f"{lab}_peak_max_wss_field_pa"] = float(w[k])
+        fig[f"{lab}_peak_max_wss_node"] = int(mesh.gid[k])
+        fig[f"{lab}_peak_max_wss_xyz_m"] = mesh.x[k].tolist()
+    disp = WallDisplacement(elastic, mesh, wall)
+    fig["displacement_source"] = disp.source
+    u_peak = disp.at(tp, elastic.dt) if disp.source else None
+    if disp.source:
+        umax, tmax, kmax = disp.maximum()
+        fig["max_wall_displacement_field_m"] = umax
+        fig["max_wall_displacement_field_time_s"] = tmax
+        fig["max_wall_displacement_field_node"] = int(mesh.gid[kmax]) if kmax is not None else None
+        fig["max_wall_displacement_xyz_m"] = mesh.x[kmax].tolist() if kmax is not None else None
+        fig["displacement_output_times"] = len(disp.items)
+        if kmax is not None:
+            sec = bd.section(mesh.x[kmax], diameter, disp.at(tmax, elastic.dt))
+            if sec:
+                fig["max_displacement_section"] = {k: v for k, v in sec.items() if k != "centroid"}
+    if u_peak is not None:
+        fig["peak_max_wall_displacement_m"] = float(np.max(np.linalg.norm(u_peak, axis=1)))
+    for name, lab in (("A", "rigid"), ("B", "elastic")):
+        sec = bd.section(np.array(fig[f"{lab}_peak_max_wss_xyz_m"]), diameter, u_peak)
+        fig[f"section_{name}"] = None if sec is None else {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in sec.items()}
+    # the time average over the window, from the field outputs both runs have in it
+    ws, we = fig["window_s"]
+    tr, te = rigid.field_times(), elastic.field_times()
+    ts = [t for t in tr if ws + 1e-3 * rigid.dt < t <= we + 1e-3 * rigid.dt and np.min(np.abs(te - t)) <= 1e-3 * rigid.dt]
+    fields = {"wss_rigid": w_r, "wss_elastic": w_e, "wss_difference": w_e - w_r}
+    if ts:
+        tawss_r, tawss_e, prev = np.zeros(len(w_r)), np.zeros(len(w_r)), ws
+        for t in ts:  # each output stands for the interval since the previous one (the fluid's own sum, every step)
+            tawss_r += (t - prev) * rigid.wss(t)
+            tawss_e += (t - prev) * elastic.wss(t)
+            prev = t
+        tawss_r /= prev - ws
+        tawss_e /= prev - ws
+        fields.update(tawss_rigid=tawss_r, tawss_elastic=tawss_e, tawss_difference=tawss_e - tawss_r)
+        fig["tawss_outputs"] = len(ts)
+        fig["tawss_window_s"] = [ws, prev]
+        for lab, v in (("rigid", tawss_r), ("elastic", tawss_e)):
+            fig[f"{lab}_max_tawss_pa"] = float(np.max(np.where(inner, v, -1)))
+    else:
+        fig["tawss_outputs"] = 0
+    d = fields["wss_difference"][inner]
+    fig["wss_difference_min_pa"], fig["wss_difference_max_pa"] = float(d.min()), float(d.max())
+    if u_peak is not None:
+        fields["displacement"] = u_peak
+    write_difference(a.out, mesh, bd, fields, tp)
+    fig["difference_fields"] = list(fields)
 
 
-def plots(runs, out):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        return ["(no plots: matplotlib is not importable by this python; on Debian install python3-matplotlib "
-                "and run the script with /usr/bin/python3)"]
+def figures(runs, a):
+    fig = {"runs": {r.label: os.path.abspath(r.folder) for r in runs}}
+    ws, we, desc = window(runs, a.period)
+    tp, how = peak_systole(runs, ws, we, a.peak_time)
+    fig.update(window_s=[ws, we], window=desc, peak_time_s=tp, peak_definition=how)
+    for r in runs:
+        k = r.step_at(tp)
+        f = r.fluid
+        fig[r.label] = per = {"status": r.get("status"), "steps": len(r.t), "end_time_s": float(r.t[-1]), "dt_s": r.dt,
+                              "peak_step": int(f["step"][k]), "peak_inlet_flow_m3_s": float(f["inlet_flow"][k]),
+                              "peak_max_wss_pa": float(f["max_wss_pa"][k]),
+                              "max_wss_pa": float(np.nanmax(f["max_wss_pa"])),
+                              "max_wss_time_s": float(r.t[int(np.nanargmax(f["max_wss_pa"]))])}
+        if "max_wall_displacement_m" in f:
+            j = int(np.nanargmax(f["max_wall_displacement_m"]))
+            per.update(max_wall_displacement_m=float(f["max_wall_displacement_m"][j]), max_wall_displacement_time_s=float(r.t[j]),
+                       peak_wall_displacement_m=float(f["max_wall_displacement_m"][k]))
+        ps = [f[key] for key in r.pressure_keys()]
+        if ps:
+            sel = (r.t > ws + 1e-3 * r.dt) & (r.t <= we + 1e-3 * r.dt)
+            allp = np.concatenate(ps)
+            win = np.concatenate([p[sel] for p in ps])
+            per.update(pressure_min_mmhg=float(allp.min() / MMHG), pressure_max_mmhg=float(allp.max() / MMHG),
+                       window_pressure_min_mmhg=float(win.min() / MMHG), window_pressure_max_mmhg=float(win.max() / MMHG))
+        for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_displacement_m", "wall_seconds",
+                    "fluid_seconds_per_step", "wave_speed_m_s", "wave_speed_half_peak_m_s", "fluid_nodes"):
+            if r.get(key) is not None:
+                per[key] = r.get(key)
+        for role in ("solid", "meshmotion", "coupler"):
+            if r.get(f"cpu_seconds_{role}") is not None and len(r.t):
+                per[f"{role}_cpu_seconds_per_step"] = r.get(f"cpu_seconds_{role}") / len(r.t)
+    labels = [r.label for r in runs]
+    if labels == ["rigid", "elastic"]:
+        fig["wss_ratio_peak"] = fig["elastic"]["peak_max_wss_pa"] / fig["rigid"]["peak_max_wss_pa"]
+        compare(runs[0], runs[1], a, fig)
+    return fig
+
+
+def table(fig, runs):
+    labels = [r.label for r in runs]
+    T = lambda k, spec=".4g", s=1.0: [fmt(fig[l].get(k) * s if fig[l].get(k) is not None else None, spec) for l in labels]  # noqa: E731
+    rows = [("status", [str(fig[l]["status"]) for l in labels]),
+            ("steps, dt (s), end time (s)", [f"{fig[l]['steps']}, {fmt(fig[l]['dt_s'])}, {fmt(fig[l]['end_time_s'])}" for l in labels]),
+            ("inlet flow at peak systole (mL/s)", T("peak_inlet_flow_m3_s", ".4g", 1e6)),
+            ("**max WSS at peak systole (Pa)**", T("peak_max_wss_pa")),
+            ("max WSS over the run (Pa), at t (s)", [f"{fmt(fig[l]['max_wss_pa'])}, {fmt(fig[l]['max_wss_time_s'])}" for l in labels])]
+    if "rigid_peak_max_wss_xyz_m" in fig:
+        rows.append(("where (node id, x y z), peak systole", [f"{fig[l + '_peak_max_wss_node']}, {xyz(fig[l + '_peak_max_wss_xyz_m'])}" for l in labels]))
+    if "rigid_max_tawss_pa" in fig:
+        rows.append(("max time-averaged WSS over the window (Pa)", [fmt(fig[l + "_max_tawss_pa"]) for l in labels]))
+    rows += [("max wall displacement (m), at t (s)", [f"{fmt(fig[l].get('max_wall_displacement_m'))}, {fmt(fig[l].get('max_wall_displacement_time_s'))}" for l in labels]),
+             ("wall displacement at peak systole (m)", T("peak_wall_displacement_m")),
+             ("max solid displacement, whole wall (m)", T("max_displacement_m")),
+             ("outlet pressure over the run (mmHg)", [f"{fmt(fig[l].get('pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('pressure_max_mmhg'), '.1f')}" for l in labels]),
+             ("outlet pressure in the window (mmHg)", [f"{fmt(fig[l].get('window_pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('window_pressure_max_mmhg'), '.1f')}" for l in labels]),
+             ("coupling iterations per step, mean / max", [f"{fmt(fig[l].get('coupling_iterations_mean'), '.2f')} / {fmt(fig[l].get('coupling_iterations_max'), '.0f')}" for l in labels]),
+             ("wall time (s)", T("wall_seconds", ".1f")),
+             ("fluid s per step (its solves, all block iterations)", T("fluid_seconds_per_step", ".2f")),
+             ("solid / meshmotion / coupler CPU s per step", [" / ".join(fmt(fig[l].get(f"{c}_cpu_seconds_per_step"), ".2f") for c in ("solid", "meshmotion", "coupler")) for l in labels])]
+    if any(fig[l].get("wave_speed_m_s") is not None for l in labels):
+        rows.append(("wave speed, displacement peaks / half-peak arrivals (m/s)", [f"{fmt(fig[l].get('wave_speed_m_s'), '.3f')} / {fmt(fig[l].get('wave_speed_half_peak_m_s'), '.3f')}" for l in labels]))
+    out = ["| figure | " + " | ".join(labels) + " |", "|---|" + "---:|" * len(labels)]
+    out += [f"| {n} | " + " | ".join(v) + " |" for n, v in rows]
+    return out
+
+
+def comparison(fig):
+    """The seed's figures, elastic against rigid."""
+    D = fig["diameter_m"]
+    out = ["## Elastic against rigid (the seed's figures)", "", "| figure | this model | seed (Torii et al. 2006) |", "|---|---:|---:|"]
+    out.append(f"| max WSS at peak systole, elastic / rigid | {fig['wss_ratio_peak']:.3f} ({fig['elastic']['peak_max_wss_pa']:.4g} / {fig['rigid']['peak_max_wss_pa']:.4g} Pa) | "
+               f"{SEED['wss_ratio']:.3f} (13.9 / 18.6 Pa) |")
+    if fig.get("max_wall_displacement_xyz_m"):
+        um = fig["elastic"].get("max_wall_displacement_m", fig["max_wall_displacement_field_m"])
+        out.append(f"| max wall displacement / lumen diameter | {um / D:.3f} ({um * 1e3:.4g} mm / {D * 1e3:.3g} mm) | {SEED['displacement_over_diameter']:.3f} (0.815 mm / 4 mm) |")
+        out.append(f"| where: node {fig['max_wall_displacement_field_node']}, at t (s) | {xyz(fig['max_wall_displacement_xyz_m'])}, t = {fig['max_wall_displacement_field_time_s']:.4g} | between the fixed ends |")
+        s = fig.get("max_displacement_section")
+        if s and "centroid_shift_m" in s:
+            out.append(f"| there: section centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / {s['radius_change_m'] * 1e3:+.4g} mm | the axis moves more than the radius changes |")
+    for name, lab in (("A", "rigid"), ("B", "elastic")):
+        s = fig.get(f"section_{name}")
+        where = f"section {name} (through the {lab} wall's max-WSS node at peak systole)"
+        if s is None:
+            out.append(f"| {where}: area change | - (the cut is not one closed loop) | |")
+        elif "area_change" in s:
+            out.append(f"| {where}: area elastic / rigid - 1 | {100 * s['area_change']:+.2f}% ({s['area_m2'] * 1e6:.4g} -> {s['area_deformed_m2'] * 1e6:.4g} mm^2) | "
+                       f"{'+6% (section A)' if name == 'A' else 'WSS higher in the elastic model (section B)'} |")
+            out.append(f"| {where}: centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / {s['radius_change_m'] * 1e3:+.4g} mm | |")
+        else:
+            out.append(f"| {where}: area (rigid) | {s['area_m2'] * 1e6:.4g} mm^2 (no elastic wall displacement written at peak systole) | |")
+    out.append(f"| WSS difference elastic - rigid at peak systole, min .. max (Pa) | {fig['wss_difference_min_pa']:.4g} .. {fig['wss_difference_max_pa']:.4g} | |")
+    return out
+
+
+def plots(runs, fig, out):
+    import matplotlib.pyplot as plt
     made = []
+    tp = fig["peak_time_s"]
 
     def figure(name, title, ylabel, series):
-        if not any(len(x) for _, x, _ in series):
+        series = [s for s in series if len(s[1])]
+        if not series:
             return
-        fig, ax = plt.subplots(figsize=(7, 4))
+        f, ax = plt.subplots(figsize=(7, 4))
         for label, x, y in series:
-            if len(x):
-                ax.plot(x, y, label=label)
+            ax.plot(x, y, label=label, marker="." if len(x) < 40 else None)
+        ax.axvline(tp, color="grey", linestyle="--", linewidth=0.8, label=f"peak systole t = {tp:.4g} s")
         ax.set_xlabel("time (s)")
         ax.set_ylabel(ylabel)
         ax.set_title(title)
         ax.grid(True, alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, name), dpi=120)
-        plt.close(fig)
+        ax.legend(fontsize=8)
+        f.tight_layout()
+        f.savefig(os.path.join(out, name), dpi=120)
+        plt.close(f)
         made.append(name)
 
-    T = lambda r, rows: r.column(rows, "time")  # noqa: E731
-    figure("inlet_flow.png", "inlet flow", "Q (m^3/s)", [(r.label, T(r, r.fluid), r.column(r.fluid, "inlet_flow")) for r in runs])
+    figure("inlet_flow.png", "inlet flow", "Q (mL/s)", [(r.label, r.t, 1e6 * r.fluid["inlet_flow"]) for r in runs])
     figure("outlet_pressure.png", "outlet pressure", "p (mmHg)",
-           [(f"{r.label} {k}", T(r, r.fluid), [v / MMHG for v in r.column(r.fluid, k)]) for r in runs for k in r.pressure_keys()])
-    figure("max_wss.png", "maximum WSS", "WSS (Pa)", [(r.label, T(r, r.fluid), r.column(r.fluid, "max_wss_pa")) for r in runs])
-    figure("max_displacement.png", "maximum wall displacement", "|u| (m)",
-           [(r.label, T(r, r.fluid), r.column(r.fluid, "max_wall_displacement_m")) for r in runs])
-    figure("coupling_iterations.png", "coupling iterations per step", "iterations",
-           [(r.label, T(r, r.coupling), r.column(r.coupling, "iterations")) for r in runs if r.coupling])
-    figure("wall_probes.png", "mean radial wall displacement at the probes", "u_r (m)",
-           [(f"{r.label} {k}", T(r, r.fluid), r.column(r.fluid, k)) for r in runs for k in (r.fluid[0] if r.fluid else {}) if k.startswith("probe_")])
-    return [f"![{m}]({m})" for m in made]
+           [(f"{r.label} {k}", r.t, r.fluid[k] / MMHG) for r in runs for k in r.pressure_keys()])
+    figure("max_wss.png", "maximum WSS on the wall (without the rims)", "WSS (Pa)", [(r.label, r.t, r.fluid["max_wss_pa"]) for r in runs])
+    figure("max_displacement.png", "maximum wall displacement", "|u| (mm)",
+           [(r.label, r.t, 1e3 * r.fluid["max_wall_displacement_m"]) for r in runs
+            if "max_wall_displacement_m" in r.fluid and np.nanmax(r.fluid["max_wall_displacement_m"]) > 0])
+    figure("coupling_iterations.png", "coupling (block) iterations per step", "iterations",
+           [(r.label, r.coupling["time"], r.coupling["iterations"]) for r in runs if r.coupling])
+    figure("wall_probes.png", "mean radial wall displacement at the probes", "u_r (mm)",
+           [(f"{r.label} {k}", r.t, 1e3 * r.fluid[k]) for r in runs for k in r.fluid if k.startswith("probe_") and np.nanmax(np.abs(r.fluid[k])) > 0])
+    return made
+
+
+def report(a):
+    need_modules()
+    runs = [Run(d, l) for d, l in ((a.rigid, "rigid"), (a.elastic, "elastic")) if d]
+    if not runs:
+        raise ReportError("give --rigid DIR and/or --elastic DIR")
+    os.makedirs(a.out, exist_ok=True)
+    fig = figures(runs, a)
+    lines = ["# FSI report", "", "Runs: " + ", ".join(f"{r.label} = `{r.folder}`" for r in runs), "",
+             f"**Peak systole: t = {fig['peak_time_s']:.6g} s** ({fig['peak_definition']}; window: {fig['window']}).", ""]
+    if "diameter_m" in fig:
+        lines += [f"Lumen diameter {fig['diameter_m'] * 1e3:.4g} mm ({fig['diameter_source']}); {fig['wall_nodes']} wall nodes; "
+                  f"wall displacement from the {fig['displacement_source'] or '(none written: no displacement figures from fields)'}.", ""]
+    lines += table(fig, runs) + [""]
+    if "wss_ratio_peak" in fig:
+        lines += comparison(fig) + [""]
+        ta = (f"time-averaged over {fig['tawss_outputs']} field outputs in t in ({fig['tawss_window_s'][0]:.4g}, {fig['tawss_window_s'][1]:.4g}] s"
+              if fig["tawss_outputs"] else "no time average: the runs have no common field outputs in the window")
+        lines += ["WSS fields for ParaView: `wss-difference.xdmf` (the lumen wall; nodal fields "
+                  + ", ".join(f"`{n}`" for n in fig["difference_fields"])
+                  + f"; |WSS| in Pa at peak systole and {ta}; differences are elastic minus rigid; `displacement` is the "
+                  "elastic wall's at peak systole, for Warp By Vector).", ""]
+    made = plots(runs, fig, a.out)
+    lines += [f"![{m}]({m})" for m in made]
+    fig["plots"] = made
+    with open(os.path.join(a.out, "report.json"), "w") as f:
+        json.dump(fig, f, indent=1, default=lambda o: o.tolist() if hasattr(o, "tolist") else str(o))
+    with open(os.path.join(a.out, "report.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print(f"report: {os.path.join(a.out, 'report.md')} (peak systole t = {fig['peak_time_s']:.6g} s)")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--rigid")
-    ap.add_argument("--elastic")
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--diameter", type=float, default=4e-3, help="lumen diameter (m) for the displacement ratio; ICA 4 mm")
+    ap.add_argument("--rigid", help="output folder of the rigid-wall run")
+    ap.add_argument("--elastic", help="output folder of the elastic-wall run")
+    ap.add_argument("--out", required=True, help="report folder (made if missing)")
+    ap.add_argument("--period", type=float, help="cardiac cycle (s): peak systole and the time average in the last full cycle")
+    ap.add_argument("--peak-time", type=float, help="compare at the step nearest this time instead of the largest inflow")
+    ap.add_argument("--diameter", type=float, help="lumen diameter (m) for the displacement ratio and the section axis "
+                    "(default: the mean equivalent diameter of the inlet and outlets)")
     a = ap.parse_args()
-    runs = [RunData(d, l) for d, l in ((a.rigid, "rigid"), (a.elastic, "elastic")) if d]
-    if not runs:
-        sys.exit("error: fsireport: give --rigid DIR and/or --elastic DIR")
-    os.makedirs(a.out, exist_ok=True)
-    for r in runs:
-        prepare(r, a.diameter)
-    lines = ["# FSI report", "", "Runs: " + ", ".join(f"{r.label} = `{r.folder}`" for r in runs), "", table(runs), ""]
-    if len(runs) == 2 and runs[0].get("max_wss_pa") and runs[1].get("max_wss_pa"):
-        ratio = runs[1].get("max_wss_pa") / runs[0].get("max_wss_pa")
-        lines += [f"Maximum WSS, elastic / rigid: **{ratio:.3f}** (the seed: 13.9 / 18.6 = 0.747 at peak systole).", ""]
-    lines += plots(runs, a.out)
-    with open(os.path.join(a.out, "report.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print(f"report: {os.path.join(a.out, 'report.md')}")
+    try:
+        report(a)
+    except ReportError as e:
+        sys.exit(f"error: fsireport: {e}")
 
 
 if __name__ == "__main__":
