@@ -8,7 +8,7 @@
 
 typedef enum { FLUID_INLET_PLUG = 0, FLUID_INLET_PARABOLIC, FLUID_INLET_WOMERSLEY, FLUID_INLET_TRACTION } FluidInletProfile;
 typedef enum { FLUID_OUTLET_TRACTION = 0, FLUID_OUTLET_RC, FLUID_OUTLET_RCR } FluidOutletModel;
-typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW } FluidInitial;
+typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW, FLUID_INITIAL_FILE } FluidInitial;
 typedef enum { FLUID_VERIFY_NONE = 0, FLUID_VERIFY_PIPE, FLUID_VERIFY_UNIFORM } FluidVerify;
 typedef enum { FLUID_MOTION_NONE = 0, FLUID_MOTION_INTERIOR, FLUID_MOTION_RADIAL } FluidMotion;
 typedef enum { FLUID_BC_NONE = 0, FLUID_BC_INLET, FLUID_BC_WALL } FluidBC;
@@ -68,6 +68,8 @@ struct _p_FluidSolver {
   PetscReal   t, dt, start_time, length;
   PetscInt    step;
   FluidInitial initial;
+  char         initial_file[PETSC_MAX_PATH_LEN]; /* initial: file, a state file of fluidrestart.c */
+  PetscBool    start_time_set;
   FluidMotion  motion;
   PetscReal    motion_amplitude, motion_period;
   PetscReal    wall_velocity[3]; /* added to the mesh velocity on the wall nodes (sliding wall), m/s */
@@ -92,3 +94,7 @@ PetscErrorCode FluidWallPost(FluidSolver fs);
 PetscErrorCode FluidGroupWeights(FluidSolver fs, const char group[], const PetscReal X[], PetscReal wn[], PetscReal wa[]);
 PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep);
 PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs);
+/* State files (fluidrestart.c): u, p at t^- of the last accepted slab and the Windkessel states.
+   Read: into the previous-slab state; set_time: the file's time becomes start_time. Collective. */
+PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[]);
+PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time);

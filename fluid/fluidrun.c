@@ -235,7 +235,7 @@ PetscErrorCode FluidRun(void)
   PetscBool       coupled, write_csv = PETSC_FALSE;
   FsiCsv          csv;
   FsiOutput       out = NULL;
-  char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
+  char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
@@ -275,6 +275,7 @@ PetscErrorCode FluidRun(void)
   PetscCall(FsiCheckOptionsLeft("fluid_"));
 
   PetscCall(FsiGetOutputDir(dir, sizeof dir));
+  PetscCall(PetscSNPrintf(state_path, sizeof state_path, "%s/fluid-state.h5", dir));
   cols[ncols++] = "step";
   cols[ncols++] = "time";
   cols[ncols++] = "inlet_flow";
@@ -374,6 +375,7 @@ PetscErrorCode FluidRun(void)
       }
       if (out && (info.step + 1) % interval == 0) {
         PetscCall(FluidWriteFields(fs, out, info.step + 1, rep.time, NULL, NULL));
+        PetscCall(FluidSolverWriteState(fs, state_path)); /* a run stopped later can be continued */
         nout++;
       }
     }
@@ -390,6 +392,7 @@ PetscErrorCode FluidRun(void)
     PetscCall(PetscFree2(tawss, osi));
   }
   if (write_csv && steps > 0) PetscCall(FluidWriteNodalCSV(fs, dir));
+  if (steps > 0) PetscCall(FluidSolverWriteState(fs, state_path));
   PetscCall(FsiCsvDestroy(&csv));
   PetscCall(FsiOutputDestroy(&out));
   {

@@ -8,7 +8,7 @@
 
 const char *const FluidInletProfiles[] = {"plug", "parabolic", "womersley", "traction", "FluidInletProfile", "FLUID_INLET_", NULL};
 const char *const FluidOutletModels[]  = {"traction", "rc", "rcr", "FluidOutletModel", "FLUID_OUTLET_", NULL};
-const char *const FluidInitials[]      = {"zero", "inflow", "FluidInitial", "FLUID_INITIAL_", NULL};
+const char *const FluidInitials[]      = {"zero", "inflow", "file", "FluidInitial", "FLUID_INITIAL_", NULL};
 const char *const FluidVerifyModes[]   = {"none", "pipe", "uniform", "FluidVerify", "FLUID_VERIFY_", NULL};
 const char *const FluidMotions[]       = {"none", "interior", "radial", "FluidMotion", "FLUID_MOTION_", NULL};
 
@@ -372,7 +372,13 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsReal("-inlet_ramp_time", "smooth start of the inflow over this time (s)", NULL, in->ramp_time, &in->ramp_time, NULL));
   PetscCall(PetscOptionsBool("-inlet_scale_flux", "scale the nodal profile so that the discrete inflow is Q", NULL, in->scale_flux, &in->scale_flux, NULL));
   PetscCall(PetscOptionsEnum("-initial", "initial velocity", NULL, FluidInitials, (PetscEnum)fs->initial, (PetscEnum *)&fs->initial, NULL));
-  PetscCall(PetscOptionsReal("-start_time", "physical time of step 0 (s)", NULL, fs->start_time, &fs->start_time, NULL));
+  PetscCall(PetscOptionsString("-initial_file", "initial: file: the state file (fluid-state.h5) of an earlier run on this mesh", NULL, fs->initial_file, fs->initial_file, sizeof fs->initial_file, &set));
+  if (set) { /* relative to the case file's folder, like every path in it */
+    char given[PETSC_MAX_PATH_LEN];
+    PetscCall(PetscStrncpy(given, fs->initial_file, sizeof given));
+    PetscCall(FsiResolvePath(given, fs->initial_file, sizeof fs->initial_file));
+  }
+  PetscCall(PetscOptionsReal("-start_time", "physical time of step 0 (s; initial: file: default the file's time)", NULL, fs->start_time, &fs->start_time, &fs->start_time_set));
   PetscCall(PetscOptionsEnum("-verify", "compare with an analytic solution", NULL, FluidVerifyModes, (PetscEnum)fs->verify, (PetscEnum *)&fs->verify, NULL));
   PetscCall(PetscOptionsReal("-verify_margin", "verification: distance from inlet and outlet left out (m)", NULL, fs->verify_margin, &fs->verify_margin, NULL));
   PetscCall(PetscOptionsReal("-verify_start", "verification: errors counted from this physical time (s)", NULL, fs->verify_start, &fs->verify_start, NULL));
@@ -387,6 +393,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscOptionsEnd();
   PetscCheck(fs->verify != FLUID_VERIFY_UNIFORM || fs->wall_velocity[0] != 0 || fs->wall_velocity[1] != 0 || fs->wall_velocity[2] != 0, fs->comm, PETSC_ERR_USER_INPUT,
              "fluid_verify = uniform in %s needs the uniform velocity as fluid_wall_velocity (ux,uy,uz, m/s)", cf);
+  PetscCheck(fs->initial != FLUID_INITIAL_FILE || fs->initial_file[0], fs->comm, PETSC_ERR_USER_INPUT, "fluid_initial = file in %s needs fluid: {initial_file: FILE} (the fluid-state.h5 of an earlier run on this mesh)", cf);
   PetscCheck(fs->rho > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_density = %g in %s: must be positive", (double)fs->rho, cf);
   PetscCheck(fs->mu > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_viscosity = %g in %s: must be positive (dynamic viscosity, Pa s)", (double)fs->mu, cf);
   PetscCheck(in->q_mean == in->q_mean, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_flow in %s is not a number", cf);
@@ -808,6 +815,7 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
     }
     PetscCall(VecRestoreArray(fs->Uprev, &up));
   }
+  if (fs->initial == FLUID_INITIAL_FILE) PetscCall(FluidSolverReadState(fs, fs->initial_file, fs->start_time_set ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(DMLocalToGlobal(fs->dmU, fs->Uprev, INSERT_VALUES, fs->U));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

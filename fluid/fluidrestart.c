@@ -1,0 +1,257 @@
+/* The fluid's state file: what a later run needs to continue from the end of this one.
+ *
+ * The seed (section 3.2) starts its elastic-wall run from "fully developed flow at the cycle's start,
+ * computed with rigid walls". A rigid run writes `fluid-state.h5` (every HDF5 output step and at the
+ * end); an elastic run of the same mesh reads it with `fluid: {initial: file, initial_file: PATH}`.
+ *
+ * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
+ *   /velocity [N,3], /pressure [N]    u, p at t^- of the last accepted slab, rows in mesh-file node order
+ *                                     (the vertex_gid of fluid-mesh.h5), so any number of ranks can read it
+ *   /outlet_<name> [2]                each Windkessel outlet's state (p_c, Q) at that time
+ *   attributes on /: time (physical, s), step, nodes, mesh (the mesh file's path when written)
+ * The reader checks the node count against its mesh and every Windkessel outlet's dataset; the
+ * physical time becomes start_time unless fluid_start_time is given. */
+#include <hdf5.h>
+#include "fluidimpl.h"
+#include "fsimesh.h"
+#include "fsioutput.h"
+
+/* The owned vertices' (file id, u, p) gathered on rank 0 into file order: buf[4 * gid + c]. */
+static PetscErrorCode FluidGatherState(FluidSolver fs, PetscInt *nglobal, PetscReal **state)
+{
+  const PetscInt    *gids;
+  const PetscScalar *up;
+  PetscInt           nown = 0, k = 0, ng;
+  PetscReal         *send;
+  PetscMPIInt        count, *counts = NULL, *displs = NULL;
+  PetscReal         *recv = NULL;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &gids));
+  PetscCall(FsiMeshGetGlobalVertexCount(fs->dm, &ng));
+  for (PetscInt v = 0; v < fs->nv; v++)
+    if (fs->owned[v]) nown++;
+  PetscCall(PetscMalloc1(5 * nown, &send));
+  PetscCall(VecGetArrayRead(fs->Uprev, &up));
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    if (!fs->owned[v]) continue;
+    send[k++] = (PetscReal)gids[v];
+    for (PetscInt c = 0; c < 4; c++) send[k++] = PetscRealPart(up[8 * v + 4 + c]); /* t_n^- slots */
+  }
+  PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
+  PetscCall(PetscMPIIntCast(5 * nown, &count));
+  if (fs->rank == 0) PetscCall(PetscMalloc3(fs->size, &counts, fs->size, &displs, 5 * ng, &recv));
+  PetscCallMPI(MPI_Gather(&count, 1, MPI_INT, counts, 1, MPI_INT, 0, fs->comm));
+  if (fs->rank == 0) {
+    displs[0] = 0;
+    for (PetscMPIInt r = 1; r < fs->size; r++) displs[r] = displs[r - 1] + counts[r - 1];
+    PetscCheck(displs[fs->size - 1] + counts[fs->size - 1] == 5 * ng, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "state file: owned vertices do not add up to the mesh's %" PetscInt_FMT, ng);
+  }
+  PetscCallMPI(MPI_Gatherv(send, count, MPIU_REAL, recv, counts, displs, MPIU_REAL, 0, fs->comm));
+  PetscCall(PetscFree(send));
+  *nglobal = ng;
+  *state   = NULL;
+  if (fs->rank == 0) {
+    PetscCall(PetscMalloc1(4 * ng, state));
+    for (PetscInt i = 0; i < ng; i++) {
+      PetscInt g = (PetscInt)recv[5 * i];
+      for (PetscInt c = 0; c < 4; c++) (*state)[4 * g + c] = recv[5 * i + 1 + c];
+    }
+    PetscCall(PetscFree3(counts, displs, recv));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static herr_t FluidH5WriteDouble(hid_t file, const char name[], int rank, const hsize_t dims[], const double *data)
+{
+  hid_t  space = H5Screate_simple(rank, dims, NULL), set;
+  herr_t err   = -1;
+  if (space < 0) return -1;
+  set = H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (set >= 0) {
+    err = H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    if (H5Dclose(set) < 0) err = -1;
+  }
+  H5Sclose(space);
+  return err;
+}
+
+static herr_t FluidH5WriteAttribute(hid_t file, const char name[], hid_t type, const void *value)
+{
+  hid_t  space = H5Screate(H5S_SCALAR), attr;
+  herr_t err   = -1;
+  if (space < 0) return -1;
+  attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  if (attr >= 0) {
+    err = H5Awrite(attr, type, value);
+    if (H5Aclose(attr) < 0) err = -1;
+  }
+  H5Sclose(space);
+  return err;
+}
+
+PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
+{
+  PetscInt  ng    = 0;
+  PetscReal *state = NULL;
+  char      tmp[PETSC_MAX_PATH_LEN];
+  int       ok = 1;
+
+  PetscFunctionBeginUser;
+  PetscCall(FluidGatherState(fs, &ng, &state));
+  PetscCall(PetscSNPrintf(tmp, sizeof tmp, "%s.tmp", path));
+  if (fs->rank == 0) {
+    hid_t     file;
+    hsize_t   dims[2] = {(hsize_t)ng, 3};
+    double   *vel, *p, time = (double)(fs->start_time + fs->t + fs->dt); /* t_{n+1} of the accepted slab */
+    long long step = (long long)fs->step, nodes = (long long)ng;
+    hid_t     str;
+
+    PetscCall(PetscMalloc2(3 * ng, &vel, ng, &p));
+    for (PetscInt i = 0; i < ng; i++) {
+      for (PetscInt d = 0; d < 3; d++) vel[3 * i + d] = (double)state[4 * i + d];
+      p[i] = (double)state[4 * i + 3];
+    }
+    file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0) ok = 0;
+    else {
+      ok = ok && FluidH5WriteDouble(file, "velocity", 2, dims, vel) >= 0;
+      ok = ok && FluidH5WriteDouble(file, "pressure", 1, dims, p) >= 0;
+      for (PetscInt o = 0; ok && o < fs->noutlets; o++) {
+        const FluidOutlet *out = &fs->outlet[o];
+        char               name[96];
+        double             s[2]  = {(double)out->state_n.p_c, (double)out->state_n.q};
+        hsize_t            two[] = {2};
+        if (out->model == FLUID_OUTLET_TRACTION) continue;
+        PetscCall(PetscSNPrintf(name, sizeof name, "outlet_%s", out->name));
+        ok = FluidH5WriteDouble(file, name, 1, two, s) >= 0;
+      }
+      ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, &time) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, &step) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, &nodes) >= 0;
+      str = H5Tcopy(H5T_C_S1);
+      ok  = ok && str >= 0 && H5Tset_size(str, strlen(fs->mesh_file) + 1) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "mesh", str, fs->mesh_file) >= 0;
+      if (str >= 0) H5Tclose(str);
+      if (H5Fclose(file) < 0) ok = 0;
+    }
+    PetscCall(PetscFree2(vel, p));
+    PetscCall(PetscFree(state));
+  }
+  PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, fs->comm));
+  PetscCheck(ok, fs->comm, PETSC_ERR_FILE_WRITE, "cannot write the fluid state file %s (HDF5 error above)", tmp);
+  PetscCall(FsiOutputCommitFile(fs->comm, tmp, path));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Reads dataset `name` of n doubles; 0 if it is missing, -1 on a size mismatch or read error. */
+static int FluidH5ReadDouble(hid_t file, const char name[], hsize_t n, double *data)
+{
+  hid_t   set, space;
+  hsize_t dims[2] = {0, 0};
+  int     rank, ok;
+
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return 0;
+  set = H5Dopen2(file, name, H5P_DEFAULT);
+  if (set < 0) return -1;
+  space = H5Dget_space(set);
+  rank  = space < 0 ? -1 : H5Sget_simple_extent_dims(space, dims, NULL);
+  ok    = rank >= 1 && dims[0] * (rank == 2 ? dims[1] : 1) == n;
+  if (ok) ok = H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  if (space >= 0) H5Sclose(space);
+  H5Dclose(set);
+  return ok ? 1 : -1;
+}
+
+PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time)
+{
+  PetscInt        ng;
+  PetscReal      *buf; /* 4 per node (u, p), then (p_c, Q) per outlet, then the time */
+  PetscInt        nbuf;
+  const PetscInt *gids;
+  PetscScalar    *up;
+  char            what[256] = "";
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetGlobalVertexCount(fs->dm, &ng));
+  PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &gids));
+  nbuf = 4 * ng + 2 * fs->noutlets + 1;
+  PetscCall(PetscCalloc1(nbuf, &buf));
+  if (fs->rank == 0) {
+    hid_t  file;
+    double *vel, *p, time = 0;
+    PetscCall(PetscMalloc2(3 * ng, &vel, ng, &p));
+    H5E_BEGIN_TRY { file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); }
+    H5E_END_TRY;
+    if (file < 0) PetscCall(PetscSNPrintf(what, sizeof what, "cannot open it as an HDF5 file"));
+    else {
+      int rv, rp;
+      H5E_BEGIN_TRY
+      {
+        rv = FluidH5ReadDouble(file, "velocity", 3 * (hsize_t)ng, vel);
+        rp = FluidH5ReadDouble(file, "pressure", (hsize_t)ng, p);
+      }
+      H5E_END_TRY;
+      if (rv != 1 || rp != 1) {
+        long long nodes = -1;
+        if (H5Aexists(file, "nodes") > 0) {
+          hid_t a = H5Aopen(file, "nodes", H5P_DEFAULT);
+          if (a >= 0) {
+            H5Aread(a, H5T_NATIVE_LLONG, &nodes);
+            H5Aclose(a);
+          }
+        }
+        if (nodes >= 0 && nodes != (long long)ng)
+          PetscCall(PetscSNPrintf(what, sizeof what, "it holds %lld nodes, the mesh %s has %" PetscInt_FMT " (a state of another mesh?)", nodes, fs->mesh_file, ng));
+        else PetscCall(PetscSNPrintf(what, sizeof what, "datasets velocity [%" PetscInt_FMT ",3] and pressure [%" PetscInt_FMT "] missing or of another size", ng, ng));
+      }
+      for (PetscInt o = 0; !what[0] && o < fs->noutlets; o++) {
+        char   name[96];
+        double s[2];
+        int    r;
+        if (fs->outlet[o].model == FLUID_OUTLET_TRACTION) continue;
+        PetscCall(PetscSNPrintf(name, sizeof name, "outlet_%s", fs->outlet[o].name));
+        H5E_BEGIN_TRY { r = FluidH5ReadDouble(file, name, 2, s); }
+        H5E_END_TRY;
+        if (r != 1) PetscCall(PetscSNPrintf(what, sizeof what, "no Windkessel state for outlet %s (dataset %s): was it written by a run with that outlet model?", fs->outlet[o].name, name));
+        else {
+          buf[4 * ng + 2 * o]     = s[0];
+          buf[4 * ng + 2 * o + 1] = s[1];
+        }
+      }
+      if (!what[0]) {
+        hid_t a = H5Aexists(file, "time") > 0 ? H5Aopen(file, "time", H5P_DEFAULT) : -1;
+        if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &time) < 0) PetscCall(PetscSNPrintf(what, sizeof what, "attribute time missing"));
+        if (a >= 0) H5Aclose(a);
+      }
+      H5Fclose(file);
+    }
+    for (PetscInt i = 0; !what[0] && i < ng; i++) {
+      for (PetscInt d = 0; d < 3; d++) buf[4 * i + d] = vel[3 * i + d];
+      buf[4 * i + 3] = p[i];
+      for (PetscInt c = 0; c < 4; c++)
+        if (PetscIsInfOrNanReal(buf[4 * i + c])) PetscCall(PetscSNPrintf(what, sizeof what, "node %" PetscInt_FMT " holds a value that is not a number", i));
+    }
+    buf[nbuf - 1] = time;
+    PetscCall(PetscFree2(vel, p));
+  }
+  PetscCallMPI(MPI_Bcast(what, sizeof what, MPI_CHAR, 0, fs->comm));
+  PetscCheck(!what[0], fs->comm, PETSC_ERR_FILE_UNEXPECTED, "fluid_initial_file %s: %s", path, what);
+  PetscCallMPI(MPI_Bcast(buf, (PetscMPIInt)nbuf, MPIU_REAL, 0, fs->comm));
+  PetscCall(VecGetArray(fs->Uprev, &up));
+  for (PetscInt v = 0; v < fs->nv; v++)
+    for (PetscInt l = 0; l < 2; l++)
+      for (PetscInt c = 0; c < 4; c++) up[8 * v + 4 * l + c] = buf[4 * gids[v] + c];
+  PetscCall(VecRestoreArray(fs->Uprev, &up));
+  for (PetscInt o = 0; o < fs->noutlets; o++) {
+    FluidOutlet *out = &fs->outlet[o];
+    if (out->model == FLUID_OUTLET_TRACTION) continue;
+    out->state_n.p_c = buf[4 * ng + 2 * o];
+    out->state_n.q   = buf[4 * ng + 2 * o + 1];
+    PetscCall(FsiWindkesselPressure(&out->wk, &out->state_n, &out->p_n));
+  }
+  if (set_time) fs->start_time = buf[nbuf - 1];
+  PetscCall(PetscFree(buf));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
