@@ -1,0 +1,286 @@
+"""The report of an elastic against a rigid run (issue 6, tools/report/fsireport.py).
+
+  pulse_tube  the coarse pulse tube (cases/pulse-tube/pulse-tube-coarse.yaml on a coarser hexahedral
+              pair made with gmsh here: 16 around, 2 + 2 radial, 5 mm layers) for 3 steps as an
+              elastic scene and the same case as a rigid scene (-scene rigid), fields every step; the
+              report of the two, and its figures against the runs' raw files: peak systole is the step
+              of largest inlet flow, the max WSS at it is fluid.csv's for each wall (and the maximum of
+              the fluid's WSS field without the rims), the difference fields at nodes are the
+              differences of the two runs' values there (the time average: the fluid's own TAWSS), the
+              max wall displacement and its node are the mesh motion's, the area change of section A
+              is the polygon of the displaced wall ring through that node, the same from the solid's
+              output; valid PNG files; one error line each for a mesh, a peak time or field output
+              that does not match, and a missing run
+  window      synthetic fluid.csv files (no solver): peak systole in the last full cycle (--period),
+              in the whole run without one or when the run is shorter, --peak-time, and the errors for
+              runs with different inflow peaks or time steps
+"""
+import csv
+import json
+import math
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from fsitest import SOURCE, case, check, fail, fsirun  # noqa: E402
+
+SCRIPT = os.path.join(SOURCE, "tools", "report", "fsireport.py")
+COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
+GEO = case("pulse-tube", "pulse-tube.geo")
+R, L = 0.005, 0.05
+STEPS = 3
+
+
+def work():
+    d = os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-report")
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+def report(*args):
+    out = tempfile.mkdtemp(prefix="report-", dir=work())
+    p = subprocess.run([sys.executable, SCRIPT, *args, "--out", out], capture_output=True, text=True, timeout=120)
+    print(f"$ fsireport.py {' '.join(args)} -> exit {p.returncode}", flush=True)
+    fig = None
+    if p.returncode == 0 and os.path.exists(os.path.join(out, "report.json")):
+        fig = json.load(open(os.path.join(out, "report.json")))
+    return p, out, fig
+
+
+def refused(p, what, msg):
+    lines = [l for l in p.stderr.splitlines() if l.strip()]
+    check(p.returncode != 0 and len(lines) == 1 and lines[0].startswith("error: fsireport:") and what in lines[0],
+          f"{msg}: {lines[-1] if lines else '(nothing on stderr)'}")
+
+
+def valid_png(path):
+    """PNG signature, an IHDR chunk with a non-zero size first, an IEND chunk last."""
+    data = open(path, "rb").read()
+    if len(data) < 57 or data[:8] != b"\x89PNG\r\n\x1a\n" or data[12:16] != b"IHDR" or data[-8:-4] != b"IEND":
+        return None
+    w, h = struct.unpack(">II", data[16:24])
+    return (w, h, len(data)) if w > 0 and h > 0 else None
+
+
+def meshes():
+    d = os.path.join(work(), "meshes")
+    f, s = os.path.join(d, "r-fluid.msh"), os.path.join(d, "r-solid.msh")
+    if not (os.path.exists(f) and os.path.exists(s)):
+        os.makedirs(d, exist_ok=True)
+        tmp = tempfile.mkdtemp(dir=d)
+        cmd = [os.environ.get("GMSH", "gmsh"), "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2",
+               "-setnumber", "nrw", "2", "-setnumber", "dz", "5e-3", "-setstring", "outdir", tmp, "-setstring", "name", "r",
+               GEO, "-parse_and_exit"]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        if p.returncode != 0:
+            fail("gmsh failed: " + p.stderr[-500:])
+        os.replace(os.path.join(tmp, "r-solid.msh"), s)
+        os.replace(os.path.join(tmp, "r-fluid.msh"), f)
+    return ["-fluid_mesh", f, "-solid_mesh", s]
+
+
+def rows_by_gid(mesh_h5):
+    gid = h5py.File(mesh_h5, "r")["vertex_gid"][:].ravel()
+    return {int(g): k for k, g in enumerate(gid)}
+
+
+def csv_cols(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def pulse_tube():
+    # fields every step for the checks below; coupling rtol 1e-3 (the test checks the report, not the
+    # physics: the coupled steps then take 3-11 block iterations); probes on the 5 mm layers
+    opts = meshes() + ["-time_steps", str(STEPS), "-fluid_output_interval", "1", "-meshmotion_output_interval", "1",
+                       "-solid_output_every", "1", "-cpl_rtol", "1e-3", "-fluid_wall_probes", "0.005,0.015"]
+    el = fsirun(COARSE, *opts, timeout=240)
+    check(el.rc == 0 and el.summary and el.summary["status"] == "ok", "the elastic pulse tube runs (3 coupled steps)")
+    ri = fsirun(COARSE, "-scene", "rigid", *opts, timeout=120)
+    check(ri.rc == 0 and ri.summary and ri.summary["status"] == "ok", "the same case as a rigid scene runs (fsi-fluid alone)")
+    p, out, fig = report("--rigid", ri.outdir, "--elastic", el.outdir)
+    check(p.returncode == 0 and fig is not None, f"the report is written ({p.stderr.strip()[-300:]})")
+    md = open(os.path.join(out, "report.md")).read()
+
+    fr, fe = csv_cols(os.path.join(ri.outdir, "fluid.csv")), csv_cols(os.path.join(el.outdir, "fluid.csv"))
+    k = int(np.argmax(fe["inlet_flow"]))
+    check(int(np.argmax(fr["inlet_flow"])) == k and fig["peak_time_s"] == fe["time"][k],
+          f"peak systole is the step of largest inlet flow in both runs: t = {fig['peak_time_s']:g} s, stated in report.md")
+    check(f"Peak systole: t = {fig['peak_time_s']:.6g} s" in md, "report.md states the peak-systole time and how it was chosen")
+    step = int(fe["step"][k]) + 1  # the field files are numbered by the step that ends at t
+    for lab, f in (("rigid", fr), ("elastic", fe)):
+        v, vmax = fig[lab]["peak_max_wss_pa"], fig[lab]["max_wss_pa"]
+        check(v == f["max_wss_pa"][k] and vmax == f["max_wss_pa"].max(),
+              f"{lab}: max WSS at peak systole {v:.6g} Pa is fluid.csv's max_wss_pa at that step; over the run {vmax:.6g} Pa, its column's maximum")
+        # fluid.csv holds 10 digits (%.10g); the field is the same WSS in double precision
+        fv = fig[f"{lab}_peak_max_wss_field_pa"]
+        check(abs(fv - v) <= 1e-9 * v, f"{lab}: the maximum of the WSS field without the inlet/outlet rims, {fv:.10g} Pa, is the same")
+        check(f"| {v:.4g}" in md or f"{v:.4g} |" in md, f"{lab}: report.md shows it ({v:.4g})")
+    ratio = fe["max_wss_pa"][k] / fr["max_wss_pa"][k]
+    check(abs(fig["wss_ratio_peak"] - ratio) < 1e-12 and f"{ratio:.3f}" in md, f"the ratio elastic / rigid {ratio:.3f} is in the report")
+
+    # the difference fields at nodes: the difference of the two runs' values there
+    h = h5py.File(os.path.join(out, "wss-difference.h5"), "r")
+    gids = h["vertex_gid"][:].ravel()
+    rr, re_ = rows_by_gid(os.path.join(ri.outdir, "fluid-mesh.h5")), rows_by_gid(os.path.join(el.outdir, "fluid-mesh.h5"))
+    wr = np.linalg.norm(h5py.File(os.path.join(ri.outdir, f"fluid-{step:06d}.h5"), "r")["wss"][:], axis=1)
+    we = np.linalg.norm(h5py.File(os.path.join(el.outdir, f"fluid-{step:06d}.h5"), "r")["wss"][:], axis=1)
+    tr = h5py.File(os.path.join(ri.outdir, f"fluid-{1000000 + STEPS:07d}.h5"), "r")["tawss"][:].ravel()
+    te = h5py.File(os.path.join(el.outdir, f"fluid-{1000000 + STEPS:07d}.h5"), "r")["tawss"][:].ravel()
+    d, dt = h["wss_difference"][:].ravel(), h["tawss_difference"][:].ravel()
+    check(len(gids) == 176 and h["connectivity"].shape == (160, 4),
+          f"the difference field lives on the lumen wall: {len(gids)} nodes (16 around x 11 layers), {h['connectivity'].shape[0]} quadrilaterals")
+    for i in sorted({int(np.argmax(d)), int(np.argmin(d)), len(d) // 3}):
+        g = int(gids[i])
+        want = we[re_[g]] - wr[rr[g]]
+        check(abs(d[i] - want) <= 1e-12 * max(1.0, abs(we[re_[g]])),
+              f"node {g}: wss_difference {d[i]:.10g} Pa = |WSS| elastic - rigid at peak systole {want:.10g} Pa")
+        # the fluid's TAWSS sums |WSS| dt over every step from t = 0, the report over the field outputs of
+        # its window, here every step of the run: the same sum, in another order
+        want = te[re_[g]] - tr[rr[g]]
+        check(abs(dt[i] - want) <= 1e-10 * max(1.0, abs(te[re_[g]])),
+              f"node {g}: tawss_difference {dt[i]:.10g} Pa = the fluid's TAWSS elastic - rigid {want:.10g} Pa")
+
+    # the maximum wall displacement and where: the mesh motion's field on the fluid's wall nodes
+    um = fig["elastic"]["max_wall_displacement_m"]
+    check(um == fe["max_wall_displacement_m"].max(), f"max wall displacement {um:.6g} m is fluid.csv's column maximum")
+    tmax, g = fig["max_wall_displacement_field_time_s"], fig["max_wall_displacement_field_node"]
+    mstep = int(round(tmax / 1e-4))
+    mm = os.path.join(el.outdir, "meshmotion")
+    u = h5py.File(os.path.join(mm, f"meshmotion-{mstep:06d}.h5"), "r")["mesh_displacement"][:]
+    rm = rows_by_gid(os.path.join(mm, "meshmotion-mesh.h5"))
+    xm = h5py.File(os.path.join(mm, "meshmotion-mesh.h5"), "r")["coordinates"][:]
+    un = np.linalg.norm(u[rm[g]])
+    x = xm[rm[g]]
+    check(abs(un - um) <= 1e-9 * um and abs(fig["max_wall_displacement_field_m"] - un) <= 1e-15,
+          f"it is |u| of node {g} in meshmotion-{mstep:06d}.h5 ({un:.10g} m)")
+    check(abs(math.hypot(x[0], x[1]) - R) < 1e-9 and 0 < x[2] < L and np.allclose(fig["max_wall_displacement_xyz_m"], x, atol=1e-15),
+          f"where: on the lumen wall between the clamped ends, at {fig['max_wall_displacement_xyz_m']}")
+
+    # section A: through the rigid wall's max-WSS node; by hand, the ring of wall nodes in its plane
+    s = fig["section_A"]
+    z0 = s["point"][2]
+    check(abs(abs(s["axis"][2]) - 1) < 1e-12, f"section A is normal to the tube's axis ({s['axis']}), at z = {z0 * 1e3:g} mm")
+    r = np.hypot(xm[:, 0], xm[:, 1])
+    ring = np.flatnonzero((np.abs(r - R) < 1e-9) & (np.abs(xm[:, 2] - z0) < 1e-9))
+    ring = ring[np.argsort(np.arctan2(xm[ring, 1], xm[ring, 0]))]
+    up = h5py.File(os.path.join(mm, f"meshmotion-{step:06d}.h5"), "r")["mesh_displacement"][:]
+
+    def shoelace(p):
+        return 0.5 * abs(np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]))
+    a0, a1 = shoelace(xm[ring]), shoelace(xm[ring] + up[ring])
+    n = len(ring)
+    check(n == 16 and abs(a0 - 0.5 * n * R * R * math.sin(2 * math.pi / n)) < 1e-12 * a0 and abs(s["area_m2"] - a0) < 1e-12 * a0,
+          f"its area {s['area_m2'] * 1e6:.6g} mm^2 is the 16-gon's, 8 R^2 sin(pi/8) ({a0 * 1e6:.6g} mm^2)")
+    check(abs(s["area_change"] - (a1 / a0 - 1)) < 1e-10,
+          f"area change elastic / rigid - 1 at section A {s['area_change']:+.6e} = the displaced ring's polygon {a1 / a0 - 1:+.6e}")
+    check(f"{100 * s['area_change']:+.2f}%" in md, "report.md shows it")
+
+    for name in ("inlet_flow", "outlet_pressure", "max_wss", "max_displacement", "coupling_iterations", "wall_probes"):
+        path = os.path.join(out, name + ".png")
+        v = valid_png(path) if os.path.exists(path) else None
+        check(v is not None and f"![{name}.png]({name}.png)" in md, f"{name}.png is a PNG file ({v}) and report.md shows it")
+    xd = open(os.path.join(out, "wss-difference.xdmf")).read()
+    check(all(f'Name="{f}"' in xd for f in ("wss_difference", "tawss_difference", "displacement")) and 'TopologyType="Quadrilateral"' in xd,
+          "wss-difference.xdmf indexes the wall surface and its fields for ParaView")
+
+    # the same from the solid's output (no mesh-motion fields): the solid's own interface displacement,
+    # which differs from the coupler's accelerated one the mesh motion got by at most about the last
+    # step's displacement residual (coupling rtol 1e-3)
+    so = os.path.join(work(), "elastic-solid-only")
+    shutil.rmtree(so, ignore_errors=True)
+    shutil.copytree(el.outdir, so, ignore=shutil.ignore_patterns("meshmotion"))
+    p, _, f2 = report("--rigid", ri.outdir, "--elastic", so)
+    check(p.returncode == 0 and "solid" in f2["displacement_source"], f"without mesh-motion fields: {f2 and f2['displacement_source']}")
+    dm = abs(f2["max_wall_displacement_field_m"] / fig["max_wall_displacement_field_m"] - 1)
+    da = abs(f2["section_A"]["area_change"] - s["area_change"]) / abs(s["area_change"])
+    g2 = f2["max_wall_displacement_field_node"]
+    u2 = np.linalg.norm(u[rm[g2]])  # the ring's 16 nodes move alike: the node may be another of them
+    check(dm < 1e-3 and da < 1e-3 and abs(u2 / un - 1) < 1e-3,
+          f"the same max displacement (relative difference {dm:.1e}; node {g2}, where the mesh motion has {u2:.6e} m) and area "
+          f"change at section A ({da:.1e}) within the coupling rtol 1e-3")
+
+    # errors
+    bad = os.path.join(work(), "rigid-other-mesh")
+    shutil.rmtree(bad, ignore_errors=True)
+    shutil.copytree(ri.outdir, bad)
+    with h5py.File(os.path.join(bad, "fluid-mesh.h5"), "r+") as m:
+        m["coordinates"][5, 0] += 1e-4
+    p, _, _ = report("--rigid", bad, "--elastic", el.outdir)
+    refused(p, "not on the same fluid mesh", "runs on different meshes are refused")
+    shutil.rmtree(bad)
+    shutil.copytree(ri.outdir, bad)
+    xdmf = os.path.join(bad, "fluid.xdmf")
+    text = open(xdmf).read()
+    open(xdmf, "w").write(re.sub(rf'   <Grid Name="step {step}" GridType="Uniform">.*?\n   </Grid>\n', "", text, flags=re.S))
+    p, _, _ = report("--rigid", bad, "--elastic", el.outdir)
+    refused(p, f"no field output at t = {fig['peak_time_s']:.6g} s", "a run without fields at peak systole is refused")
+    shutil.rmtree(bad)
+    shutil.copytree(ri.outdir, bad)
+    rows = open(os.path.join(bad, "fluid.csv")).read().splitlines()
+    head = rows[0].split(",")
+    first = rows[1].split(",")
+    first[head.index("inlet_flow")] = "1"
+    rows[1] = ",".join(first)
+    open(os.path.join(bad, "fluid.csv"), "w").write("\n".join(rows) + "\n")
+    p, _, _ = report("--rigid", bad, "--elastic", el.outdir)
+    refused(p, "no common peak-systole time", "runs whose inflow peaks at different steps are refused")
+    p, _, _ = report("--rigid", os.path.join(work(), "no-such-run"), "--elastic", el.outdir)
+    refused(p, "no folder", "a missing run folder is one error line")
+
+
+def fake_run(folder, times, flow, status="ok"):
+    os.makedirs(folder, exist_ok=True)
+    json.dump({"status": status, "steps": len(times)}, open(os.path.join(folder, "summary.json"), "w"))
+    with open(os.path.join(folder, "fluid.csv"), "w") as f:
+        f.write("step,time,inlet_flow,outlet_flow,outlet_pressure,max_wss_pa,max_wall_displacement_m\n")
+        for i, (t, q) in enumerate(zip(times, flow)):
+            f.write(f"{i},{t:.10g},{q:.10g},{q:.10g},{13332 + 1000 * q:.10g},{2 * q:.10g},0\n")
+
+
+def window():
+    d = tempfile.mkdtemp(prefix="window-", dir=work())
+    t = [0.1 * (i + 1) for i in range(25)]  # to t = 2.5 s: cycles (0,1], (1,2] and part of the third
+    q = [10.0 if abs(x - 0.3) < 1e-9 else 5.0 if abs(x - 1.6) < 1e-9 else 20.0 if abs(x - 2.2) < 1e-9 else 1.0 for x in t]
+    a = os.path.join(d, "a")
+    fake_run(a, t, q)
+    for args, want, what in ((["--period", "1"], 1.6, "the largest inflow of the last full cycle, (1, 2] s"),
+                             ([], 2.2, "without --period: of the whole run"),
+                             (["--period", "3"], 2.2, "a run shorter than the period: of the whole run"),
+                             (["--period", "1", "--peak-time", "0.31"], 0.3, "--peak-time: the step nearest to it")):
+        p, _, fig = report("--elastic", a, *args)
+        check(p.returncode == 0 and abs(fig["peak_time_s"] - want) < 1e-12 and fig["elastic"]["peak_max_wss_pa"] == 2 * q[int(np.argmin(np.abs(np.array(t) - want)))],
+              f"peak systole {fig and fig['peak_time_s']} s: {what}; max WSS there {fig and fig['elastic']['peak_max_wss_pa']} Pa")
+    p, _, fig = report("--elastic", a, "--period", "1")
+    check(abs(fig["elastic"]["window_pressure_max_mmhg"] - (13332 + 5000) / 133.322) < 1e-9,
+          "the outlet pressure range of the window is that of the last full cycle")
+    b = os.path.join(d, "b")
+    fake_run(b, t, [5.5 if abs(x - 1.5) < 1e-9 else v for x, v in zip(t, q)])
+    p, _, _ = report("--rigid", a, "--elastic", b, "--period", "1")
+    refused(p, "no common peak-systole time", "two runs whose inflow peaks at 1.6 s and 1.5 s")
+    c = os.path.join(d, "c")
+    fake_run(c, [0.05 * (i + 1) for i in range(50)], [1.0] * 50)
+    p, _, _ = report("--rigid", a, "--elastic", c)
+    refused(p, "do not have the same time steps", "two runs with different time steps")
+    e = os.path.join(d, "e")
+    os.makedirs(e)
+    json.dump({"status": "failed", "reason": "fsi-solid: diverged"}, open(os.path.join(e, "summary.json"), "w"))
+    p, _, _ = report("--elastic", e)
+    refused(p, "no steps", "a run that failed before its first step (no fluid.csv)")
+
+
+TESTS = {f.__name__: f for f in (pulse_tube, window)}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
+        fail("usage: test_report.py " + " | ".join(TESTS))
+    TESTS[sys.argv[1]]()
