@@ -40,13 +40,22 @@ STEPS = 3
 
 
 def work():
-    d = os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-report")
-    os.makedirs(d, exist_ok=True)
+    """This test's own folder in the build tree (the two tests may run at the same time)."""
+    return os.path.join(os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-report"), sys.argv[1])
+
+
+def fresh(name):
+    """An empty folder of this name in the test's work folder (what an earlier run left is removed)."""
+    d = os.path.join(work(), name)
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
     return d
 
 
 def report(*args):
-    out = tempfile.mkdtemp(prefix="report-", dir=work())
+    reports = os.path.join(work(), "reports")
+    os.makedirs(reports, exist_ok=True)
+    out = tempfile.mkdtemp(prefix="report-", dir=reports)
     p = subprocess.run([sys.executable, SCRIPT, *args, "--out", out], capture_output=True, text=True, timeout=120)
     print(f"$ fsireport.py {' '.join(args)} -> exit {p.returncode}", flush=True)
     fig = None
@@ -103,9 +112,10 @@ def pulse_tube():
     # physics: the coupled steps then take 3-11 block iterations); probes on the 5 mm layers
     opts = meshes() + ["-time_steps", str(STEPS), "-fluid_output_interval", "1", "-meshmotion_output_interval", "1",
                        "-solid_output_every", "1", "-cpl_rtol", "1e-3", "-fluid_wall_probes", "0.005,0.015"]
-    el = fsirun(COARSE, *opts, timeout=240)
+    fresh("reports")
+    el = fsirun(COARSE, *opts, timeout=240, outdir=fresh("elastic"))
     check(el.rc == 0 and el.summary and el.summary["status"] == "ok", "the elastic pulse tube runs (3 coupled steps)")
-    ri = fsirun(COARSE, "-scene", "rigid", *opts, timeout=120)
+    ri = fsirun(COARSE, "-scene", "rigid", *opts, timeout=120, outdir=fresh("rigid"))
     check(ri.rc == 0 and ri.summary and ri.summary["status"] == "ok", "the same case as a rigid scene runs (fsi-fluid alone)")
     p, out, fig = report("--rigid", ri.outdir, "--elastic", el.outdir)
     check(p.returncode == 0 and fig is not None, f"the report is written ({p.stderr.strip()[-300:]})")
@@ -196,8 +206,7 @@ def pulse_tube():
     # the same from the solid's output (no mesh-motion fields): the solid's own interface displacement,
     # which differs from the coupler's accelerated one the mesh motion got by at most about the last
     # step's displacement residual (coupling rtol 1e-3)
-    so = os.path.join(work(), "elastic-solid-only")
-    shutil.rmtree(so, ignore_errors=True)
+    so = os.path.join(fresh("elastic-solid-only"), "run")
     shutil.copytree(el.outdir, so, ignore=shutil.ignore_patterns("meshmotion"))
     p, _, f2 = report("--rigid", ri.outdir, "--elastic", so)
     check(p.returncode == 0 and "solid" in f2["displacement_source"], f"without mesh-motion fields: {f2 and f2['displacement_source']}")
@@ -210,8 +219,7 @@ def pulse_tube():
           f"change at section A ({da:.1e}) within the coupling rtol 1e-3")
 
     # errors
-    bad = os.path.join(work(), "rigid-other-mesh")
-    shutil.rmtree(bad, ignore_errors=True)
+    bad = os.path.join(fresh("rigid-changed"), "run")
     shutil.copytree(ri.outdir, bad)
     with h5py.File(os.path.join(bad, "fluid-mesh.h5"), "r+") as m:
         m["coordinates"][5, 0] += 1e-4
@@ -248,7 +256,8 @@ def fake_run(folder, times, flow, status="ok"):
 
 
 def window():
-    d = tempfile.mkdtemp(prefix="window-", dir=work())
+    fresh("reports")
+    d = fresh("window")
     t = [0.1 * (i + 1) for i in range(25)]  # to t = 2.5 s: cycles (0,1], (1,2] and part of the third
     q = [10.0 if abs(x - 0.3) < 1e-9 else 5.0 if abs(x - 1.6) < 1e-9 else 20.0 if abs(x - 2.2) < 1e-9 else 1.0 for x in t]
     a = os.path.join(d, "a")

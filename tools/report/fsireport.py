@@ -34,6 +34,10 @@ MMHG = 133.322
 SEED = {"wss_ratio": 139.0 / 186.0, "displacement_over_diameter": 0.815e-3 / 4.0e-3, "area_change_A": 0.06}
 
 
+PLOTS = ("inlet_flow", "outlet_pressure", "max_wss", "max_displacement", "coupling_iterations", "wall_probes")
+OUTPUTS = ["report.md", "report.json"] + [p + ".png" for p in PLOTS] + [f + e for f in ("wss-difference", "wall-wss") for e in (".h5", ".xdmf")]
+
+
 class ReportError(Exception):
     pass
 
@@ -167,6 +171,7 @@ class Boundary:
         else:
             self.tri = self.wall_faces.copy()
         self.x = x
+        self.scale = mesh.size
         a, b, c = x[self.tri[:, 0]], x[self.tri[:, 1]], x[self.tri[:, 2]]
         n2 = np.cross(b - a, c - a)
         self.tri_area = 0.5 * np.linalg.norm(n2, axis=1)
@@ -226,6 +231,7 @@ class Boundary:
     def _cut(self, p, n, u):
         x = self.x
         s = (x - p) @ n
+        s[np.abs(s) < 1e-9 * self.scale] = 0  # a ring of nodes in the plane (a straight part): on it, not round-off on either side
         pos = s >= 0
         tri = self.tri[(pos[self.tri].sum(axis=1) % 3) != 0]  # crossing triangles
         tnorm = self.tri_normal[(pos[self.tri].sum(axis=1) % 3) != 0]
@@ -462,48 +468,52 @@ def xyz(p):
     return "-" if p is None else "(" + ", ".join(f"{1e3 * c:.2f}" for c in p) + ") mm"
 
 
-def write_difference(out, mesh, bd, fields, time):
+def write_wall(out, name, mesh, bd, fields, time):
     """The wall surface (wall nodes, wall faces) with the given nodal fields, HDF5 + XDMF."""
     nodes = np.flatnonzero(bd.wall_node)
     local = np.full(len(mesh.x), -1)
     local[nodes] = np.arange(len(nodes))
     conn = local[bd.wall_faces]
     topo = {4: "Quadrilateral", 3: "Triangle"}[conn.shape[1]]
-    h5 = os.path.join(out, "wss-difference.h5")
+    h5 = os.path.join(out, name + ".h5")
     with h5py.File(h5 + ".tmp", "w") as f:
         f["coordinates"] = mesh.x[nodes]
         f["connectivity"] = conn.astype(np.int64)
         f["vertex_gid"] = mesh.gid[nodes].reshape(-1, 1).astype(np.int64)
-        for name, v in fields.items():
-            v = np.asarray(v)[nodes]
-            f[name] = v.reshape(len(nodes), -1)
+        for field, v in fields.items():
+            f[field] = np.asarray(v)[nodes].reshape(len(nodes), -1)
     os.replace(h5 + ".tmp", h5)
     lines = ['<?xml version="1.0" ?>', '<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>', '<Xdmf Version="3.0">', " <Domain>",
              '  <Grid Name="wall" GridType="Uniform">', f'   <Time Value="{time:.12g}"/>',
              f'   <Topology TopologyType="{topo}" NumberOfElements="{len(conn)}">',
-             f'    <DataItem Dimensions="{len(conn)} {conn.shape[1]}" NumberType="Int" Precision="8" Format="HDF">wss-difference.h5:/connectivity</DataItem>',
+             f'    <DataItem Dimensions="{len(conn)} {conn.shape[1]}" NumberType="Int" Precision="8" Format="HDF">{name}.h5:/connectivity</DataItem>',
              "   </Topology>", '   <Geometry GeometryType="XYZ">',
-             f'    <DataItem Dimensions="{len(nodes)} 3" NumberType="Float" Precision="8" Format="HDF">wss-difference.h5:/coordinates</DataItem>',
+             f'    <DataItem Dimensions="{len(nodes)} 3" NumberType="Float" Precision="8" Format="HDF">{name}.h5:/coordinates</DataItem>',
              "   </Geometry>"]
-    for name, v in fields.items():
+    for field, v in fields.items():
         nc = 1 if np.ndim(v) == 1 else np.shape(v)[1]
-        lines += [f'   <Attribute Name="{name}" AttributeType="{"Scalar" if nc == 1 else "Vector"}" Center="Node">',
-                  f'    <DataItem Dimensions="{len(nodes)} {nc}" NumberType="Float" Precision="8" Format="HDF">wss-difference.h5:/{name}</DataItem>',
+        lines += [f'   <Attribute Name="{field}" AttributeType="{"Scalar" if nc == 1 else "Vector"}" Center="Node">',
+                  f'    <DataItem Dimensions="{len(nodes)} {nc}" NumberType="Float" Precision="8" Format="HDF">{name}.h5:/{field}</DataItem>',
                   "   </Attribute>"]
     lines += ["  </Grid>", " </Domain>", "</Xdmf>"]
-    with open(os.path.join(out, "wss-difference.xdmf"), "w") as f:
+    with open(os.path.join(out, name + ".xdmf"), "w") as f:
         f.write("\n".join(lines) + "\n")
 
 
-def compare(rigid, elastic, a, fig):
-    """The field figures: fills fig (a dict) and writes the difference field."""
-    why = rigid.mesh.same_as(elastic.mesh)
-    if why:
-        raise ReportError(f"the runs are not on the same fluid mesh ({rigid.mesh.path} against {elastic.mesh.path}: {why})")
-    mesh = rigid.mesh
+def field_figures(runs, a, fig):
+    """The figures from the fluid's (and the elastic wall's) fields: fills fig and writes the wall
+    surface with the WSS fields (and their differences when both runs are there)."""
+    by = {r.label: r for r in runs}
+    for r in runs[1:]:
+        why = runs[0].mesh.same_as(r.mesh)
+        if why:
+            raise ReportError(f"the runs are not on the same fluid mesh ({runs[0].mesh.path} against {r.mesh.path}: {why})")
+    mesh = runs[0].mesh
     tp = fig["peak_time_s"]
-    w_r, w_e = rigid.wss(tp), elastic.wss(tp)
-    wall = (w_r > 0) | (w_e > 0)
+    w = {r.label: r.wss(tp) for r in runs}
+    wall = np.zeros(len(mesh.x), bool)
+    for v in w.values():
+        wall |= v > 0
     if wall.sum() < 3:
         raise ReportError(f"no wall nodes: the WSS at t = {tp:.6g} s is zero everywhere")
     bd = Boundary(mesh, wall)
@@ -513,56 +523,59 @@ def compare(rigid, elastic, a, fig):
     fig["diameter_source"] = "--diameter" if a.diameter else "mean equivalent diameter of the inlet and outlets"
     fig["wall_nodes"] = int(wall.sum())
     # the maxima over the wall without the rims (as the fluid's max_wss_pa)
-    for lab, w in (("rigid", w_r), ("elastic", w_e)):
-        k = int(np.argmax(np.where(inner, w, -1)))
-        fig[f"{lab}_peak_max_wss_field_pa"] = float(w[k])
+    for lab, v in w.items():
+        k = int(np.argmax(np.where(inner, v, -1)))
+        fig[f"{lab}_peak_max_wss_field_pa"] = float(v[k])
         fig[f"{lab}_peak_max_wss_node"] = int(mesh.gid[k])
         fig[f"{lab}_peak_max_wss_xyz_m"] = mesh.x[k].tolist()
-    disp = WallDisplacement(elastic, mesh, wall)
-    fig["displacement_source"] = disp.source
-    u_peak = disp.at(tp, elastic.dt) if disp.source else None
-    if disp.source:
-        umax, tmax, kmax = disp.maximum()
-        fig["max_wall_displacement_field_m"] = umax
-        fig["max_wall_displacement_field_time_s"] = tmax
-        fig["max_wall_displacement_field_node"] = int(mesh.gid[kmax]) if kmax is not None else None
-        fig["max_wall_displacement_xyz_m"] = mesh.x[kmax].tolist() if kmax is not None else None
-        fig["displacement_output_times"] = len(disp.items)
-        if kmax is not None:
-            sec = bd.section(mesh.x[kmax], diameter, disp.at(tmax, elastic.dt))
-            if sec:
-                fig["max_displacement_section"] = {k: v for k, v in sec.items() if k != "centroid"}
-    if u_peak is not None:
-        fig["peak_max_wall_displacement_m"] = float(np.max(np.linalg.norm(u_peak, axis=1)))
+    u_peak, fig["displacement_source"] = None, None
+    if "elastic" in by:
+        el = by["elastic"]
+        disp = WallDisplacement(el, mesh, wall)
+        fig["displacement_source"] = disp.source
+        if disp.source:
+            u_peak = disp.at(tp, el.dt)
+            umax, tmax, kmax = disp.maximum()
+            fig["displacement_output_times"] = len(disp.items)
+            if kmax is not None:
+                fig.update(max_wall_displacement_field_m=umax, max_wall_displacement_field_time_s=tmax,
+                           max_wall_displacement_field_node=int(mesh.gid[kmax]), max_wall_displacement_xyz_m=mesh.x[kmax].tolist())
+                sec = bd.section(mesh.x[kmax], diameter, disp.at(tmax, el.dt))
+                if sec:
+                    fig["max_displacement_section"] = {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in sec.items()}
+        if u_peak is not None:
+            fig["peak_max_wall_displacement_m"] = float(np.max(np.linalg.norm(u_peak, axis=1)))
     for name, lab in (("A", "rigid"), ("B", "elastic")):
-        sec = bd.section(np.array(fig[f"{lab}_peak_max_wss_xyz_m"]), diameter, u_peak)
-        fig[f"section_{name}"] = None if sec is None else {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in sec.items()}
-    # the time average over the window, from the field outputs both runs have in it
+        if lab in by:
+            sec = bd.section(np.array(fig[f"{lab}_peak_max_wss_xyz_m"]), diameter, u_peak)
+            fig[f"section_{name}"] = None if sec is None else {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in sec.items()}
+    # the time average over the window, from the field outputs all runs have in it
     ws, we = fig["window_s"]
-    tr, te = rigid.field_times(), elastic.field_times()
-    ts = [t for t in tr if ws + 1e-3 * rigid.dt < t <= we + 1e-3 * rigid.dt and np.min(np.abs(te - t)) <= 1e-3 * rigid.dt]
-    fields = {"wss_rigid": w_r, "wss_elastic": w_e, "wss_difference": w_e - w_r}
+    dt = runs[0].dt
+    ts = [t for t in runs[0].field_times() if ws + 1e-3 * dt < t <= we + 1e-3 * dt
+          and all(len(r.field_times()) and np.min(np.abs(r.field_times() - t)) <= 1e-3 * dt for r in runs)]
+    fields = {f"wss_{lab}": v for lab, v in w.items()}
+    if len(w) == 2:
+        fields["wss_difference"] = w["elastic"] - w["rigid"]
+        d = fields["wss_difference"][inner]
+        fig["wss_difference_min_pa"], fig["wss_difference_max_pa"] = float(d.min()), float(d.max())
+    fig["tawss_outputs"] = len(ts)
     if ts:
-        tawss_r, tawss_e, prev = np.zeros(len(w_r)), np.zeros(len(w_r)), ws
-        for t in ts:  # each output stands for the interval since the previous one (the fluid's own sum, every step)
-            tawss_r += (t - prev) * rigid.wss(t)
-            tawss_e += (t - prev) * elastic.wss(t)
-            prev = t
-        tawss_r /= prev - ws
-        tawss_e /= prev - ws
-        fields.update(tawss_rigid=tawss_r, tawss_elastic=tawss_e, tawss_difference=tawss_e - tawss_r)
-        fig["tawss_outputs"] = len(ts)
-        fig["tawss_window_s"] = [ws, prev]
-        for lab, v in (("rigid", tawss_r), ("elastic", tawss_e)):
-            fig[f"{lab}_max_tawss_pa"] = float(np.max(np.where(inner, v, -1)))
-    else:
-        fig["tawss_outputs"] = 0
-    d = fields["wss_difference"][inner]
-    fig["wss_difference_min_pa"], fig["wss_difference_max_pa"] = float(d.min()), float(d.max())
+        fig["tawss_window_s"] = [ws, ts[-1]]
+        for r in runs:
+            tawss, prev = np.zeros(len(mesh.x)), ws
+            for t in ts:  # each output stands for the interval since the previous one (the fluid's own sum, every step)
+                tawss += (t - prev) * r.wss(t)
+                prev = t
+            fields[f"tawss_{r.label}"] = tawss / (prev - ws)
+            fig[f"{r.label}_max_tawss_pa"] = float(np.max(np.where(inner, fields[f"tawss_{r.label}"], -1)))
+        if len(w) == 2:
+            fields["tawss_difference"] = fields["tawss_elastic"] - fields["tawss_rigid"]
     if u_peak is not None:
         fields["displacement"] = u_peak
-    write_difference(a.out, mesh, bd, fields, tp)
-    fig["difference_fields"] = list(fields)
+    fig["wall_file"] = "wss-difference" if len(w) == 2 else "wall-wss"
+    write_wall(a.out, fig["wall_file"], mesh, bd, fields, tp)
+    fig["wall_fields"] = list(fields)
 
 
 def figures(runs, a):
@@ -596,10 +609,12 @@ def figures(runs, a):
         for role in ("solid", "meshmotion", "coupler"):
             if r.get(f"cpu_seconds_{role}") is not None and len(r.t):
                 per[f"{role}_cpu_seconds_per_step"] = r.get(f"cpu_seconds_{role}") / len(r.t)
-    labels = [r.label for r in runs]
-    if labels == ["rigid", "elastic"]:
+    if len(runs) == 2:
         fig["wss_ratio_peak"] = fig["elastic"]["peak_max_wss_pa"] / fig["rigid"]["peak_max_wss_pa"]
-        compare(runs[0], runs[1], a, fig)
+    if len(runs) == 2 or all(r.mesh_path for r in runs):  # one run without fields: the figures from its CSV files only
+        field_figures(runs, a, fig)
+    else:
+        fig["no_fields"] = f"no field output in {runs[0].folder} (fluid.xdmf)"
     return fig
 
 
@@ -632,31 +647,41 @@ def table(fig, runs):
 
 
 def comparison(fig):
-    """The seed's figures, elastic against rigid."""
-    D = fig["diameter_m"]
-    out = ["## Elastic against rigid (the seed's figures)", "", "| figure | this model | seed (Torii et al. 2006) |", "|---|---:|---:|"]
-    out.append(f"| max WSS at peak systole, elastic / rigid | {fig['wss_ratio_peak']:.3f} ({fig['elastic']['peak_max_wss_pa']:.4g} / {fig['rigid']['peak_max_wss_pa']:.4g} Pa) | "
-               f"{SEED['wss_ratio']:.3f} (13.9 / 18.6 Pa) |")
+    """The seed's figures beside this model's (those the runs given allow)."""
+    out = ["## The seed's figures", "", "| figure | this model | seed (Torii et al. 2006) |", "|---|---:|---:|"]
+    if "wss_ratio_peak" in fig:
+        out.append(f"| max WSS at peak systole, elastic / rigid | {fig['wss_ratio_peak']:.3f} ({fig['elastic']['peak_max_wss_pa']:.4g} / "
+                   f"{fig['rigid']['peak_max_wss_pa']:.4g} Pa) | {SEED['wss_ratio']:.3f} (13.9 / 18.6 Pa) |")
+    D = fig.get("diameter_m")
     if fig.get("max_wall_displacement_xyz_m"):
         um = fig["elastic"].get("max_wall_displacement_m", fig["max_wall_displacement_field_m"])
-        out.append(f"| max wall displacement / lumen diameter | {um / D:.3f} ({um * 1e3:.4g} mm / {D * 1e3:.3g} mm) | {SEED['displacement_over_diameter']:.3f} (0.815 mm / 4 mm) |")
-        out.append(f"| where: node {fig['max_wall_displacement_field_node']}, at t (s) | {xyz(fig['max_wall_displacement_xyz_m'])}, t = {fig['max_wall_displacement_field_time_s']:.4g} | between the fixed ends |")
+        out.append(f"| max wall displacement / lumen diameter | {um / D:.3g} ({um * 1e3:.4g} mm / {D * 1e3:.3g} mm) | "
+                   f"{SEED['displacement_over_diameter']:.3f} (0.815 mm / 4 mm) |")
+        out.append(f"| where: node {fig['max_wall_displacement_field_node']} (field output at t = {fig['max_wall_displacement_field_time_s']:.4g} s, "
+                   f"{fig['max_wall_displacement_field_m'] * 1e3:.4g} mm) | {xyz(fig['max_wall_displacement_xyz_m'])} | between the fixed ends |")
         s = fig.get("max_displacement_section")
         if s and "centroid_shift_m" in s:
-            out.append(f"| there: section centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / {s['radius_change_m'] * 1e3:+.4g} mm | the axis moves more than the radius changes |")
+            out.append(f"| there: section centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / {s['radius_change_m'] * 1e3:+.4g} mm "
+                       "| the axis moves more than the radius changes |")
     for name, lab in (("A", "rigid"), ("B", "elastic")):
-        s = fig.get(f"section_{name}")
-        where = f"section {name} (through the {lab} wall's max-WSS node at peak systole)"
+        if f"section_{name}" not in fig:
+            continue
+        s = fig[f"section_{name}"]
+        where = f"section {name}, through the {lab} wall's max-WSS node at peak systole"
         if s is None:
-            out.append(f"| {where}: area change | - (the cut is not one closed loop) | |")
+            out.append(f"| {where}: area | - (the plane's cut with the wall is not one closed loop) | |")
         elif "area_change" in s:
-            out.append(f"| {where}: area elastic / rigid - 1 | {100 * s['area_change']:+.2f}% ({s['area_m2'] * 1e6:.4g} -> {s['area_deformed_m2'] * 1e6:.4g} mm^2) | "
-                       f"{'+6% (section A)' if name == 'A' else 'WSS higher in the elastic model (section B)'} |")
-            out.append(f"| {where}: centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / {s['radius_change_m'] * 1e3:+.4g} mm | |")
+            seed = "+6% at section A" if name == "A" else "(section B: WSS higher with the elastic wall)"
+            out.append(f"| {where}: area elastic / rigid - 1 | {100 * s['area_change']:+.2f}% ({s['area_m2'] * 1e6:.4g} -> "
+                       f"{s['area_deformed_m2'] * 1e6:.4g} mm^2) | {seed} |")
+            out.append(f"| {where}: centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / "
+                       f"{s['radius_change_m'] * 1e3:+.4g} mm | {'section A moves away from the high-velocity region' if name == 'A' else ''} |")
         else:
-            out.append(f"| {where}: area (rigid) | {s['area_m2'] * 1e6:.4g} mm^2 (no elastic wall displacement written at peak systole) | |")
-    out.append(f"| WSS difference elastic - rigid at peak systole, min .. max (Pa) | {fig['wss_difference_min_pa']:.4g} .. {fig['wss_difference_max_pa']:.4g} | |")
-    return out
+            out.append(f"| {where}: area (rigid wall) | {s['area_m2'] * 1e6:.4g} mm^2 (no elastic wall displacement at peak systole) | |")
+    if "wss_difference_min_pa" in fig:
+        out.append(f"| WSS difference elastic - rigid at peak systole, min .. max (Pa) | {fig['wss_difference_min_pa']:.4g} .. "
+                   f"{fig['wss_difference_max_pa']:.4g} | |")
+    return out if len(out) > 4 else []
 
 
 def plots(runs, fig, out):
@@ -702,6 +727,9 @@ def report(a):
     if not runs:
         raise ReportError("give --rigid DIR and/or --elastic DIR")
     os.makedirs(a.out, exist_ok=True)
+    for name in OUTPUTS:  # what an earlier report left here would pass for this one's
+        if os.path.exists(os.path.join(a.out, name)):
+            os.remove(os.path.join(a.out, name))
     fig = figures(runs, a)
     lines = ["# FSI report", "", "Runs: " + ", ".join(f"{r.label} = `{r.folder}`" for r in runs), "",
              f"**Peak systole: t = {fig['peak_time_s']:.6g} s** ({fig['peak_definition']}; window: {fig['window']}).", ""]
@@ -709,14 +737,16 @@ def report(a):
         lines += [f"Lumen diameter {fig['diameter_m'] * 1e3:.4g} mm ({fig['diameter_source']}); {fig['wall_nodes']} wall nodes; "
                   f"wall displacement from the {fig['displacement_source'] or '(none written: no displacement figures from fields)'}.", ""]
     lines += table(fig, runs) + [""]
-    if "wss_ratio_peak" in fig:
-        lines += comparison(fig) + [""]
+    lines += comparison(fig) + [""]
+    if "wall_file" in fig:
         ta = (f"time-averaged over {fig['tawss_outputs']} field outputs in t in ({fig['tawss_window_s'][0]:.4g}, {fig['tawss_window_s'][1]:.4g}] s"
-              if fig["tawss_outputs"] else "no time average: the runs have no common field outputs in the window")
-        lines += ["WSS fields for ParaView: `wss-difference.xdmf` (the lumen wall; nodal fields "
-                  + ", ".join(f"`{n}`" for n in fig["difference_fields"])
-                  + f"; |WSS| in Pa at peak systole and {ta}; differences are elastic minus rigid; `displacement` is the "
+              if fig["tawss_outputs"] else "no time average (no field outputs of all runs in the window)")
+        lines += [f"WSS fields for ParaView: `{fig['wall_file']}.xdmf`, the lumen wall with the nodal fields "
+                  + ", ".join(f"`{n}`" for n in fig["wall_fields"])
+                  + f" (|WSS| in Pa at peak systole, `tawss_*` {ta}; differences are elastic minus rigid; `displacement` is the "
                   "elastic wall's at peak systole, for Warp By Vector).", ""]
+    elif "no_fields" in fig:
+        lines += [f"No field figures: {fig['no_fields']}.", ""]
     made = plots(runs, fig, a.out)
     lines += [f"![{m}]({m})" for m in made]
     fig["plots"] = made
