@@ -263,6 +263,8 @@ def window():
     a = os.path.join(d, "a")
     fake_run(a, t, q)
     for args, want, what in ((["--period", "1"], 1.6, "the largest inflow of the last full cycle, (1, 2] s"),
+                             (["--period", "1.26"], 2.2, "period 1.26 s: the run to 2.5 s ends within half a step of 2 periods, the last full cycle is (1.26, 2.52] s"),
+                             (["--period", "1.28"], 0.3, "period 1.28 s: the last full cycle is (0, 1.28] s"),
                              ([], 2.2, "without --period: of the whole run"),
                              (["--period", "3"], 2.2, "a run shorter than the period: of the whole run"),
                              (["--period", "1", "--peak-time", "0.31"], 0.3, "--peak-time: the step nearest to it")):
