@@ -14,6 +14,11 @@
   window      synthetic fluid.csv files (no solver): peak systole in the last full cycle (--period),
               in the whole run without one or when the run is shorter, --peak-time, and the errors for
               runs with different inflow peaks or time steps
+  bend        synthetic runs on a bent tube (150 degrees of a 5 mm bend radius, 2 mm tube radius; no
+              solver), the elastic one's mesh rows in another order (another partition): the sections
+              through the max-WSS nodes in the bend are normal to the centreline, their area change is
+              the prescribed dilation's and their centroid shift the prescribed translation; the max
+              displacement is found at its node; the difference fields match node by node
 """
 import csv
 import json
@@ -289,7 +294,157 @@ def window():
     refused(p, "no steps", "a run that failed before its first step (no fluid.csv)")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, window)}
+# A synthetic pair of runs on a bent tube (no solver): what the fluid, the mesh motion and fsioutput.c write,
+# with fields chosen so that the report's figures are known exactly.
+RB, RT, THETA, LAYERS, M = 5e-3, 2e-3, math.radians(150), 30, 5  # bend radius, tube radius, bend, layers, M x M section grid
+
+
+def bent_tube():
+    """Hexahedral mesh of a torus segment: centreline C(t) = (RB (1 - cos t), 0, RB sin t), t in [0, THETA]
+    (inlet at z = 0, inflow along +z); the section an M x M grid mapped onto the disk (Shirley-Chiu: its
+    boundary nodes are a regular 4 (M - 1)-gon). Returns coordinates, hexahedra (VTK order), the local
+    section coordinates (a, b) per node (on the wall |a| or |b| = 1 in grid terms), its layer and the
+    frame (e1 outward from the bend centre, e2 = y) per node."""
+    g = np.linspace(-1, 1, M)
+    sec = []
+    for b in g:
+        for a in g:
+            if a == 0 and b == 0:
+                r, phi = 0.0, 0.0
+            elif abs(a) > abs(b):
+                r, phi = a, math.pi / 4 * b / a
+            else:
+                r, phi = b, math.pi / 2 - math.pi / 4 * a / b
+            sec.append((r * math.cos(phi), r * math.sin(phi), max(abs(a), abs(b)) == 1))
+    x, uv, layer, e1s = [], [], [], []
+    for k in range(LAYERS + 1):
+        t = THETA * k / LAYERS
+        c = np.array([RB * (1 - math.cos(t)), 0, RB * math.sin(t)])
+        e1 = np.array([-math.cos(t), 0, math.sin(t)])
+        for u, v, w in sec:
+            x.append(c + RT * (u * e1 + v * np.array([0, 1, 0])))
+            uv.append((u, v, w))
+            layer.append(k)
+            e1s.append(e1)
+    cells = []
+    for k in range(LAYERS):
+        for j in range(M - 1):
+            for i in range(M - 1):
+                q = [k * M * M + j * M + i, k * M * M + j * M + i + 1, k * M * M + (j + 1) * M + i + 1, k * M * M + (j + 1) * M + i]
+                cells.append(q + [v + M * M for v in q])
+    return np.array(x), np.array(cells), np.array(uv), np.array(layer), np.array(e1s)
+
+
+def write_run(folder, x, cells, perm, times, flows, wss, max_wss, disp=None):
+    """A run folder as the components write it: fluid-mesh.h5 with rows in the order perm (another
+    partition's), fluid-<step>.h5, fluid.xdmf, fluid.csv, summary.json, and meshmotion/ when disp is given."""
+    inv = np.empty_like(perm)
+    inv[perm] = np.arange(len(perm))
+
+    def mesh_file(path):
+        with h5py.File(path, "w") as f:
+            f["coordinates"] = x[perm]
+            f["connectivity"] = inv[cells].astype(np.int32)
+            f["vertex_gid"] = perm.reshape(-1, 1).astype(np.int32)
+            f["cell_gid"] = np.arange(len(cells)).reshape(-1, 1).astype(np.int32)
+
+    def xdmf(path, name, fields):
+        grids = ""
+        for n, t in enumerate(times):
+            attrs = "".join(f'<Attribute Name="{fl}" AttributeType="{"Vector" if nc == 3 else "Scalar"}" Center="Node"><DataItem Dimensions="{len(x)} {nc}" '
+                            f'NumberType="Float" Precision="8" Format="HDF">{name}-{n + 1:06d}.h5:/{fl}</DataItem></Attribute>' for fl, nc in fields)
+            grids += (f'<Grid Name="step {n + 1}" GridType="Uniform"><Time Value="{t:.12g}"/><Topology TopologyType="Hexahedron" NumberOfElements="{len(cells)}">'
+                      f'<DataItem Dimensions="{len(cells)} 8" NumberType="Int" Precision="4" Format="HDF">{name}-mesh.h5:/connectivity</DataItem></Topology>'
+                      f'<Geometry GeometryType="XYZ"><DataItem Dimensions="{len(x)} 3" NumberType="Float" Precision="8" Format="HDF">{name}-mesh.h5:/coordinates</DataItem>'
+                      f'</Geometry>{attrs}</Grid>\n')
+        open(path, "w").write(f'<?xml version="1.0" ?>\n<Xdmf Version="3.0"><Domain><Grid Name="{name}" GridType="Collection" CollectionType="Temporal">\n'
+                              f'{grids}</Grid></Domain></Xdmf>\n')
+    os.makedirs(folder, exist_ok=True)
+    mesh_file(os.path.join(folder, "fluid-mesh.h5"))
+    for n in range(len(times)):
+        with h5py.File(os.path.join(folder, f"fluid-{n + 1:06d}.h5"), "w") as f:
+            f["wss"] = wss[n][perm]
+            f["velocity"] = np.zeros((len(x), 3))
+            f["pressure"] = np.zeros((len(x), 1))
+    xdmf(os.path.join(folder, "fluid.xdmf"), "fluid", [("velocity", 3), ("pressure", 1), ("wss", 3)])
+    with open(os.path.join(folder, "fluid.csv"), "w") as f:
+        f.write("step,time,inlet_flow,outlet_flow,outlet_pressure,max_wss_pa,max_wall_displacement_m\n")
+        for n, t in enumerate(times):
+            um = 0 if disp is None else np.linalg.norm(disp[n], axis=1).max()
+            f.write(f"{n},{t:.10g},{flows[n]:.10g},{flows[n]:.10g},13000,{max_wss[n]:.10g},{um:.10g}\n")
+    json.dump({"status": "ok", "steps": len(times)}, open(os.path.join(folder, "summary.json"), "w"))
+    if disp is not None:
+        mm = os.path.join(folder, "meshmotion")
+        os.makedirs(mm, exist_ok=True)
+        mesh_file(os.path.join(mm, "meshmotion-mesh.h5"))
+        for n in range(len(times)):
+            with h5py.File(os.path.join(mm, f"meshmotion-{n + 1:06d}.h5"), "w") as f:
+                f["mesh_displacement"] = disp[n][perm]
+        xdmf(os.path.join(mm, "meshmotion.xdmf"), "meshmotion", [("mesh_displacement", 3)])
+
+
+def bend():
+    x, cells, uv, layer, e1 = bent_tube()
+    wall = uv[:, 2] == 1
+    rim = wall & ((layer == 0) | (layer == LAYERS))
+    node = lambda k, u, v: int(np.flatnonzero((layer == k) & wall & (np.abs(uv[:, 0] - u) < 1e-12) & (np.abs(uv[:, 1] - v) < 1e-12))[0])  # noqa: E731
+    ka, kb, kr = node(12, 1, 0), node(18, 0, 1), node(0, -1, 0)
+    times, flows = [0.01, 0.02], [1e-6, 2e-6]
+    # |WSS|: about 1 Pa on the wall (varying along it), 10 Pa (rigid) and 8 Pa (elastic) at one node each in
+    # the bend, and 100 Pa on the inlet rim, which the fluid leaves out of max_wss_pa and so must the report
+    base = np.where(wall, 1 + 0.2 * layer / LAYERS + 0.05 * uv[:, 0], 0.0)
+    wr, we = base.copy(), 0.8 * base
+    wr[ka], we[kb], wr[kr], we[kr] = 10, 8, 100, 100
+    vec = lambda m, s: np.outer(s * m, [0.6, 0, 0.8])  # noqa: E731
+    d, b = 1e-4, 3e-4  # each section: dilated by (1 + d / RT) about its centre and moved by b sin(pi k / LAYERS) along y
+    centre = x - RT * (uv[:, 0, None] * e1 + uv[:, 1, None] * np.array([0, 1, 0]))
+    disp = [s * ((d / RT) * (x - centre) + np.outer(b * np.sin(np.pi * layer / LAYERS), [0, 1, 0])) for s in (0.5, 1.0)]
+    mx = lambda w: float(np.max(np.where(wall & ~rim, w, 0)))  # noqa: E731
+    base_dir = fresh("runs")
+    rng = np.random.default_rng(6)
+    rigid, elastic = os.path.join(base_dir, "rigid"), os.path.join(base_dir, "elastic")
+    write_run(rigid, x, cells, np.arange(len(x)), times, flows, [vec(wr, 0.5), vec(wr, 1.0)], [0.5 * mx(wr), mx(wr)])
+    write_run(elastic, x, cells, rng.permutation(len(x)), times, flows, [vec(we, 0.5), vec(we, 1.0)], [0.5 * mx(we), mx(we)], disp)
+    p, out, fig = report("--rigid", rigid, "--elastic", elastic)
+    check(p.returncode == 0 and fig, f"the report of two runs on a bent tube, the elastic one's rows in another order {p.stderr.strip()[-300:]}")
+    check(fig["peak_time_s"] == 0.02 and fig["wall_nodes"] == int(wall.sum()), f"peak systole at 0.02 s; {fig['wall_nodes']} wall nodes (16 x 31)")
+    a16 = 8 * RT * RT * math.sin(math.pi / 8)
+    check(abs(fig["diameter_m"] - 2 * math.sqrt(a16 / math.pi)) < 1e-12, f"lumen diameter from the inlet and outlet: {fig['diameter_m'] * 1e3:.6f} mm (the 16-gon's)")
+    check(fig["rigid_peak_max_wss_node"] == ka and fig["elastic_peak_max_wss_node"] == kb and fig["rigid_peak_max_wss_field_pa"] == 10,
+          "the max-WSS nodes are the ones in the bend, not the inlet rim's 100 Pa")
+    gid = h5py.File(os.path.join(out, "wss-difference.h5"), "r")["vertex_gid"][:].ravel()
+    h = h5py.File(os.path.join(out, "wss-difference.h5"), "r")
+    for i in (0, len(gid) // 2, int(np.flatnonzero(gid == ka)[0]), int(np.flatnonzero(gid == kb)[0])):
+        g = int(gid[i])
+        check(abs(h["wss_difference"][i, 0] - (we[g] - wr[g])) < 1e-12 and abs(h["tawss_difference"][i, 0] - 0.75 * (we[g] - wr[g])) < 1e-12,
+              f"node {g}: difference {h['wss_difference'][i, 0]:.6g} Pa at peak systole, {h['tawss_difference'][i, 0]:.6g} Pa time-averaged (0.75 of it)")
+
+    def tangent(k):
+        t = THETA * k / LAYERS
+        return np.array([math.sin(t), 0, math.cos(t)])
+    for name, k, wantc in (("A", 12, b * math.sin(math.pi * 12 / LAYERS)), ("B", 18, b * math.sin(math.pi * 18 / LAYERS))):
+        s = fig[f"section_{name}"]
+        ang = math.degrees(math.acos(min(1.0, abs(np.dot(s["axis"], tangent(k))))))
+        # in the bend the wall normals within one diameter are not quite symmetric about the section (the
+        # triangles of the split quadrilaterals, the ball's cut of the mesh): the plane tilts a little, and
+        # the tilted cut is a slightly longer section
+        # (measured 0.18 degrees; the area then differs from the polygon's by 5e-6, the area change and the
+        # centroid shift, which vary from layer to layer with the translation, by up to 7e-4)
+        check(ang < 0.5, f"section {name} (layer {k}) is normal to the centreline within 0.5 degrees ({ang:.3f})")
+        check(abs(s["area_m2"] / a16 - 1) < 1e-3, f"its area {s['area_m2'] * 1e6:.6f} mm^2, the 16-gon's {a16 * 1e6:.6f} within 0.1%")
+        want = (1 + d / RT) ** 2 - 1
+        check(abs(s["area_change"] / want - 1) < 1e-3, f"area change {s['area_change']:.6f}: the dilation's (1 + d/R)^2 - 1 = {want:.6f} within 0.1%")
+        check(abs(s["centroid_shift_m"] / wantc - 1) < 1e-3, f"centroid shift {s['centroid_shift_m'] * 1e6:.4f} um: the translation b sin(pi k / n) {wantc * 1e6:.4f} um within 0.1%")
+    km = node(15, 0, 1)
+    check(fig["max_wall_displacement_field_node"] == km and abs(fig["max_wall_displacement_field_m"] - (d + b)) < 1e-15,
+          f"max wall displacement {fig['max_wall_displacement_field_m'] * 1e3:.4f} mm = d + b at mid-bend, node {km}, {xyz(x[km])}")
+
+
+def xyz(p):
+    return "(" + ", ".join(f"{1e3 * c:.2f}" for c in p) + ") mm"
+
+
+TESTS = {f.__name__: f for f in (pulse_tube, window, bend)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
