@@ -267,26 +267,43 @@ def window():
     q = [10.0 if abs(x - 0.3) < 1e-9 else 5.0 if abs(x - 1.6) < 1e-9 else 20.0 if abs(x - 2.2) < 1e-9 else 1.0 for x in t]
     a = os.path.join(d, "a")
     fake_run(a, t, q)
-    for args, want, what in ((["--period", "1"], 1.6, "the largest inflow of the last full cycle, (1, 2] s"),
-                             (["--period", "1.26"], 2.2, "period 1.26 s: the run to 2.5 s ends within half a step of 2 periods, the last full cycle is (1.26, 2.52] s"),
-                             (["--period", "1.28"], 0.3, "period 1.28 s: the last full cycle is (0, 1.28] s"),
-                             ([], 2.2, "without --period: of the whole run"),
-                             (["--period", "3"], 2.2, "a run shorter than the period: of the whole run"),
-                             (["--period", "1", "--peak-time", "0.31"], 0.3, "--peak-time: the step nearest to it")):
-        p, _, fig = report("--elastic", a, *args)
-        check(p.returncode == 0 and abs(fig["peak_time_s"] - want) < 1e-12 and fig["elastic"]["peak_max_wss_pa"] == 2 * q[int(np.argmin(np.abs(np.array(t) - want)))],
-              f"peak systole {fig and fig['peak_time_s']} s: {what}; max WSS there {fig and fig['elastic']['peak_max_wss_pa']} Pa")
+    # through the command line once (the figures, the pressure range of the window), then the script's
+    # functions in this process (one import of matplotlib instead of one per case)
     p, _, fig = report("--elastic", a, "--period", "1")
+    check(p.returncode == 0 and fig["peak_time_s"] == 1.6 and fig["elastic"]["peak_max_wss_pa"] == 10.0,
+          f"peak systole {fig and fig['peak_time_s']} s: the largest inflow of the last full cycle, (1, 2] s; max WSS there 10 Pa")
     check(abs(fig["elastic"]["window_pressure_max_mmhg"] - (13332 + 5000) / 133.322) < 1e-9,
           "the outlet pressure range of the window is that of the last full cycle")
+    sys.path.insert(0, os.path.dirname(SCRIPT))
+    import fsireport
+    fsireport.need_modules()
+
+    def peak(folders, period=None, peak_time=None):
+        runs = [fsireport.Run(f, lab) for f, lab in zip(folders, ("rigid", "elastic"))]
+        ws, we, _ = fsireport.window(runs, period)
+        return fsireport.peak_systole(runs, ws, we, peak_time)[0]
+    for period, pt, want, what in ((1.26, None, 2.2, "period 1.26 s: the run to 2.5 s ends within half a step of 2 periods, the last full cycle is (1.26, 2.52] s"),
+                                   (1.28, None, 0.3, "period 1.28 s: the last full cycle is (0, 1.28] s"),
+                                   (None, None, 2.2, "without --period: of the whole run"),
+                                   (3.0, None, 2.2, "a run shorter than the period: of the whole run"),
+                                   (1.0, 0.31, 0.3, "--peak-time 0.31: the step nearest to it")):
+        got = peak([a], period, pt)
+        check(abs(got - want) < 1e-12, f"peak systole {got:g} s: {what}")
     b = os.path.join(d, "b")
     fake_run(b, t, [5.5 if abs(x - 1.5) < 1e-9 else v for x, v in zip(t, q)])
     p, _, _ = report("--rigid", a, "--elastic", b, "--period", "1")
-    refused(p, "no common peak-systole time", "two runs whose inflow peaks at 1.6 s and 1.5 s")
+    refused(p, "no common peak-systole time", "two runs whose inflow peaks at 1.6 s and 1.5 s, 10% apart")
+    b2 = os.path.join(d, "b2")
+    fake_run(b2, t, [5.02 if abs(x - 1.5) < 1e-9 else v for x, v in zip(t, q)])
+    got = peak([a, b2], 1.0)
+    check(got == 1.6, f"peaks at 1.6 s and 1.5 s 0.4% apart (a flat top): one peak, at the rigid run's {got:g} s")
     c = os.path.join(d, "c")
     fake_run(c, [0.05 * (i + 1) for i in range(50)], [1.0] * 50)
-    p, _, _ = report("--rigid", a, "--elastic", c)
-    refused(p, "do not have the same time steps", "two runs with different time steps")
+    try:
+        peak([a, c])
+        fail("two runs with different time steps are accepted")
+    except fsireport.ReportError as err:
+        check("do not have the same time steps" in str(err), f"two runs with different time steps: {err}")
     e = os.path.join(d, "e")
     os.makedirs(e)
     json.dump({"status": "failed", "reason": "fsi-solid: diverged"}, open(os.path.join(e, "summary.json"), "w"))

@@ -20,8 +20,8 @@ the runs are shorter than a cycle, in the whole common time range. The time aver
 the same window. --peak-time picks the step nearest to a given time instead.
 
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib, for
-/usr/bin/python3). Either run may be left out (--rigid or --elastic alone): the per-run figures and
-plots are written, the comparison is not."""
+/usr/bin/python3). Either run may be left out (--rigid or --elastic alone): its own figures, plots and
+wall fields (wall-wss.xdmf) are written, the comparison is not."""
 import argparse
 import csv
 import json
@@ -31,6 +31,7 @@ import sys
 import xml.etree.ElementTree as ET
 
 MMHG = 133.322
+FLAT = 5e-3  # two runs' inflow peaks at different steps are one peak if each run's inflow there is this close to its maximum
 SEED = {"wss_ratio": 139.0 / 186.0, "displacement_over_diameter": 0.815e-3 / 4.0e-3, "area_change_A": 0.06}
 
 
@@ -129,7 +130,7 @@ class Mesh:
         return None
 
 
-# local faces of a cell in VTK/XDMF vertex order (fsioutput.c), listed so that their normals point out
+# local faces of a cell in VTK/XDMF vertex order (fsioutput.c); Boundary turns each one to point out of its cell
 FACES = {8: [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)],
          4: [(0, 2, 1), (0, 1, 3), (1, 2, 3), (0, 3, 2)]}
 
@@ -151,7 +152,7 @@ class Boundary:
         bf = faces[first[count == 1]]
         bo = owner[first[count == 1]]
         x = mesh.x
-        # orient every boundary face away from its cell (the table above is for positively oriented cells)
+        # orient every boundary face away from its cell, whatever the cell's orientation
         centre = x[mesh.cells[bo]].mean(axis=1)
         fc = x[bf].mean(axis=1)
         nrm = np.cross(x[bf[:, 1]] - x[bf[:, 0]], x[bf[:, -1]] - x[bf[:, 0]])
@@ -454,9 +455,15 @@ def peak_systole(runs, ws, we, peak_time):
         k = sel[int(np.argmax(r.fluid["inlet_flow"][sel]))]
         peaks.append((float(r.t[k]), float(r.fluid["inlet_flow"][k])))
     if max(p[0] for p in peaks) - min(p[0] for p in peaks) > 0.5 * runs[0].dt:
-        raise ReportError("no common peak-systole time: the largest inlet flow is at "
-                          + ", ".join(f"t = {p[0]:.6g} s ({p[1]:.4g} m^3/s) in the {r.label} run" for p, r in zip(peaks, runs))
-                          + ": the runs do not have the same inflow; pass --peak-time T to compare at one time")
+        # a flat top (the measured inflows of the two runs differ in the last digits): the first run's peak
+        # (the rigid one's, whose inflow is the prescribed one) if it is within FLAT of every run's maximum
+        t = peaks[0][0]
+        close = all(r.fluid["inlet_flow"][r.step_at(t)] >= (1 - FLAT) * p[1] for r, p in zip(runs, peaks))
+        if not close:
+            raise ReportError("no common peak-systole time: the largest inlet flow is at "
+                              + ", ".join(f"t = {p[0]:.6g} s ({p[1]:.4g} m^3/s) in the {r.label} run" for p, r in zip(peaks, runs))
+                              + f" (more than {100 * FLAT:g}% apart): the runs do not have the same inflow; pass --peak-time T to compare at one time")
+        return t, f"largest inlet flow in the window ({runs[0].label} run; within {100 * FLAT:g}% of the largest in the others)"
     return peaks[0][0], "largest inlet flow in the window"
 
 
@@ -671,7 +678,7 @@ def comparison(fig):
         if s is None:
             out.append(f"| {where}: area | - (the plane's cut with the wall is not one closed loop) | |")
         elif "area_change" in s:
-            seed = "+6% at section A" if name == "A" else "(section B: WSS higher with the elastic wall)"
+            seed = f"{100 * SEED['area_change_A']:+.0f}% at section A" if name == "A" else "(section B: WSS higher with the elastic wall)"
             out.append(f"| {where}: area elastic / rigid - 1 | {100 * s['area_change']:+.2f}% ({s['area_m2'] * 1e6:.4g} -> "
                        f"{s['area_deformed_m2'] * 1e6:.4g} mm^2) | {seed} |")
             out.append(f"| {where}: centroid shift / mean radius change | {s['centroid_shift_m'] * 1e3:.4g} mm / "
