@@ -19,6 +19,7 @@ struct _p_FsiSolid {
   PetscReal beta, gamma;
   PetscBool is_static, compute_energy;
   PetscReal newton_rtol, newton_atol;
+  PetscBool newton_monitor;
   PetscInt newton_max_it, output_every;
   PetscInt tangent; /* 0 full Newton, 1 tangent once per solve, 2 frozen while dt stays */
   PetscBool have_factor;
@@ -62,7 +63,7 @@ PetscErrorCode FsiSolidCreate(MPI_Comm comm, FsiSolid *sp)
   s->beta            = 0.3225;
   s->gamma           = 0.6;
   s->newton_rtol     = 1e-9;
-  s->newton_atol     = -1; /* default: scaled with E h^2 at setup */
+  s->newton_atol     = -1; /* default: the round-off level of the residual, at setup */
   s->newton_max_it   = 25;
   s->lu_max_size     = 10000;
   s->compute_energy  = PETSC_TRUE;
@@ -123,6 +124,8 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
                              &s->newton_rtol, NULL));
   PetscCall(PetscOptionsReal("-newton_atol", "Newton: absolute residual tolerance (N)", NULL, s->newton_atol,
                              &s->newton_atol, NULL));
+  PetscCall(PetscOptionsBool("-newton_monitor", "Newton: print the residual norm of every iteration", NULL,
+                             s->newton_monitor, &s->newton_monitor, NULL));
   PetscCall(
       PetscOptionsInt("-newton_max_it", "Newton: maximum iterations", NULL, s->newton_max_it, &s->newton_max_it, NULL));
   {
@@ -711,7 +714,18 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   {
     PetscReal href = PetscCbrtReal(gvol / ncells);
     s->ectx.pscale = s->ectx.mu / href;
-    if (s->newton_atol < 0) s->newton_atol = 1e-14 * s->E * href * href;
+    /* Default absolute tolerance: 100 times the round-off level of the residual. The strains come
+       from F = I + grad u, so they carry an absolute error of about eps (not eps times the strain),
+       and so do the stresses, times the stiffest modulus lambda + 2 mu (nu = 0.49: 50 E); a nodal
+       force adds that over an area of h^2 and the norm over sqrt(N) nodes. On cases/ica's coarse
+       hexahedral wall (E 1 MPa, nu 0.49) this is 5.7e-12 N against a measured floor of 5e-14 N;
+       the earlier 1e-14 E h^2 (2.7e-15 N there) lay below that floor, so a step with a tiny load
+       (the first steps of a coupled run from rest) could not converge. */
+    PetscInt nvert;
+    PetscCall(FsiMeshGetGlobalVertexCount(s->dm, &nvert));
+    if (s->newton_atol < 0)
+      s->newton_atol = 100 * PETSC_MACHINE_EPSILON * (s->ectx.lambda + 2 * s->ectx.mu) * href * href *
+                       PetscSqrtReal((PetscReal)nvert);
   }
 
   PetscCall(FsiSolidCreateSection(s));
@@ -862,6 +876,9 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
     PetscCheck(!PetscIsInfOrNanReal(rnorm), s->comm, PETSC_ERR_FP,
                "solid: the residual is not a number (Newton iteration %" PetscInt_FMT ")", it);
     if (it == 0) r0 = rnorm;
+    if (s->newton_monitor)
+      PetscCall(PetscPrintf(s->comm, "solid: Newton %2" PetscInt_FMT "  residual %.6e N  (relative %.3e, atol %.3e)\n", it,
+                            (double)rnorm, (double)(r0 > 0 ? rnorm / r0 : 0), (double)s->newton_atol));
     if (rnorm <= s->newton_atol || rnorm <= s->newton_rtol * r0) break;
     PetscCheck(it < s->newton_max_it, s->comm, PETSC_ERR_NOT_CONVERGED,
                "solid: Newton did not converge in %" PetscInt_FMT " iterations (residual %g from %g)", it,

@@ -65,7 +65,6 @@ solid:
   newmark_gamma: 0.6
   fixed: fixed_inlet,fixed_outlet
   interface: interface
-  newton_atol: 1.0e-12    # the default 1e-14 E h^2 is below round-off for the first steps' tiny loads
 meshmotion:
   chi: 1
   output_interval: 5

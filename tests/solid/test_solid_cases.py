@@ -128,6 +128,37 @@ def coupled(ranks=1):
     print("coupling iterations per step:", r.summary.get("coupling_iterations_mean"))
 
 
+def tiny_load():
+    """Newton's default absolute tolerance sits above the residual's round-off floor: the ICA wall
+    (cases/ica hex-coarse-solid.msh, E 1 MPa, nu 0.49, dynamic, dt 0.01 s) under 1e-6 Pa on its
+    lumen must converge (with the earlier 1e-14 E h^2 = 2.7e-15 N it stalled at the 5e-14 N floor,
+    as the first steps of a coupled run from rest did), and its answer must be the 1 Pa answer
+    scaled by 1e-6: at 1 Pa the strain is p R / (E h) = 5e-6, so the St.Venant-Kirchhoff response
+    is linear to ~5e-6 relative; 1e-4 leaves room for the Newton tolerance (atol 5e-12 N against
+    a 3e-11 N first residual at 1e-6 Pa: 1e-3 of the increment's residual, displacement ~1e-3 of
+    a Newton update that is itself ~1e-3 of the answer)."""
+    mesh = case("ica", "hex-coarse-solid.msh")
+    text = f"""scene: solid
+time: {{dt: 0.01, steps: 2}}
+solid:
+  mesh: {mesh}
+  E: 1.0e6
+  nu: 0.49
+  rho: 1000
+  fixed: fixed_inlet,fixed_outlet
+  pressure_group: interface
+"""
+    path = os.path.join(tempfile.mkdtemp(prefix="fsicase-"), "tiny.yaml")
+    open(path, "w").write(text)
+    u = {}
+    for p in ("1e-6", "1"):
+        r = fsirun(path, "-solid_pressure", p)
+        check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"pressure {p} Pa: both steps converge")
+        u[p] = r.summary["max_displacement_m"]
+    ratio = u["1e-6"] / (1e-6 * u["1"])
+    check(abs(ratio - 1) < 1e-4, f"linear at small loads: u(1e-6 Pa) / (1e-6 u(1 Pa)) = {ratio:.8f} (within 1e-4 of 1)")
+
+
 if __name__ == "__main__":
     name = sys.argv[1]
     if name == "lame_hex":
@@ -138,6 +169,8 @@ if __name__ == "__main__":
         bar()
     elif name == "ranks":
         ranks()
+    elif name == "tiny_load":
+        tiny_load()
     elif name == "coupled":
         coupled(1)
     elif name == "coupled_ranks":
