@@ -600,7 +600,8 @@ def figures(runs, a):
                               "max_wss_time_s": float(r.t[int(np.nanargmax(f["max_wss_pa"]))])}
         if "max_wall_displacement_m" in f:
             j = int(np.nanargmax(f["max_wall_displacement_m"]))
-            per.update(max_wall_displacement_m=float(f["max_wall_displacement_m"][j]), max_wall_displacement_time_s=float(r.t[j]),
+            moved = f["max_wall_displacement_m"][j] > 0
+            per.update(max_wall_displacement_m=float(f["max_wall_displacement_m"][j]), max_wall_displacement_time_s=float(r.t[j]) if moved else None,
                        peak_wall_displacement_m=float(f["max_wall_displacement_m"][k]))
         ps = [f[key] for key in r.pressure_keys()]
         if ps:
@@ -633,9 +634,9 @@ def table(fig, runs):
             ("inlet flow at peak systole (mL/s)", T("peak_inlet_flow_m3_s", ".4g", 1e6)),
             ("**max WSS at peak systole (Pa)**", T("peak_max_wss_pa")),
             ("max WSS over the run (Pa), at t (s)", [f"{fmt(fig[l]['max_wss_pa'])}, {fmt(fig[l]['max_wss_time_s'])}" for l in labels])]
-    if "rigid_peak_max_wss_xyz_m" in fig:
+    if all(f"{l}_peak_max_wss_xyz_m" in fig for l in labels):
         rows.append(("where (node id, x y z), peak systole", [f"{fig[l + '_peak_max_wss_node']}, {xyz(fig[l + '_peak_max_wss_xyz_m'])}" for l in labels]))
-    if "rigid_max_tawss_pa" in fig:
+    if all(f"{l}_max_tawss_pa" in fig for l in labels):
         rows.append(("max time-averaged WSS over the window (Pa)", [fmt(fig[l + "_max_tawss_pa"]) for l in labels]))
     rows += [("max wall displacement (m), at t (s)", [f"{fmt(fig[l].get('max_wall_displacement_m'))}, {fmt(fig[l].get('max_wall_displacement_time_s'))}" for l in labels]),
              ("wall displacement at peak systole (m)", T("peak_wall_displacement_m")),
