@@ -742,17 +742,23 @@ def report(a):
     lines = ["# FSI report", "", "Runs: " + ", ".join(f"{r.label} = `{r.folder}`" for r in runs), "",
              f"**Peak systole: t = {fig['peak_time_s']:.6g} s** ({fig['peak_definition']}; window: {fig['window']}).", ""]
     if "diameter_m" in fig:
-        lines += [f"Lumen diameter {fig['diameter_m'] * 1e3:.4g} mm ({fig['diameter_source']}); {fig['wall_nodes']} wall nodes; "
-                  f"wall displacement from the {fig['displacement_source'] or '(none written: no displacement figures from fields)'}.", ""]
+        src = ""
+        if "elastic" in fig:
+            src = f"; wall displacement from the {fig['displacement_source']}" if fig["displacement_source"] else \
+                "; no wall displacement fields in the elastic run (mesh motion or solid output)"
+        lines += [f"Lumen diameter {fig['diameter_m'] * 1e3:.4g} mm ({fig['diameter_source']}); {fig['wall_nodes']} wall nodes{src}.", ""]
     lines += table(fig, runs) + [""]
     lines += comparison(fig) + [""]
     if "wall_file" in fig:
         ta = (f"time-averaged over {fig['tawss_outputs']} field outputs in t in ({fig['tawss_window_s'][0]:.4g}, {fig['tawss_window_s'][1]:.4g}] s"
               if fig["tawss_outputs"] else "no time average (no field outputs of all runs in the window)")
+        notes = ["`wss_*`: |WSS| in Pa at peak systole", f"`tawss_*`: {ta}"]
+        if "wss_difference" in fig["wall_fields"]:
+            notes.append("`*_difference`: elastic minus rigid")
+        if "displacement" in fig["wall_fields"]:
+            notes.append("`displacement`: the elastic wall's at peak systole (Warp By Vector shows the deformed wall)")
         lines += [f"WSS fields for ParaView: `{fig['wall_file']}.xdmf`, the lumen wall with the nodal fields "
-                  + ", ".join(f"`{n}`" for n in fig["wall_fields"])
-                  + f" (|WSS| in Pa at peak systole, `tawss_*` {ta}; differences are elastic minus rigid; `displacement` is the "
-                  "elastic wall's at peak systole, for Warp By Vector).", ""]
+                  + ", ".join(f"`{n}`" for n in fig["wall_fields"]) + " (" + "; ".join(notes) + ").", ""]
     elif "no_fields" in fig:
         lines += [f"No field figures: {fig['no_fields']}.", ""]
     made = plots(runs, fig, a.out)
