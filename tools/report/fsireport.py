@@ -705,6 +705,8 @@ def plots(runs, fig, out):
         for label, x, y in series:
             ax.plot(x, y, label=label, marker="." if len(x) < 40 else None)
         ax.axvline(tp, color="grey", linestyle="--", linewidth=0.8, label=f"peak systole t = {tp:.4g} s")
+        if fig["window_s"][0] > min(float(x[0]) for _, x, _ in series) + 1e-12:  # a cycle of a longer run: shade it
+            ax.axvspan(*fig["window_s"], color="grey", alpha=0.08, label="last full cycle (peak, time average)")
         ax.set_xlabel("time (s)")
         ax.set_ylabel(ylabel)
         ax.set_title(title)
