@@ -478,6 +478,14 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
     snprintf(key, sizeof key, "loop_cpu_fraction_%s", FsiRoleNames[p->role]);
     PetscCall(FsiParticipantSummaryAdd(p, key,
                                        (FsiCPUSeconds() - p->loop_cpu0) / PetscMax(MPI_Wtime() - p->loop_wall0, 1e-9)));
+    { /* peak resident memory of the component: its ranks' peaks added up (ru_maxrss is in KiB on Linux) */
+      struct rusage ru;
+      double        mine = 0, sum = 0;
+      if (!getrusage(RUSAGE_SELF, &ru)) mine = (double)ru.ru_maxrss / 1024.0;
+      PetscCallMPI(MPI_Reduce(&mine, &sum, 1, MPI_DOUBLE, MPI_SUM, 0, p->comm));
+      snprintf(key, sizeof key, "peak_memory_mb_%s", FsiRoleNames[p->role]);
+      PetscCall(FsiParticipantSummaryAdd(p, key, sum));
+    }
   }
   if (p->coupled && p->last == FSI_ACTION_FINISH) {
     /* this component's figures for summary.json */
