@@ -2,7 +2,8 @@
 
   pulse_tube  the coarse pulse tube (cases/pulse-tube/pulse-tube-coarse.yaml on a coarser hexahedral
               pair made with gmsh here: 16 around, 2 + 2 radial, 5 mm layers) for 3 steps as an
-              elastic scene and the same case as a rigid scene (-scene rigid), fields every step; the
+              elastic scene and the same case as a rigid scene (-scene rigid, the fluid on 2 ranks, so
+              its files hold the nodes in another order), fields every step; the
               report of the two, and its figures against the runs' raw files: peak systole is the step
               of largest inlet flow, the max WSS at it is fluid.csv's for each wall (and the maximum of
               the fluid's WSS field without the rims), the difference fields at nodes are the
@@ -120,8 +121,13 @@ def pulse_tube():
     fresh("reports")
     el = fsirun(COARSE, *opts, timeout=240, outdir=fresh("elastic"))
     check(el.rc == 0 and el.summary and el.summary["status"] == "ok", "the elastic pulse tube runs (3 coupled steps)")
-    ri = fsirun(COARSE, "-scene", "rigid", *opts, timeout=120, outdir=fresh("rigid"))
-    check(ri.rc == 0 and ri.summary and ri.summary["status"] == "ok", "the same case as a rigid scene runs (fsi-fluid alone)")
+    # the rigid run on 2 ranks: its field files hold the nodes in another order (rank by rank), which the
+    # report must match by node id
+    ri = fsirun(COARSE, "-scene", "rigid", "-launch_fluid_ranks", "2", *opts, timeout=120, outdir=fresh("rigid"))
+    check(ri.rc == 0 and ri.summary and ri.summary["status"] == "ok", "the same case as a rigid scene runs (fsi-fluid alone, 2 ranks)")
+    ge = h5py.File(os.path.join(el.outdir, "fluid-mesh.h5"), "r")["vertex_gid"][:].ravel()
+    gr = h5py.File(os.path.join(ri.outdir, "fluid-mesh.h5"), "r")["vertex_gid"][:].ravel()
+    check(sorted(ge) == sorted(gr) and not np.array_equal(ge, gr), "the two runs' field files hold the same nodes in different orders")
     p, out, fig = report("--rigid", ri.outdir, "--elastic", el.outdir)
     check(p.returncode == 0 and fig is not None, f"the report is written ({p.stderr.strip()[-300:]})")
     md = open(os.path.join(out, "report.md")).read()
