@@ -295,6 +295,18 @@ def window():
                                    (1.0, 0.31, 0.3, "--peak-time 0.31: the step nearest to it")):
         got = peak([a], period, pt)
         check(abs(got - want) < 1e-12, f"peak systole {got:g} s: {what}")
+    # runs after a start-up (cases/ica/study): from t = 0.95 s; the last full cycle (0.951, 1.902] s when
+    # they reach 1.9 s (within half a step), none when they stop at 1.5 s
+    late = os.path.join(d, "late")
+    tl = [0.95 + 0.01 * (i + 1) for i in range(95)]
+    fake_run(late, tl, [3.0 if abs(x - 1.2) < 1e-9 else 2.0 if abs(x - 0.96) < 1e-9 else 1.0 for x in tl])
+    got = peak([late], 0.951)
+    check(abs(got - 1.2) < 1e-12, f"a run from 0.95 s to 1.90 s: cycle 2, peak systole {got:g} s")
+    short = os.path.join(d, "short")
+    fake_run(short, tl[:55], [3.0 if abs(x - 1.2) < 1e-9 else 2.0 if abs(x - 0.96) < 1e-9 else 1.0 for x in tl[:55]])
+    runs = [fsireport.Run(short, "rigid")]
+    ws, we, desc = fsireport.window(runs, 0.951)
+    check(abs(ws - 0.95) < 1e-12 and abs(we - 1.5) < 1e-12 and "no full" in desc, f"a run from 0.95 s to 1.5 s: {desc}")
     b = os.path.join(d, "b")
     fake_run(b, t, [5.5 if abs(x - 1.5) < 1e-9 else v for x, v in zip(t, q)])
     p, _, _ = report("--rigid", a, "--elastic", b, "--period", "1")

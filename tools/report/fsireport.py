@@ -433,10 +433,12 @@ def window(runs, period):
             raise ReportError(f"the runs do not have the same time steps (dt {runs[0].dt:.6g} s, {len(a)} steps, "
                               f"against {r.dt:.6g} s, {len(b)} steps up to t = {t_end:.6g} s): not two runs of one case")
     if period:
-        k = math.floor((t_end + 0.5 * runs[0].dt) / period)  # a cycle is full if the steps cover it to half a step
-        if k >= 1:
+        # a cycle is full if the common steps cover it to half a step (runs may start at a later cycle: a
+        # start-up run before them, as in cases/ica/study)
+        k = math.floor((t_end + 0.5 * runs[0].dt) / period)
+        if k >= 1 and (k - 1) * period >= t0 - 0.5 * runs[0].dt:
             return (k - 1) * period, k * period, f"cycle {k} (t in ({(k - 1) * period:.4g}, {k * period:.4g}] s, period {period:g} s)"
-        return t0, t_end, f"the whole common run (t in ({t0:.4g}, {t_end:.4g}] s: shorter than one {period:g} s cycle)"
+        return t0, t_end, f"the whole common run (t in ({t0:.4g}, {t_end:.4g}] s: it holds no full {period:g} s cycle)"
     return t0, t_end, f"the whole common run (t in ({t0:.4g}, {t_end:.4g}] s; no --period given)"
 
 
