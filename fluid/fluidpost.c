@@ -2,58 +2,389 @@
  * and the errors against the straight-pipe analytic solutions (Poiseuille, Womersley). */
 #include "fluidimpl.h"
 
-/* Wall force and WSS from the assembled residual at the solution (fs->Fraw, before the Dirichlet rows
- * were replaced). The force of the fluid on wall node a is -(R_a0 + R_a1)/dt (stkernel.h), the slab
- * mean of int N_a (-sigma n). The traction at the node is that force over the node's area int N_a dA
- * (the consistent-flux traction, which for linear elements is more accurate than the gradient of the
- * velocity in the cell next to the wall), the WSS its part tangential to the nodal normal. */
+/* ------------------------------------------------------------------ WSS by a recovered wall gradient
+   (used on tetrahedra, see FluidWallPost). G = grad u at wall node a from a least-squares fit of a
+   quadratic polynomial q, q(x_a) = u_a (the wall's velocity), to the nodal velocities (the slab mean
+   (u_n^+ + u_{n+1}^-)/2 at the slab-mean positions) in the two rings of elements around a: every
+   chain (cell K of a, vertex v of K, cell K' of v, vertex j of K') contributes (q(x_j) - u_j)^2 once.
+   The fit reproduces any quadratic field exactly on any mesh, so G is as accurate as the nodal values
+   allow (fed the analytic Womersley field at the nodes of the 3157-node tetrahedral pipe, it gives
+   the WSS within 2.3%). One ring is not enough: around a wall node of a hexahedral mesh it has two
+   layers of nodes, too few to see the curvature of the profile normal to the wall.
+
+   The normal equations are sums of moments, which makes the fit parallel without ghost cells: round 1
+   sums at every vertex v near the wall the moments of (x_j - x_v)^alpha (|alpha| <= 4) and
+   u_j (x_j - x_v)^alpha (|alpha| <= 2) over the vertices j of v's cells; round 2 shifts those of the
+   vertices of a's cells to x_a (binomial expansion) and sums them. Both rounds run over the local
+   cells and are completed over the ranks by FluidVertexSum, since each cell lives on one rank. */
+#define WSS_NMOM 35                          /* monomials of degree <= 4 in 3 variables */
+#define WSS_NUMOM 10                         /* monomials of degree <= 2 */
+#define WSS_NDATA (WSS_NMOM + 3 * WSS_NUMOM) /* moments per vertex */
+#define WSS_NFIT 9                           /* fit basis: the monomials of degree 1 and 2 */
+
+typedef struct {
+  PetscInt e[WSS_NMOM][3]; /* exponents, graded order: index 0 = 1, 1-3 = x, y, z, 4-9 degree 2, ... */
+  PetscInt index[5][5][5]; /* the index of an exponent triple, -1 beyond degree 4 */
+  PetscInt nsub[WSS_NMOM]; /* the exponents beta <= alpha of each alpha, with C(alpha, beta) */
+  PetscInt sub[WSS_NMOM][WSS_NMOM];
+  PetscReal binom[WSS_NMOM][WSS_NMOM];
+} WssMonomials;
+
+static void WssMonomialsSetUp(WssMonomials *m)
+{
+  PetscInt k        = 0;
+  PetscReal C[5][5] = {{1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+
+  for (PetscInt i = 0; i < 5; i++)
+    for (PetscInt j = 0; j < 5; j++)
+      for (PetscInt l = 0; l < 5; l++) m->index[i][j][l] = -1;
+  for (PetscInt deg = 0; deg <= 4; deg++)
+    for (PetscInt i = deg; i >= 0; i--)
+      for (PetscInt j = deg - i; j >= 0; j--) {
+        m->e[k][0]                  = i;
+        m->e[k][1]                  = j;
+        m->e[k][2]                  = deg - i - j;
+        m->index[i][j][deg - i - j] = k++;
+      }
+  for (PetscInt a = 0; a < WSS_NMOM; a++) {
+    m->nsub[a] = 0;
+    for (PetscInt b = 0; b < WSS_NMOM; b++) {
+      const PetscInt *ea = m->e[a], *eb = m->e[b];
+      if (eb[0] > ea[0] || eb[1] > ea[1] || eb[2] > ea[2]) continue;
+      m->sub[a][m->nsub[a]]   = b;
+      m->binom[a][m->nsub[a]] = C[ea[0]][eb[0]] * C[ea[1]][eb[1]] * C[ea[2]][eb[2]];
+      m->nsub[a]++;
+    }
+  }
+}
+
+/* The monomials of degree <= deg (4 or 2) of y, in the table's order. */
+static void WssMonomialValues(const WssMonomials *m, PetscInt n, const PetscReal y[3], PetscReal val[])
+{
+  PetscReal p[3][5];
+  for (PetscInt d = 0; d < 3; d++) {
+    p[d][0] = 1;
+    for (PetscInt k = 1; k < 5; k++) p[d][k] = p[d][k - 1] * y[d];
+  }
+  for (PetscInt a = 0; a < n; a++) val[a] = p[0][m->e[a][0]] * p[1][m->e[a][1]] * p[2][m->e[a][2]];
+}
+
+/* out += the moments `in` (about a point x_v) shifted to the point x_v - delta... i.e. about x_a with
+   delta = x_v - x_a: (x - x_a)^alpha = sum_beta C(alpha, beta) delta^(alpha - beta) (x - x_v)^beta. */
+static void WssShiftAdd(const WssMonomials *m, const PetscReal delta[3], const PetscReal in[], PetscReal out[])
+{
+  PetscReal dp[WSS_NMOM];
+  WssMonomialValues(m, WSS_NMOM, delta, dp);
+  for (PetscInt a = 0; a < WSS_NMOM; a++) {
+    PetscReal s = 0, su[3] = {0, 0, 0};
+    for (PetscInt k = 0; k < m->nsub[a]; k++) {
+      PetscInt b         = m->sub[a][k];
+      const PetscInt *ea = m->e[a], *eb = m->e[b];
+      PetscReal w = m->binom[a][k] * dp[m->index[ea[0] - eb[0]][ea[1] - eb[1]][ea[2] - eb[2]]];
+      s += w * in[b];
+      if (a < WSS_NUMOM)
+        for (PetscInt c = 0; c < 3; c++) su[c] += w * in[WSS_NMOM + 3 * b + c];
+    }
+    out[a] += s;
+    if (a < WSS_NUMOM)
+      for (PetscInt c = 0; c < 3; c++) out[WSS_NMOM + 3 * a + c] += su[c];
+  }
+}
+
+/* Solves the n x n system A x = b (nrhs right-hand sides, column-major in b: b[n * r + i]) by Gaussian
+   elimination with partial pivoting after symmetric diagonal scaling; A and b are overwritten.
+   Returns PETSC_FALSE if a pivot falls under 1e-10 of the scaled diagonal (a degenerate patch). */
+static PetscBool WssSolve(PetscInt n, PetscInt nrhs, PetscReal A[], PetscReal b[])
+{
+  PetscReal s[WSS_NFIT];
+  for (PetscInt i = 0; i < n; i++) {
+    if (!(A[i * n + i] > 0)) return PETSC_FALSE;
+    s[i] = 1 / PetscSqrtReal(A[i * n + i]);
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    for (PetscInt j = 0; j < n; j++) A[i * n + j] *= s[i] * s[j];
+    for (PetscInt r = 0; r < nrhs; r++) b[n * r + i] *= s[i];
+  }
+  for (PetscInt k = 0; k < n; k++) {
+    PetscInt p = k;
+    for (PetscInt i = k + 1; i < n; i++)
+      if (PetscAbsReal(A[i * n + k]) > PetscAbsReal(A[p * n + k])) p = i;
+    if (PetscAbsReal(A[p * n + k]) < 1e-10) return PETSC_FALSE;
+    if (p != k) {
+      for (PetscInt j = 0; j < n; j++) {
+        PetscReal t  = A[k * n + j];
+        A[k * n + j] = A[p * n + j];
+        A[p * n + j] = t;
+      }
+      for (PetscInt r = 0; r < nrhs; r++) {
+        PetscReal t  = b[n * r + k];
+        b[n * r + k] = b[n * r + p];
+        b[n * r + p] = t;
+      }
+    }
+    for (PetscInt i = k + 1; i < n; i++) {
+      PetscReal f = A[i * n + k] / A[k * n + k];
+      for (PetscInt j = k; j < n; j++) A[i * n + j] -= f * A[k * n + j];
+      for (PetscInt r = 0; r < nrhs; r++) b[n * r + i] -= f * b[n * r + k];
+    }
+  }
+  for (PetscInt r = 0; r < nrhs; r++)
+    for (PetscInt i = n - 1; i >= 0; i--) {
+      PetscReal t = b[n * r + i];
+      for (PetscInt j = i + 1; j < n; j++) t -= A[i * n + j] * b[n * r + j];
+      b[n * r + i] = t / A[i * n + i];
+    }
+  for (PetscInt r = 0; r < nrhs; r++)
+    for (PetscInt i = 0; i < n; i++) b[n * r + i] *= s[i];
+  return PETSC_TRUE;
+}
+
+/* grad u at wall node a from its moment sums S (about x_a) and its velocity ua: G[c][d] = du_c/dx_d.
+   The quadratic fit (9 unknowns per component); if the patch cannot determine it, the linear fit
+   (3 unknowns, first order), and *degree says which (2, 1, or 0 when even that fails: G = 0). */
+static void WssFitGradient(const WssMonomials *m, const PetscReal S[], const PetscReal ua[3], PetscReal G[3][3],
+                           PetscInt *degree)
+{
+  for (PetscInt deg = 2; deg >= 1; deg--) {
+    PetscInt n = deg == 2 ? WSS_NFIT : 3;
+    PetscReal A[WSS_NFIT * WSS_NFIT], b[3 * WSS_NFIT];
+    for (PetscInt p = 0; p < n; p++) {
+      const PetscInt *ep = m->e[1 + p];
+      for (PetscInt q = 0; q < n; q++) {
+        const PetscInt *eq = m->e[1 + q];
+        A[p * n + q]       = S[m->index[ep[0] + eq[0]][ep[1] + eq[1]][ep[2] + eq[2]]];
+      }
+      for (PetscInt c = 0; c < 3; c++) b[n * c + p] = S[WSS_NMOM + 3 * (1 + p) + c] - ua[c] * S[1 + p];
+    }
+    if (WssSolve(n, 3, A, b)) {
+      for (PetscInt c = 0; c < 3; c++)
+        for (PetscInt d = 0; d < 3; d++) G[c][d] = b[n * c + d]; /* basis 1, 2, 3 = x, y, z */
+      *degree = deg;
+      return;
+    }
+  }
+  for (PetscInt c = 0; c < 3; c++) G[c][0] = G[c][1] = G[c][2] = 0;
+  *degree = 0;
+}
+
+/* The recovered wall gradient G (9 per local vertex, row-major du_c/dx_d) at every wall vertex
+   (wall[v] > 0), on every rank that has it; zero elsewhere. */
+static PetscErrorCode FluidWallGradient(FluidSolver fs, const PetscReal wall[], PetscReal grad[])
+{
+  WssMonomials m;
+  const PetscScalar *u;
+  PetscReal *near, *m1, *m2, *xm;
+  const PetscInt nen = fs->nen;
+  PetscInt nbad = 0, nlin = 0, glob[2], loc[2];
+
+  PetscFunctionBeginUser;
+  WssMonomialsSetUp(&m);
+  PetscCall(PetscCalloc4(fs->nv, &near, WSS_NDATA * fs->nv, &m1, WSS_NDATA * fs->nv, &m2, 3 * fs->nv, &xm));
+  for (PetscInt i = 0; i < 3 * fs->nv; i++) xm[i] = (fs->Xn[i] + fs->Xn1[i]) / 2;
+  /* the vertices of the cells of the wall vertices: where round 1 is needed */
+  for (PetscInt c = 0; c < fs->ncells; c++) {
+    const PetscInt *cv = &fs->conn[nen * c];
+    PetscBool touch    = PETSC_FALSE;
+    for (PetscInt a = 0; a < nen; a++) touch = touch || wall[cv[a]] > 0;
+    if (touch)
+      for (PetscInt a = 0; a < nen; a++) near[cv[a]] = 1;
+  }
+  PetscCall(FluidVertexSum(fs, 1, near));
+  PetscCall(VecGetArrayRead(fs->Uloc, &u));
+  for (PetscInt c = 0; c < fs->ncells; c++) {
+    const PetscInt *cv = &fs->conn[nen * c];
+    for (PetscInt a = 0; a < nen; a++) {
+      PetscInt v = cv[a];
+      if (near[v] == 0) continue;
+      for (PetscInt b = 0; b < nen; b++) {
+        PetscInt j = cv[b];
+        PetscReal y[3], val[WSS_NMOM], uj[3], *mv = &m1[WSS_NDATA * v];
+        for (PetscInt d = 0; d < 3; d++) {
+          y[d]  = xm[3 * j + d] - xm[3 * v + d];
+          uj[d] = PetscRealPart(u[8 * j + d] + u[8 * j + 4 + d]) / 2;
+        }
+        WssMonomialValues(&m, WSS_NMOM, y, val);
+        for (PetscInt k = 0; k < WSS_NMOM; k++) mv[k] += val[k];
+        for (PetscInt k = 0; k < WSS_NUMOM; k++)
+          for (PetscInt d = 0; d < 3; d++) mv[WSS_NMOM + 3 * k + d] += val[k] * uj[d];
+      }
+    }
+  }
+  PetscCall(FluidVertexSum(fs, WSS_NDATA, m1));
+  for (PetscInt c = 0; c < fs->ncells; c++) {
+    const PetscInt *cv = &fs->conn[nen * c];
+    for (PetscInt a = 0; a < nen; a++) {
+      PetscInt w = cv[a];
+      if (wall[w] == 0) continue;
+      for (PetscInt b = 0; b < nen; b++) {
+        PetscInt v = cv[b];
+        PetscReal delta[3];
+        for (PetscInt d = 0; d < 3; d++) delta[d] = xm[3 * v + d] - xm[3 * w + d];
+        WssShiftAdd(&m, delta, &m1[WSS_NDATA * v], &m2[WSS_NDATA * w]);
+      }
+    }
+  }
+  PetscCall(FluidVertexSum(fs, WSS_NDATA, m2));
+  for (PetscInt v = 0; v < fs->nv; v++) {
+    PetscReal G[3][3] = {{0}}, ua[3];
+    PetscInt degree   = 2;
+    if (wall[v] > 0) {
+      for (PetscInt d = 0; d < 3; d++) ua[d] = PetscRealPart(u[8 * v + d] + u[8 * v + 4 + d]) / 2;
+      WssFitGradient(&m, &m2[WSS_NDATA * v], ua, G, &degree);
+      if (fs->owned[v] && degree < 2) {
+        if (degree == 1)
+          nlin++;
+        else
+          nbad++;
+      }
+    }
+    for (PetscInt c = 0; c < 3; c++)
+      for (PetscInt d = 0; d < 3; d++) grad[9 * v + 3 * c + d] = G[c][d];
+  }
+  PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
+  loc[0] = nlin;
+  loc[1] = nbad;
+  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_SUM, fs->comm));
+  PetscCheck(glob[1] == 0, fs->comm, PETSC_ERR_USER_INPUT,
+             "mesh %s: the WSS fit failed at %" PetscInt_FMT
+             " wall nodes (a wall patch of two element rings with fewer than 3 non-coplanar nodes)",
+             fs->mesh_file, glob[1]);
+  if (glob[0] > 0 && fs->step == 0)
+    PetscCall(PetscInfo(NULL,
+                        "WSS: linear fit (first order) at %" PetscInt_FMT
+                        " wall nodes whose two rings do not determine a quadratic\n",
+                        glob[0]));
+  PetscCall(PetscFree4(near, m1, m2, xm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Wall force from the assembled residual at the solution (fs->Fraw, before the Dirichlet rows were
+ * replaced): the force of the fluid on wall node a is -(R_a0 + R_a1)/dt (stkernel.h), the slab mean of
+ * int N_a (-sigma n), the field the coupler receives. WSS, the slab mean too, tangential to the nodal
+ * area-weighted normal n:
+ *   hexahedra: the consistent-flux traction F_a / int N_a dA (the most accurate on hexahedra: README);
+ *   tetrahedra: -mu (G + G^T) n with G the recovered wall gradient (above) of the slab-mean velocity
+ *     (u_n^+ + u_{n+1}^-)/2 at the slab-mean positions. On unstructured wall triangles the consistent
+ *     flux is noisy (README: 27-42% max error on Poiseuille, 100% on Womersley), the fit is not. */
 PetscErrorCode FluidWallPost(FluidSolver fs)
 {
-  PetscReal         *wn, *wa, wmax = 0;
+  PetscReal *wn, *wa, *grad = NULL, wmax = 0;
   const PetscScalar *f;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(fs->ev_post, 0, 0, 0, 0));
   PetscCall(PetscMalloc2(3 * fs->nv, &wn, fs->nv, &wa));
   PetscCall(FluidGroupWeights(fs, fs->wall_group, fs->Xn1, wn, wa));
+  if (fs->etype == ST_TET4) {
+    PetscCall(PetscMalloc1(9 * fs->nv, &grad));
+    PetscCall(FluidWallGradient(fs, wa, grad));
+  }
   PetscCall(PetscArrayzero(fs->wss, 3 * fs->nv));
   PetscCall(VecGetArrayRead(fs->Fraw, &f));
   for (PetscInt i = 0; i < fs->nwall; i++) {
-    PetscInt  v = fs->wall_vertices[i] - fs->vStart, row = fs->row[v];
+    PetscInt v = fs->wall_vertices[i] - fs->vStart, row = fs->row[v];
     PetscReal *F = &fs->force[3 * i], n[3], nn, t[3], tn = 0, w = 0;
     nn = PetscSqrtReal(wn[3 * v] * wn[3 * v] + wn[3 * v + 1] * wn[3 * v + 1] + wn[3 * v + 2] * wn[3 * v + 2]);
     for (PetscInt d = 0; d < 3; d++) {
       F[d] = -PetscRealPart(f[row + d] + f[row + 4 + d]) / fs->dt;
       n[d] = nn > 0 ? wn[3 * v + d] / nn : 0;
-      t[d] = wa[v] > 0 ? F[d] / wa[v] : 0;
-      tn += t[d] * n[d];
+    }
+    for (PetscInt c = 0; c < 3; c++) {
+      if (grad) { /* -2 mu eps(u) n, n outward: the viscous traction of the fluid on the wall */
+        t[c] = 0;
+        for (PetscInt d = 0; d < 3; d++) t[c] -= fs->mu * (grad[9 * v + 3 * c + d] + grad[9 * v + 3 * d + c]) * n[d];
+      } else
+        t[c] = wa[v] > 0 ? F[c] / wa[v] : 0;
+      tn += t[c] * n[c];
     }
     for (PetscInt d = 0; d < 3; d++) {
       fs->wss[3 * v + d] = t[d] - tn * n[d];
       w += PetscSqr(fs->wss[3 * v + d]);
     }
     /* not on the rims of the inlet and outlets: there the reaction also holds the constraint force of
-       the inflow profile, or the outlet face's share of the traction, not a wall shear */
+       the inflow profile, or the outlet face's share of the traction, and the fit straddles the corner
+       between the no-slip wall and the inflow profile */
     if (!fs->on_inlet[v] && !fs->on_outlet[v]) wmax = PetscMax(wmax, PetscSqrtReal(w));
   }
   PetscCall(VecRestoreArrayRead(fs->Fraw, &f));
   PetscCall(MPIU_Allreduce(&wmax, &fs->max_wss, 1, MPIU_REAL, MPIU_MAX, fs->comm));
   PetscCall(PetscFree2(wn, wa));
+  PetscCall(PetscFree(grad));
   PetscCall(PetscLogEventEnd(fs->ev_post, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* int_K |sum_a N_a e_a|^2 dx and |K| for a cell with nodal vectors e (3 per node) at positions x:
+   4-point (degree 2) rule on the P1 tetrahedron, 2x2x2 Gauss on the Q1 hexahedron (exact for the
+   square of a P1 field; for Q1, exact on a parallelepiped). */
+static void CellErrorSquare(StElementType type, const PetscReal x[][3], const PetscReal e[][3], PetscReal *e2,
+                            PetscReal *vol)
+{
+  PetscInt nq = 0, nen = type == ST_TET4 ? 4 : 8;
+  PetscReal N[8][8], dN[8][8][3], wq[8];
+
+  if (type == ST_TET4) {
+    const PetscReal a = 0.5854101966249685, b = 0.1381966011250105;
+    for (PetscInt q = 0; q < 4; q++) {
+      PetscReal xi[3] = {b, b, b};
+      if (q > 0) xi[q - 1] = a;
+      N[q][0] = 1 - xi[0] - xi[1] - xi[2];
+      for (PetscInt k = 0; k < 3; k++) N[q][k + 1] = xi[k];
+      for (PetscInt k = 0; k < 3; k++) {
+        dN[q][0][k] = -1;
+        for (PetscInt l = 0; l < 3; l++) dN[q][l + 1][k] = l == k;
+      }
+      wq[q] = 1.0 / 24;
+    }
+    nq = 4;
+  } else {
+    const PetscReal g = 1 / PetscSqrtReal(3.0), s[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                                           {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+    for (PetscInt q = 0; q < 8; q++) {
+      PetscReal xi[3] = {g * s[q][0], g * s[q][1], g * s[q][2]};
+      for (PetscInt a = 0; a < 8; a++) {
+        PetscReal f[3];
+        for (PetscInt k = 0; k < 3; k++) f[k] = (1 + s[a][k] * xi[k]) / 2;
+        N[q][a]     = f[0] * f[1] * f[2];
+        dN[q][a][0] = s[a][0] / 2 * f[1] * f[2];
+        dN[q][a][1] = f[0] * s[a][1] / 2 * f[2];
+        dN[q][a][2] = f[0] * f[1] * s[a][2] / 2;
+      }
+      wq[q] = 1;
+    }
+    nq = 8;
+  }
+  *e2 = *vol = 0;
+  for (PetscInt q = 0; q < nq; q++) {
+    PetscReal J[3][3] = {{0}}, det, eq[3] = {0, 0, 0};
+    for (PetscInt a = 0; a < nen; a++)
+      for (PetscInt i = 0; i < 3; i++) {
+        eq[i] += N[q][a] * e[a][i];
+        for (PetscInt k = 0; k < 3; k++) J[i][k] += x[a][i] * dN[q][a][k];
+      }
+    det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+          J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    *e2 += wq[q] * det * (eq[0] * eq[0] + eq[1] * eq[1] + eq[2] * eq[2]);
+    *vol += wq[q] * det;
+  }
+}
+
 /* Errors against the analytic solution of a straight rigid pipe whose inflow profile is fully
- * developed (parabolic: Poiseuille; womersley: Womersley), over the nodes farther than the margin
- * from the inlet and the outlet: velocity (RMS of the nodal error over the centreline velocity),
- * axial WSS (max and RMS relative error), axial pressure gradient (least-squares slope). */
+ * developed (parabolic: Poiseuille; womersley: Womersley) at t_{n+1}, over the part of the pipe
+ * farther than the margin from the inlet and the outlet:
+ *   velocity: the L2 norm over that part of the velocity error (u_h - the interpolated analytic
+ *     field, i.e. the nodal errors, interpolated) divided by sqrt(volume), over the centreline
+ *     velocity: the RMS over the sections of the section's L2 error;
+ *   WSS: the axial WSS of the wall nodes there, max and RMS relative error;
+ *   axial pressure gradient: least-squares slope of the nodal pressure. */
 static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
 {
-  FluidInlet        *in = &fs->inlet;
+  FluidInlet *in = &fs->inlet;
   const PetscScalar *u;
-  PetscReal          t1 = fs->start_time + fs->t + fs->dt, tm = t1 - fs->dt / 2, e[3], wss_ex, dpdz_ex, u0;
-  PetscReal          loc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, glob[8], wmax = 0, gwmax, lo = fs->verify_margin, hi = fs->length - fs->verify_margin;
-  PetscReal          R = in->radius, q, mu = fs->mu;
+  PetscReal t1 = fs->start_time + fs->t + fs->dt, tm = t1 - fs->dt / 2, e[3], wss_ex, dpdz_ex, u0, *err, *need;
+  PetscReal loc[8] = {0, 0, 0, 0, 0, 0, 0, 0}, glob[8], wmax = 0, gwmax, lo = fs->verify_margin,
+            hi = fs->length - fs->verify_margin;
+  PetscReal R = in->radius, q, mu = fs->mu, wss2 = 0, gwss2, nwss = 0;
 
   PetscFunctionBeginUser;
   for (PetscInt d = 0; d < 3; d++) e[d] = -in->normal[d];
@@ -61,55 +392,82 @@ static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
     PetscCall(FsiWomersleyWallShearStress(&in->wom, tm, &wss_ex));
     PetscCall(FsiWomersleyPressureGradient(&in->wom, t1, &dpdz_ex));
     PetscCall(FsiWomersleyCentrelineVelocity(&in->wom, t1, &u0));
-    wss_ex *= 1; /* ramps are not part of the analytic solution: use verify_start past the ramp */
+    /* ramps are not part of the analytic solution: use verify_start past the ramp */
   } else {
     PetscReal s = 1;
+    PetscCheck(in->profile == FLUID_INLET_PARABOLIC, fs->comm, PETSC_ERR_USER_INPUT,
+               "fluid_verify = pipe needs fluid_inlet_type parabolic or womersley");
     if (in->have_waveform) PetscCall(FsiWaveformEval(&in->wave, tm, &s));
+    wss_ex = 4 * mu * in->q_mean * s / (PETSC_PI * R * R * R); /* the WSS is the slab mean */
+    if (in->have_waveform) PetscCall(FsiWaveformEval(&in->wave, t1, &s));
     q       = in->q_mean * s;
-    wss_ex  = 4 * mu * q / (PETSC_PI * R * R * R);
-    dpdz_ex = -8 * mu * in->q_mean / (PETSC_PI * R * R * R * R);
-    u0      = 2 * in->q_mean / (PETSC_PI * R * R);
-    if (in->have_waveform) {
-      PetscCall(FsiWaveformEval(&in->wave, t1, &s));
-      dpdz_ex *= s;
-      u0 *= s;
-    }
-    PetscCheck(in->profile == FLUID_INLET_PARABOLIC, fs->comm, PETSC_ERR_USER_INPUT, "fluid_verify = pipe needs fluid_inlet_type parabolic or womersley");
+    dpdz_ex = -8 * mu * q / (PETSC_PI * R * R * R * R);
+    u0      = 2 * q / (PETSC_PI * R * R);
+  }
+  PetscCall(PetscCalloc2(3 * fs->nv, &err, fs->nv, &need));
+  for (PetscInt c = 0; c < fs->ncells; c++) { /* the cells of the middle part and their vertices */
+    PetscReal xc[3] = {0, 0, 0}, r, s;
+    for (PetscInt a = 0; a < fs->nen; a++)
+      for (PetscInt d = 0; d < 3; d++) xc[d] += fs->Xn1[3 * fs->conn[fs->nen * c + a] + d] / fs->nen;
+    FluidPipeCoordinates(fs, xc, &r, &s);
+    if (s >= lo && s <= hi)
+      for (PetscInt a = 0; a < fs->nen; a++) need[fs->conn[fs->nen * c + a]] = 1;
   }
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
   for (PetscInt v = 0; v < fs->nv; v++) {
-    PetscReal r, s, uex, err = 0, p;
-    if (!fs->owned[v]) continue;
+    PetscReal r, s, uex, p;
     FluidPipeCoordinates(fs, &fs->Xn1[3 * v], &r, &s);
-    if (s < lo || s > hi) continue;
-    PetscCall(FluidProfileVelocity(fs, r, NULL, t1, &uex));
-    for (PetscInt d = 0; d < 3; d++) err += PetscSqr(PetscRealPart(u[8 * v + 4 + d]) - uex * e[d]);
-    loc[0] += err;
-    loc[1] += 1;
+    if (need[v] > 0) {
+      PetscCall(FluidProfileVelocity(fs, r, NULL, t1, &uex));
+      for (PetscInt d = 0; d < 3; d++) err[3 * v + d] = PetscRealPart(u[8 * v + 4 + d]) - uex * e[d];
+    }
+    if (!fs->owned[v] || s < lo || s > hi) continue;
     p = PetscRealPart(u[8 * v + 7]);
+    loc[1] += 1;
     loc[2] += s;
     loc[3] += p;
     loc[4] += s * s;
     loc[5] += s * p;
   }
+  for (PetscInt c = 0; c < fs->ncells; c++) {
+    PetscReal x[ST_MAX_NODES][3], ec[ST_MAX_NODES][3], xc[3] = {0, 0, 0}, r, s, e2, vol;
+    for (PetscInt a = 0; a < fs->nen; a++) {
+      PetscInt v = fs->conn[fs->nen * c + a];
+      for (PetscInt d = 0; d < 3; d++) {
+        x[a][d]  = fs->Xn1[3 * v + d];
+        ec[a][d] = err[3 * v + d];
+        xc[d] += x[a][d] / fs->nen;
+      }
+    }
+    FluidPipeCoordinates(fs, xc, &r, &s);
+    if (s < lo || s > hi) continue;
+    CellErrorSquare(fs->etype, (const PetscReal(*)[3])x, (const PetscReal(*)[3])ec, &e2, &vol);
+    loc[0] += e2;
+    loc[6] += vol;
+  }
+  PetscCall(PetscFree2(err, need));
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
   for (PetscInt i = 0; i < fs->nwall; i++) {
-    PetscInt  v = fs->wall_vertices[i] - fs->vStart;
+    PetscInt v = fs->wall_vertices[i] - fs->vStart;
     PetscReal r, s, tau = 0, rel;
     FluidPipeCoordinates(fs, &fs->Xn1[3 * v], &r, &s);
     if (s < lo || s > hi) continue;
     for (PetscInt d = 0; d < 3; d++) tau += fs->wss[3 * v + d] * e[d];
-    rel = PetscAbsReal(tau - wss_ex) / PetscAbsReal(wss_ex);
+    rel  = PetscAbsReal(tau - wss_ex) / PetscAbsReal(wss_ex);
     wmax = PetscMax(wmax, rel);
-    loc[6] += rel * rel;
-    loc[7] += 1;
+    wss2 += rel * rel;
+    nwss += 1;
   }
+  loc[7] = nwss;
   PetscCall(MPIU_Allreduce(loc, glob, 8, MPIU_REAL, MPIU_SUM, fs->comm));
+  PetscCall(MPIU_Allreduce(&wss2, &gwss2, 1, MPIU_REAL, MPIU_SUM, fs->comm));
   PetscCall(MPIU_Allreduce(&wmax, &gwmax, 1, MPIU_REAL, MPIU_MAX, fs->comm));
-  PetscCheck(glob[1] > 2 && glob[7] > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_verify_margin = %g: no node left between the ends of the pipe (length %g)", (double)fs->verify_margin, (double)fs->length);
-  rep->velocity_error_rel = PetscSqrtReal(glob[0] / glob[1]) / PetscAbsReal(u0);
+  PetscCheck(glob[1] > 2 && glob[6] > 0 && glob[7] > 0, fs->comm, PETSC_ERR_USER_INPUT,
+             "fluid_verify_margin = %g: no node left between the ends of the pipe (length %g)",
+             (double)fs->verify_margin, (double)fs->length);
+  rep->velocity_error_rel = PetscSqrtReal(glob[0] / glob[6]) / PetscAbsReal(u0);
   rep->wss_error_rel      = gwmax;
-  rep->wss_error_rms_rel  = PetscSqrtReal(glob[6] / glob[7]);
+  rep->wss_error_rms_rel  = PetscSqrtReal(gwss2 / glob[7]);
   {
     PetscReal n = glob[1], slope = (n * glob[5] - glob[2] * glob[3]) / (n * glob[4] - glob[2] * glob[2]);
     rep->pressure_gradient_error_rel = PetscAbsReal(slope - dpdz_ex) / PetscAbsReal(dpdz_ex);

@@ -4,10 +4,11 @@
 # Checks in summary.json, over the nodes more than 2R from the ends (REFERENCES.md, Poiseuille):
 #   wss_error_rel            max relative error of the axial WSS against 4 mu Q/(pi R^3) = 0.16 Pa
 #   pressure_drop_error_rel  least-squares slope of p along the axis against -8 mu Q/(pi R^4) = -800 Pa/m
-#   velocity_error_rel       RMS nodal velocity error over the centreline velocity
+#   velocity_error_rel       L2 norm of the velocity error there over sqrt(volume), over the centreline velocity
 # The mesh (hexahedra, 5945 nodes) comes from pipe.geo:
 #   gmsh -3 pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 4 -setnumber nz 40 -format msh41 -o pipe-hex.msh
-# (tetrahedra: -setnumber hex 0). Use Gmsh format 4.1: PETSc 3.18 reads the physical groups of some
+# (tetrahedra: -setnumber hex 0 -setnumber n 6, 1498 nodes: WSS 6.4% max, 2.6% RMS, fluid/README.md).
+# Use Gmsh format 4.1: PETSc 3.18 reads the physical groups of some
 # 2.2 files wrongly (faces of one group also land in others).
 scene: rigid
 output: out/poiseuille

@@ -3,16 +3,23 @@
 # Q_mean = 4 mL/s (mean velocity 0.318 m/s, Re 318, alpha_1 = 2.57), Womersley inflow, zero-traction
 # outlet. The start-up cycle is replaced by the analytic field at the start time (initial: inflow
 # extends the inlet profile along the axis: the exact solution of a straight pipe), so a short run
-# reaches peak systole (t = 0.1085 s); -fluid_start_time 0.89 runs to end diastole (t ~ 0.94 s).
+# reaches peak systole (t = 0.1085 s: 6 slabs of T/200 from 0.08 s); -fluid_start_time 0.9095
+# -fluid_verify_start 0.92 runs to end diastole (t = 0.938 s). Ten slabs instead of six change the
+# velocity errors by less than 0.05% of the peak and the WSS errors by less than 1%: the start from the
+# analytic field leaves no start-up transient to wait for.
 # Checks (summary.json, over the steps after verify_start and the nodes more than 2R from the ends):
-# velocity_error_rel (RMS nodal velocity error over the centreline velocity), wss_error_rel (max) and
-# wss_error_rms_rel of the axial WSS, pressure_drop_error_rel (axial pressure gradient).
+# velocity_error_rel (L2 norm of the velocity error over that part of the pipe, over the square root of
+# its volume and over the centreline velocity), wss_error_rel (max) and
+# wss_error_rms_rel of the axial WSS (slab mean, against the analytic WSS at mid-slab),
+# pressure_drop_error_rel (axial pressure gradient). fluid/README.md has the figures and the study
+# against h and dt (bench/fluid/womersley_study.py).
 # Mesh: gmsh -3 ../poiseuille/pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 3 -setnumber nz 16 -format msh41 -o pipe-womersley.msh
+# (tetrahedra, as in the test: -setnumber hex 0 -setnumber n 8).
 scene: rigid
 output: out/womersley
 time:
   dt: 0.004755
-  steps: 10
+  steps: 6
 fluid:
   mesh: pipe-womersley.msh
   density: 1000
@@ -24,7 +31,7 @@ fluid:
     modes: 20
   outlets: outlet
   initial: inflow
-  start_time: 0.06
+  start_time: 0.08
   verify: pipe
   verify_start: 0.1
   output_interval: 0

@@ -44,6 +44,17 @@ def poiseuille():
     check(s["velocity_error_rel"] < 0.01, f"velocity within 1% of the parabola ({100 * s['velocity_error_rel']:.2f}%)")
     # max_wss_pa is over every wall node off the rims, end effects included: report it only
     print(f"max WSS {s['max_wss_pa']:.4f} Pa (Poiseuille 0.16 Pa; the inlet corner adds its own shear)")
+    # tetrahedra (1498 nodes): the recovered-gradient WSS (fluid/README.md), measured 6.4% max and 2.6%
+    # RMS; the consistent-flux traction gave 27% and 6.8% on this mesh. The issue's 2% is met on
+    # hexahedra only: on tetrahedra the P1 solution's own error near the wall sets the figure (with the
+    # analytic field at the nodes the recovery is exact to 1e-4). Bounds: the figures plus ~30%.
+    r = fsirun(case("poiseuille", "poiseuille.yaml"), "-fluid_mesh", gmsh(PIPE_GEO, hex=0, n=6))
+    ok(r, "Poiseuille on tetrahedra")
+    s = r.summary
+    print({k: s[k] for k in s if "error" in k})
+    check(s["wss_error_rel"] < 0.085, f"tetrahedra: WSS max error {100 * s['wss_error_rel']:.2f}% < 8.5% (the consistent flux: 27%)")
+    check(s["wss_error_rms_rel"] < 0.035, f"tetrahedra: WSS RMS error {100 * s['wss_error_rms_rel']:.2f}% < 3.5%")
+    check(s["velocity_error_rel"] < 0.015, f"tetrahedra: velocity within 1.5% of the parabola ({100 * s['velocity_error_rel']:.2f}%)")
 
 
 Q = 1.2566370614359172e-6
@@ -136,14 +147,37 @@ def bad_input():
 
 
 def womersley():
-    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    """Womersley flow (cases/womersley), from the analytic field 6 slabs of T/200 before peak systole
+    (t = 0.1085 s) and before end diastole (t = 0.938 s), on hexahedra (2057 nodes, the consistent-flux
+    WSS) and tetrahedra (3157 nodes, the recovered-gradient WSS: fluid/README.md). Velocity: L2 over
+    the middle of the pipe (2R from the ends) at each step from verify_start, over the centreline
+    velocity. WSS: the worst wall node there."""
     wom = case("womersley", "womersley.yaml")
-    for name, opts in (("peak systole (t = 0.1085 s)", ()), ("end diastole (t = 0.938 s)", ("-fluid_start_time", "0.89", "-fluid_verify_start", "0.92"))):
+    times = (("peak systole (t = 0.1085 s)", ()), ("end diastole (t = 0.938 s)", ("-fluid_start_time", "0.9095", "-fluid_verify_start", "0.92")))
+    # hexahedra: the issue's figures, velocity within 3% of the peak and WSS within 5%
+    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    for name, opts in times:
         r = fsirun(wom, "-fluid_mesh", mesh, *opts)
         ok(r, f"Womersley on hexahedra, {name}")
         s = r.summary
-        check(s["velocity_error_rel"] < 0.03, f"{name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
-        check(s["wss_error_rel"] < 0.05, f"{name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
+        check(s["velocity_error_rel"] < 0.03, f"hexahedra, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
+        check(s["wss_error_rel"] < 0.05, f"hexahedra, {name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
+    # tetrahedra: velocity within the issue's 3%. The WSS misses the issue's 5% on this mesh (measured
+    # 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the recovery itself is
+    # accurate (fed the analytic field at the nodes of this mesh it gives 2.3% and 2.0% max), the error
+    # is the P1 solution's near the wall (fluid/README.md). The bounds below are those figures with
+    # about 30% of headroom, so that a regression fails: the consistent-flux traction of the same runs
+    # is off by 100% max / 28% RMS at peak systole.
+    mesh = gmsh(PIPE_GEO, hex=0, n=8)
+    bounds = {times[0][0]: (0.16, 0.07), times[1][0]: (0.27, 0.18)}
+    for name, opts in times:
+        r = fsirun(wom, "-fluid_mesh", mesh, *opts)
+        ok(r, f"Womersley on tetrahedra, {name}")
+        s = r.summary
+        wmax, wrms = bounds[name]
+        check(s["velocity_error_rel"] < 0.03, f"tetrahedra, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
+        check(s["wss_error_rel"] < wmax, f"tetrahedra, {name}: WSS max error {100 * s['wss_error_rel']:.2f}% < {100 * wmax:.0f}% (issue: 5%, not met on tetrahedra)")
+        check(s["wss_error_rms_rel"] < wrms, f"tetrahedra, {name}: WSS RMS error {100 * s['wss_error_rms_rel']:.2f}% < {100 * wrms:.0f}%")
 
 
 def moving():
