@@ -168,14 +168,15 @@ static void WssFitGradient(const WssMonomials *m, const PetscReal S[], const Pet
 }
 
 /* The recovered wall gradient G (9 per local vertex, row-major du_c/dx_d) at every wall vertex
-   (wall[v] > 0), on every rank that has it; zero elsewhere. */
-static PetscErrorCode FluidWallGradient(FluidSolver fs, const PetscReal wall[], PetscReal grad[])
+   (wall[v] > 0), on every rank that has it, and the degree of its fit (2; 1: the linear fit, first
+   order; 0: none, G = 0), zero elsewhere. */
+static PetscErrorCode FluidWallGradient(FluidSolver fs, const PetscReal wall[], PetscReal grad[], PetscInt fitdeg[])
 {
   WssMonomials m;
   const PetscScalar *u;
   PetscReal *near, *m1, *m2, *xm;
   const PetscInt nen = fs->nen;
-  PetscInt nbad = 0, nlin = 0, glob[2], loc[2];
+  PetscInt nlow[2]   = {0, 0}, glob[2];
 
   PetscFunctionBeginUser;
   WssMonomialsSetUp(&m);
@@ -227,33 +228,23 @@ static PetscErrorCode FluidWallGradient(FluidSolver fs, const PetscReal wall[], 
   PetscCall(FluidVertexSum(fs, WSS_NDATA, m2));
   for (PetscInt v = 0; v < fs->nv; v++) {
     PetscReal G[3][3] = {{0}}, ua[3];
-    PetscInt degree   = 2;
+    PetscInt degree   = 0;
     if (wall[v] > 0) {
       for (PetscInt d = 0; d < 3; d++) ua[d] = PetscRealPart(u[8 * v + d] + u[8 * v + 4 + d]) / 2;
       WssFitGradient(&m, &m2[WSS_NDATA * v], ua, G, &degree);
-      if (fs->owned[v] && degree < 2) {
-        if (degree == 1)
-          nlin++;
-        else
-          nbad++;
-      }
+      if (fs->owned[v] && degree < 2) nlow[degree]++;
     }
     for (PetscInt c = 0; c < 3; c++)
       for (PetscInt d = 0; d < 3; d++) grad[9 * v + 3 * c + d] = G[c][d];
+    fitdeg[v] = degree;
   }
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
-  loc[0] = nlin;
-  loc[1] = nbad;
-  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_SUM, fs->comm));
-  PetscCheck(glob[1] == 0, fs->comm, PETSC_ERR_USER_INPUT,
-             "mesh %s: the WSS fit failed at %" PetscInt_FMT
-             " wall nodes (a wall patch of two element rings with fewer than 3 non-coplanar nodes)",
-             fs->mesh_file, glob[1]);
-  if (glob[0] > 0 && fs->step == 0)
+  PetscCall(MPIU_Allreduce(nlow, glob, 2, MPIU_INT, MPI_SUM, fs->comm));
+  if ((glob[0] > 0 || glob[1] > 0) && fs->step == 0)
     PetscCall(PetscInfo(NULL,
-                        "WSS: linear fit (first order) at %" PetscInt_FMT
-                        " wall nodes whose two rings do not determine a quadratic\n",
-                        glob[0]));
+                        "WSS: %" PetscInt_FMT " wall nodes without a fit (consistent flux there), %" PetscInt_FMT
+                        " with the linear fit only (their two rings do not determine a quadratic)\n",
+                        glob[0], glob[1]));
   PetscCall(PetscFree4(near, m1, m2, xm));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -264,11 +255,13 @@ static PetscErrorCode FluidWallGradient(FluidSolver fs, const PetscReal wall[], 
  * area-weighted normal n:
  *   hexahedra: the consistent-flux traction F_a / int N_a dA (the most accurate on hexahedra: README);
  *   tetrahedra: -mu (G + G^T) n with G the recovered wall gradient (above) of the slab-mean velocity
- *     (u_n^+ + u_{n+1}^-)/2 at the slab-mean positions. On unstructured wall triangles the consistent
- *     flux is noisy (README: 27-42% max error on Poiseuille, 100% on Womersley), the fit is not. */
+ *     (u_n^+ + u_{n+1}^-)/2 at the slab-mean positions (the flux at a node without a fit: -info says). On unstructured
+ * wall triangles the consistent flux is noisy (README: 27-42% max error on Poiseuille, 100% on Womersley), the fit is
+ * not. */
 PetscErrorCode FluidWallPost(FluidSolver fs)
 {
   PetscReal *wn, *wa, *grad = NULL, wmax = 0;
+  PetscInt *fitdeg = NULL;
   const PetscScalar *f;
 
   PetscFunctionBeginUser;
@@ -276,8 +269,8 @@ PetscErrorCode FluidWallPost(FluidSolver fs)
   PetscCall(PetscMalloc2(3 * fs->nv, &wn, fs->nv, &wa));
   PetscCall(FluidGroupWeights(fs, fs->wall_group, fs->Xn1, wn, wa));
   if (fs->etype == ST_TET4) {
-    PetscCall(PetscMalloc1(9 * fs->nv, &grad));
-    PetscCall(FluidWallGradient(fs, wa, grad));
+    PetscCall(PetscMalloc2(9 * fs->nv, &grad, fs->nv, &fitdeg));
+    PetscCall(FluidWallGradient(fs, wa, grad, fitdeg));
   }
   PetscCall(PetscArrayzero(fs->wss, 3 * fs->nv));
   PetscCall(VecGetArrayRead(fs->Fraw, &f));
@@ -290,7 +283,7 @@ PetscErrorCode FluidWallPost(FluidSolver fs)
       n[d] = nn > 0 ? wn[3 * v + d] / nn : 0;
     }
     for (PetscInt c = 0; c < 3; c++) {
-      if (grad) { /* -2 mu eps(u) n, n outward: the viscous traction of the fluid on the wall */
+      if (grad && fitdeg[v] > 0) { /* -2 mu eps(u) n, n outward: the fluid's viscous traction on the wall */
         t[c] = 0;
         for (PetscInt d = 0; d < 3; d++) t[c] -= fs->mu * (grad[9 * v + 3 * c + d] + grad[9 * v + 3 * d + c]) * n[d];
       } else
@@ -309,7 +302,7 @@ PetscErrorCode FluidWallPost(FluidSolver fs)
   PetscCall(VecRestoreArrayRead(fs->Fraw, &f));
   PetscCall(MPIU_Allreduce(&wmax, &fs->max_wss, 1, MPIU_REAL, MPIU_MAX, fs->comm));
   PetscCall(PetscFree2(wn, wa));
-  PetscCall(PetscFree(grad));
+  PetscCall(PetscFree2(grad, fitdeg));
   PetscCall(PetscLogEventEnd(fs->ev_post, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
