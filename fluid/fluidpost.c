@@ -58,7 +58,7 @@ static void WssMonomialsSetUp(WssMonomials *m)
   }
 }
 
-/* The monomials of degree <= deg (4 or 2) of y, in the table's order. */
+/* The first n monomials of y in the table's order (n = WSS_NMOM: degree <= 4). */
 static void WssMonomialValues(const WssMonomials *m, PetscInt n, const PetscReal y[3], PetscReal val[])
 {
   PetscReal p[3][5];
@@ -69,8 +69,8 @@ static void WssMonomialValues(const WssMonomials *m, PetscInt n, const PetscReal
   for (PetscInt a = 0; a < n; a++) val[a] = p[0][m->e[a][0]] * p[1][m->e[a][1]] * p[2][m->e[a][2]];
 }
 
-/* out += the moments `in` (about a point x_v) shifted to the point x_v - delta... i.e. about x_a with
-   delta = x_v - x_a: (x - x_a)^alpha = sum_beta C(alpha, beta) delta^(alpha - beta) (x - x_v)^beta. */
+/* out += the moments `in`, taken about a point x_v, shifted to moments about x_a, with delta = x_v - x_a:
+   (x - x_a)^alpha = sum_{beta <= alpha} C(alpha, beta) delta^(alpha - beta) (x - x_v)^beta. */
 static void WssShiftAdd(const WssMonomials *m, const PetscReal delta[3], const PetscReal in[], PetscReal out[])
 {
   PetscReal dp[WSS_NMOM];
