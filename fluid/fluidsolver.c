@@ -500,7 +500,7 @@ PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
 static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ctx)
 {
   FluidSolver        fs = (FluidSolver)ctx;
-  const PetscScalar *u;
+  const PetscScalar *u, *up;
 
   PetscFunctionBeginUser;
   (void)snes;
@@ -508,15 +508,18 @@ static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ct
   PetscCall(DMGlobalToLocal(fs->dmU, U, INSERT_VALUES, fs->Uloc));
   PetscCall(MatZeroEntries(P));
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
+  PetscCall(VecGetArrayRead(fs->Uprev, &up)); /* h_RGN comes from u_n^- (stkernel.h) */
   for (PetscInt c = 0; c < fs->ncells; c++) {
     PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], Je[ST_MAX_DOF * ST_MAX_DOF];
     PetscInt  idx[ST_MAX_DOF];
-    FluidGather(fs, c, u, NULL, xn, xn1, Ue, NULL);
-    PetscCall(FluidKernelCheck(fs, StElementJacobian(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, NULL, NULL, Je), c));
+    PetscReal upe[3 * ST_MAX_NODES];
+    FluidGather(fs, c, u, up, xn, xn1, Ue, upe);
+    PetscCall(FluidKernelCheck(fs, StElementJacobian(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, NULL, Je), c));
     for (PetscInt a = 0; a < fs->nen; a++)
       for (PetscInt i = 0; i < 8; i++) idx[8 * a + i] = 8 * fs->conn[fs->nen * c + a] + i;
     PetscCall(MatSetValuesLocal(P, 8 * fs->nen, idx, 8 * fs->nen, idx, Je, ADD_VALUES));
   }
+  PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
   PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));

@@ -31,7 +31,6 @@ typedef struct {
   double S, inv3, tau, tau_lsic, h, tau12, tau3;
   int fallback;
   double sigma[3]; /* sum_A sgn(D_A + u.G_A) G_A: dS/dU_{A,k} = N_A sigma_k */
-  double c[3];     /* dH/dm, with H = sum_a |r.g_a| and m = grad|u| */
   double speed, H;
 } StTau;
 
@@ -215,10 +214,33 @@ static void StFieldsEvaluate(const StGeometry *g, const double U[], StFields *f)
   f->divu = f->L[0][0] + f->L[1][1] + f->L[2][2];
 }
 
-static void StTauEvaluate(const StContext *ctx, const StGeometry *g, const StFields *f, StTau *s)
+/* The direction r of h_RGN at this point from the previous slab's solution u_n^- (nodal values u_prev,
+   3 per spatial node): r = grad|u_prev| / |grad|u_prev||, grad taken with this point's spatial gradients.
+   Returns 0 and leaves r unset where r is undefined (the volume fallback, stkernel.h). */
+static int StDirection(const StGeometry *g, const double u_prev[], double r[3])
+{
+  double u[3] = {0, 0, 0}, L[3][3] = {{0}}, m[3], speed = 0.0, mnorm = 0.0;
+  for (int a = 0; a < g->nen; a++)
+    for (int i = 0; i < 3; i++) {
+      u[i] += g->Ns[a] * u_prev[3 * a + i];
+      for (int j = 0; j < 3; j++) L[i][j] += u_prev[3 * a + i] * g->gs[a][j];
+    }
+  speed = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (!(speed > 0.0)) return 0;
+  for (int j = 0; j < 3; j++) {
+    m[j] = (u[0] * L[0][j] + u[1] * L[1][j] + u[2] * L[2][j]) / speed;
+    mnorm += m[j] * m[j];
+  }
+  mnorm = sqrt(mnorm);
+  if (!(mnorm * g->h_vol > ST_RGN_FALLBACK_TOL * speed)) return 0;
+  for (int j = 0; j < 3; j++) r[j] = m[j] / mnorm;
+  return 1;
+}
+
+static void StTauEvaluate(const StContext *ctx, const StGeometry *g, const StFields *f, const double u_prev[], StTau *s)
 {
   const double nu = ctx->mu / ctx->rho;
-  double m[3], mnorm = 0.0;
+  double r[3];
 
   s->S = 0.0;
   for (int j = 0; j < 3; j++) s->sigma[j] = 0.0;
@@ -229,59 +251,33 @@ static void StTauEvaluate(const StContext *ctx, const StGeometry *g, const StFie
     s->S += fabs(adv);
     for (int j = 0; j < 3; j++) s->sigma[j] += sg * g->G[A][j];
   }
-  s->speed = sqrt(f->u[0] * f->u[0] + f->u[1] * f->u[1] + f->u[2] * f->u[2]);
-  for (int j = 0; j < 3; j++) {
-    m[j] = 0.0;
-    if (s->speed > 0.0) {
-      for (int i = 0; i < 3; i++) m[j] += f->u[i] * f->L[i][j];
-      m[j] /= s->speed;
-    }
-    mnorm += m[j] * m[j];
-  }
-  mnorm       = sqrt(mnorm);
-  s->fallback = !(s->speed > 0.0) || !(mnorm * g->h_vol > ST_RGN_FALLBACK_TOL * s->speed);
-  for (int j = 0; j < 3; j++) s->c[j] = 0.0;
+  s->speed    = sqrt(f->u[0] * f->u[0] + f->u[1] * f->u[1] + f->u[2] * f->u[2]);
+  s->fallback = !StDirection(g, u_prev, r);
   if (s->fallback) {
     s->h = g->h_vol;
     s->H = 2.0 / s->h;
   } else {
-    double r[3], sv[3] = {0, 0, 0}, rs = 0.0;
-    for (int j = 0; j < 3; j++) r[j] = m[j] / mnorm;
     s->H = 0.0;
-    for (int a = 0; a < g->nen; a++) {
-      double rg = r[0] * g->gs[a][0] + r[1] * g->gs[a][1] + r[2] * g->gs[a][2];
-      double sg = (rg > 0.0) ? 1.0 : (rg < 0.0 ? -1.0 : 0.0);
-      s->H += fabs(rg);
-      for (int j = 0; j < 3; j++) sv[j] += sg * g->gs[a][j];
-    }
-    for (int j = 0; j < 3; j++) rs += r[j] * sv[j];
-    for (int j = 0; j < 3; j++) s->c[j] = (sv[j] - r[j] * rs) / mnorm;
+    for (int a = 0; a < g->nen; a++) s->H += fabs(r[0] * g->gs[a][0] + r[1] * g->gs[a][1] + r[2] * g->gs[a][2]);
     s->h = 2.0 / s->H;
   }
-  s->inv3     = nu * s->H * s->H; /* 1/tau_SUGN3 = 4 nu / h^2 */
+  s->inv3     = nu * s->H * s->H; /* 1/tau_SUGN3 = 4 nu / h^2, independent of U */
   s->tau      = 1.0 / sqrt(s->S * s->S + s->inv3 * s->inv3);
   s->tau12    = 1.0 / s->S;
   s->tau3     = (s->inv3 > 0.0) ? 1.0 / s->inv3 : HUGE_VAL;
   s->tau_lsic = s->tau * s->speed * s->speed;
 }
 
-/* d tau / dU_{A,k} and d tau_LSIC / dU_{A,k} for the velocity unknowns (tau does not depend on p). */
-static void StTauDerivative(const StContext *ctx, const StGeometry *g, const StFields *f, const StTau *s,
-                            double dtau[][3], double dlsic[][3])
+/* d tau / dU_{A,k} and d tau_LSIC / dU_{A,k} for the velocity unknowns (tau does not depend on p; h_RGN,
+   from u_prev, does not depend on U: only tau_SUGN12 does). */
+static void StTauDerivative(const StGeometry *g, const StFields *f, const StTau *s, double dtau[][3], double dlsic[][3])
 {
-  const double nu   = ctx->mu / ctx->rho;
   const double tau3 = s->tau * s->tau * s->tau;
-  double Lc[3];
-  for (int k = 0; k < 3; k++) Lc[k] = f->L[k][0] * s->c[0] + f->L[k][1] * s->c[1] + f->L[k][2] * s->c[2];
-  for (int A = 0; A < g->nst; A++) {
-    double cG = s->c[0] * g->G[A][0] + s->c[1] * g->G[A][1] + s->c[2] * g->G[A][2];
+  for (int A = 0; A < g->nst; A++)
     for (int k = 0; k < 3; k++) {
-      double dS   = g->N[A] * s->sigma[k];
-      double dH   = s->fallback ? 0.0 : (g->N[A] * Lc[k] + f->u[k] * cG) / s->speed;
-      dtau[A][k]  = -tau3 * (s->S * dS + s->inv3 * 2.0 * nu * s->H * dH);
+      dtau[A][k]  = -tau3 * s->S * g->N[A] * s->sigma[k]; /* dS/dU_Ak = N_A sigma_k */
       dlsic[A][k] = dtau[A][k] * s->speed * s->speed + 2.0 * s->tau * f->u[k] * g->N[A];
     }
-  }
 }
 
 static int StCheckArguments(const StContext *ctx, StElementType type, const void *xn, const void *xn1, const void *U)
@@ -321,7 +317,7 @@ static int StJumpTerm(const StContext *ctx, StElementType type, const double xn[
 
 /* The space-time integrals: residual with tau from U_tau (if R), Jacobian at U (if J, with U_tau = U). */
 static int StVolumeTerms(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
-                         const double U[], const double U_tau[], double R[], double J[])
+                         const double U[], const double U_tau[], const double u_prev[], double R[], double J[])
 {
   const int nen = StElementNumNodes(type), n = 8 * nen;
   const double rho = ctx->rho, mu = ctx->mu;
@@ -337,7 +333,7 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
       if (err) return err;
       StFieldsEvaluate(&g, U, &f);
       if (U_tau != U) StFieldsEvaluate(&g, U_tau, &ft);
-      StTauEvaluate(ctx, &g, (U_tau != U) ? &ft : &f, &s);
+      StTauEvaluate(ctx, &g, (U_tau != U) ? &ft : &f, u_prev, &s);
       const double dQ = g.weight, tau = s.tau, tl = lsic ? s.tau_lsic : 0.0;
       for (int i = 0; i < 3; i++) {
         acc[i] = f.dudt[i] + f.L[i][0] * f.u[0] + f.L[i][1] * f.u[1] + f.L[i][2] * f.u[2];
@@ -362,7 +358,7 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
       double dtau[2 * ST_MAX_NODES][3], dlsic[2 * ST_MAX_NODES][3];
       memset(dtau, 0, sizeof(dtau));
       memset(dlsic, 0, sizeof(dlsic));
-      if (exact) StTauDerivative(ctx, &g, &f, &s, dtau, dlsic);
+      if (exact) StTauDerivative(&g, &f, &s, dtau, dlsic);
       if (!lsic) memset(dlsic, 0, sizeof(dlsic));
 
       /* Per trial node A (columns): index, and e_A = tau_LSIC G_A + div u d(tau_LSIC)/dU_A */
@@ -418,7 +414,7 @@ int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const d
   if (err) return err;
   if (!U_tau || !u_prev || !R) return ST_ERR_ARGUMENT;
   memset(R, 0, sizeof(double) * 8 * StElementNumNodes(type));
-  err = StVolumeTerms(ctx, type, xn, xn1, U, U_tau, R, NULL);
+  err = StVolumeTerms(ctx, type, xn, xn1, U, U_tau, u_prev, R, NULL);
   if (err) return err;
   return StJumpTerm(ctx, type, xn, U, u_prev, R, NULL);
 }
@@ -434,11 +430,11 @@ int StElementJacobian(const StContext *ctx, StElementType type, const double xn[
 {
   int err = StCheckArguments(ctx, type, xn, xn1, U);
   if (err) return err;
-  if (!J || (R && !u_prev)) return ST_ERR_ARGUMENT;
+  if (!J || !u_prev) return ST_ERR_ARGUMENT;
   const int n = 8 * StElementNumNodes(type);
   memset(J, 0, sizeof(double) * n * n);
   if (R) memset(R, 0, sizeof(double) * n);
-  err = StVolumeTerms(ctx, type, xn, xn1, U, U, R, J);
+  err = StVolumeTerms(ctx, type, xn, xn1, U, U, u_prev, R, J);
   if (err) return err;
   return StJumpTerm(ctx, type, xn, U, u_prev, R, J);
 }
@@ -456,11 +452,11 @@ int StElementReactionForce(const StContext *ctx, StElementType type, const doubl
 }
 
 int StElementPointData(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
-                       const double U[], StPointData data[])
+                       const double U[], const double u_prev[], StPointData data[])
 {
   int err = StCheckArguments(ctx, type, xn, xn1, U);
   if (err) return err;
-  if (!data) return ST_ERR_ARGUMENT;
+  if (!data || !u_prev) return ST_ERR_ARGUMENT;
   const int nqs = StNumSpatialPoints(type);
   for (int qt = 0; qt < 2; qt++)
     for (int qs = 0; qs < nqs; qs++) {
@@ -471,7 +467,7 @@ int StElementPointData(const StContext *ctx, StElementType type, const double xn
       err            = StGeometrySetUp(type, xn, xn1, ctx->dt, qs, qt, &g);
       if (err) return err;
       StFieldsEvaluate(&g, U, &f);
-      StTauEvaluate(ctx, &g, &f, &s);
+      StTauEvaluate(ctx, &g, &f, u_prev, &s);
       d->weight = g.weight;
       d->theta  = g.theta;
       d->t      = g.t;

@@ -51,18 +51,31 @@
    Stabilisation parameters (at every quadrature point; nu = mu/rho)
    ---------------------------------------------------------------
      tau_SUGN12 = (sum over the 2 nen space-time nodes A of |dN_A/dt + u . grad N_A|)^-1
-     tau_SUGN3  = h_RGN^2 / (4 nu),  h_RGN = 2 (sum_a |r . grad N_a|)^-1,  r = grad|u| / |grad|u||
+     tau_SUGN3  = h_RGN^2 / (4 nu),  h_RGN = 2 (sum_a |r . grad N_a|)^-1,  r = grad|u_prev| / |grad|u_prev||
      tau_SUPG   = tau_PSPG = (tau_SUGN12^-2 + tau_SUGN3^-2)^-1/2
      tau_LSIC   = tau_SUPG |u|^2 (a viscosity, m^2/s). The seed gives no tau_LSIC; this is our choice, a
                   form used with SUPG/PSPG in Tezduyar's group: it vanishes at rest and is O(|u| h) at high Re.
    The factor 2 in h_RGN follows DESIGN.md (Tezduyar 2003); with it h_RGN is the element length in the
-   direction r. Fallback: where r is undefined (|u| = 0, or |grad|u|| h_vol <= 1e-10 |u|, e.g. a uniform
-   flow), h_RGN = h_vol, the element length from the volume V = det F |K| at that point: V^(1/3) for
-   hexahedra (the edge of the cube of volume V) and (6 sqrt(2) V)^(1/3) for tetrahedra (the edge of the
-   regular tetrahedron of volume V). With mu = 0, tau_SUGN3 = infinity (tau_SUPG = tau_SUGN12).
-   The switch to the fallback is a discontinuity of R in U (r has no limit at a uniform flow); it is the
-   seed's definition, harmless in practice, but finite differences across it are meaningless. Near
-   stagnation (|u| -> 0) d h_RGN/dU grows like 1/|u|: one more reason to offer freeze_tau_in_jacobian.
+   direction r. Fallback: where r is undefined (|u_prev| = 0, or |grad|u_prev|| h_vol <= 1e-10 |u_prev|,
+   e.g. a uniform flow or the first slab from rest), h_RGN = h_vol, the element length from the volume
+   V = det F |K| at that point: V^(1/3) for hexahedra (the edge of the cube of volume V) and
+   (6 sqrt(2) V)^(1/3) for tetrahedra (the edge of the regular tetrahedron of volume V). With mu = 0,
+   tau_SUGN3 = infinity (tau_SUPG = tau_SUGN12).
+   The direction r is taken from the previous slab's solution u_prev = u_n^- (interpolated at the point,
+   gradient with the point's spatial gradients), not from the current u: our choice; the seed does not
+   say at which state its equation 11 is evaluated. Why: r(u) = grad|u|/|grad|u|| is a 0-homogeneous
+   function of grad|u| (and of u at u = 0), and sum_a |r . grad N_a| has kinks, so a residual with r(u) is
+   not smooth in U: its second derivative grows like 1/|grad|u||^2 near the extrema of |u| (a curved
+   vessel's core always has quadrature points close to them; central differences of R along a random
+   direction stop converging to J v below a step of ~1e-6 m/s there), and the switch to the fallback
+   is a jump of R. The Jacobian was the exact derivative, yet Newton with an exact LU solve lost its
+   quadratic convergence on curved meshes: cases/ica/rigid.yaml's first slab went 9.5e-5 -> 4.6e-10
+   -> 8.1e-11 -> 3.4e-11 -> 2.5e-11 -> 1.1e-11 (straight pipes keep r fixed by symmetry). With r from
+   u_prev, h_RGN and tau_SUGN3 are data of the slab (the element length in the direction in which the
+   speed varied at t_n), R is smooth in U up to the kinks of |dN_A/dt + u.grad N_A| in tau_SUGN12, and
+   the same slab goes 9.5e-5 -> 7.9e-11 -> 9.2e-16 -> 4.9e-19 (ctest fluid_kernel_curved_newton checks
+   this on a small bent vessel). The lag is one slab: O(dt) in the direction of a unit vector that
+   enters tau only through tau_SUGN3.
 
    Return codes: every function returns 0 on success, or one of the ST_ERR_* codes below (nothing is
    written to stderr; the caller turns the code into its own message with StErrorString). */
@@ -101,7 +114,7 @@ typedef struct {
   double grad_u[3][3];     /* grad_u[i][j] = du_i/dx_j */
   double grad_p[3];
   double tau_sugn12, tau_sugn3, h_rgn, tau_supg, tau_pspg, tau_lsic;
-  int h_rgn_fallback; /* 1 if h_RGN came from the volume fallback */
+  int h_rgn_fallback; /* 1 if h_RGN came from the volume fallback (r of u_prev undefined) */
 } StPointData;
 
 /* Number of spatial nodes (4 or 8) and of space-time quadrature points (8 or 16) of an element type;
@@ -134,14 +147,14 @@ int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const d
 /* StElementJacobian - the derivative of the element residual with respect to U, row-major (8 nen)^2.
 
    ctx->freeze_tau_in_jacobian = 0: the exact derivative of StElementResidual, including the derivatives
-   of tau_SUGN12 (through u and the sign of each |dN_A/dt + u.grad N_A|), of h_RGN (through r, which
-   depends on u and grad u) and of tau_LSIC; away from the kinks of the absolute values it is what central
-   differences of R give (tests/fluid_kernel). Where h_RGN falls back to h_vol, h_RGN does not depend on U.
+   of tau_SUGN12 (through u and the sign of each |dN_A/dt + u.grad N_A|) and of tau_LSIC (h_RGN comes from
+   u_prev and does not depend on U); away from the kinks of the absolute values it is what central
+   differences of R give (tests/fluid_kernel).
    ctx->freeze_tau_in_jacobian = 1: the tau's are held at their values for U (the derivative of
    StElementResidualLaggedTau with respect to U at U = U_tau). Cheaper, and the usual Newton-like choice of
    stabilised codes; Newton then converges linearly rather than quadratically, with a small rate.
-   The Jacobian does not depend on u_prev (the jump term is linear in U).
-   Input as StElementResidual; u_prev is only read when R is not NULL (it may be NULL otherwise).
+   The Jacobian depends on u_prev only through h_RGN (the jump term is linear in U).
+   Input as StElementResidual (u_prev is required).
    Output: J, (8 nen)^2 values, overwritten; R, if not NULL, the residual (the same numbers as
    StElementResidual gives), computed in the same pass.
    Cost (gcc -O3, one core of the development machine): hexahedron 62 us with R, tetrahedron 11 us.
@@ -165,8 +178,8 @@ int StElementReactionForce(const StContext *ctx, StElementType type, const doubl
 /* StElementPointData - the interpolated fields, the space-time geometry and the stabilisation parameters
    at each of the StElementNumQuadraturePoints(type) points, in the kernel's quadrature order (spatial
    point index fastest, then the time point). For tests, diagnostics and post-processing (e.g. WSS).
-   Inputs as StElementResidual (no u_prev); data: an array of StElementNumQuadraturePoints(type) entries. */
+   Inputs as StElementResidual (u_prev for h_RGN); data: an array of StElementNumQuadraturePoints(type) entries. */
 int StElementPointData(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
-                       const double U[], StPointData data[]);
+                       const double U[], const double u_prev[], StPointData data[]);
 
 #endif

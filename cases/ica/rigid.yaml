@@ -34,8 +34,9 @@ fluid:
   # Newton to 1e-5 relative or 1e-9 absolute: from rest the first steps' residuals are small, and
   # GMRES/ILU cannot reduce them by 1e-6 more (breakdown near round-off)
   snes_rtol: 1.0e-5
-  # Newton-like Jacobian with frozen stabilisation parameters: the exact one is ill-behaved at the
-  # near-stagnant start (d h_RGN / dU ~ 1/|u|, stkernel.h) and the line search stalls at step 1
-  freeze_tau: true
+  # Exact Newton Jacobian (freeze_tau: false, the default). The former workaround freeze_tau: true is
+  # no longer needed: the stall it avoided came from h_RGN's direction r = grad|u|/|grad|u||, which made
+  # the residual non-smooth on the curved vessel; r now comes from the previous slab (fluid/stkernel.h),
+  # and Newton with an exact LU solve goes 9.5e-5 -> 7.9e-11 -> 9.2e-16 in the first slab from rest.
   snes_atol: 1.0e-9
   output_interval: 5

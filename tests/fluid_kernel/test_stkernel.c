@@ -271,10 +271,10 @@ static int TestJacobian(void)
             for (int i = 0; i < 3; i++) xn1[a][i] = xn[a][i] + shift[i] + g->motion * g->h * Random();
           for (int j = 0; j < n; j++) U[j] = ((j % 4) == 3) ? g->pscale * Random() : g->uscale * (0.5 + Random());
           for (int j = 0; j < 3 * nen; j++) up[j] = g->uscale * Random();
-          int err = StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, NULL, NULL, J);
+          int err = StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, NULL, J);
           ctx.freeze_tau_in_jacobian = 1;
           err                        = err ? err
-                                           : StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, NULL, NULL, Jf);
+                                           : StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, NULL, Jf);
           if (!err) { /* the residual that comes with the Jacobian is StElementResidual's */
             double R1[64], R2[64], d = 0.0, m = 0.0;
             err = StElementJacobian(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, R1, Jfd);
@@ -304,7 +304,8 @@ static int TestJacobian(void)
           double gap   = BlockDifference(n, Jf, Jfd); /* how much the tau derivatives matter */
           worst_exact  = fmax(worst_exact, e_exact);
           worst_frozen = fmax(worst_frozen, e_frozen);
-          min_gap      = fmin(min_gap, gap);
+          if (g->mu * g->dt < g->rho * g->h * g->h) /* tau depends on U only through tau_SUGN12 (stkernel.h), */
+            min_gap = fmin(min_gap, gap);           /* which the Stokes-dominated regime hides */
           if (trial == 0)
             printf("  %s, %-58s lsic %d: exact %.1e, frozen %.1e, |frozen - exact| %.1e\n", TypeName(type), g->name,
                    lsic, e_exact, e_frozen, gap);
@@ -313,7 +314,7 @@ static int TestJacobian(void)
   CheckLess("worst blockwise rel. error, exact Jacobian vs FD of R", worst_exact, 1e-6);
   CheckLess("worst blockwise rel. error, frozen-tau Jacobian vs FD of lagged-tau R", worst_frozen, 1e-6);
   CheckLess("R returned by StElementJacobian vs StElementResidual, rel.", worst_rj, 1e-15);
-  Check(min_gap > 1e-4, "smallest difference frozen vs FD of R (the test can tell them apart)", min_gap, 1e-4);
+  Check(min_gap > 1e-4, "smallest difference frozen vs FD of R, advective regimes (test can tell)", min_gap, 1e-4);
   return 0;
 }
 
@@ -417,7 +418,10 @@ static int TestGcl(void)
               b[i] + Am[i][0] * xn1[a][0] * 1e3 + Am[i][1] * xn1[a][1] * 1e3 + Am[i][2] * xn1[a][2] * 1e3;
           U[8 * a + 3] = U[8 * a + 7] = p0;
         }
-      StElementPointData(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, d);
+      double upe[24];
+      for (int a = 0; a < P.nen; a++)
+        for (int i = 0; i < 3; i++) upe[3 * a + i] = U[8 * a + i];
+      StElementPointData(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, upe, d);
       for (int q = 0; q < StElementNumQuadraturePoints(type); q++)
         for (int i = 0; i < 3; i++) {
           double Av = 0.0;
@@ -620,7 +624,10 @@ static int TestTau(void)
         U[8 * a + 4 * l + 1] = U[8 * a + 4 * l + 2] = 0.0;
         U[8 * a + 4 * l + 3]                        = 0.0;
       }
-    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x, U, d);
+    double up[24]; /* h_RGN's direction from u_prev = the same field (stkernel.h) */
+    for (int a = 0; a < nen; a++)
+      for (int i = 0; i < 3; i++) up[3 * a + i] = U[8 * a + 4 + i];
+    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x, U, up, d);
     for (int q = 0; q < StElementNumQuadraturePoints(type); q++) {
       double px = d[q].x[0], py = d[q].x[1], pz = d[q].x[2], c = 1.0 + py;
       double T0 = 0.5 * (1.0 - d[q].theta), T1 = 0.5 * (1.0 + d[q].theta), S;
@@ -651,8 +658,8 @@ static int TestTau(void)
     CheckLess(what, elsic, 1e-13);
 
     /* uniform u: r is undefined, h_RGN falls back to the volume length: 1 (cube), 2^(1/6) (unit tet) */
-    for (int a = 0; a < nen; a++) U[8 * a] = U[8 * a + 4] = 1.0;
-    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x, U, d);
+    for (int a = 0; a < nen; a++) U[8 * a] = U[8 * a + 4] = up[3 * a] = 1.0;
+    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x, U, up, d);
     double hfb = (type == ST_HEX8) ? 1.0 : pow(2.0, 1.0 / 6.0), ef = 0.0;
     for (int q = 0; q < StElementNumQuadraturePoints(type); q++)
       ef = fmax(ef, fabs(d[q].h_rgn - hfb) + (d[q].h_rgn_fallback ? 0.0 : 1.0));
@@ -666,11 +673,26 @@ static int TestTau(void)
         x1[a][i]     = x[a][i] + v[i] * dt;
         U[8 * a + i] = U[8 * a + 4 + i] = v[i];
       }
-    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x1, U, d);
+    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x1, U, up, d);
     for (int q = 0; q < StElementNumQuadraturePoints(type); q++)
       eg = fmax(eg, fabs(d[q].tau_sugn12 - 0.5 * dt) / (0.5 * dt));
     snprintf(what, sizeof(what), "%s: translating with the flow, tau_SUGN12 vs dt/2, rel.", TypeName(type));
     CheckLess(what, eg, 1e-13);
+
+    /* h_RGN takes its direction from u_prev (stkernel.h): with u_prev = (1 + y, 0, 0) it is 1 (r = e_y)
+       whatever U is, here U = (0, 0, 1 + x) (r = e_x would give 1 too) plus a random field */
+    for (int a = 0; a < nen; a++) {
+      up[3 * a]     = 1.0 + x[a][1];
+      up[3 * a + 1] = up[3 * a + 2] = 0.0;
+      for (int l = 0; l < 2; l++)
+        for (int i = 0; i < 3; i++) U[8 * a + 4 * l + i] = (i == 2 ? 1.0 + x[a][0] : 0.0) + 0.3 * Random();
+    }
+    StElementPointData(&ctx, type, (const double(*)[3])x, (const double(*)[3])x, U, up, d);
+    double eu = 0.0;
+    for (int q = 0; q < StElementNumQuadraturePoints(type); q++)
+      eu = fmax(eu, fabs(d[q].h_rgn - 1.0) + (d[q].h_rgn_fallback ? 1.0 : 0.0));
+    snprintf(what, sizeof(what), "%s: h_RGN from u_prev = (1 + y, 0, 0) vs 1, U unrelated", TypeName(type));
+    CheckLess(what, eu, 1e-13);
   }
   return 0;
 }
@@ -680,9 +702,9 @@ static int TestTau(void)
 
 static double SlabVolume(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3])
 {
-  double U[64] = {0}, V = 0.0;
+  double U[64] = {0}, up[24] = {0}, V = 0.0;
   StPointData d[ST_MAX_QPOINTS];
-  if (StElementPointData(ctx, type, xn, xn1, U, d)) return NAN;
+  if (StElementPointData(ctx, type, xn, xn1, U, up, d)) return NAN;
   for (int q = 0; q < StElementNumQuadraturePoints(type); q++) V += d[q].weight;
   return V;
 }
