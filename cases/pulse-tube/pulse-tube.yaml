@@ -4,9 +4,13 @@
 # nu = 0.3, rho_s = 1200 kg/m^3, both end rings clamped. Blood: rho = 1000 kg/m^3, mu = 0.003 Pa s.
 # Inlet: traction -p n with p = 1333.2 Pa (10 mmHg) for t < 3 ms, then 0; outlet: zero traction.
 # dt = 1e-4 s to 20 ms (200 steps). The fluid records the wall's mean radial displacement at
-# z = 12.5 mm and 37.5 mm (the mesh displacement it receives) and puts the pulse speed from the times
-# of their peaks into summary.json (wave_speed_m_s); Moens-Korteweg c = sqrt(E h / (2 rho R)) = 5.48 m/s.
-#   build/bin/fsirun cases/pulse-tube/pulse-tube.yaml
+# z = 12.5, 25 and 37.5 mm (the mesh displacement it receives) and puts the pulse speed between the
+# first and last station into summary.json: wave_speed_m_s from the times of their peaks,
+# wave_speed_half_peak_m_s from the times they reach half of it (the front). Thin-wall Moens-Korteweg
+# c = sqrt(E h / (2 rho R)) = 5.48 m/s; this wall (h/R = 0.2) has the long-wave speed 5.07 m/s, and
+# the peak of the dispersed pulse is slower still: README.md, "Pulse speed". Newmark: the seed's
+# 0.3225/0.6 (the solid's default; 0.25/0.5 changes the speed by 0.1 % and costs 15 % more iterations).
+#   build/bin/fsirun cases/pulse-tube/pulse-tube.yaml && python3 tests/fsi/pulse_speed.py out/pulse-tube
 scene: elastic
 output: out/pulse-tube
 time:
@@ -31,7 +35,7 @@ fluid:
     pressure_duration: 3.0e-3
   outlets: outlet
   output_interval: 0
-  wall_probes: 0.0125,0.0375
+  wall_probes: 0.0125,0.025,0.0375
 solid:
   mesh: hex-coarse-solid.msh
   E: 3.0e5
