@@ -38,6 +38,8 @@ struct _p_FsiSolid {
   Vec Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
   PetscBool have_a0;
   PetscInt niface, *iface_vertex, *iface_gid;
+  PetscBool iface_prestress, have_f0; /* interface_prestress: the first interface load is carried by a prestress */
+  PetscReal *f0;
   PetscInt npface, *pface; /* faces of the pressure group and the wall's side of each */
   PetscReal *psign;
   PetscBool follower;
@@ -118,6 +120,9 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
                              s->follower, &s->follower, NULL));
   PetscCall(PetscOptionsString("-pressure_group", "Surface group loaded by -solid_pressure", NULL, s->pressure_group,
                                s->pressure_group, sizeof(s->pressure_group), NULL));
+  PetscCall(PetscOptionsBool("-interface_prestress",
+                             "the reference geometry is in equilibrium with the first interface load (a prestress)",
+                             NULL, s->iface_prestress, &s->iface_prestress, NULL));
   PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group,
                                s->interface_group, sizeof(s->interface_group), NULL));
   PetscCall(PetscOptionsReal("-newton_rtol", "Newton: relative residual tolerance", NULL, s->newton_rtol,
@@ -773,12 +778,22 @@ PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[])
   PetscScalar *g;
 
   PetscFunctionBeginUser;
+  /* interface_prestress: the wall of the mesh file is taken to be in equilibrium with the first load
+     it is given (the first coupling iteration of the first step: the flow's force on the wall at
+     rest), as if a prestress carried it; the wall then moves with the change of the load since
+     then. The prestress is held as that constant nodal force in the reference configuration, the
+     linearisation of a prestress field (its geometric stiffness left out). */
+  if (s->iface_prestress && !s->have_f0) {
+    PetscCall(PetscMalloc1(3 * s->niface + 1, &s->f0));
+    PetscCall(PetscArraycpy(s->f0, f, 3 * s->niface));
+    s->have_f0 = PETSC_TRUE;
+  }
   PetscCall(VecZeroEntries(s->Gloc));
   PetscCall(VecGetArray(s->Gloc, &g));
   for (PetscInt i = 0; i < s->niface; i++) {
     PetscInt off;
     PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
-    for (PetscInt d = 0; d < 3; d++) g[off + d] = f[3 * i + d];
+    for (PetscInt d = 0; d < 3; d++) g[off + d] = f[3 * i + d] - (s->have_f0 ? s->f0[3 * i + d] : 0.0);
   }
   PetscCall(VecRestoreArray(s->Gloc, &g));
   PetscCall(VecZeroEntries(s->Fif));
@@ -1211,6 +1226,7 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(PetscSectionDestroy(&s->section));
   PetscCall(PetscFree(s->iface_vertex));
   PetscCall(PetscFree(s->iface_gid));
+  PetscCall(PetscFree(s->f0));
   PetscCall(PetscFree(s->iface_xyz));
   PetscCall(PetscFree(s->pface));
   PetscCall(PetscFree(s->psign));

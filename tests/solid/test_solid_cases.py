@@ -128,6 +128,22 @@ def coupled(ranks=1):
     print("coupling iterations per step:", r.summary.get("coupling_iterations_mean"))
 
 
+def prestress():
+    """interface_prestress: the reference geometry is in equilibrium with the first interface load.
+    The stand-in fluid pushes force0 (1 + n) - k d at step n (force0 0.01 N per node, k 250 N/m, the
+    bar 250 N/m): without the prestress the second step's equilibrium is 0.02 N / 500 N/m = 4e-5 m;
+    with it the wall carries the first load (0.01 N) already, and only the growth moves it:
+    0.01 N / 500 N/m = 2e-5 m (the same 1e-9 relative bound as the coupled test: rtol 1e-10)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    mesh = case("bar-vibration", "bar.msh")
+    for pre, expect in (("false", 4e-5), ("true", 2e-5)):
+        r = fsirun(os.path.join(here, "coupled-bar.yaml"), "-fluid_mesh", mesh, "-solid_mesh", mesh,
+                   "-fluid_force_growth", "1", "-solid_interface_prestress", pre)
+        check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"interface_prestress {pre}: status ok")
+        u = float(r.csv("solid.csv")[-1]["max_displacement_m"])
+        check(abs(u - expect) <= 1e-9 * expect, f"interface_prestress {pre}: second step u = {u:.10g} m (expected {expect:g})")
+
+
 def tiny_load():
     """Newton's default absolute tolerance sits above the residual's round-off floor: the ICA wall
     (cases/ica hex-coarse-solid.msh, E 1 MPa, nu 0.49, dynamic, dt 0.01 s) under 1e-6 Pa on its
@@ -169,6 +185,8 @@ if __name__ == "__main__":
         bar()
     elif name == "ranks":
         ranks()
+    elif name == "prestress":
+        prestress()
     elif name == "tiny_load":
         tiny_load()
     elif name == "coupled":
