@@ -11,6 +11,9 @@ const char *const FluidOutletModels[]  = {"traction", "rc", "rcr", "FluidOutletM
 const char *const FluidInitials[]      = {"zero", "inflow", "file", "FluidInitial", "FLUID_INITIAL_", NULL};
 const char *const FluidVerifyModes[]   = {"none", "pipe", "uniform", "FluidVerify", "FLUID_VERIFY_", NULL};
 const char *const FluidMotions[]       = {"none", "interior", "radial", "FluidMotion", "FLUID_MOTION_", NULL};
+/* the preconditioner sets of FluidSetLinearSolverDefaults (key linear_solver) */
+enum { FLUID_LINEAR_SOLVER_ASM = 0, FLUID_LINEAR_SOLVER_AMG };
+static const char *const FluidLinearSolvers[] = {"asm", "amg"};
 
 /* ------------------------------------------------------------------ small geometry helpers */
 static void Cross(const PetscReal a[3], const PetscReal b[3], PetscReal c[3])
@@ -348,6 +351,11 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsReal("-viscosity", "dynamic viscosity mu (Pa s)", NULL, fs->mu, &fs->mu, NULL));
   PetscCall(PetscOptionsBool("-lsic", "add the LSIC term", NULL, fs->lsic, &fs->lsic, NULL));
   PetscCall(PetscOptionsBool("-freeze_tau", "Jacobian with frozen stabilisation parameters (Newton-like)", NULL, fs->freeze_tau, &fs->freeze_tau, NULL));
+  {
+    PetscInt ls = FLUID_LINEAR_SOLVER_ASM;
+    PetscCall(PetscOptionsEList("-linear_solver", "preconditioner set: asm (ASM/ILU(0), default) or amg (PCGAMG on the coupled system)", NULL, FluidLinearSolvers, 2, FluidLinearSolvers[ls], &ls, NULL));
+    if (ls == FLUID_LINEAR_SOLVER_AMG) PetscCall(PetscStrncpy(fs->mat_type, MATAIJ, sizeof fs->mat_type)); /* PCGAMG needs AIJ in PETSc 3.18 */
+  }
   PetscCall(PetscOptionsString("-mat_type", "matrix type (baij, aij)", NULL, fs->mat_type, fs->mat_type, sizeof fs->mat_type, NULL));
   PetscCall(PetscOptionsString("-inlet_group", "physical group of the inlet", NULL, fs->inlet_group, fs->inlet_group, sizeof fs->inlet_group, NULL));
   PetscCall(PetscOptionsString("-wall_group", "physical group of the wall", NULL, fs->wall_group, fs->wall_group, sizeof fs->wall_group, NULL));
@@ -487,6 +495,17 @@ PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
   }
   if (fs->inlet.profile == FLUID_INLET_TRACTION) PetscCall(VecAXPY(F, 1.0, fs->inlet.bt));
   PetscCall(VecCopy(F, fs->Fraw));
+  { /* where Fraw (and the Windkessel state) was evaluated: FluidSolverSolveStep needs no new evaluation at the solution when it is this U */
+    Vec at;
+    PetscCall(PetscObjectQuery((PetscObject)fs->Fraw, "FluidResidualAt", (PetscObject *)&at));
+    if (!at) {
+      PetscCall(VecDuplicate(U, &at));
+      PetscCall(PetscObjectCompose((PetscObject)fs->Fraw, "FluidResidualAt", (PetscObject)at));
+      PetscCall(VecDestroy(&at));
+      PetscCall(PetscObjectQuery((PetscObject)fs->Fraw, "FluidResidualAt", (PetscObject *)&at));
+    }
+    PetscCall(VecCopy(U, at));
+  }
   /* Dirichlet rows: U - g */
   PetscCall(VecGetArray(F, &f));
   PetscCall(VecGetArrayRead(U, &ug));
@@ -510,14 +529,24 @@ static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ct
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
   PetscCall(VecGetArrayRead(fs->Uprev, &up)); /* h_RGN comes from u_n^- (stkernel.h) */
   for (PetscInt c = 0; c < fs->ncells; c++) {
-    PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], Je[ST_MAX_DOF * ST_MAX_DOF];
-    PetscInt  idx[ST_MAX_DOF];
+    PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], Je[ST_MAX_DOF * ST_MAX_DOF], Js[ST_MAX_DOF * ST_MAX_DOF];
+    PetscInt  nodes[ST_MAX_NODES], perm[ST_MAX_NODES];
+    const PetscInt n = 8 * fs->nen;
     PetscReal upe[3 * ST_MAX_NODES];
     FluidGather(fs, c, u, up, xn, xn1, Ue, upe);
     PetscCall(FluidKernelCheck(fs, StElementJacobian(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, NULL, Je), c));
+    /* Je is row-major (8 nen)^2, node-major: the layout MatSetValuesBlocked takes. The nodes go in
+       ascending order, so that the matrix's column search of each row continues from the previous
+       column instead of starting again (several times faster insertion, for AIJ and BAIJ) */
+    for (PetscInt a = 0; a < fs->nen; a++) {
+      nodes[a] = fs->conn[fs->nen * c + a];
+      perm[a]  = a;
+    }
+    PetscCall(PetscSortIntWithArray(fs->nen, nodes, perm));
     for (PetscInt a = 0; a < fs->nen; a++)
-      for (PetscInt i = 0; i < 8; i++) idx[8 * a + i] = 8 * fs->conn[fs->nen * c + a] + i;
-    PetscCall(MatSetValuesLocal(P, 8 * fs->nen, idx, 8 * fs->nen, idx, Je, ADD_VALUES));
+      for (PetscInt i = 0; i < 8; i++)
+        for (PetscInt b = 0; b < fs->nen; b++) PetscCall(PetscArraycpy(&Js[(8 * a + i) * n + 8 * b], &Je[(8 * perm[a] + i) * n + 8 * perm[b]], 8));
+    PetscCall(MatSetValuesBlockedLocal(P, fs->nen, nodes, fs->nen, nodes, Js, ADD_VALUES));
   }
   PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
@@ -823,10 +852,69 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The linear solver's defaults (fluid/README.md, "Linear solver"; bench/fluid/README.md for the
+   measurements), every one an option that the case file or the command line overrides. Both sets
+   reuse the preconditioner for 4 Newton steps, across slabs (2 slabs of 2 Newton steps): on the
+   benchmark pipe a preconditioner 3 Newton steps old needs 0-3 GMRES iterations more than a fresh one,
+   and a fresh one costs as much as 10-25 iterations.
+   - asm (default): GMRES(200), additive Schwarz (overlap 1) with ILU(0) blocks, MATBAIJ. Robust on every
+     case and test; its iterations grow with refinement (51, 68, 94 per Newton step on 4k, 10k, 30k nodes).
+   - amg: GMRES(200), right-preconditioned, by PCGAMG on the whole coupled system with unsmoothed
+     (plain) aggregation of the 8-unknown vertex blocks (every coarse node keeps u, p at both time
+     levels, so P^T A P keeps the stabilised saddle-point structure), one Richardson step of block
+     Jacobi / ILU(0) as smoother on every level. 17-23 iterations per Newton step on the same three
+     meshes (bounded), but it needs 200+ on slabs so long that the flow is quasi-steady (the Poiseuille
+     test's dt = 0.4 s = 0.4 R^2/nu), where its coarse spaces are poor (smoothed aggregation, good
+     there, fails on the Windkessel test). Two smoothing steps need fewer iterations (11-13) but
+     diverge from rest (Richardson with ILU(0) is not a contraction there). The ILU's zero-pivot test
+     is off on the levels: it is an absolute 2.2e-14, and in SI units the PSPG pressure pivots are that
+     small (1e-14 on a 10k-node mesh), so it rejected regular pivots; a true zero pivot gives an Inf
+     that GMRES reports, and Newton stops with DIVERGED_LINEAR_SOLVE. The level smoothers exist only
+     inside PCSetUp, so their defaults go into the options database, and only when the preconditioner
+     is GAMG (otherwise they would be unused keys). */
+static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
+{
+  const char *const levels[][2] = {
+    {"-fluid_mg_levels_ksp_type", "richardson"},
+    {"-fluid_mg_levels_ksp_max_it", "1"},
+    {"-fluid_mg_levels_pc_type", "bjacobi"},
+    {"-fluid_mg_levels_sub_pc_type", "ilu"},
+    {"-fluid_mg_levels_sub_pc_factor_zeropivot", "0"},
+  };
+  char      type[64] = "";
+  PetscInt  ls       = FLUID_LINEAR_SOLVER_ASM;
+  PetscBool set;
+  PC        pc;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetEList(NULL, "fluid_", "-linear_solver", FluidLinearSolvers, 2, &ls, NULL));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp, 200));
+  PetscCall(KSPSetTolerances(ksp, 1e-6, 1e-50, PETSC_DEFAULT, 1000));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(SNESSetLagPreconditioner(fs->snes, 4));
+  PetscCall(SNESSetLagPreconditionerPersists(fs->snes, PETSC_TRUE));
+  if (ls == FLUID_LINEAR_SOLVER_ASM) {
+    PetscCall(PCSetType(pc, PCASM));
+    PetscCall(PCASMSetOverlap(pc, 1));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscCall(KSPSetPCSide(ksp, PC_RIGHT)); /* the convergence test on the true residual, the one Newton needs */
+  PetscCall(PCSetType(pc, PCGAMG));
+  PetscCall(PCGAMGSetNSmooths(pc, 0));
+  PetscCall(PCGAMGSetReuseInterpolation(pc, PETSC_TRUE)); /* the aggregates of the first matrix for every later one (same graph) */
+  PetscCall(PetscOptionsGetString(NULL, "fluid_", "-pc_type", type, sizeof type, &set));
+  if (set && strcmp(type, PCGAMG)) PetscFunctionReturn(PETSC_SUCCESS);
+  for (size_t i = 0; i < sizeof levels / sizeof levels[0]; i++) {
+    PetscCall(PetscOptionsHasName(NULL, NULL, levels[i][0], &set));
+    if (!set) PetscCall(PetscOptionsSetValue(NULL, levels[i][0], levels[i][1]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidSolverSetUp(FluidSolver fs)
 {
   KSP  ksp;
-  PC   pc;
   PetscBool windkessel = PETSC_FALSE;
 
   PetscFunctionBeginUser;
@@ -861,12 +949,7 @@ PetscErrorCode FluidSolverSetUp(FluidSolver fs)
   PetscCall(SNESSetJacobian(fs->snes, fs->J, fs->A, FluidFormJacobian, fs));
   PetscCall(SNESSetTolerances(fs->snes, 1e-14, 1e-6, 1e-12, 20, -1));
   PetscCall(SNESGetKSP(fs->snes, &ksp));
-  PetscCall(KSPSetType(ksp, KSPGMRES));
-  PetscCall(KSPGMRESSetRestart(ksp, 200));
-  PetscCall(KSPSetTolerances(ksp, 1e-6, 1e-50, PETSC_DEFAULT, 1000));
-  PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(PCSetType(pc, PCASM));
-  PetscCall(PCASMSetOverlap(pc, 1));
+  PetscCall(FluidSetLinearSolverDefaults(fs, ksp));
   PetscCall(SNESSetFromOptions(fs->snes));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -993,8 +1076,15 @@ PetscErrorCode FluidSolverSolveStep(FluidSolver fs)
   PetscCheck(!PetscIsInfOrNanReal(fnorm), fs->comm, PETSC_ERR_FP, "NaN in the fluid residual at step %" PetscInt_FMT, fs->step);
   fs->newton_step += its;
   fs->linear_step += lits;
-  /* the residual at the solution, for the reaction force (and the Windkessel state) */
-  PetscCall(FluidFormFunction(fs->snes, fs->U, fs->F, fs));
+  /* the residual at the solution, for the reaction force (and the Windkessel state): SNES's last
+     evaluation is normally there already (Newton's line search ends at the accepted iterate) */
+  {
+    Vec       at;
+    PetscBool same = PETSC_FALSE;
+    PetscCall(PetscObjectQuery((PetscObject)fs->Fraw, "FluidResidualAt", (PetscObject *)&at));
+    if (at) PetscCall(VecEqual(at, fs->U, &same));
+    if (!same) PetscCall(FluidFormFunction(fs->snes, fs->U, fs->F, fs));
+  }
   PetscCall(DMGlobalToLocal(fs->dmU, fs->U, INSERT_VALUES, fs->Uloc));
   PetscCall(FluidWallPost(fs));
   PetscCall(PetscLogEventEnd(fs->ev_solve, 0, 0, 0, 0));
