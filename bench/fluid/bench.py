@@ -12,7 +12,7 @@ Womersley field at t = 0.06 s (initial: inflow), zero-traction outlet, dt = 0.01
 fluid's default (GMRES(200), ASM(1)/ILU(0), exact Jacobian).
 Per run: -log_view of fsi-fluid, fluid.csv (Newton and GMRES iterations, seconds per slab),
 peak RSS per rank (/usr/bin/time %M). Prints a table and writes results.json in the work folder."""
-import argparse, json, os, sys
+import argparse, json, os, re, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import benchlib as B
 
@@ -83,7 +83,8 @@ def main():
             mesh = B.straight_mesh(a.work, **p) if geo == "straight" else B.curved_mesh(a.work, **p)
             nodes = B.msh_nodes(mesh)
             for nr in map(int, a.ranks.split(",")):
-                name = f"{geo}-L{lv}-np{nr}{a.tag}"
+                # the options are part of the name, so that runs with other options never replace each other
+                name = f"{geo}-L{lv}-np{nr}{a.tag}" + ("-" + re.sub(r"[^A-Za-z0-9]+", "_", a.extra.strip()).strip("_") if a.extra.strip() else "")
                 rd = os.path.join(a.work, name)
                 os.makedirs(rd, exist_ok=True)
                 case = os.path.join(rd, "case.yaml")
@@ -99,7 +100,7 @@ def main():
                 mem = B.peak_rss_mb(rd, "fsi-fluid")
                 cpu = B.cpu_share(rd, "fsi-fluid")
                 err = [l for l in r["stderr"].splitlines() if l.startswith("error:")]
-                res = dict(name=name, geometry=geo, level=lv, params=p, nodes=nodes, ranks=nr, rc=r["rc"], wall=r["wall"],
+                res = dict(name=name, tag=a.tag, geometry=geo, level=lv, params=p, nodes=nodes, ranks=nr, rc=r["rc"], wall=r["wall"],
                            slabs=len(rows), newton=[int(x["newton_iterations"]) for x in rows],
                            gmres=[int(x["linear_iterations"]) for x in rows], slab_seconds=[float(x["wall_seconds"]) for x in rows],
                            split=sp, rss_mb=mem, cpu_share=cpu, load_before=la0, load_after=la1, error=err[:1], extra=a.extra,
@@ -114,18 +115,21 @@ def main():
 
 
 def table(results):
-    print("\n| geometry | nodes | ranks | s/slab | Jacobian | residual | linear = KSPSolve + PCSetUp (PCSetUp) | rest | Newton/slab | GMRES/Newton | peak RSS MB (sum) | CPU/wall per rank | load |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("\n| geometry | nodes | ranks | s/slab | CPU s/slab | Jacobian | residual | linear = KSPSolve + PCSetUp (PCSetUp) | rest | Newton/slab | GMRES/Newton | peak RSS MB (sum) | CPU/wall per rank | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for x in sorted(results, key=lambda x: (x["geometry"], x["nodes"], x["ranks"], x["name"])):
         sp = x["split"]
         nn = sum(x["newton"]) or 1
         st = f"{sp['slab']:.2f}" if x["rc"] == 0 else f"failed ({sp['slab']:.2f} over {x['slabs']} slabs)"
-        print(f"| {x['geometry']}{' ' + x['extra'] if x['extra'] else ''} | {x['nodes']} | {x['ranks']} | {st} | {sp['jacobian']:.2f} | {sp['residual']:.2f} | "
+        cs = x.get("cpu_share", [])
+        cpu = sp["slab"] * sum(cs) / len(cs) if cs else float("nan")  # rank-mean CPU seconds of a slab (wall x CPU/wall)
+        label = x["geometry"] + (" " + x["extra"] if x["extra"] else "") + (" " + x.get("tag", "").lstrip("-") if x.get("tag") else "")
+        print(f"| {label} | {x['nodes']} | {x['ranks']} | {st} | {cpu:.1f} | {sp['jacobian']:.2f} | {sp['residual']:.2f} | "
               f"{sp['linear']:.2f} ({sp['pcsetup']:.2f}) | {sp['rest']:.2f} | {nn / max(x['slabs'], 1):.1f} | {sum(x['gmres']) / nn:.0f} | "
               f"{sum(x['rss_mb']):.0f} | {' '.join('%.2f' % c for c in x.get('cpu_share', []))} | {x['load_before'][0]} |")
     for geo in ("straight", "curved"):
         for nr in (1, 2):
-            xs = [x for x in results if x["geometry"] == geo and x["ranks"] == nr and x["rc"] == 0 and not x["extra"]]
+            xs = [x for x in results if x["geometry"] == geo and x["ranks"] == nr and x["rc"] == 0 and not x["extra"] and not x.get("tag")]
             if len(xs) >= 2:
                 e = B.fit_exponent([x["nodes"] for x in xs], [x["split"]["slab"] for x in xs])
                 print(f"{geo}, {nr} rank(s): time per slab ~ nodes^{e:.2f} over {sorted(x['nodes'] for x in xs)}")
