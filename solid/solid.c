@@ -11,7 +11,9 @@
 struct _p_FsiSolid {
   MPI_Comm comm;
   char mesh_file[PETSC_MAX_PATH_LEN];
-  char interface_group[SOLID_NAME_LEN], pressure_group[SOLID_NAME_LEN];
+  char interface_group[SOLID_NAME_LEN], pressure_group[SOLID_NAME_LEN], support_group[SOLID_NAME_LEN];
+  PetscReal support_stiffness; /* Pa/m: traction -k u on support_group (surrounding tissue) */
+  Vec support;                 /* k times the lumped nodal area of support_group, per displacement unknown */
   char *fixed[4][SOLID_MAX_GROUPS]; /* all components, x, y, z */
   PetscInt nfixed[4];
   PetscReal E, nu, rho, pressure;
@@ -120,6 +122,10 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
                              s->follower, &s->follower, NULL));
   PetscCall(PetscOptionsString("-pressure_group", "Surface group loaded by -solid_pressure", NULL, s->pressure_group,
                                s->pressure_group, sizeof(s->pressure_group), NULL));
+  PetscCall(PetscOptionsString("-support_group", "surface group held by an elastic support (surrounding tissue)", NULL,
+                               s->support_group, s->support_group, sizeof(s->support_group), NULL));
+  PetscCall(PetscOptionsReal("-support_stiffness", "elastic support: traction -k u on support_group (Pa/m)", NULL,
+                             s->support_stiffness, &s->support_stiffness, NULL));
   PetscCall(PetscOptionsBool("-interface_prestress",
                              "the reference geometry is in equilibrium with the first interface load (a prestress)",
                              NULL, s->iface_prestress, &s->iface_prestress, NULL));
@@ -167,6 +173,10 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
              "solid: initial_displacement_sine takes 3 values A,L,d");
   PetscCheck(!s->have_sine || (s->sine[1] > 0 && s->sine[2] >= 0 && s->sine[2] < 3), s->comm, PETSC_ERR_USER_INPUT,
              "solid: initial_displacement_sine needs L > 0 and d in 0..2");
+  PetscCheck(s->support_stiffness >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid_support_stiffness = %g: must not be negative (Pa/m)",
+             (double)s->support_stiffness);
+  PetscCheck(s->support_stiffness == 0 || s->support_group[0], s->comm, PETSC_ERR_USER_INPUT,
+             "solid_support_stiffness is set but solid_support_group (the supported surface) is not");
   PetscCheck(s->pressure == 0 || s->pressure_group[0], s->comm, PETSC_ERR_USER_INPUT,
              "solid: pressure %g given without pressure_group", (double)s->pressure);
   s->ectx.lambda = s->E * s->nu / ((1 + s->nu) * (1 - 2 * s->nu));
@@ -604,6 +614,45 @@ static PetscErrorCode FsiSolidSetUpNullSpace(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The elastic support (surrounding tissue, a Robin condition): traction -k u on the faces of
+   support_group, lumped: node a gets -k A_a u_a with A_a its share of the reference area (a face's
+   area split equally among its vertices). Held as the diagonal vector k A_a on the displacement
+   unknowns: the residual gains support .* Y, the tangent support on its diagonal. */
+static PetscErrorCode FsiSolidSetUpSupport(FsiSolid s)
+{
+  PetscInt  nf, *faces;
+  PetscReal X[3 * SOLID_MAX_NEN], area = 0;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetGroupFaces(s->dm, s->support_group, &nf, &faces));
+  PetscCall(VecZeroEntries(s->Gloc));
+  for (PetscInt i = 0; i < nf; i++) {
+    PetscInt    nv, verts[SOLID_MAX_NEN];
+    PetscReal   n[3], c[3], a;
+    PetscScalar vals[3];
+    PetscCall(FsiMeshGetPointVertices(s->dm, faces[i], &nv, verts, X));
+    SolidFaceAreaVector(nv, X, n, c);
+    a = PetscSqrtReal(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    area += a;
+    for (PetscInt d = 0; d < 3; d++) vals[d] = s->support_stiffness * a / nv;
+    for (PetscInt v = 0; v < nv; v++) {
+      PetscInt off;
+      PetscCall(PetscSectionGetOffset(s->section, verts[v], &off));
+      PetscCall(VecSetValues(s->Gloc, 3, (PetscInt[]){off, off + 1, off + 2}, vals, ADD_VALUES));
+    }
+  }
+  PetscCall(VecAssemblyBegin(s->Gloc));
+  PetscCall(VecAssemblyEnd(s->Gloc));
+  PetscCall(PetscFree(faces));
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &area, 1, MPIU_REAL, MPI_SUM, s->comm));
+  PetscCheck(area > 0, s->comm, PETSC_ERR_USER_INPUT, "solid_support_group %s: no faces of that name in %s", s->support_group,
+             s->mesh_file);
+  PetscCall(VecDuplicate(s->Y, &s->support));
+  PetscCall(VecZeroEntries(s->support));
+  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, s->support));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* Defaults, all overridable by -<prefix>ksp_type / -<prefix>pc_type:
    - the tangent of a small system (up to -solid_lu_max_size unknowns, 10,000 by default): LU with
      MUMPS, exact and faster than any AMG setup there (the 4000-step bar: 24 s with LU, 44 s with AMG);
@@ -672,6 +721,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
     for (PetscInt g = 0; g < s->nfixed[k]; g++) groups[ngroups++] = s->fixed[k][g];
   if (s->pressure_group[0]) groups[ngroups++] = s->pressure_group;
   if (s->interface_group[0]) groups[ngroups++] = s->interface_group;
+  if (s->support_group[0] && s->support_stiffness > 0) groups[ngroups++] = s->support_group;
   PetscCall(FsiMeshLoad(s->comm, s->mesh_file, ngroups, groups, &s->dm));
   PetscCall(DMPlexGetDepthStratum(s->dm, 0, &s->vStart, &s->vEnd));
   PetscCall(DMPlexGetHeightStratum(s->dm, 0, &s->cStart, &s->cEnd));
@@ -753,6 +803,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscCall(VecDuplicate(s->Yloc, &s->Gloc));
   PetscCall(FsiSolidAssembleMass(s));
   PetscCall(FsiSolidAssemblePressure(s, PETSC_FALSE, NULL));
+  if (s->support_group[0] && s->support_stiffness > 0) PetscCall(FsiSolidSetUpSupport(s));
   if (s->interface_group[0])
     PetscCall(
         FsiMeshGetGroupNodes(s->dm, s->interface_group, &s->niface, &s->iface_vertex, &s->iface_gid, &s->iface_xyz));
@@ -884,6 +935,10 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
     }
     PetscCall(FsiSolidAssemble(s, s->Y, s->G, NULL, NULL));
     if (s->follower) PetscCall(FsiSolidAssemblePressure(s, PETSC_TRUE, NULL)); /* Yloc holds Y here */
+    if (s->support) { /* G += k A Y (dY is free until the solve) */
+      PetscCall(VecPointwiseMult(s->dY, s->support, s->Y));
+      PetscCall(VecAXPY(s->G, 1.0, s->dY));
+    }
     PetscCall(VecAXPY(s->G, -1.0, s->Fext));
     PetscCall(VecAXPY(s->G, -1.0, s->Fif));
     if (!s->is_static) PetscCall(MatMultAdd(s->M, s->A, s->G, s->G));
@@ -903,6 +958,7 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt)
         (it > 0 && rnorm > 0.5 * rprev)) {
       PetscCall(FsiSolidAssemble(s, s->Y, NULL, s->J, NULL));
       if (s->follower) PetscCall(FsiSolidAssemblePressure(s, PETSC_TRUE, s->J));
+      if (s->support) PetscCall(MatDiagonalSet(s->J, s->support, ADD_VALUES));
       if (!s->is_static) PetscCall(MatAXPY(s->J, c0, s->M, SAME_NONZERO_PATTERN));
       PetscCall(KSPSetOperators(s->ksp, s->J, s->J));
       PetscCall(KSPSetReusePreconditioner(s->ksp, PETSC_FALSE));
@@ -1219,6 +1275,7 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(VecDestroy(&s->An));
   PetscCall(VecDestroy(&s->Fext));
   PetscCall(VecDestroy(&s->Fif));
+  PetscCall(VecDestroy(&s->support));
   PetscCall(VecDestroy(&s->G));
   PetscCall(VecDestroy(&s->dY));
   PetscCall(VecDestroy(&s->Yloc));

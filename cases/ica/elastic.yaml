@@ -1,12 +1,10 @@
 # The seed's example (Torii et al. 2006, section 3) on the siphon-like ICA of this folder (README.md),
 # elastic wall: fsirun starts fsi-coupler, fsi-fluid, fsi-solid and fsi-meshmotion. Wall (seed 2.2,
 # 3.3): Total-Lagrangian St.Venant-Kirchhoff, E = 1.0 MPa, Poisson 0.49, rho = 1000 kg/m^3, Newmark
-# beta = 0.3225, gamma = 0.6, both end rings fixed; mesh motion chi = 1 (seed 2.3). The wall starts
-# unloaded, and so does the Windkessel (initial_pressure 0: the pressure builds up over R C = 0.5 s;
-# starting at 10.9 kPa on the unloaded wall made Newton stall in the first step's block iterations).
-# Measured (coarse hex, 2026-12-13, loaded 2-core machine): step 1 converges in 3 block iterations;
-# step 2 stops in the solid (MUMPS "DIVERGED_BREAKDOWN" in its Newton iteration 2): open, see the
-# report of issue 6. Blood: rho = 1000 kg/m^3, nu = 4.0e-6 m^2/s (mu = 4 mPa s).
+# beta = 0.3225, gamma = 0.6, both end rings fixed, the tissue support and the prestress below; mesh
+# motion chi = 1 (seed 2.3). Alone this file starts from rest (Windkessel initial_pressure 0: the
+# pressure builds up over R C = 0.5 s); cases/ica/study starts it, as the seed does, from the rigid
+# wall's developed flow (-fluid_initial file). Blood: rho = 1000 kg/m^3, nu = 4.0e-6 m^2/s (mu = 4 mPa s).
 # Inflow: Womersley profile (seed eq. 16) from the ICA waveform (../womersley/ica-flow-fourier.txt,
 # T = 0.951 s, 20 modes) scaled to the mean flow Q_mean = 4.0 mL/s (mean velocity 0.318 m/s in the
 # 4 mm lumen, Re 318, alpha_1 = 2.57), ramped in over the first 0.1 s from rest.
@@ -66,6 +64,18 @@ solid:
   newmark_gamma: 0.6
   fixed: fixed_inlet,fixed_outlet
   interface: interface
+  # The wall of the mesh is the wall under the developed flow's pressure: it carries the first load it
+  # gets as a prestress and moves with the change of load since then (the pulse pressure). Without it,
+  # starting the elastic wall under ~80 mmHg is a step load of the whole pressure: 0.3 mm in the first
+  # step, then the block iterations fail (cases/ica/README.md).
+  interface_prestress: true
+  # Surrounding tissue: traction -k u on the outer surface, k = 1e6 Pa/m, 1% of the wall's own radial
+  # stiffness E h / R^2 = 1e8 Pa/m, so the pulsatile dilation hardly changes. Held only at its ends, this
+  # 50 mm vessel is a floppy beam (EI = E pi R^3 h = 1e-5 N m^2) under a pressure force p A ~ 0.13 N on
+  # its bends, and with the prestress (no geometric stiffness) its displacement grew 3x per step
+  # (0.9 mm after 5 steps); with the support it follows the pressure (29 um after 0.1 s of systolic rise).
+  support_group: outer
+  support_stiffness: 1.0e6
 meshmotion:
   chi: 1
   output_interval: 5

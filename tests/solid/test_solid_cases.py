@@ -144,6 +144,30 @@ def prestress():
         check(abs(u - expect) <= 1e-9 * expect, f"interface_prestress {pre}: second step u = {u:.10g} m (expected {expect:g})")
 
 
+def support():
+    """The elastic support (support_group, support_stiffness k): Lame's cylinder (cases/lame, a 2 mm,
+    b 2.5 mm, E 1 MPa, nu 0.49, plane strain, small strain, 133.32 Pa inside) with the traction -k u
+    on its outer surface. u = A r + B / r with sigma_rr = 2 (lambda + mu) A - 2 mu B / r^2, and
+    sigma_rr(a) = -p, sigma_rr(b) = -k u(b): a 2x2 system. k = 4e8 Pa/m (E / b: the support about as
+    stiff as the wall) cuts u(a) to 27%; the bound is the unsupported case's (1%: its measured error is 0.075%)."""
+    E, nu, a, b, p, k = 1.0e6, 0.49, 2.0e-3, 2.5e-3, 133.32, 4.0e8
+    lam, mu = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+    # [2(l+m), -2m/a^2; 2(l+m) + k b, -2m/b^2 + k/b] [A; B] = [-p; 0]
+    m11, m12, m21, m22 = 2 * (lam + mu), -2 * mu / a ** 2, 2 * (lam + mu) + k * b, -2 * mu / b ** 2 + k / b
+    det = m11 * m22 - m12 * m21
+    A, B = (-p * m22) / det, (p * m21) / det
+    ua = A * a + B / a
+    r = fsirun(LAME_HEX, "-solid_model", "linear", "-solid_support_group", "outer", "-solid_support_stiffness", str(k))
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "status ok")
+    got = r.summary["ur_inner_m"]
+    free = r.summary["ur_exact_m"]
+    print(f"u_r(a) = {got:.6e} m supported, analytic {ua:.6e} m; unsupported {free:.6e} m")
+    check(ua < 0.75 * free, f"the support carries a good part of the load (u_r(a) {ua:.3e} against {free:.3e} m free)")
+    check(abs(got / ua - 1) < 0.01, f"u_r(a) within 1% of the supported cylinder's ({100 * abs(got / ua - 1):.3f}%)")
+    bad = fsirun(LAME_HEX, "-solid_support_stiffness", str(k))
+    check(bad.rc != 0 and any("support_group" in l for l in bad.error_lines()), "a stiffness without a group: one line naming the key")
+
+
 def tiny_load():
     """Newton's default absolute tolerance sits above the residual's round-off floor: the ICA wall
     (cases/ica hex-coarse-solid.msh, E 1 MPa, nu 0.49, dynamic, dt 0.01 s) under 1e-6 Pa on its
@@ -185,6 +209,8 @@ if __name__ == "__main__":
         bar()
     elif name == "ranks":
         ranks()
+    elif name == "support":
+        support()
     elif name == "prestress":
         prestress()
     elif name == "tiny_load":
