@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""The ICA elastic scene's benchmark (issue 6): what one cardiac cycle costs, split per component.
+
+    python3 bench/ica/bench.py [--mesh seed|coarse|demo] [--steps 5] [--startup 10] [--dt 0.01]
+                               [--bin build/bin] [--work build/bench-ica] [-- fsirun options]
+
+1. Meshes: cases/ica/ica.geo at the level asked (seed: hexahedra, 29,786 fluid / 12,720 wall nodes,
+   the seed's 29,643 / 11,808; made by gmsh into --work; coarse and demo are committed).
+2. A rigid start-up of --startup steps from rest (the inflow ramp), whose state starts
+3. the elastic scene (cases/ica/elastic.yaml: coupler, fluid, solid, meshmotion, IQN-ILS) for
+   --steps steps of --dt.
+Figures from the elastic run's summary.json: wall seconds per step; each component's CPU seconds per
+step (a component waiting for another sleeps, so CPU time is its own work) and its share of the wall
+time; coupling iterations per step; each component's peak memory. The cycle's cost is extrapolated as
+seconds per step x steps per cycle (T = 0.951 s), printed beside the issue's target (15 minutes at
+dt = 0.01 s on 2 cores). The machine, its load and the date are printed with the figures: the
+README records them."""
+import argparse
+import datetime
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ICA = os.path.join(REPO, "cases", "ica")
+PERIOD = 0.951
+LEVELS = {"seed": ["-setnumber", "hex", "1", "-setnumber", "level", "1"], "coarse": None, "demo": None}
+PREFIX = {"seed": "hex-seed", "coarse": "hex-coarse", "demo": "hex-demo"}
+
+
+def fail(msg):
+    sys.stderr.write(f"error: bench-ica: {msg}\n")
+    sys.exit(1)
+
+
+def meshes(level, work):
+    pre = PREFIX[level]
+    if LEVELS[level] is None:
+        return [os.path.join(ICA, f"{pre}-{k}.msh") for k in ("fluid", "solid")]
+    out = [os.path.join(work, f"{pre}-{k}.msh") for k in ("fluid", "solid")]
+    if not all(os.path.exists(p) for p in out):
+        cmd = ["gmsh", *LEVELS[level], "-setstring", "outdir", work, os.path.join(ICA, "ica.geo"), "-parse_and_exit"]
+        if subprocess.run(cmd, capture_output=True).returncode != 0:
+            fail("gmsh failed: " + " ".join(cmd))
+    return out
+
+
+def fsirun(binary, case, outdir, steps, dt, options):
+    cmd = [os.path.join(binary, "fsirun"), os.path.join(ICA, case), "-output", outdir, "-time_steps", str(steps),
+           "-time_dt", repr(dt), *options]
+    print("$ " + " ".join(cmd), flush=True)
+    t0 = time.time()
+    if subprocess.call(cmd) != 0:
+        fail(f"run failed: {outdir}")
+    return json.load(open(os.path.join(outdir, "summary.json"))), time.time() - t0
+
+
+def load():
+    try:
+        return open("/proc/loadavg").read().split()[0]
+    except OSError:
+        return "?"
+
+
+def cpu_name():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "?"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--mesh", choices=sorted(LEVELS), default="seed")
+    ap.add_argument("--steps", type=int, default=5)
+    ap.add_argument("--startup", type=int, default=10)
+    ap.add_argument("--dt", type=float, default=0.01)
+    ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
+    ap.add_argument("--work", default=os.path.join(REPO, "build", "bench-ica"))
+    ap.add_argument("options", nargs="*")
+    a = ap.parse_args()
+    if a.steps < 1 or a.startup < 1 or a.dt <= 0:
+        fail("--steps and --startup at least 1, --dt positive")
+    if not shutil.which("gmsh") and a.mesh == "seed":
+        fail("gmsh is needed for the seed-size meshes")
+    work = os.path.abspath(a.work)
+    os.makedirs(work, exist_ok=True)
+    fluid, solid = meshes(a.mesh, work)
+    tag = f"{a.mesh}-dt{a.dt:g}"
+    load0 = load()
+    start, _ = fsirun(a.bin, "rigid.yaml", os.path.join(work, f"startup-{tag}"), a.startup, a.dt,
+                      ["-fluid_mesh", fluid, "-fluid_output_interval", "0", *a.options])
+    state = os.path.join(work, f"startup-{tag}", "fluid-state.h5")
+    s, wall = fsirun(a.bin, "elastic.yaml", os.path.join(work, f"elastic-{tag}"), a.steps, a.dt,
+                     ["-fluid_mesh", fluid, "-solid_mesh", solid, "-fluid_initial", "file", "-fluid_initial_file", state,
+                      "-fluid_inlet_ramp_time", "0", "-fluid_output_interval", "0", "-meshmotion_output_interval", "0",
+                      *a.options])
+    steps = s["steps"]
+    per_step = s["wall_seconds"] / steps
+    cycle_steps = round(PERIOD / a.dt)
+    print(f"\nICA elastic benchmark, {datetime.date.today()}, {cpu_name()}, {os.cpu_count()} cores, load {load0} -> {load()}")
+    print(f"mesh {a.mesh}: {s.get('fluid_nodes', '?'):.0f} fluid nodes, {s.get('fluid_ranks', 1):.0f} fluid rank(s); "
+          f"dt {a.dt} s; {steps} elastic steps from t = {a.startup * a.dt:.2f} s (after a rigid start-up of {a.startup} steps)")
+    print(f"coupling iterations per step: mean {s['coupling_iterations_mean']:.2f}, max {s['coupling_iterations_max']:.0f}")
+    print(f"wall time per step {per_step:.1f} s  ->  one cycle ({cycle_steps} steps) {per_step * cycle_steps / 60:.1f} min "
+          f"(target: 15 min at dt = 0.01 s)")
+    print("component    CPU s/step  share of wall  peak memory (MB)")
+    for role in ("fluid", "solid", "meshmotion", "coupler"):
+        frac = s.get(f"loop_cpu_fraction_{role}")  # CPU share during the time loop (set-up excluded)
+        if frac is None:
+            continue
+        cpu = frac * s["wall_seconds"]
+        mem = s.get(f"peak_memory_mb_{role}")
+        print(f"{role:<12} {cpu / steps:10.2f}  {100 * cpu / s['wall_seconds']:12.1f}%  {mem if mem is not None else float('nan'):16.0f}")
+    busy = sum(s.get(f"loop_cpu_fraction_{r}", 0) * s["wall_seconds"] for r in ("fluid", "solid", "meshmotion", "coupler"))
+    print(f"waiting (wall time no component computed, if they alternate): {100 * max(0.0, 1 - busy / s['wall_seconds']):.1f}%")
+    if "fluid_linear_iterations_per_newton" in s:
+        print(f"fluid: {s['fluid_newton_iterations_mean']:.2f} Newton iterations per step, "
+              f"{s['fluid_linear_iterations_per_newton']:.1f} linear iterations per Newton step")
+    json.dump({"summary": s, "wall_seconds_per_step": per_step, "cycle_minutes": per_step * cycle_steps / 60,
+               "load_before": load0, "load_after": load(), "cpu": cpu_name(), "date": str(datetime.date.today())},
+              open(os.path.join(work, f"bench-{tag}.json"), "w"), indent=1)
+
+
+if __name__ == "__main__":
+    main()
