@@ -10,10 +10,12 @@
 Usage: python3 bench/roundtrip.py [BUILD_BIN]   (default build/bin). Prints a markdown table."""
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from machine import cpu_name  # noqa: E402
 
 top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 bindir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(top, "build", "bin")
@@ -23,16 +25,6 @@ def run(case, *opts):
     out = tempfile.mkdtemp(prefix="fsibench-")
     subprocess.run([os.path.join(bindir, "fsirun"), case, "-output", out, "-cpl_quiet", *opts], check=True, capture_output=True, cwd=out)
     return json.load(open(os.path.join(out, "summary.json")))
-
-
-def cpu_name():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor()
 
 
 print(f"machine: {cpu_name()}, {os.cpu_count()} cores")

@@ -79,3 +79,24 @@ def check_outflow_volume(rows, volume, dt, tol=0.01):
         want = -(volume((n + 1) * dt) - volume(n * dt)) / dt
         got = float(row["outlet_flow"])
         check(abs(got - want) < tol * abs(want), f"step {n}: outlet flow {got:.4e} m^3/s = -dV/dt {want:.4e} within {100 * tol:g}% ({100 * (got / want - 1):+.2f}%)")
+
+
+def pulse_tube_pair(folder, name, dz):
+    """The coarse hexahedral fluid/wall pair of cases/pulse-tube (4 elements per quarter, 2 + 2 radial,
+    layers of dz metres), made by gmsh once into folder as <name>-fluid.msh and <name>-solid.msh
+    (written under a temporary folder and moved, so a test running beside never sees half a file).
+    Returns the options that give them to a run: -fluid_mesh F -solid_mesh S."""
+    f, s = os.path.join(folder, f"{name}-fluid.msh"), os.path.join(folder, f"{name}-solid.msh")
+    if not (os.path.exists(f) and os.path.exists(s)):
+        os.makedirs(folder, exist_ok=True)
+        tmp = tempfile.mkdtemp(dir=folder)
+        cmd = [os.environ.get("GMSH", "gmsh"), "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2",
+               "-setnumber", "nrw", "2", "-setnumber", "dz", repr(dz), "-setstring", "outdir", tmp, "-setstring", "name", name,
+               case("pulse-tube", "pulse-tube.geo"), "-parse_and_exit"]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        if p.returncode != 0:
+            fail("gmsh failed: " + p.stderr[-500:])
+        os.replace(os.path.join(tmp, f"{name}-solid.msh"), s)
+        os.replace(os.path.join(tmp, f"{name}-fluid.msh"), f)
+        os.rmdir(tmp)
+    return ["-fluid_mesh", f, "-solid_mesh", s]

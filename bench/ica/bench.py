@@ -19,11 +19,13 @@ import argparse
 import datetime
 import json
 import os
-import platform
 import shutil
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from machine import cpu_name, load  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ICA = os.path.join(REPO, "cases", "ica")
@@ -57,23 +59,6 @@ def fsirun(binary, case, outdir, steps, dt, options):
     if subprocess.call(cmd) != 0:
         fail(f"run failed: {outdir}")
     return json.load(open(os.path.join(outdir, "summary.json"))), time.time() - t0
-
-
-def load():
-    try:
-        return open("/proc/loadavg").read().split()[0]
-    except OSError:
-        return "?"
-
-
-def cpu_name():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "?"
 
 
 def main():

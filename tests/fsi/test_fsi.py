@@ -14,34 +14,20 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,281 fluid nodes, 336 interface n
 """
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import case, check, fail, fsirun, write_case  # noqa: E402
+from fsitest import case, check, fail, fsirun, pulse_tube_pair, write_case  # noqa: E402
 
 COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
-GEO = case("pulse-tube", "pulse-tube.geo")
 L, R, P, RHO = 0.05, 0.005, 1333.2, 1000.0
 
 
 def meshes():
     """The coarse hexahedral fluid/solid pair (made once per build folder)."""
     d = os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-pulse-tube-meshes")
-    os.makedirs(d, exist_ok=True)
-    f, s = os.path.join(d, "x-fluid.msh"), os.path.join(d, "x-solid.msh")
-    if not (os.path.exists(f) and os.path.exists(s)):
-        tmp = tempfile.mkdtemp(dir=d)
-        cmd = [os.environ.get("GMSH", "gmsh"), "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2",
-               "-setnumber", "nrw", "2", "-setnumber", "dz", "2.5e-3", "-setstring", "outdir", tmp, "-setstring", "name", "x",
-               GEO, "-parse_and_exit"]
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-        if p.returncode != 0:
-            fail("gmsh failed: " + p.stderr[-500:])
-        os.replace(os.path.join(tmp, "x-solid.msh"), s)
-        os.replace(os.path.join(tmp, "x-fluid.msh"), f)
-    return ["-fluid_mesh", f, "-solid_mesh", s]
+    return pulse_tube_pair(d, "x", 2.5e-3)
 
 
 def converged(r, steps, rtol=1e-4, max_it=60):

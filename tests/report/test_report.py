@@ -36,11 +36,10 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import SOURCE, case, check, fail, fsirun  # noqa: E402
+from fsitest import SOURCE, case, check, fail, fsirun, pulse_tube_pair  # noqa: E402
 
 SCRIPT = os.path.join(SOURCE, "tools", "report", "fsireport.py")
 COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
-GEO = case("pulse-tube", "pulse-tube.geo")
 R, L = 0.005, 0.05
 STEPS = 3
 
@@ -86,20 +85,7 @@ def valid_png(path):
 
 
 def meshes():
-    d = os.path.join(work(), "meshes")
-    f, s = os.path.join(d, "r-fluid.msh"), os.path.join(d, "r-solid.msh")
-    if not (os.path.exists(f) and os.path.exists(s)):
-        os.makedirs(d, exist_ok=True)
-        tmp = tempfile.mkdtemp(dir=d)
-        cmd = [os.environ.get("GMSH", "gmsh"), "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2",
-               "-setnumber", "nrw", "2", "-setnumber", "dz", "5e-3", "-setstring", "outdir", tmp, "-setstring", "name", "r",
-               GEO, "-parse_and_exit"]
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-        if p.returncode != 0:
-            fail("gmsh failed: " + p.stderr[-500:])
-        os.replace(os.path.join(tmp, "r-solid.msh"), s)
-        os.replace(os.path.join(tmp, "r-fluid.msh"), f)
-    return ["-fluid_mesh", f, "-solid_mesh", s]
+    return pulse_tube_pair(os.path.join(work(), "meshes"), "r", 5e-3)
 
 
 def rows_by_gid(mesh_h5):
