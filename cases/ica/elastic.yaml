@@ -69,13 +69,15 @@ solid:
   # starting the elastic wall under ~80 mmHg is a step load of the whole pressure: 0.3 mm in the first
   # step, then the block iterations fail (cases/ica/README.md).
   interface_prestress: true
-  # Surrounding tissue: traction -k u on the outer surface, k = 1e6 Pa/m, 1% of the wall's own radial
-  # stiffness E h / R^2 = 1e8 Pa/m, so the pulsatile dilation hardly changes. Held only at its ends, this
-  # 50 mm vessel is a floppy beam (EI = E pi R^3 h = 1e-5 N m^2) under a pressure force p A ~ 0.13 N on
-  # its bends, and with the prestress (no geometric stiffness) its displacement grew 3x per step
-  # (0.9 mm after 5 steps); with the support it follows the pressure (29 um after 0.1 s of systolic rise).
+  # Surrounding tissue: traction -k u on the outer surface, k = 1e7 Pa/m, 10% of the wall's own radial
+  # stiffness E h / R^2 = 1e8 Pa/m. Held only at its ends, this 50 mm vessel is a floppy beam
+  # (EI = E pi R^3 h = 1e-5 N m^2) under a pressure force p A ~ 0.13 N on its bends: without support
+  # (with the prestress, which has no geometric stiffness) its displacement grew 3x per step (0.9 mm
+  # after 5 steps); with k = 1e6 it grew ~10% per step after systole and turned an element inside out
+  # at step 63; with k = 1e7 it follows the pressure through the whole cycle (max 56 um at the pressure
+  # peak, back to 4 um at the cycle's end; cases/ica/README.md).
   support_group: outer
-  support_stiffness: 1.0e6
+  support_stiffness: 1.0e7
 meshmotion:
   chi: 1
   output_interval: 5
