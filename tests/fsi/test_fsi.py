@@ -1,7 +1,7 @@
 """The four executables together (issue 6): fsi-coupler, fsi-fluid, fsi-solid and fsi-meshmotion on
 the pressure-pulse tube (cases/pulse-tube, Formaggia et al. 2001; REFERENCES.md), on a hexahedral
 mesh pair coarser than the committed one, made by gmsh from cases/pulse-tube/pulse-tube.geo at test
-time (16 around, 2 + 2 radial, 2.5 mm layers: 1,281 fluid nodes, 336 interface nodes).
+time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fluid_nodes), 336 interface nodes).
 
   pulse_tube     8 coupled steps: every step converges with IQN-ILS, the three components' interface
                  nodes are matched by the coupler, the wall moves (the fluid sees the solid's
