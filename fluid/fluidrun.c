@@ -237,7 +237,7 @@ PetscErrorCode FluidRun(void)
   FsiOutput       out = NULL;
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
-  PetscInt        ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
+  PetscInt        state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
   PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0;
   FluidProbes     probes = {0};
@@ -376,6 +376,7 @@ PetscErrorCode FluidRun(void)
       if (out && (info.step + 1) % interval == 0) {
         PetscCall(FluidWriteFields(fs, out, info.step + 1, rep.time, NULL, NULL));
         PetscCall(FluidSolverWriteState(fs, state_path)); /* a run stopped later can be continued */
+        state_steps = steps;
         nout++;
       }
     }
@@ -392,7 +393,7 @@ PetscErrorCode FluidRun(void)
     PetscCall(PetscFree2(tawss, osi));
   }
   if (write_csv && steps > 0) PetscCall(FluidWriteNodalCSV(fs, dir));
-  if (steps > 0) PetscCall(FluidSolverWriteState(fs, state_path));
+  if (steps > 0 && state_steps != steps) PetscCall(FluidSolverWriteState(fs, state_path)); /* unless the last step wrote it */
   PetscCall(FsiCsvDestroy(&csv));
   PetscCall(FsiOutputDestroy(&out));
   {
