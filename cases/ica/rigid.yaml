@@ -4,9 +4,11 @@
 # T = 0.951 s, 20 modes) scaled to the mean flow Q_mean = 4.0 mL/s (mean velocity 0.318 m/s in the
 # 4 mm lumen, Re 318, alpha_1 = 2.57), ramped in over the first 0.1 s from rest.
 # Outlet: RC Windkessel (seed eq. 18). R = 3.4e9 Pa s/m^3 gives the mean pressure Q_mean R = 102 mmHg;
-# C = 1.5e-10 m^3/Pa is chosen from the periodic RC response to the 20 harmonics of the waveform,
-# p_k = Q_k R / (1 + i k w R C): it swings from 80.3 to 119.5 mmHg (R C = 0.51 s); the periodic state
-# is 10906 Pa at t = 0, the initial pressure. Steps of 0.01 s (the benchmark's step).
+# C = 2.0e-10 m^3/Pa is chosen from the periodic RC response to the 20 harmonics of the waveform,
+# p_k = Q_k R / (1 + i k w R C): it swings from 85.1 to 114.8 mmHg (R C = 0.68 s), 5 mmHg inside each
+# limit of 80-120 mmHg because the discrete inflow lies up to 3% under the waveform in early systole
+# (C = 1.5e-10 swings 80.3-119.5 in the model and gave 79.2 mmHg at the cycle's start in the run);
+# the periodic state is 11525 Pa at t = 0, the initial pressure. Steps of 0.01 s (the benchmark's step).
 #   build/bin/fsirun cases/ica/rigid.yaml                       # 10 steps
 #   build/bin/fsirun cases/ica/rigid.yaml -time_steps 190       # two cycles (0.951 s = 95 steps)
 scene: rigid
@@ -28,8 +30,8 @@ fluid:
   outlet:
     model: rc
     resistance: 3.4e9
-    capacitance: 1.5e-10
-    initial_pressure: 10906
+    capacitance: 2.0e-10
+    initial_pressure: 11525
   initial: zero
   # Newton to 1e-5 relative or 1e-9 absolute: from rest the first steps' residuals are small, and
   # GMRES/ILU cannot reduce them by 1e-6 more (breakdown near round-off)
