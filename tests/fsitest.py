@@ -46,6 +46,18 @@ class Run:
             return list(csv.DictReader(f))
 
 
+def lame_supported(E, nu, a, b, p, k):
+    """Inner-surface radial displacement u(a) of Lame's thick cylinder (plane strain, small strain)
+    under the inner pressure p with the support traction -k u(b) on its outer surface:
+    u = A r + B / r, sigma_rr = 2 (lambda + mu) A - 2 mu B / r^2, sigma_rr(a) = -p, sigma_rr(b) = -k u(b)."""
+    lam, mu = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+    # [2(l+m), -2m/a^2; 2(l+m) + k b, -2m/b^2 + k/b] [A; B] = [-p; 0]
+    m11, m12, m21, m22 = 2 * (lam + mu), -2 * mu / a ** 2, 2 * (lam + mu) + k * b, -2 * mu / b ** 2 + k / b
+    det = m11 * m22 - m12 * m21
+    A, B = (-p * m22) / det, (p * m21) / det
+    return A * a + B / a
+
+
 def fsirun(case_file, *options, timeout=600, outdir=None, dry_run=False):
     """Runs fsirun CASE [options] with -output in a fresh temporary folder (unless given)."""
     if outdir is None:

@@ -24,6 +24,10 @@ if(FSI_REPORT_PYTHON)
     add_test(NAME report-${t} COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${t})
     set_tests_properties(report-${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
   endforeach()
+  # The study script on the real ICA (cases/ica/study, hex-demo pair), 19 steps rigid and elastic through the
+  # inflow's peak, and its report (test_ica_study.py): about 60 s on 2 idle cores, 4 processes.
+  add_test(NAME report-ica_study COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_ica_study.py)
+  set_tests_properties(report-ica_study PROPERTIES ENVIRONMENT "${env}" PROCESSORS 2 TIMEOUT 900)
   if(GMSH_REPORT)
     add_test(NAME report-pulse_tube COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py pulse_tube)
     set_tests_properties(report-pulse_tube PROPERTIES ENVIRONMENT "${env};GMSH=${GMSH_REPORT}" PROCESSORS 2 TIMEOUT 300)

@@ -8,7 +8,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import BIN, case, check, fail, fsirun  # noqa: E402
+from fsitest import BIN, case, check, fail, fsirun, lame_supported  # noqa: E402
 
 LAME_HEX = case("lame", "lame-hex.yaml")
 LAME_TET = case("lame", "lame-tet.yaml")
@@ -151,12 +151,7 @@ def support():
     sigma_rr(a) = -p, sigma_rr(b) = -k u(b): a 2x2 system. k = 4e8 Pa/m (E / b: the support about as
     stiff as the wall) cuts u(a) to 27%; the bound is the unsupported case's (1%: its measured error is 0.075%)."""
     E, nu, a, b, p, k = 1.0e6, 0.49, 2.0e-3, 2.5e-3, 133.32, 4.0e8
-    lam, mu = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
-    # [2(l+m), -2m/a^2; 2(l+m) + k b, -2m/b^2 + k/b] [A; B] = [-p; 0]
-    m11, m12, m21, m22 = 2 * (lam + mu), -2 * mu / a ** 2, 2 * (lam + mu) + k * b, -2 * mu / b ** 2 + k / b
-    det = m11 * m22 - m12 * m21
-    A, B = (-p * m22) / det, (p * m21) / det
-    ua = A * a + B / a
+    ua = lame_supported(E, nu, a, b, p, k)
     r = fsirun(LAME_HEX, "-solid_model", "linear", "-solid_support_group", "outer", "-solid_support_stiffness", str(k))
     check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "status ok")
     got = r.summary["ur_inner_m"]

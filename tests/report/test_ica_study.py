@@ -1,0 +1,145 @@
+"""The seed's study pipeline on the real ICA case (issue 6): cases/ica/study, shortened to fit ctest.
+
+The default case (`bash quickstart run`) is this script on the same committed hex-demo pair, with a
+rigid start-up cycle and a whole compared cycle (about 6 minutes on 2 idle cores). Here: no start-up
+(both walls from rest, the inflow ramped in over 0.1 s, the Windkessel started at its periodic
+state 11525 Pa as in rigid.yaml) and 0.2 cycles (19 steps of 0.01 s, through the inflow's peak at
+t = 0.1085 s), rigid and elastic, then the report. Checked:
+  1. the study ends with exit 0 and names its report; both runs ok with 19 steps;
+  2. the elastic scene's block iterations converge at every step (the coupler's rtol) with IQN-ILS in
+     a few iterations (mean <= 4, max <= 8: measured 2-3 / 4 on this case over a whole cycle; plain
+     under-relaxation needs tens on this added-mass ratio, so the bound catches a broken acceleration);
+  3. the wall moves as the pressure demands: in the straight inlet segment (4 to 8 mm from the inlet:
+     more than 1.7 diameters from the fixed inlet ring, where the end's bending layer of length
+     sqrt(R h) = 0.9 mm has decayed, and 4 mm before the first bend) the mean radial displacement of
+     the interface nodes (their ring's mean shift removed: the vessel also bends as a beam) is Lame's
+     thick cylinder with the tissue support (plane strain: the wall's ends are fixed; E, nu, k of
+     elastic.yaml) under the change of the fluid's wall pressure there since the first step (the
+     prestress carries the first step's load: no displacement then). Measured: the least-squares
+     displacement per pascal 4.5% above Lame's, every step within 4% of the largest displacement
+     (the wall lags the fast systolic rise by about a third of a step: Newmark gamma = 0.6); bounds
+     10% each: the segment is 6 diameters of a curved vessel, not an infinite straight tube, the
+     section a 12-sided polygon with two elements through the wall;
+  4. the report's figures for both walls are there and finite.
+"""
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from fsitest import case, check, lame_supported  # noqa: E402
+
+STEPS = 19
+A, H = 2.0e-3, 0.4e-3  # lumen radius, wall thickness (cases/ica/README.md)
+E, NU, K = 1.0e6, 0.49, 1.0e7  # cases/ica/elastic.yaml: E, nu, support_stiffness
+RTOL = 1.0e-4  # elastic.yaml cpl rtol
+P0 = "11525"  # rigid.yaml's initial_pressure (the RC's periodic state at t = 0)
+
+
+def work():
+    d = os.path.join(os.environ.get("FSI_WORK", "/tmp/fsi-test-report"), "ica_study")
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def run_study(out):
+    env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
+    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles",
+           str(STEPS * 0.01 / 0.951), "--out", out, "--", "-fluid_outlet_initial_pressure", P0]
+    print("$ " + " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1500)
+    tail = p.stdout.strip().splitlines()[-3:]
+    print("\n".join(tail))
+    if p.returncode != 0:
+        print(p.stderr[-3000:])
+    check(p.returncode == 0, "the study ends with exit 0")
+    check(any("Report:" in l for l in tail), "it names its report")
+
+
+def summary(run):
+    path = os.path.join(run, "summary.json")
+    check(os.path.exists(path), f"{path} written")
+    s = json.load(open(path))
+    check(s.get("status") == "ok" and s.get("steps") == STEPS,
+          f"{os.path.basename(run)}: status ok with {STEPS} steps ({s.get('status')}, {s.get('steps')})")
+    return s
+
+
+def coupling(run, s):
+    rows = list(csv.DictReader(open(os.path.join(run, "coupling.csv"))))
+    check(len(rows) == STEPS, f"coupling.csv has a row per step ({len(rows)})")
+    its = [int(r["iterations"]) for r in rows]
+    worst = max(min(float(r["force_residual_rel"]), float(r["displacement_residual_rel"])) for r in rows)
+    print(f"block iterations per step: {its}, mean {s['coupling_iterations_mean']}")
+    check(worst <= RTOL, f"every step converged to the coupler's rtol {RTOL:g} (largest residual {worst:.2e})")
+    check(s["coupling_iterations_mean"] <= 4 and max(its) <= 8,
+          f"IQN-ILS: mean {s['coupling_iterations_mean']:.2f} <= 4, max {max(its)} <= 8 iterations per step")
+
+
+def inlet_segment(coords):
+    """Nodes on the lumen surface (r = A) of the straight inlet segment 4 mm < z < 8 mm (axis = z)."""
+    r = np.hypot(coords[:, 0], coords[:, 1])
+    return np.where((np.abs(r - A) < 1e-3 * A) & (coords[:, 2] > 4e-3) & (coords[:, 2] < 8e-3))[0]
+
+
+def wall_motion(run):
+    smesh = h5py.File(os.path.join(run, "solid-mesh.h5"), "r")["coordinates"][()]
+    fmesh = h5py.File(os.path.join(run, "fluid-mesh.h5"), "r")["coordinates"][()]
+    si, fi = inlet_segment(smesh), inlet_segment(fmesh)
+    check(len(si) >= 12 and len(fi) >= 12, f"interface nodes in the inlet segment: {len(si)} solid, {len(fi)} fluid")
+    er = smesh[si, :2] / np.hypot(smesh[si, 0], smesh[si, 1])[:, None]
+    zs = np.round(smesh[si, 2], 7)
+    per_pa = lame_supported(E, NU, A, A + H, 1.0, K)
+    dp, ur = [], []
+    for k in range(1, STEPS + 1):
+        u = h5py.File(os.path.join(run, f"solid-{k:06d}.h5"), "r")["displacement"][()][si]
+        dp.append(h5py.File(os.path.join(run, f"fluid-{k:06d}.h5"), "r")["pressure"][()][fi, 0].mean())
+        rings = []
+        for z in np.unique(zs):  # each ring: radial part of u minus the ring's mean shift
+            ring = zs == z
+            rings.append(np.mean(np.sum((u[ring, :2] - u[ring, :2].mean(axis=0)) * er[ring], axis=1)))
+        ur.append(np.mean(rings))
+    dp, ur = np.array(dp) - dp[0], np.array(ur)
+    for k in range(0, STEPS, 3):
+        print(f"step {k + 1:2d}: wall pressure change {dp[k]:8.1f} Pa, radial displacement {ur[k] * 1e6:7.3f} um, "
+              f"Lame {per_pa * dp[k] * 1e6:7.3f} um")
+    check(abs(ur[0]) < 1e-12, f"the first step's load is the prestress: no displacement ({ur[0]:.2e} m)")
+    check(np.ptp(dp) > 1000, f"the wall pressure changes by {np.ptp(dp):.0f} Pa (> 1 kPa) over the run")
+    slope = np.polyfit(dp, ur, 1)[0]
+    lag = np.max(np.abs(ur - per_pa * dp)) / np.max(np.abs(ur))
+    check(abs(slope / per_pa - 1) < 0.10, f"displacement per pascal {slope:.4e} m/Pa within 10% of Lame's supported "
+          f"cylinder {per_pa:.4e} ({100 * (slope / per_pa - 1):+.1f}%)")
+    check(lag < 0.10, f"every step within 10% of the largest displacement of Lame's ({100 * lag:.1f}%)")
+
+
+def report(out):
+    path = os.path.join(out, "report", "report.json")
+    check(os.path.exists(path) and os.path.exists(os.path.join(out, "report", "report.md")), "report.md and report.json")
+    r = json.load(open(path))
+    for wall in ("rigid", "elastic"):
+        v = r.get(wall, {}).get("peak_max_wss_pa")
+        check(v is not None and math.isfinite(v) and v > 0, f"{wall}: max WSS at the peak {v} Pa")
+    d = r["elastic"].get("max_wall_displacement_m")
+    check(d is not None and 0 < d < 0.1 * A, f"elastic: max wall displacement {d} m, positive and below R/10")
+
+
+def main():
+    out = work()
+    run_study(out)
+    summary(os.path.join(out, "rigid"))
+    s = summary(os.path.join(out, "elastic"))
+    coupling(os.path.join(out, "elastic"), s)
+    wall_motion(os.path.join(out, "elastic"))
+    report(out)
+
+
+if __name__ == "__main__":
+    main()
