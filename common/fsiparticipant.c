@@ -32,7 +32,7 @@ struct _p_FsiParticipant {
   FsiAction last;
   FsiStepInfo info;
   /* standalone time loop */
-  PetscReal dt;
+  PetscReal dt, t0; /* time step, time_start */
   PetscInt nsteps;
   double t_start, t_step, loop_wall0, loop_cpu0;
   /* summary.json figures, as `  "key": value` lines */
@@ -136,6 +136,21 @@ PetscErrorCode FsiParticipantAddField(FsiParticipant p, const char name[], Petsc
   snprintf(f->name, sizeof f->name, "%s", name);
   f->ncomp = ncomp;
   f->dir   = dir;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiGetStartTime(PetscReal *t0, PetscBool *set)
+{
+  PetscReal t = 0;
+  PetscBool given;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_start", &t, &given));
+  PetscCheck(PetscIsNormalReal(t) || t == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "time_start = %g in %s: the start time must be a finite number of seconds", (double)t,
+             FsiCaseFile() ? FsiCaseFile() : "the options");
+  *t0 = t;
+  if (set) *set = given;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -262,6 +277,7 @@ PetscErrorCode FsiParticipantSetUp(FsiParticipant p)
                FsiCaseFile() ? FsiCaseFile() : "the case");
     PetscCheck(p->dt > 0, p->comm, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive",
                (double)p->dt, FsiCaseFile() ? FsiCaseFile() : "the case");
+    PetscCall(FsiGetStartTime(&p->t0, NULL));
     PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &p->nsteps, &set));
     PetscCheck(set, p->comm, PETSC_ERR_USER_INPUT,
                "%s runs without a coupler and needs the number of steps: key time: {steps: ...} in %s", FsiGetName(),
@@ -331,7 +347,7 @@ static PetscErrorCode FsiStandaloneNext(FsiParticipant p, FsiAction *action)
       break;
     }
     p->info.step++;
-    p->info.time      = (PetscReal)p->info.step * p->dt;
+    p->info.time      = p->t0 + (PetscReal)p->info.step * p->dt;
     p->info.dt        = p->dt;
     p->info.iteration = 0;
     p->t_step         = MPI_Wtime();

@@ -32,6 +32,10 @@
  * FsiParticipantNextAction() then drives the time loop itself from the case keys `time_dt` and
  * `time_steps` (one ITERATE per step), and FsiParticipantDestroy() writes summary.json.
  *
+ * Times are physical: step n runs from t_n = time_start + n dt (case key `time: {start: ...}`,
+ * default 0; the coupler sends the same t_n), so a run that continues another (a fluid started from
+ * its state file) keeps one clock in every component's output.
+ *
  * All functions are collective on the component's communicator unless said otherwise.
  */
 #pragma once
@@ -60,7 +64,7 @@ typedef enum {
 
 typedef struct {
   PetscInt step;      /* index n of the step from t_n to t_{n+1}, from 0 */
-  PetscReal time;     /* t_n */
+  PetscReal time;     /* t_n = time_start + n dt */
   PetscReal dt;       /* t_{n+1} - t_n */
   PetscInt iteration; /* block iteration k within the step, from 0 */
 } FsiStepInfo;
@@ -112,6 +116,9 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *p);
 
 /* PETSC_TRUE when a coupler runs this job (otherwise the participant drives its own time loop). */
 PetscErrorCode FsiParticipantIsCoupled(FsiParticipant p, PetscBool *coupled);
+/* The case's time_start (physical time of step 0, s; 0 when not given) and whether it was given.
+   Not collective. */
+PetscErrorCode FsiGetStartTime(PetscReal *t0, PetscBool *set);
 /* The direct intercommunicator to another component (fluid <-> meshmotion), MPI_COMM_NULL if that
    role is not in the job. Use FsiWaitAll() on its requests so that waiting does not spin. */
 PetscErrorCode FsiParticipantGetPeerComm(FsiParticipant p, FsiRole peer, MPI_Comm *inter);

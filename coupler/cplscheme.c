@@ -94,7 +94,7 @@ PetscErrorCode CplRun(void)
 {
   CplExchange *ex = &cpl.ex;
   CplAccel acc;
-  PetscReal dt = 0, rtol = 1e-5, atol = 0;
+  PetscReal dt = 0, t0 = 0, rtol = 1e-5, atol = 0;
   PetscInt nsteps = 0, max_its = 50, min_its = 1, n = 0;
   PetscBool set, quiet = PETSC_FALSE;
   CplPredictor predictor = CPL_PREDICTOR_LINEAR;
@@ -119,6 +119,7 @@ PetscErrorCode CplRun(void)
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the time step is missing: key time: {dt: ...} in %s", cf);
   PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive",
              (double)dt, cf);
+  PetscCall(FsiGetStartTime(&t0, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &nsteps, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the number of steps is missing: key time: {steps: ...} in %s",
              cf);
@@ -184,7 +185,7 @@ PetscErrorCode CplRun(void)
   cpl.loop_wall0 = MPI_Wtime();
   cpl.loop_cpu0  = FsiCPUSeconds();
   for (PetscInt step = 0; step < nsteps; step++) {
-    PetscReal t = (PetscReal)step * dt;
+    PetscReal t = t0 + (PetscReal)step * dt;
     double ts   = MPI_Wtime();
     PetscInt k, used = PetscMin(nhist, (PetscInt)predictor + 1);
     PetscBool converged = PETSC_FALSE;

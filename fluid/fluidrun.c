@@ -239,7 +239,8 @@ PetscErrorCode FluidRun(void)
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
-  PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0;
+  PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
+  PetscBool       t0_set;
   FluidProbes     probes = {0};
   char            probe_names[FLUID_MAX_PROBES][64];
   const PetscInt *gids;
@@ -248,6 +249,13 @@ PetscErrorCode FluidRun(void)
   PetscFunctionBeginUser;
   PetscCall(FluidSolverCreate(PETSC_COMM_WORLD, &fs));
   PetscCall(FluidSolverSetFromOptions(fs));
+  /* One clock for every component: the case's time_start is the fluid's start time too, unless
+     fluid_start_time is given; without either, initial: file takes its state file's time. */
+  PetscCall(FsiGetStartTime(&t0, &t0_set));
+  if (t0_set && !fs->start_time_set) {
+    fs->start_time     = t0;
+    fs->start_time_set = PETSC_TRUE;
+  }
   PetscCall(PetscOptionsGetInt(NULL, "fluid_", "-output_interval", &interval, NULL));
   PetscCall(PetscOptionsGetBool(NULL, "fluid_", "-write_velocity_csv", &write_csv, NULL));
   PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-wss_average_start", &avg_start, NULL));
@@ -271,6 +279,11 @@ PetscErrorCode FluidRun(void)
   PetscCall(FsiParticipantSetUp(link.p));
   PetscCall(FsiParticipantIsCoupled(link.p, &coupled));
   PetscCall(FluidMotionLinkSetUp(fs, &link));
+  PetscCheck((!coupled && link.motion == MPI_COMM_NULL) || PetscAbsReal(fs->start_time - t0) <= 1e-9 * PetscMax(1, PetscAbsReal(t0)),
+             PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "the fluid starts at t = %g s (%s), the other components at time_start = %g s: give time: {start: %g} in %s (or -time_start %g)",
+             (double)fs->start_time, fs->initial == FLUID_INITIAL_FILE ? "the time of its state file" : "fluid_start_time", (double)t0,
+             (double)fs->start_time, FsiCaseFile() ? FsiCaseFile() : "the case", (double)fs->start_time);
   PetscCall(FluidSolverSetUpPreconditioner(fs));
   PetscCall(FsiCheckOptionsLeft("fluid_"));
 
@@ -314,7 +327,7 @@ PetscErrorCode FluidRun(void)
     if (action == FSI_ACTION_FINISH) break;
     FsiSetCurrentStep(info.step);
     if (action == FSI_ACTION_BEGIN_STEP) {
-      PetscCall(FluidSolverBeginStep(fs, info.time, info.dt));
+      PetscCall(FluidSolverBeginStep(fs, info.time - t0, info.dt)); /* the slab's time from the start */
     } else if (action == FSI_ACTION_ITERATE) {
       if (link.motion != MPI_COMM_NULL) PetscCall(FluidMotionReceive(fs, &link, &info));
       PetscCall(FluidSolverSolveStep(fs));

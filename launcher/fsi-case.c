@@ -106,10 +106,10 @@ static PetscErrorCode CheckFiles(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The keys the launcher owns: scene, output, time_dt, time_steps, launch_<role>_exe|ranks. */
+/* The keys the launcher owns: scene, output, time_dt, time_steps, time_start, launch_<role>_exe|ranks. */
 static PetscBool IsLauncherKey(const char *key)
 {
-  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", NULL};
+  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", "time_start", NULL};
   for (int i = 0; keys[i]; i++)
     if (!strcmp(key, keys[i])) return PETSC_TRUE;
   for (int r = 0; r < FSI_NUM_ROLES; r++) {
@@ -135,7 +135,7 @@ static PetscErrorCode CheckTopLevelKeys(void)
       ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "unknown key %s in %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
-               "steps}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)",
+               "steps, start}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)",
                names[i], Case());
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));

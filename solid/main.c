@@ -39,7 +39,7 @@ static PetscErrorCode SolidRun(void)
   const PetscReal *xyz;
   const char *const *keys;
   const PetscReal *values;
-  PetscReal *force, *disp;
+  PetscReal *force, *disp, tstart;
   char dir[PETSC_MAX_PATH_LEN];
   double t0;
 
@@ -65,7 +65,8 @@ static PetscErrorCode SolidRun(void)
   PetscCall(FsiSolidGetInterfaceDisplacement(s, disp));
   PetscCall(FsiParticipantWriteField(p, "displacement", disp));
   PetscCall(FsiParticipantInitialize(p));
-  if (every > 0) PetscCall(FsiSolidWriteOutput(s, 0, 0.0, 0.0));
+  PetscCall(FsiGetStartTime(&tstart, NULL));
+  if (every > 0) PetscCall(FsiSolidWriteOutput(s, 0, tstart, 0.0)); /* the initial state, at time_start */
   t0 = MPI_Wtime();
   for (;;) {
     PetscCall(FsiParticipantNextAction(p, &action, &info));

@@ -85,8 +85,8 @@ def main():
     state = os.path.join(work, f"startup-{tag}", "fluid-state.h5")
     s, wall = fsirun(a.bin, "elastic.yaml", os.path.join(work, f"elastic-{tag}"), a.steps, a.dt,
                      ["-fluid_mesh", fluid, "-solid_mesh", solid, "-fluid_initial", "file", "-fluid_initial_file", state,
-                      "-fluid_inlet_ramp_time", "0", "-fluid_output_interval", "0", "-meshmotion_output_interval", "0",
-                      *a.options])
+                      "-fluid_inlet_ramp_time", "0", "-time_start", f"{a.startup * a.dt:.12g}", "-fluid_output_interval", "0",
+                      "-meshmotion_output_interval", "0", *a.options])
     steps = s["steps"]
     per_step = s["wall_seconds"] / steps
     cycle_steps = round(PERIOD / a.dt)

@@ -3,8 +3,10 @@
 The default case (`bash quickstart run`) is this script on the same committed hex-demo pair, with a
 rigid start-up cycle and a whole compared cycle (about 6 minutes on 2 idle cores). Here: no start-up
 (both walls from rest, the inflow ramped in over 0.1 s, the Windkessel started at its periodic
-state 11525 Pa as in rigid.yaml) and 0.2 cycles (19 steps of 0.01 s, through the inflow's peak at
-t = 0.1085 s), rigid and elastic, then the report. Checked:
+state 11525 Pa as in rigid.yaml) and 0.2 cycles (19 steps of 0.01 s, through the inflow's peak),
+rigid and elastic, then the report. The runs start at time_start = T = 0.951 s (the waveform and the
+Windkessel state are periodic, so the flow is that of t = 0; the study itself continues its start-up's
+clock this way). Checked:
   1. the study ends with exit 0 and names its report; both runs ok with 19 steps;
   2. the elastic scene's block iterations converge at every step (the coupler's rtol) with IQN-ILS in
      a few iterations (mean <= 4, max <= 8: measured 2-3 / 4 on this case over a whole cycle; plain
@@ -20,12 +22,17 @@ t = 0.1085 s), rigid and elastic, then the report. Checked:
      (the wall lags the fast systolic rise by about a third of a step: Newmark gamma = 0.6); bounds
      10% each: the segment is 6 diameters of a curved vessel, not an infinite straight tube, the
      section a 12-sided polygon with two elements through the wall;
-  4. the report's figures for both walls are there and finite.
+  4. one clock: every component's CSV and field index (fluid, solid, mesh motion, coupler) runs from
+     T + dt to T + 19 dt, so the report finds the elastic wall's sections at peak systole (t = T +
+     0.11 s) and gives their area change; the report's figures for both walls are there and finite;
+  5. an elastic run from a fluid state file of another time than the case's time_start stops at the
+     set-up with one line naming time_start (the components' clocks would disagree).
 """
 import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -41,6 +48,7 @@ A, H = 2.0e-3, 0.4e-3  # lumen radius, wall thickness (cases/ica/README.md)
 E, NU, K = 1.0e6, 0.49, 1.0e7  # cases/ica/elastic.yaml: E, nu, support_stiffness
 RTOL = 1.0e-4  # elastic.yaml cpl rtol
 P0 = "11525"  # rigid.yaml's initial_pressure (the RC's periodic state at t = 0)
+T = 0.951  # the waveform's period (cases/womersley/ica-flow-fourier.txt)
 
 
 def work():
@@ -53,7 +61,7 @@ def work():
 def run_study(out):
     env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
     cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles",
-           str(STEPS * 0.01 / 0.951), "--out", out, "--", "-fluid_outlet_initial_pressure", P0]
+           str(STEPS * 0.01 / T), "--out", out, "--", "-fluid_outlet_initial_pressure", P0, "-time_start", str(T)]
     print("$ " + " ".join(cmd), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1500)
     tail = p.stdout.strip().splitlines()[-3:]
@@ -120,6 +128,25 @@ def wall_motion(run):
     check(lag < 0.10, f"every step within 10% of the largest displacement of Lame's ({100 * lag:.1f}%)")
 
 
+def clocks(run, scene):
+    """Every component's step times: T + dt .. T + STEPS dt."""
+    want = [T + 0.01 * (k + 1) for k in range(STEPS)]
+    # (the solid's files hold its initial state at t = T first; the fluid's field index ends with the
+    # last step once more, with the time-averaged WSS and the OSI)
+    files = [("fluid.csv", want), ("fluid.xdmf", want + want[-1:])]
+    if scene == "elastic":
+        files += [("solid.csv", [T] + want), ("coupling.csv", want), ("meshmotion.csv", want), ("solid.xdmf", [T] + want),
+                  (os.path.join("meshmotion", "meshmotion.xdmf"), want)]
+    for name, expect in files:
+        path = os.path.join(run, name)
+        if name.endswith(".csv"):
+            got = [float(r["time"]) for r in csv.DictReader(open(path))]
+        else:
+            got = [float(t) for t in re.findall(r'Time Value="([^"]+)"', open(path).read())]
+        check(len(got) == len(expect) and max(abs(a - b) for a, b in zip(got, expect)) < 1e-9,
+              f"{scene} {name}: times {got[0] if got else None} .. {got[-1] if got else None} s (T + dt .. T + {STEPS} dt)")
+
+
 def report(out):
     path = os.path.join(out, "report", "report.json")
     check(os.path.exists(path) and os.path.exists(os.path.join(out, "report", "report.md")), "report.md and report.json")
@@ -129,6 +156,21 @@ def report(out):
         check(v is not None and math.isfinite(v) and v > 0, f"{wall}: max WSS at the peak {v} Pa")
     d = r["elastic"].get("max_wall_displacement_m")
     check(d is not None and 0 < d < 0.1 * A, f"elastic: max wall displacement {d} m, positive and below R/10")
+    check(abs(r["peak_time_s"] - (T + 0.11)) < 1e-9, f"peak systole at t = {r['peak_time_s']} s (T + 0.11)")
+    area = r["section_A"].get("area_change")
+    check(area is not None and math.isfinite(area), f"section A: the elastic wall's area change at peak systole ({area})")
+
+
+def clock_mismatch(out):
+    """A state file at T + 19 dt, a case starting at 0: one line naming time_start."""
+    cmd = [os.path.join(os.environ["FSI_BIN"], "fsirun"), case("ica", "elastic.yaml"), "-output", os.path.join(out, "mismatch"),
+           "-time_steps", "1", "-fluid_mesh", case("ica", "hex-demo-fluid.msh"), "-solid_mesh", case("ica", "hex-demo-solid.msh"),
+           "-fluid_initial", "file", "-fluid_initial_file", os.path.join(out, "rigid", "fluid-state.h5")]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    lines = sorted({l for l in p.stderr.splitlines() if l.startswith("error:")})
+    print("\n".join(lines))
+    check(p.returncode != 0 and len(lines) == 1 and "time_start" in lines[0],
+          "a fluid state of another time than time_start: non-zero exit, one error line naming time_start")
 
 
 def main():
@@ -138,7 +180,10 @@ def main():
     s = summary(os.path.join(out, "elastic"))
     coupling(os.path.join(out, "elastic"), s)
     wall_motion(os.path.join(out, "elastic"))
+    for scene in ("rigid", "elastic"):
+        clocks(os.path.join(out, scene), scene)
     report(out)
+    clock_mismatch(out)
 
 
 if __name__ == "__main__":
