@@ -12,8 +12,16 @@ typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW, FLUID_INITIAL_FILE 
 typedef enum { FLUID_VERIFY_NONE = 0, FLUID_VERIFY_PIPE, FLUID_VERIFY_UNIFORM } FluidVerify;
 typedef enum { FLUID_MOTION_NONE = 0, FLUID_MOTION_INTERIOR, FLUID_MOTION_RADIAL } FluidMotion;
 typedef enum { FLUID_BC_NONE = 0, FLUID_BC_INLET, FLUID_BC_WALL } FluidBC;
+/* the viscous part of the SUPG/PSPG strong residual (stviscous.c): none (the seed's equation 7: left
+   out), projection (from the lumped L2 projection of grad u), analytic (the straight-pipe solution's
+   gradient: a diagnostic) */
+typedef enum { FLUID_VISCOUS_NONE = 0, FLUID_VISCOUS_PROJECTION, FLUID_VISCOUS_ANALYTIC } FluidViscousReconstruction;
+/* how the WSS is evaluated (fluidpost.c): auto (flux on hexahedra, gradient on tetrahedra), flux (the
+   consistent-flux traction), gradient (the recovered wall gradient) */
+typedef enum { FLUID_WSS_AUTO = 0, FLUID_WSS_FLUX, FLUID_WSS_GRADIENT } FluidWssMethod;
+extern const char *const FluidWssMethods[];
 extern const char *const FluidInletProfiles[], *const FluidOutletModels[], *const FluidInitials[], *const FluidVerifyModes[],
-  *const FluidMotions[];
+  *const FluidMotions[], *const FluidViscousReconstructions[];
 
 typedef struct {
   FluidInletProfile profile;
@@ -57,6 +65,8 @@ struct _p_FluidSolver {
   StContext   ctx;
   PetscReal   rho, mu;
   PetscBool   lsic, freeze_tau;
+  FluidViscousReconstruction viscous_reconstruction;
+  FluidWssMethod wss_method;
   FluidInlet  inlet;
   PetscInt    noutlets;
   FluidOutlet outlet[FLUID_MAX_OUTLETS];
@@ -87,6 +97,9 @@ struct _p_FluidSolver {
 };
 
 PetscErrorCode FluidFormFunction(SNES, Vec, Vec, void *);
+/* The projected velocity gradient of the local state u (Uloc's array) at every local vertex, 20 reals
+   per vertex (the first 18 as StElementResidualProjected's grad_proj of one node); borrowed. Collective. */
+PetscErrorCode FluidViscousProjection(FluidSolver fs, const PetscScalar *u, const PetscReal **grad);
 PetscErrorCode FluidVertexSum(FluidSolver fs, PetscInt ncomp, PetscReal values[]);
 PetscErrorCode FluidProfileVelocity(FluidSolver fs, PetscReal r, const PetscComplex uhat[], PetscReal t, PetscReal *u);
 void           FluidPipeCoordinates(FluidSolver fs, const PetscReal x[3], PetscReal *r, PetscReal *s);

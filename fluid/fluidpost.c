@@ -2,6 +2,8 @@
  * and the errors against the straight-pipe analytic solutions (Poiseuille, Womersley). */
 #include "fluidimpl.h"
 
+const char *const FluidWssMethods[] = {"auto", "flux", "gradient", "FluidWssMethod", "FLUID_WSS_", NULL};
+
 /* ------------------------------------------------------------------ WSS by a recovered wall gradient
    (used on tetrahedra, see FluidWallPost). G = grad u at wall node a from a least-squares fit of a
    quadratic polynomial q, q(x_a) = u_a (the wall's velocity), to the nodal velocities (the slab mean
@@ -268,7 +270,7 @@ PetscErrorCode FluidWallPost(FluidSolver fs)
   PetscCall(PetscLogEventBegin(fs->ev_post, 0, 0, 0, 0));
   PetscCall(PetscMalloc2(3 * fs->nv, &wn, fs->nv, &wa));
   PetscCall(FluidGroupWeights(fs, fs->wall_group, fs->Xn1, wn, wa));
-  if (fs->etype == ST_TET4) {
+  if (fs->wss_method == FLUID_WSS_GRADIENT || (fs->wss_method == FLUID_WSS_AUTO && fs->etype == ST_TET4)) {
     PetscCall(PetscMalloc2(9 * fs->nv, &grad, fs->nv, &fitdeg));
     PetscCall(FluidWallGradient(fs, wa, grad, fitdeg));
   }

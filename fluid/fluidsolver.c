@@ -332,6 +332,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->rho = 1000;
   fs->mu  = 4e-3;
   fs->freeze_tau = PETSC_FALSE;
+  fs->viscous_reconstruction = FLUID_VISCOUS_NONE;
+  fs->wss_method             = FLUID_WSS_AUTO;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
   PetscCall(PetscStrncpy(fs->wall_group, "wall", sizeof fs->wall_group));
@@ -351,6 +353,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsReal("-viscosity", "dynamic viscosity mu (Pa s)", NULL, fs->mu, &fs->mu, NULL));
   PetscCall(PetscOptionsBool("-lsic", "add the LSIC term", NULL, fs->lsic, &fs->lsic, NULL));
   PetscCall(PetscOptionsBool("-freeze_tau", "Jacobian with frozen stabilisation parameters (Newton-like)", NULL, fs->freeze_tau, &fs->freeze_tau, NULL));
+  PetscCall(PetscOptionsEnum("-wss_method", "WSS: auto (flux on hexahedra, gradient on tetrahedra), flux (consistent-flux traction), gradient (recovered wall gradient)", NULL, FluidWssMethods, (PetscEnum)fs->wss_method, (PetscEnum *)&fs->wss_method, NULL));
+  PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
     PetscInt ls = FLUID_LINEAR_SOLVER_ASM;
     PetscCall(PetscOptionsEList("-linear_solver", "preconditioner set: asm (ASM/ILU(0), default) or amg (PCGAMG on the coupled system)", NULL, FluidLinearSolvers, 2, FluidLinearSolvers[ls], &ls, NULL));
@@ -440,7 +444,9 @@ static PetscErrorCode FluidKernelCheck(FluidSolver fs, int code, PetscInt cell)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static void FluidGather(FluidSolver fs, PetscInt c, const PetscScalar *u, const PetscScalar *up, PetscReal xn[][3], PetscReal xn1[][3], PetscReal Ue[], PetscReal upe[])
+/* The element's positions, unknowns, previous-slab velocity and (if gp) projected gradients gpe (18 per
+   node, from FluidViscousProjection's 20 per vertex). */
+static void FluidGather(FluidSolver fs, PetscInt c, const PetscScalar *u, const PetscScalar *up, const PetscReal *gp, PetscReal xn[][3], PetscReal xn1[][3], PetscReal Ue[], PetscReal upe[], PetscReal gpe[])
 {
   const PetscInt *cv = &fs->conn[fs->nen * c];
   for (PetscInt a = 0; a < fs->nen; a++) {
@@ -453,6 +459,8 @@ static void FluidGather(FluidSolver fs, PetscInt c, const PetscScalar *u, const 
       for (PetscInt i = 0; i < 8; i++) Ue[8 * a + i] = PetscRealPart(u[8 * v + i]);
     if (up)
       for (PetscInt d = 0; d < 3; d++) upe[3 * a + d] = PetscRealPart(up[8 * v + 4 + d]);
+    if (gp)
+      for (PetscInt k = 0; k < 18; k++) gpe[18 * a + k] = gp[20 * v + k];
   }
 }
 
@@ -460,6 +468,7 @@ PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
 {
   FluidSolver        fs = (FluidSolver)ctx;
   const PetscScalar *u, *up, *ug;
+  const PetscReal   *gp = NULL;
   PetscScalar       *f;
 
   PetscFunctionBeginUser;
@@ -469,11 +478,13 @@ PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
   PetscCall(VecSet(fs->Floc, 0));
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
   PetscCall(VecGetArrayRead(fs->Uprev, &up));
+  if (fs->viscous_reconstruction != FLUID_VISCOUS_NONE) PetscCall(FluidViscousProjection(fs, u, &gp));
   PetscCall(VecGetArray(fs->Floc, &f));
   for (PetscInt c = 0; c < fs->ncells; c++) {
-    PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], upe[3 * ST_MAX_NODES], Re[ST_MAX_DOF];
-    FluidGather(fs, c, u, up, xn, xn1, Ue, upe);
-    PetscCall(FluidKernelCheck(fs, StElementResidual(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, Re), c));
+    PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], upe[3 * ST_MAX_NODES], gpe[18 * ST_MAX_NODES], Re[ST_MAX_DOF];
+    FluidGather(fs, c, u, up, gp, xn, xn1, Ue, upe, gpe);
+    if (gp) PetscCall(FluidKernelCheck(fs, StElementResidualProjected(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, gpe, Re), c));
+    else PetscCall(FluidKernelCheck(fs, StElementResidual(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, Re), c));
     for (PetscInt a = 0; a < fs->nen; a++)
       for (PetscInt i = 0; i < 8; i++) f[8 * fs->conn[fs->nen * c + a] + i] += Re[8 * a + i];
   }
@@ -520,6 +531,7 @@ static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ct
 {
   FluidSolver        fs = (FluidSolver)ctx;
   const PetscScalar *u, *up;
+  const PetscReal   *gp = NULL;
 
   PetscFunctionBeginUser;
   (void)snes;
@@ -528,13 +540,16 @@ static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ct
   PetscCall(MatZeroEntries(P));
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
   PetscCall(VecGetArrayRead(fs->Uprev, &up)); /* h_RGN comes from u_n^- (stkernel.h) */
+  /* the projected gradient of this U, held fixed: its derivative is not in the matrix (stviscous.c) */
+  if (fs->viscous_reconstruction != FLUID_VISCOUS_NONE) PetscCall(FluidViscousProjection(fs, u, &gp));
   for (PetscInt c = 0; c < fs->ncells; c++) {
     PetscReal xn[ST_MAX_NODES][3], xn1[ST_MAX_NODES][3], Ue[ST_MAX_DOF], Je[ST_MAX_DOF * ST_MAX_DOF], Js[ST_MAX_DOF * ST_MAX_DOF];
     PetscInt  nodes[ST_MAX_NODES], perm[ST_MAX_NODES];
     const PetscInt n = 8 * fs->nen;
-    PetscReal upe[3 * ST_MAX_NODES];
-    FluidGather(fs, c, u, up, xn, xn1, Ue, upe);
-    PetscCall(FluidKernelCheck(fs, StElementJacobian(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, NULL, Je), c));
+    PetscReal upe[3 * ST_MAX_NODES], gpe[18 * ST_MAX_NODES];
+    FluidGather(fs, c, u, up, gp, xn, xn1, Ue, upe, gpe);
+    if (gp) PetscCall(FluidKernelCheck(fs, StElementJacobianProjected(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, gpe, NULL, Je), c));
+    else PetscCall(FluidKernelCheck(fs, StElementJacobian(&fs->ctx, fs->etype, (const double(*)[3])xn, (const double(*)[3])xn1, Ue, upe, NULL, Je), c));
     /* Je is row-major (8 nen)^2, node-major: the layout MatSetValuesBlocked takes. The nodes go in
        ascending order, so that the matrix's column search of each row continues from the previous
        column instead of starting again (several times faster insertion, for AIJ and BAIJ) */

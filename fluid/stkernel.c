@@ -315,9 +315,23 @@ static int StJumpTerm(const StContext *ctx, StElementType type, const double xn[
   return ST_SUCCESS;
 }
 
+/* div(2 mu eps) of the field whose gradient at space-time node A = l nen + a is the nodal value
+   P_A = grad_proj[18 a + 9 l + 3 i + j] (du_i/dx_j) interpolated with the space-time shape functions:
+   visc_i = mu sum_A sum_j G_Aj (P_A,ij + P_A,ji). */
+static void StViscousTerm(const StGeometry *g, double mu, const double grad_proj[], double visc[3])
+{
+  for (int i = 0; i < 3; i++) visc[i] = 0.0;
+  for (int A = 0; A < g->nst; A++) {
+    const double *P = &grad_proj[18 * (A % g->nen) + 9 * (A / g->nen)];
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) visc[i] += mu * g->G[A][j] * (P[3 * i + j] + P[3 * j + i]);
+  }
+}
+
 /* The space-time integrals: residual with tau from U_tau (if R), Jacobian at U (if J, with U_tau = U). */
 static int StVolumeTerms(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
-                         const double U[], const double U_tau[], const double u_prev[], double R[], double J[])
+                         const double U[], const double U_tau[], const double u_prev[], const double grad_proj[],
+                         double R[], double J[])
 {
   const int nen = StElementNumNodes(type), n = 8 * nen;
   const double rho = ctx->rho, mu = ctx->mu;
@@ -338,6 +352,11 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
       for (int i = 0; i < 3; i++) {
         acc[i] = f.dudt[i] + f.L[i][0] * f.u[0] + f.L[i][1] * f.u[1] + f.L[i][2] * f.u[2];
         rm[i]  = rho * acc[i] + f.gp[i];
+      }
+      if (grad_proj) { /* - div(2 mu eps(u)) of the strong residual from the projected gradient (data) */
+        double visc[3];
+        StViscousTerm(&g, mu, grad_proj, visc);
+        for (int i = 0; i < 3; i++) rm[i] -= visc[i];
       }
       for (int A = 0; A < g.nst; A++) adv[A] = g.D[A] + f.u[0] * g.G[A][0] + f.u[1] * g.G[A][1] + f.u[2] * g.G[A][2];
 
@@ -407,26 +426,40 @@ static int StVolumeTerms(const StContext *ctx, StElementType type, const double 
   return ST_SUCCESS;
 }
 
-int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
-                               const double U[], const double U_tau[], const double u_prev[], double R[])
+static int StResidual(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                      const double U[], const double U_tau[], const double u_prev[], const double grad_proj[],
+                      double R[])
 {
   int err = StCheckArguments(ctx, type, xn, xn1, U);
   if (err) return err;
   if (!U_tau || !u_prev || !R) return ST_ERR_ARGUMENT;
   memset(R, 0, sizeof(double) * 8 * StElementNumNodes(type));
-  err = StVolumeTerms(ctx, type, xn, xn1, U, U_tau, u_prev, R, NULL);
+  err = StVolumeTerms(ctx, type, xn, xn1, U, U_tau, u_prev, grad_proj, R, NULL);
   if (err) return err;
   return StJumpTerm(ctx, type, xn, U, u_prev, R, NULL);
+}
+
+int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                               const double U[], const double U_tau[], const double u_prev[], double R[])
+{
+  return StResidual(ctx, type, xn, xn1, U, U_tau, u_prev, NULL, R);
 }
 
 int StElementResidual(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
                       const double U[], const double u_prev[], double R[])
 {
-  return StElementResidualLaggedTau(ctx, type, xn, xn1, U, U, u_prev, R);
+  return StResidual(ctx, type, xn, xn1, U, U, u_prev, NULL, R);
 }
 
-int StElementJacobian(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
-                      const double U[], const double u_prev[], double R[], double J[])
+int StElementResidualProjected(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                               const double U[], const double u_prev[], const double grad_proj[], double R[])
+{
+  if (!grad_proj) return ST_ERR_ARGUMENT;
+  return StResidual(ctx, type, xn, xn1, U, U, u_prev, grad_proj, R);
+}
+
+static int StJacobian(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                      const double U[], const double u_prev[], const double grad_proj[], double R[], double J[])
 {
   int err = StCheckArguments(ctx, type, xn, xn1, U);
   if (err) return err;
@@ -434,9 +467,51 @@ int StElementJacobian(const StContext *ctx, StElementType type, const double xn[
   const int n = 8 * StElementNumNodes(type);
   memset(J, 0, sizeof(double) * n * n);
   if (R) memset(R, 0, sizeof(double) * n);
-  err = StVolumeTerms(ctx, type, xn, xn1, U, U, u_prev, R, J);
+  err = StVolumeTerms(ctx, type, xn, xn1, U, U, u_prev, grad_proj, R, J);
   if (err) return err;
   return StJumpTerm(ctx, type, xn, U, u_prev, R, J);
+}
+
+int StElementJacobian(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                      const double U[], const double u_prev[], double R[], double J[])
+{
+  return StJacobian(ctx, type, xn, xn1, U, u_prev, NULL, R, J);
+}
+
+int StElementJacobianProjected(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                               const double U[], const double u_prev[], const double grad_proj[], double R[],
+                               double J[])
+{
+  if (!grad_proj) return ST_ERR_ARGUMENT;
+  return StJacobian(ctx, type, xn, xn1, U, u_prev, grad_proj, R, J);
+}
+
+int StElementGradientMoments(StElementType type, const double xn[][3], const double xn1[][3], const double U[],
+                             double M[], double P[])
+{
+  if (!xn || !xn1 || !U || !M || !P || StElementNumNodes(type) == 0) return ST_ERR_ARGUMENT;
+  const int nen = StElementNumNodes(type);
+  memset(M, 0, sizeof(double) * 2 * nen);
+  memset(P, 0, sizeof(double) * 18 * nen);
+  for (int l = 0; l < 2; l++) {
+    const double(*x)[3] = l ? xn1 : xn;
+    for (int qs = 0; qs < StNumSpatialPoints(type); qs++) {
+      StGeometry g;
+      double L[3][3] = {{0}};
+      int err        = StGeometrySetUp(type, x, x, 1.0, qs, -1, &g); /* the spatial element at this level */
+      if (err) return err;
+      for (int a = 0; a < nen; a++)
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++) L[i][j] += U[8 * a + 4 * l + i] * g.gs[a][j];
+      for (int a = 0; a < nen; a++) {
+        const double w = g.weight * g.Ns[a];
+        M[2 * a + l] += w;
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++) P[18 * a + 9 * l + 3 * i + j] += w * L[i][j];
+      }
+    }
+  }
+  return ST_SUCCESS;
 }
 
 int StElementReactionForce(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],

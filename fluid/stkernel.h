@@ -41,6 +41,17 @@
    with sigma = -p I + 2 mu eps(u) and the strong momentum residual r_M = rho (du/dt + u . grad u) + grad p.
    The viscous part -div(2 mu eps(u)) of r_M is dropped: it vanishes identically on P1 tetrahedra and is
    neglected on Q1 hexahedra (second derivatives of a trilinear field, the usual practice for linear elements).
+
+   Viscous term of the strong residual (StElementResidualProjected, a departure from the seed's eq. 7)
+   ----------------------------------------------------------------------------------------------------
+   The *Projected kernels put it back: r_M = rho (du/dt + u . grad u) + grad p - div(2 mu eps(G_h)), with
+   G_h a continuous nodal velocity gradient given by the caller (the reconstruction of Jansen, Collis,
+   Whiting & Shakib, CMAME 174 (1999) 153: fsi-fluid's option viscous_reconstruction, projection = the
+   lumped L2 projection of grad u_h, analytic = a straight pipe's exact gradient, a diagnostic). Not the
+   default: on the test pipes the exact term made the Poiseuille solution worse (tetrahedra, 1498 nodes:
+   velocity 0.98 -> 2.5%, WSS 6.4 -> 10.4% max, pressure drop 3.0 -> 5.0%; hexahedra, 5945 nodes: 0.32 ->
+   1.1%, 0.89 -> 2.8%, 1.4 -> 3.4%) and moved the Womersley tetrahedral WSS by under 1% (fluid/README.md,
+   "Wall shear stress").
    The seed prints the jump term without rho; it needs rho to have the units of the other terms (Tezduyar's
    formulation, the seed's reference [16], has it), so rho is included.
    Newton's method then solves J dU = -R. Because the weak form is "inertia + internal stress = boundary
@@ -161,6 +172,31 @@ int StElementResidualLaggedTau(const StContext *ctx, StElementType type, const d
    Returns 0, ST_ERR_INVERTED or ST_ERR_ARGUMENT. Not collective; pure; thread safe. */
 int StElementJacobian(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
                       const double U[], const double u_prev[], double R[], double J[]);
+
+/* StElementResidualProjected, StElementJacobianProjected - as StElementResidual and StElementJacobian, but
+   the strong momentum residual r_M of the SUPG/PSPG terms includes the viscous part - div(2 mu eps(u)),
+   computed from a given continuous velocity gradient (the reconstruction of Jansen, Collis, Whiting &
+   Shakib, CMAME 174 (1999) 153; a departure from the seed's equation 7, see "Viscous term of the strong
+   residual" above). grad_proj holds, for each node a and level l, the nodal gradient
+   grad_proj[18 a + 9 l + 3 i + j] = du_i/dx_j (18 nen values); it is interpolated with the space-time
+   shape functions and differentiated once. grad_proj is data: the Jacobian does not differentiate it
+   (the caller computes it from U, e.g. by StElementGradientMoments, and the omitted derivative makes
+   Newton inexact). Arguments otherwise as StElementResidual / StElementJacobian; grad_proj must not
+   be NULL. */
+int StElementResidualProjected(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                               const double U[], const double u_prev[], const double grad_proj[], double R[]);
+int StElementJacobianProjected(const StContext *ctx, StElementType type, const double xn[][3], const double xn1[][3],
+                               const double U[], const double u_prev[], const double grad_proj[], double R[],
+                               double J[]);
+
+/* StElementGradientMoments - one element's share of the lumped L2 projection of the velocity gradient
+   at each level: M[2 a + l] = int N_a dx and P[18 a + 9 l + 3 i + j] = int N_a du_i/dx_j dx over the
+   element at t_n (l = 0, velocity of level 0, positions xn) and at t_{n+1} (l = 1, level 1, xn1), with
+   the element's spatial quadrature rule (exact for P1). Summed over the elements of a node, P / M is
+   the node's projected gradient, the grad_proj of StElementResidualProjected.
+   Returns 0, ST_ERR_INVERTED or ST_ERR_ARGUMENT. Not collective; pure. */
+int StElementGradientMoments(StElementType type, const double xn[][3], const double xn1[][3], const double U[],
+                             double M[], double P[]);
 
 /* StElementReactionForce - the consistent nodal force that the fluid exerts on the element's nodes,
    averaged over the slab: F[3 a + c] = -(R[8 a + c] + R[8 a + 4 + c]) / dt, in newtons.

@@ -1,6 +1,6 @@
 /* Tests of the DSD/SST space-time element kernels (fluid/stkernel.h).
 
-   test-stkernel jacobian | gcl | hydrostatic | tau | volume | newton
+   test-stkernel jacobian | gcl | hydrostatic | tau | volume | newton | viscous
 
    Each prints its measured figures and exits non-zero on failure. Geometry, volumes, surface integrals and
    the closed-form tau values are computed here independently of the kernel. */
@@ -901,10 +901,114 @@ static int TestNewton(void)
   return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------- */
+/* (g) the viscous term of the strong residual from a projected gradient (StElement*Projected)       */
+static int TestViscous(void)
+{
+  double worst_moments = 0.0, worst_cont = 0.0, worst_const = 0.0, worst_jac = 0.0, min_seed = HUGE_VAL;
+  printf("(g) projected velocity gradient and the viscous term of r_M, distorted moving elements\n");
+  for (int t = 0; t < 2; t++) {
+    StElementType type = t ? ST_HEX8 : ST_TET4;
+    const int nen = StElementNumNodes(type), n = 8 * nen;
+    for (int trial = 0; trial < 3; trial++) {
+      StContext ctx = {1000.0, 4.0e-3, 1.0e-3, 0, 0};
+      double xn[8][3], xn1[8][3], c0[3] = {0.1, -0.2, 0.3}, h = 5e-4, U[64], up[24], M[16], P[144], G[144];
+      double A[2][3][3], b[2][3], g[3], U0[3], R[64], Rp[64], J[64 * 64], Jfd[64 * 64], Rplus[64], Rminus[64];
+      RandomElement(type, h, 0.2, c0, xn);
+      for (int a = 0; a < nen; a++)
+        for (int i = 0; i < 3; i++) xn1[a][i] = xn[a][i] + 0.2 * h * Random();
+      /* (1) a linear velocity field per level: the element's projection is its gradient at every node */
+      for (int l = 0; l < 2; l++)
+        for (int i = 0; i < 3; i++) {
+          b[l][i] = Random();
+          for (int j = 0; j < 3; j++) A[l][i][j] = 100.0 * Random();
+        }
+      for (int a = 0; a < nen; a++)
+        for (int l = 0; l < 2; l++) {
+          const double *x = l ? xn1[a] : xn[a];
+          for (int i = 0; i < 3; i++) {
+            U[8 * a + 4 * l + i] = b[l][i] + A[l][i][0] * x[0] + A[l][i][1] * x[1] + A[l][i][2] * x[2];
+          }
+          U[8 * a + 4 * l + 3] = Random();
+        }
+      if (StElementGradientMoments(type, (const double(*)[3])xn, (const double(*)[3])xn1, U, M, P)) failures++;
+      for (int a = 0; a < nen; a++)
+        for (int l = 0; l < 2; l++)
+          for (int k = 0; k < 9; k++)
+            worst_moments =
+                fmax(worst_moments, fabs(P[18 * a + 9 * l + k] / M[2 * a + l] - A[l][k / 3][k % 3]) / 100.0);
+      /* (2) uniform flow U0, pressure p = g . x, and the nodal gradient of a field with div(2 mu eps) = g:
+         G_cj = (g_c / mu) x_j / 2 for j != c (its Laplacian, component c: g_c / mu; its transpose part
+         has zero divergence). Then r_M = rho (du/dt + u . grad u) + grad p - div(2 mu eps) = 0 and the
+         continuity rows are the Galerkin q div u = 0 exactly; without the term they hold tau grad q . g / rho. */
+      for (int i = 0; i < 3; i++) {
+        g[i]  = 1e4 * Random();
+        U0[i] = 0.4 * Random();
+      }
+      for (int a = 0; a < nen; a++) {
+        for (int l = 0; l < 2; l++) {
+          const double *x = l ? xn1[a] : xn[a];
+          for (int i = 0; i < 3; i++) U[8 * a + 4 * l + i] = U0[i];
+          U[8 * a + 4 * l + 3] = g[0] * x[0] + g[1] * x[1] + g[2] * x[2];
+          for (int c = 0; c < 3; c++)
+            for (int j = 0; j < 3; j++) G[18 * a + 9 * l + 3 * c + j] = (j == c) ? 0.0 : g[c] / ctx.mu * x[j] / 2.0;
+        }
+        for (int i = 0; i < 3; i++) up[3 * a + i] = U0[i];
+      }
+      int err     = StElementResidual(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, R);
+      err         = err ? err
+                        : StElementResidualProjected(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, G, Rp);
+      double cmax = 0.0, cseed = 0.0;
+      for (int a = 0; a < nen; a++)
+        for (int l = 0; l < 2; l++) {
+          cmax  = fmax(cmax, fabs(Rp[8 * a + 4 * l + 3]));
+          cseed = fmax(cseed, fabs(R[8 * a + 4 * l + 3]));
+        }
+      worst_cont = fmax(worst_cont, cmax / cseed);
+      min_seed   = fmin(min_seed, cseed);
+      /* (3) a constant nodal gradient has no divergence: the seed's residual */
+      for (int k = 0; k < 18 * nen; k++) G[k] = G[k % 18];
+      err      = err ? err
+                     : StElementResidualProjected(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, G, Rp);
+      double d = 0.0, m = 0.0;
+      for (int i = 0; i < n; i++) d = fmax(d, fabs(Rp[i] - R[i])), m = fmax(m, fabs(R[i]));
+      worst_const = fmax(worst_const, d / m);
+      /* (4) the Jacobian with the projection held fixed is the derivative of the projected residual */
+      for (int k = 0; k < 18 * nen; k++) G[k] = 10.0 * Random();
+      for (int j = 0; j < n; j++) U[j] = ((j % 4) == 3) ? 1e4 * Random() : 0.4 * (0.5 + Random());
+      err = err ? err
+                : StElementJacobianProjected(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, U, up, G,
+                                             NULL, J);
+      if (err) {
+        printf("  %s: %s\n", TypeName(type), StErrorString(err));
+        failures++;
+        continue;
+      }
+      for (int j = 0; j < n; j++) {
+        double step = ((j % 4) == 3) ? 1e-2 : 1e-6, Um[64], Upl[64];
+        memcpy(Upl, U, sizeof(double) * n);
+        memcpy(Um, U, sizeof(double) * n);
+        Upl[j] += step;
+        Um[j] -= step;
+        StElementResidualProjected(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, Upl, up, G, Rplus);
+        StElementResidualProjected(&ctx, type, (const double(*)[3])xn, (const double(*)[3])xn1, Um, up, G, Rminus);
+        for (int i = 0; i < n; i++) Jfd[i * n + j] = (Rplus[i] - Rminus[i]) / (2.0 * step);
+      }
+      worst_jac = fmax(worst_jac, BlockDifference(n, J, Jfd));
+    }
+  }
+  CheckLess("projection of a linear field's gradient vs its gradient, rel.", worst_moments, 1e-12);
+  CheckLess("continuity rows with r_M = 0 (exact viscous term) / without it", worst_cont, 1e-9);
+  Check(min_seed > 0.0, "continuity rows without the viscous term are not zero (test can tell)", min_seed, 0.0);
+  CheckLess("constant nodal gradient: projected residual vs the seed's, rel.", worst_const, 1e-14);
+  CheckLess("Jacobian (projection fixed) vs FD of the projected residual, rel.", worst_jac, 1e-6);
+  return 0;
+}
+
 int main(int argc, char **argv)
 {
   if (argc != 2) {
-    fprintf(stderr, "usage: %s jacobian|gcl|hydrostatic|tau|volume|newton\n", argv[0]);
+    fprintf(stderr, "usage: %s jacobian|gcl|hydrostatic|tau|volume|newton|viscous\n", argv[0]);
     return 2;
   }
   if (!strcmp(argv[1], "jacobian"))
@@ -919,6 +1023,8 @@ int main(int argc, char **argv)
     TestVolume();
   else if (!strcmp(argv[1], "newton"))
     TestNewton();
+  else if (!strcmp(argv[1], "viscous"))
+    TestViscous();
   else {
     fprintf(stderr, "error: test-stkernel: unknown test '%s'\n", argv[1]);
     return 2;
