@@ -1,9 +1,10 @@
 // A straight circular pipe along +z, in metres: radius R, length L, inlet at z = 0, outlet at z = L.
 // O-grid cross-section (a square core and four curved blocks), so that hexahedra and tetrahedra
 // come from the same script. Parameters (gmsh -setnumber NAME VALUE):
-//   hex (1: structured hexahedra, 0: unstructured tetrahedra), n (elements along a quarter of the
-//   circumference), nr (elements from the core to the wall), nz (elements along the axis, hex only),
-//   R, L, grading (of the radial elements towards the wall, hex only; 1 = uniform).
+//   hex (1: structured hexahedra, 0: unstructured tetrahedra, 2: layered tetrahedra on the nodes of 1),
+//   n (elements along a quarter of the circumference), nr (elements from the core to the wall),
+//   nz (elements along the axis, hex 1, 2),
+//   R, L, grading (of the radial elements towards the wall, hex 1, 2; 1 = uniform).
 // Physical groups: volume "fluid"; surfaces "inlet" (z = 0), "outlet" (z = L), "wall" (r = R).
 DefineConstant[ hex = 0, n = 6, nr = 3, nz = 24, R = 2e-3, L = 12e-3, grading = 1 ];
 s = 0.55 * R;            // half-diagonal of the square core
@@ -31,6 +32,13 @@ If (hex == 1)
   Transfinite Surface{1:5};
   Recombine Surface{1:5};
   out[] = Extrude{0, 0, L}{ Surface{1:5}; Layers{nz}; Recombine; };
+ElseIf (hex == 2)
+  // layered tetrahedra: the same structured O-grid, triangulated, extruded in nz layers (each prism
+  // split into 3 tetrahedra): the nodes of hex 1, wall-normal layers of tetrahedra
+  Transfinite Curve{1:4, 9:12} = n + 1;
+  Transfinite Curve{5:8} = nr + 1 Using Progression grading;
+  Transfinite Surface{1:5};
+  out[] = Extrude{0, 0, L}{ Surface{1:5}; Layers{nz}; };
 Else
   out[] = Extrude{0, 0, L}{ Surface{1:5}; };
 EndIf

@@ -7,7 +7,10 @@
 #   velocity_error_rel       L2 norm of the velocity error there over sqrt(volume), over the centreline velocity
 # The mesh (hexahedra, 5945 nodes) comes from pipe.geo:
 #   gmsh -3 pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 4 -setnumber nz 40 -format msh41 -o pipe-hex.msh
-# (tetrahedra: -setnumber hex 0 -setnumber n 6, 1498 nodes: WSS 6.4% max, 2.6% RMS, fluid/README.md).
+# (tetrahedra: -setnumber hex 0 -setnumber n 6, 1498 nodes: WSS 6.4% max, 2.6% RMS, fluid/README.md;
+# layered tetrahedra on the nodes of the hexahedra, -setnumber hex 2 and the same n, nr, nz: WSS 0.69%
+# max with the recovered gradient (the default on tetrahedra), 1.99% with -fluid_wss_method flux,
+# pressure drop 0.41%).
 # Use Gmsh format 4.1: PETSc 3.18 reads the physical groups of some
 # 2.2 files wrongly (faces of one group also land in others).
 scene: rigid

@@ -14,7 +14,10 @@
 # pressure_drop_error_rel (axial pressure gradient). fluid/README.md has the figures and the study
 # against h and dt (bench/fluid/womersley_study.py).
 # Mesh: gmsh -3 ../poiseuille/pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 3 -setnumber nz 16 -format msh41 -o pipe-womersley.msh
-# (tetrahedra, as in the test: -setnumber hex 0 -setnumber n 8).
+# (tetrahedra, as in the test: layered, -setnumber hex 2 -setnumber n 8 -setnumber nr 4 -setnumber nz 16,
+# 3553 nodes, with -fluid_wss_method flux: WSS 1.25% / 2.6% max at peak systole / end diastole;
+# unstructured, -setnumber hex 0 -setnumber n 8, 3157 nodes: 12.0% / 20.5%, fluid/README.md).
+# With the hexahedra here (2057 nodes): WSS 0.69% / 4.0% max.
 scene: rigid
 output: out/womersley
 time:

@@ -148,36 +148,38 @@ def bad_input():
 
 def womersley():
     """Womersley flow (cases/womersley), from the analytic field 6 slabs of T/200 before peak systole
-    (t = 0.1085 s) and before end diastole (t = 0.938 s), on hexahedra (2057 nodes, the consistent-flux
-    WSS) and tetrahedra (3157 nodes, the recovered-gradient WSS: fluid/README.md). Velocity: L2 over
-    the middle of the pipe (2R from the ends) at each step from verify_start, over the centreline
-    velocity. WSS: the worst wall node there."""
+    (t = 0.1085 s) and before end diastole (t = 0.938 s), on hexahedra (2057 nodes) and on layered
+    tetrahedra (pipe.geo hex 2: the structured O-grid triangulated and extruded, 3553 nodes), both with
+    the consistent-flux WSS; then the unstructured tetrahedra (3157 nodes, the recovered-gradient WSS)
+    at peak systole as a regression guard (fluid/README.md, "Wall shear stress"). Velocity: L2 over the
+    middle of the pipe (2R from the ends) at each step from verify_start, over the centreline velocity.
+    WSS: the worst wall node there."""
     wom = case("womersley", "womersley.yaml")
     times = (("peak systole (t = 0.1085 s)", ()), ("end diastole (t = 0.938 s)", ("-fluid_start_time", "0.9095", "-fluid_verify_start", "0.92")))
-    # hexahedra: the issue's figures, velocity within 3% of the peak and WSS within 5%
-    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
-    for name, opts in times:
-        r = fsirun(wom, "-fluid_mesh", mesh, *opts)
-        ok(r, f"Womersley on hexahedra, {name}")
-        s = r.summary
-        check(s["velocity_error_rel"] < 0.03, f"hexahedra, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
-        check(s["wss_error_rel"] < 0.05, f"hexahedra, {name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
-    # tetrahedra: velocity within the issue's 3%. The WSS misses the issue's 5% on this mesh (measured
-    # 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the recovery itself is
-    # accurate (fed the analytic field at the nodes of this mesh it gives 2.3% and 2.0% max), the error
-    # is the P1 solution's near the wall (fluid/README.md). The bounds below are those figures with
-    # about 30% of headroom, so that a regression fails: the consistent-flux traction of the same runs
-    # is off by 100% max / 28% RMS at peak systole.
-    mesh = gmsh(PIPE_GEO, hex=0, n=8)
-    bounds = {times[0][0]: (0.16, 0.07), times[1][0]: (0.27, 0.18)}
-    for name, opts in times:
-        r = fsirun(wom, "-fluid_mesh", mesh, *opts)
-        ok(r, f"Womersley on tetrahedra, {name}")
-        s = r.summary
-        wmax, wrms = bounds[name]
-        check(s["velocity_error_rel"] < 0.03, f"tetrahedra, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
-        check(s["wss_error_rel"] < wmax, f"tetrahedra, {name}: WSS max error {100 * s['wss_error_rel']:.2f}% < {100 * wmax:.0f}% (issue: 5%, not met on tetrahedra)")
-        check(s["wss_error_rms_rel"] < wrms, f"tetrahedra, {name}: WSS RMS error {100 * s['wss_error_rms_rel']:.2f}% < {100 * wrms:.0f}%")
+    # the issue's figures, velocity within 3% of the peak and WSS within 5%, on hexahedra (measured
+    # 1.20% / 1.16% and 0.69% / 4.03% max) and on layered tetrahedra (measured 0.60% / 0.61% and
+    # 1.25% / 2.58% max, 0.72% / 1.97% RMS, fluid/README.md)
+    meshes = (("hexahedra", gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16), ()),
+              ("layered tetrahedra", gmsh(PIPE_GEO, hex=2, n=8, nr=4, nz=16), ("-fluid_wss_method", "flux")))
+    for kind, mesh, extra in meshes:
+        for name, opts in times:
+            r = fsirun(wom, "-fluid_mesh", mesh, *extra, *opts)
+            ok(r, f"Womersley on {kind}, {name}")
+            s = r.summary
+            check(s["velocity_error_rel"] < 0.03, f"{kind}, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
+            check(s["wss_error_rel"] < 0.05, f"{kind}, {name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes, {100 * s['wss_error_rms_rel']:.2f}% RMS)")
+    # unstructured tetrahedra: the velocity is within the issue's 3%, the WSS is not within 5% at this
+    # size (measured 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the error is
+    # the P1 solution's on irregular near-wall elements (the recovery fed the analytic field at these
+    # nodes gives 2.3% / 2.0%; neither the exact viscous term in the stabilisation nor dt T/400-T/100
+    # change it, fluid/README.md). The bounds are the peak-systole figures with about 30% of headroom,
+    # so that a regression of the recovery fails (the consistent flux of the same run: 100% / 28%).
+    r = fsirun(wom, "-fluid_mesh", gmsh(PIPE_GEO, hex=0, n=8))
+    ok(r, "Womersley on unstructured tetrahedra, peak systole")
+    s = r.summary
+    check(s["velocity_error_rel"] < 0.03, f"unstructured tetrahedra, peak systole: velocity within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
+    check(s["wss_error_rel"] < 0.16, f"unstructured tetrahedra, peak systole: WSS max error {100 * s['wss_error_rel']:.2f}% < 16% (regression guard; 5% is met on layered tetrahedra)")
+    check(s["wss_error_rms_rel"] < 0.07, f"unstructured tetrahedra, peak systole: WSS RMS error {100 * s['wss_error_rms_rel']:.2f}% < 7%")
 
 
 def moving():
