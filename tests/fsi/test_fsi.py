@@ -11,6 +11,10 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
   traction_inlet the fluid alone (rigid scene) with the traction inlet: the flow accelerates as
                  A p / (rho L) at the start; a traction inlet without a pressure is one error line
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
+  stl_artery     the case built on the STL path (cases/stl-artery: meshes from lumen.stl by
+                 tools/geometry/stl2meshes, tetrahedra): the rigid scene for 3 steps (the inflow is
+                 the ramped ICA waveform's, all of it leaves by the outlet) and the elastic scene for
+                 2 steps (every step converges; the first step's load is the prestress)
 """
 import math
 import os
@@ -112,7 +116,40 @@ def mismatch():
     check(r.summary and r.summary["status"] == "failed", "summary.json says failed")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, ranks, traction_inlet, mismatch)}
+def ica_flow(t, mean=4.0e-6, ramp=0.1):
+    """The inflow of cases/stl-artery (and cases/ica): the ICA waveform's Fourier series (20 modes),
+    scaled to the mean flow, times the inlet's cosine ramp (fluid/fluidsolver.c FluidRamp)."""
+    q, w = 1.0, 2 * math.pi / 0.951
+    for line in open(case("womersley", "ica-flow-fourier.txt")):
+        if line.strip() and not line.startswith("#"):
+            k, a, b = line.split()[:3]
+            q += float(a) * math.cos(int(k) * w * t) + float(b) * math.sin(int(k) * w * t)
+    return mean * q * (1 if t >= ramp else (1 - math.cos(math.pi * t / ramp)) / 2)
+
+
+def stl_artery():
+    r = fsirun(case("stl-artery", "rigid.yaml"), "-time_steps", "3", timeout=600)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "the rigid scene on the STL meshes ends ok")
+    for row in r.csv("fluid.csv"):
+        t, qin, qout = float(row["time"]), float(row["inlet_flow"]), float(row["outlet_flow"])
+        want = ica_flow(t)
+        # 3%: the Womersley profile's flux on the discrete inlet (fluid/README.md: the discrete inflow
+        # lies up to 3% under the waveform where the profile's wall layer is not resolved)
+        check(abs(qin / want - 1) < 0.03, f"t = {t:.2f} s: inflow {qin:.4e} m^3/s is the waveform's {want:.4e} within 3% ({100 * (qin / want - 1):+.2f}%)")
+        # a rigid wall stores nothing: what flows in flows out, to 1%: PSPG enforces div u = 0 weakly,
+        # through a residual with the acceleration in it, so the first slab from rest (the flow
+        # starting) lets 0.4% more out than in on these tetrahedra; from the second slab on 1e-5
+        check(abs(qout / qin - 1) < 0.01, f"t = {t:.2f} s: outflow {qout:.6e} = inflow within 1% ({qout / qin - 1:+.1e})")
+    steps = 2
+    e = fsirun(case("stl-artery", "elastic.yaml"), "-time_steps", str(steps), timeout=900)
+    converged(e, steps)
+    sol = e.csv("solid.csv")
+    first = [row for row in sol if int(row["step"]) == 1]
+    check(len(first) == 1 and float(first[0]["max_displacement_m"]) == 0.0, "the first step's load is the wall's prestress: no displacement then")
+    check(0 < e.summary["max_displacement_m"] < 1e-4, f"then the wall moves with the change of pressure ({e.summary['max_displacement_m']:.3e} m)")
+
+
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, traction_inlet, mismatch, stl_artery)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
