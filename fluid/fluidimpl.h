@@ -73,6 +73,7 @@ struct _p_FluidSolver {
   PetscInt    ndir, *dir_local, *dir_row, *dir_global; /* owned Dirichlet unknowns */
   PetscReal  *gval;                                     /* Dirichlet values, 8 per local vertex */
   Mat         A, J;
+  PetscInt    pc_lag, pc_age; /* the preconditioner is rebuilt every pc_lag Newton steps, counted across slabs */
   SNES        snes;
   Vec         U, F, Fraw, Uloc, Floc, Uprev;
   PetscReal   t, dt, start_time, length;

@@ -356,9 +356,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsEnum("-wss_method", "WSS: auto (flux on hexahedra, gradient on tetrahedra), flux (consistent-flux traction), gradient (recovered wall gradient)", NULL, FluidWssMethods, (PetscEnum)fs->wss_method, (PetscEnum *)&fs->wss_method, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
-    PetscInt ls = FLUID_LINEAR_SOLVER_ASM;
-    PetscCall(PetscOptionsEList("-linear_solver", "preconditioner set: asm (ASM/ILU(0), default) or amg (PCGAMG on the coupled system)", NULL, FluidLinearSolvers, 2, FluidLinearSolvers[ls], &ls, NULL));
-    if (ls == FLUID_LINEAR_SOLVER_AMG) PetscCall(PetscStrncpy(fs->mat_type, MATAIJ, sizeof fs->mat_type)); /* PCGAMG needs AIJ in PETSc 3.18 */
+    PetscInt ls = FLUID_LINEAR_SOLVER_AMG;
+    PetscCall(PetscOptionsEList("-linear_solver", "preconditioner set: amg (PCGAMG on the coupled system, default) or asm (ASM/ILU(0))", NULL, FluidLinearSolvers, 2, FluidLinearSolvers[ls], &ls, NULL));
   }
   PetscCall(PetscOptionsString("-mat_type", "matrix type (baij, aij)", NULL, fs->mat_type, fs->mat_type, sizeof fs->mat_type, NULL));
   PetscCall(PetscOptionsString("-inlet_group", "physical group of the inlet", NULL, fs->inlet_group, fs->inlet_group, sizeof fs->inlet_group, NULL));
@@ -868,25 +867,32 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
 }
 
 /* The linear solver's defaults (fluid/README.md, "Linear solver"; bench/fluid/README.md for the
-   measurements), every one an option that the case file or the command line overrides. Both sets
-   reuse the preconditioner for 4 Newton steps, across slabs (2 slabs of 2 Newton steps): on the
-   benchmark pipe a preconditioner 3 Newton steps old needs 0-3 GMRES iterations more than a fresh one,
-   and a fresh one costs as much as 10-25 iterations.
-   - asm (default): GMRES(200), additive Schwarz (overlap 1) with ILU(0) blocks, MATBAIJ. Robust on every
-     case and test; its iterations grow with refinement (51, 68, 94 per Newton step on 4k, 10k, 30k nodes).
-   - amg: GMRES(200), right-preconditioned, by PCGAMG on the whole coupled system with unsmoothed
-     (plain) aggregation of the 8-unknown vertex blocks (every coarse node keeps u, p at both time
-     levels, so P^T A P keeps the stabilised saddle-point structure), one Richardson step of block
-     Jacobi / ILU(0) as smoother on every level. 17-23 iterations per Newton step on the same three
-     meshes (bounded), but it needs 200+ on slabs so long that the flow is quasi-steady (the Poiseuille
-     test's dt = 0.4 s = 0.4 R^2/nu), where its coarse spaces are poor (smoothed aggregation, good
-     there, fails on the Windkessel test). Two smoothing steps need fewer iterations (11-13) but
-     diverge from rest (Richardson with ILU(0) is not a contraction there). The ILU's zero-pivot test
-     is off on the levels: it is an absolute 2.2e-14, and in SI units the PSPG pressure pivots are that
-     small (1e-14 on a 10k-node mesh), so it rejected regular pivots; a true zero pivot gives an Inf
-     that GMRES reports, and Newton stops with DIVERGED_LINEAR_SOLVE. The level smoothers exist only
-     inside PCSetUp, so their defaults go into the options database, and only when the preconditioner
-     is GAMG (otherwise they would be unused keys). */
+   measurements), every one an option that the case file or the command line overrides.
+   - amg (default): GMRES(200), right-preconditioned, by PCGAMG on the whole coupled system with
+     unsmoothed (plain) aggregation of the 8-unknown vertex blocks (block size 8: every coarse node keeps
+     u, p at both time levels, so P^T A P keeps the stabilised saddle-point structure), one Richardson
+     step of block Jacobi / ILU(0) as smoother on every level, and two choices that make its count
+     bounded on quasi-steady slabs too: no squared graph on the first level (PETSc 3.18's default
+     squares it, which gives aggregates of ~100 vertices; with plain aggregation the coarse spaces are
+     then too poor for the viscous, Laplacian-like operator of a long slab: ~206 iterations per Newton
+     step on the Poiseuille test, dt = 0.4 s = 0.4 R^2/nu, 11-14 without), and a coarsest level of up
+     to 2000 unknowns, solved by LU (with 50 the few-vertex coarse matrices of small meshes are nearly
+     singular: on the 741-node Windkessel test GMRES's residual fell while the true residual stalled
+     at 1e-3). Smoothed aggregation fails on the Windkessel test the same way; two smoothing steps
+     diverge from rest (Richardson with ILU(0) is not a contraction there). GAMG needs AIJ in PETSc
+     3.18: the Jacobian stays BAIJ (assembled by 8x8 blocks, 2x faster than AIJ) and the preconditioner
+     is built from an AIJ copy, refreshed block by block at every Newton step (FluidFormJacobianPC).
+     The ILU's zero-pivot test is off on the levels: it is an absolute 2.2e-14, and in SI units the
+     PSPG pressure pivots are that small (1e-14 on a 10k-node mesh), so it rejected regular pivots; a
+     true zero pivot gives an Inf that GMRES reports, and Newton stops with DIVERGED_LINEAR_SOLVE. The
+     level smoothers and the graph option exist only inside PCSetUp, so their defaults go into the
+     options database, and only when the preconditioner is GAMG (otherwise they would be unused keys).
+   - asm: GMRES(200), additive Schwarz (overlap 1) with ILU(0) blocks on the BAIJ Jacobian. Robust on
+     every case and test, but its iterations grow with refinement (52, 68, 93 per Newton step on 4k,
+     10k, 30k nodes of the benchmark pipe).
+   Both keep the preconditioner for 4 Newton steps, counted across slabs (fs->pc_lag, from
+   -fluid_snes_lag_preconditioner): on the benchmark pipe a preconditioner 3 Newton steps old needs 0-3
+   GMRES iterations more than a fresh one, and a fresh one costs as much as 10-25 iterations. */
 static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
 {
   const char *const levels[][2] = {
@@ -895,9 +901,10 @@ static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
     {"-fluid_mg_levels_pc_type", "bjacobi"},
     {"-fluid_mg_levels_sub_pc_type", "ilu"},
     {"-fluid_mg_levels_sub_pc_factor_zeropivot", "0"},
+    {"-fluid_pc_gamg_square_graph", "0"}, /* PETSc 3.18's PCSetFromOptions_GAMG overrides PCGAMGSetAggressiveLevels */
   };
   char      type[64] = "";
-  PetscInt  ls       = FLUID_LINEAR_SOLVER_ASM;
+  PetscInt  ls       = FLUID_LINEAR_SOLVER_AMG;
   PetscBool set;
   PC        pc;
 
@@ -905,10 +912,15 @@ static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
   PetscCall(PetscOptionsGetEList(NULL, "fluid_", "-linear_solver", FluidLinearSolvers, 2, &ls, NULL));
   PetscCall(KSPSetType(ksp, KSPGMRES));
   PetscCall(KSPGMRESSetRestart(ksp, 200));
+  /* modified Gram-Schmidt: with classical Gram-Schmidt the Krylov basis loses orthogonality on the
+     Windkessel outlets (their rank-one terms, in the operator but not in the preconditioner, give one
+     eigenvalue far from the rest), so that GMRES's residual falls while the true one stays at ~1e-8
+     relative until the restart: the 1 vs 2 ranks test (GMRES to 1e-11) needed 209 iterations per Newton
+     step with amg (230 with asm), 15-16 with this (38-43); no change at rtol 1e-6 (benchmark pipe) */
+  PetscCall(KSPGMRESSetOrthogonalization(ksp, KSPGMRESModifiedGramSchmidtOrthogonalization));
   PetscCall(KSPSetTolerances(ksp, 1e-6, 1e-50, PETSC_DEFAULT, 1000));
   PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(SNESSetLagPreconditioner(fs->snes, 4));
-  PetscCall(SNESSetLagPreconditionerPersists(fs->snes, PETSC_TRUE));
+  PetscCall(SNESSetLagPreconditioner(fs->snes, 4)); /* read back into fs->pc_lag after SNESSetFromOptions */
   if (ls == FLUID_LINEAR_SOLVER_ASM) {
     PetscCall(PCSetType(pc, PCASM));
     PetscCall(PCASMSetOverlap(pc, 1));
@@ -917,6 +929,7 @@ static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
   PetscCall(KSPSetPCSide(ksp, PC_RIGHT)); /* the convergence test on the true residual, the one Newton needs */
   PetscCall(PCSetType(pc, PCGAMG));
   PetscCall(PCGAMGSetNSmooths(pc, 0));
+  PetscCall(PCGAMGSetCoarseEqLim(pc, 2000));
   PetscCall(PCGAMGSetReuseInterpolation(pc, PETSC_TRUE)); /* the aggregates of the first matrix for every later one (same graph) */
   PetscCall(PetscOptionsGetString(NULL, "fluid_", "-pc_type", type, sizeof type, &set));
   if (set && strcmp(type, PCGAMG)) PetscFunctionReturn(PETSC_SUCCESS);
@@ -924,6 +937,102 @@ static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
     PetscCall(PetscOptionsHasName(NULL, NULL, levels[i][0], &set));
     if (!set) PetscCall(PetscOptionsSetValue(NULL, levels[i][0], levels[i][1]));
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The values of the 8x8-block part B (SeqBAIJ, each block stored by columns) into the part C (SeqAIJ) of
+   its AIJ copy (MatConvert: the same blocks, expanded row by row, zeros included); *same = false if C's
+   pattern is not that expansion (then nothing is written past the row found). */
+static PetscErrorCode FluidCopyBlockPart(Mat B, Mat C, PetscBool *same)
+{
+  const PetscInt *bi, *bj, *ci, *cj;
+  PetscInt        mb, m;
+  PetscBool       done;
+  PetscScalar    *ba, *ca;
+
+  PetscFunctionBeginUser;
+  PetscCall(MatGetRowIJ(B, 0, PETSC_FALSE, PETSC_TRUE, &mb, &bi, &bj, &done));
+  PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "fluid preconditioner copy: no block row structure of the Jacobian");
+  PetscCall(MatGetRowIJ(C, 0, PETSC_FALSE, PETSC_FALSE, &m, &ci, &cj, &done));
+  PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "fluid preconditioner copy: no row structure of the AIJ copy");
+  *same = (PetscBool)(m == 8 * mb);
+  PetscCall(MatSeqBAIJGetArray(B, &ba));
+  PetscCall(MatSeqAIJGetArray(C, &ca));
+  for (PetscInt ib = 0; *same && ib < mb; ib++) {
+    const PetscInt nb = bi[ib + 1] - bi[ib];
+    for (PetscInt r = 0; r < 8; r++) {
+      const PetscInt row = 8 * ib + r, c0 = ci[row];
+      if (ci[row + 1] - c0 != 8 * nb || (nb && (cj[c0] != 8 * bj[bi[ib]] || cj[c0 + 8 * nb - 1] != 8 * bj[bi[ib + 1] - 1] + 7))) {
+        *same = PETSC_FALSE;
+        break;
+      }
+      for (PetscInt k = 0; k < nb; k++)
+        for (PetscInt c = 0; c < 8; c++) ca[c0 + 8 * k + c] = ba[64 * (bi[ib] + k) + 8 * c + r];
+    }
+  }
+  PetscCall(MatSeqAIJRestoreArray(C, &ca));
+  PetscCall(MatSeqBAIJRestoreArray(B, &ba));
+  PetscCall(MatRestoreRowIJ(C, 0, PETSC_FALSE, PETSC_FALSE, &m, &ci, &cj, &done));
+  PetscCall(MatRestoreRowIJ(B, 0, PETSC_FALSE, PETSC_TRUE, &mb, &bi, &bj, &done));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* fs->A's values into P, its AIJ copy (FluidSolverSetUpPreconditioner): block by block on the local
+   parts (the off-process part's columns are the expanded block columns in the same order), MatCopy
+   (MatGetRow/MatSetValues) if a pattern differs. */
+static PetscErrorCode FluidCopyJacobianToAIJ(FluidSolver fs, Mat P)
+{
+  PetscMPIInt size;
+  PetscBool   same = PETSC_TRUE, all;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(fs->comm, &size));
+  if (size == 1) PetscCall(FluidCopyBlockPart(fs->A, P, &same));
+  else {
+    Mat             Ad, Ao, Pd, Po;
+    const PetscInt *garray, *colmap;
+    PetscInt        nbo, no;
+    PetscCall(MatMPIBAIJGetSeqBAIJ(fs->A, &Ad, &Ao, &garray));
+    PetscCall(MatMPIAIJGetSeqAIJ(P, &Pd, &Po, &colmap));
+    PetscCall(MatGetSize(Ao, NULL, &nbo));
+    PetscCall(MatGetSize(Po, NULL, &no));
+    nbo /= 8;
+    same = (PetscBool)(no == 8 * nbo);
+    for (PetscInt j = 0; same && j < nbo; j++)
+      for (PetscInt c = 0; c < 8; c++) same = (PetscBool)(same && colmap[8 * j + c] == 8 * garray[j] + c);
+    if (same) PetscCall(FluidCopyBlockPart(Ad, Pd, &same));
+    if (same) PetscCall(FluidCopyBlockPart(Ao, Po, &same));
+  }
+  PetscCall(MPIU_Allreduce(&same, &all, 1, MPIU_BOOL, MPI_LAND, fs->comm));
+  if (all) { /* no entries to move: only P's state, by which PCSetUp sees that its values changed */
+    PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
+  } else PetscCall(MatCopy(fs->A, P, SAME_NONZERO_PATTERN));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* SNES's Jacobian callback: the Jacobian into fs->A (FluidFormJacobian), its values into the
+   preconditioner's matrix P when that is not fs->A (the AIJ copy that PCGAMG needs,
+   FluidSolverSetUpPreconditioner), and every fs->pc_lag Newton steps, counted across slabs, a rebuilt
+   preconditioner: SNES is told to rebuild once (lag -2); it stays at -1 (reuse) otherwise. P is
+   refreshed at every step, as the one matrix was before the copy: a kept GAMG hierarchy with the
+   current matrix on the finest level (its residual and smoother's residual; factors and coarse levels
+   kept) converges where the kept whole does not (the Poiseuille test's first slab from rest: 11, 14,
+   then > 1000 iterations at the third Newton step with P refreshed only at a rebuild, 11, 11, 12, 19
+   with P refreshed). The pattern is the same, so a rebuild keeps GAMG's aggregates and interpolation.
+   SNES's own lag would count from each SNESSolve's first step. */
+static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *ctx)
+{
+  FluidSolver fs = (FluidSolver)ctx;
+
+  PetscFunctionBeginUser;
+  PetscCall(FluidFormJacobian(snes, U, J, fs->A, fs));
+  if (P != fs->A) PetscCall(FluidCopyJacobianToAIJ(fs, P));
+  if (fs->pc_age >= fs->pc_lag) {
+    PetscCall(SNESSetLagPreconditioner(snes, -2));
+    fs->pc_age = 0;
+  }
+  fs->pc_age++;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -961,11 +1070,16 @@ PetscErrorCode FluidSolverSetUp(FluidSolver fs)
   PetscCall(SNESCreate(fs->comm, &fs->snes));
   PetscCall(SNESSetOptionsPrefix(fs->snes, "fluid_"));
   PetscCall(SNESSetFunction(fs->snes, fs->F, FluidFormFunction, fs));
-  PetscCall(SNESSetJacobian(fs->snes, fs->J, fs->A, FluidFormJacobian, fs));
+  PetscCall(SNESSetJacobian(fs->snes, fs->J, fs->A, FluidFormJacobianPC, fs));
   PetscCall(SNESSetTolerances(fs->snes, 1e-14, 1e-6, 1e-12, 20, -1));
   PetscCall(SNESGetKSP(fs->snes, &ksp));
   PetscCall(FluidSetLinearSolverDefaults(fs, ksp));
   PetscCall(SNESSetFromOptions(fs->snes));
+  /* the lag is counted by FluidFormJacobianPC; SNES reuses the preconditioner unless told otherwise */
+  PetscCall(SNESGetLagPreconditioner(fs->snes, &fs->pc_lag));
+  if (fs->pc_lag < 1) fs->pc_lag = PETSC_MAX_INT; /* -1: built once, at the first Newton step */
+  fs->pc_age = fs->pc_lag;
+  PetscCall(SNESSetLagPreconditioner(fs->snes, -1));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -973,15 +1087,30 @@ PetscErrorCode FluidSolverSetUp(FluidSolver fs)
    built, so that FsiCheckOptionsLeft sees them: one Jacobian assembly and PCSetUp at t = 0. */
 PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs)
 {
-  KSP ksp;
+  KSP       ksp;
+  PC        pc;
+  Mat       P;
+  PetscBool gamg, aij;
 
   PetscFunctionBeginUser;
   PetscCall(FluidSolverBeginStep(fs, 0, 1));
   PetscCall(SNESGetKSP(fs->snes, &ksp));
   PetscCall(FluidFormJacobian(fs->snes, fs->U, fs->J, fs->A, fs));
-  PetscCall(KSPSetOperators(ksp, fs->J, fs->A));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCGAMG, &gamg));
+  PetscCall(PetscObjectTypeCompareAny((PetscObject)fs->A, &aij, MATSEQAIJ, MATMPIAIJ, MATAIJ, ""));
+  P = fs->A;
+  if (gamg && !aij) { /* PCGAMG takes no BAIJ in PETSc 3.18: an AIJ copy, refreshed at each rebuild (FluidFormJacobianPC) */
+    PetscCall(MatConvert(fs->A, MATAIJ, MAT_INITIAL_MATRIX, &P));
+    PetscCall(MatSetOption(P, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+    PetscCall(SNESSetJacobian(fs->snes, fs->J, P, FluidFormJacobianPC, fs));
+    PetscCall(MatDestroy(&P)); /* SNES holds it */
+    PetscCall(SNESGetJacobian(fs->snes, NULL, &P, NULL, NULL));
+  }
+  PetscCall(KSPSetOperators(ksp, fs->J, P));
   PetscCall(KSPSetUp(ksp));
   PetscCall(KSPSetUpOnBlocks(ksp));
+  fs->pc_age = fs->pc_lag; /* built at dt = 1 for the options check: the first Newton step builds it anew */
   fs->dt = 0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
