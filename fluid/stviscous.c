@@ -9,7 +9,9 @@
  * projection, per time level, at that level's positions) and the viscous term of r_M is the divergence
  * of 2 mu eps of the interpolated projection. The projection is computed from the current iterate at
  * every residual and Jacobian evaluation (so the residual is a function of U alone), and it is data for
- * the element Jacobian: its derivative is left out of Newton's matrix. */
+ * the element Jacobian: its derivative is left out of Newton's matrix (Newton then converges linearly).
+ * Not the default: on the test pipes neither the projection nor the exact term (analytic) made the WSS
+ * better, and both made the Poiseuille solution worse (fluid/README.md has the figures). */
 #include "fluidimpl.h"
 
 const char *const FluidViscousReconstructions[] = {
@@ -31,7 +33,7 @@ static PetscErrorCode FluidViscousWork(FluidSolver fs, PetscReal **work)
     PetscCall(PetscObjectQuery((PetscObject)fs->Uloc, "FluidViscousProjection", (PetscObject *)&w));
   }
   PetscCall(VecGetArray(w, &a));
-  *work = (PetscReal *)a; /* real scalars (the fluid is real) */
+  *work = (PetscReal *)a; /* real scalars (the fluid is real); a VECSEQ keeps its array in place */
   PetscCall(VecRestoreArray(w, &a));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
