@@ -18,20 +18,22 @@ with h = (volume / nodes)^(1/3).
 dt study (--dt-k 50,100,200,400 on the hexahedral meshes --dt-meshes, default the middle one, 2057
 nodes): every dt starts from the analytic field at the same physical time, T/10 (0.0951 s) before the
 end time, and is compared at the end time only (the same physical time for every dt; the error of a
-slab is that of u(t_{n+1}^-)). The start is far enough back: a second run of the finest dt from 2T/10
-before (--start-check) must end within 1e-4 of the centreline velocity of the first (the start-up
-transient of the interpolated analytic field decays within 0.03 s). Columns: the errors against the
+slab is that of u(t_{n+1}^-)). The start is far enough back if a second run of the finest dt from
+2T/10 before (--start-check) ends with a velocity whose d (as d_k below) is under a tenth of the
+smallest d_k, so that the start cannot account for what the d_k measure; the study stops otherwise
+(measured: 2e-16 and 4e-8, fluid/README.md). Columns: the errors against the
 analytic solution at the end time; d_k = RMS over the nodes of the velocity of dt_k minus that of
 dt_(k+1), over the centreline velocity, and p = log(d_k / d_(k+1)) / log(dt_k / dt_(k+1)); flow d_k =
 the same for the flow rate through the interior node planes of the hexahedral mesh (mean over the
 planes more than 2R from the ends, relative): with the inflow prescribed, a change of it with dt is a
 change of the discrete mass balance (PSPG), not a time error; mass defect = 1 - that flow rate / the
-flux of the imposed nodal inflow through z = 0 (mean over the planes); dG(1) d_k = the velocity d_k of dG(1)
-alone on the same flow (bench/fluid/womersley_dg1.py: fully developed, no stabilisation, the flux
+flux of the imposed nodal inflow through z = 0 (mean over the planes); dG(1) d_k = the velocity d_k
+of dG(1) alone on the same flow (bench/fluid/womersley_dg1.py: fully developed, no stabilisation, the flux
 imposed at t_n and t_{n+1} as here), the size of the time error to expect. --options passes further
 options to every run (e.g. a kernel variant), --tag names the series, --reuse keeps finished runs.
 Prints markdown tables and writes results.json in the work folder. Runs one at a time under nice;
-the h study is 18 runs of 5-60 s, the dt study 9 runs of 5-150 s per mesh, on an idle 2-core machine."""
+the h study is 18 runs of 5-60 s on an idle 2-core machine, the dt study 8 runs (10 with
+--start-check) of 1-6 min on the middle mesh at load 6-12."""
 import argparse
 import csv
 import json
