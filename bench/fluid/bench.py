@@ -2,14 +2,15 @@
 """fsi-fluid benchmark (issue 3): time per space-time slab on a straight and a curved pipe.
 
     python3 bench/fluid/bench.py [--bin build-bench/bin] [--work build-bench/bench-fluid]
-                                 [--geometry straight,curved] [--levels 0,1,2] [--ranks 1,2] [--steps 2]
-                                 [--extra "-fluid_sub_pc_factor_levels 1"]
+                                 [--geometry straight,curved,poiseuille] [--levels 0,1,2] [--ranks 1,2] [--steps 2]
+                                 [--extra "-fluid_linear_solver asm"]
 
 Rigid scene (fsi-fluid alone), blood (rho 1000, mu 4 mPa s), Womersley inflow of the ICA waveform
 (cases/womersley/ica-flow-fourier.txt, 20 modes, Q_mean 4 mL/s), started from the analytic
 Womersley field at t = 0.06 s (initial: inflow), zero-traction outlet, dt = 0.01 s, Newton to
 1e-5 relative / 1e-9 absolute (cases/ica/rigid.yaml's tolerances), every other option the
-fluid's default (GMRES(200), ASM(1)/ILU(0), exact Jacobian).
+fluid's default (exact Jacobian, GMRES(200), linear_solver amg). --geometry poiseuille: the straight
+meshes with the Poiseuille test's quasi-steady slabs (POISEUILLE below; use --steps 3).
 Per run: -log_view of fsi-fluid, fluid.csv (Newton and GMRES iterations, seconds per slab),
 peak RSS per rank (/usr/bin/time %M). Prints a table and writes results.json in the work folder."""
 import argparse, json, os, re, sys
@@ -37,6 +38,25 @@ fluid:
   start_time: 0.06
   snes_rtol: 1.0e-5
   snes_atol: 1.0e-9
+  output_interval: 0
+"""
+
+
+# --geometry poiseuille: the straight meshes with the Poiseuille test's slabs (cases/poiseuille: parabolic
+# inflow from rest, dt = 0.4 s = 0.4 R^2/nu, quasi-steady), where the linear solver sees a viscous,
+# Laplacian-like operator instead of the mass-dominated one of dt = 0.01 s
+POISEUILLE = """scene: rigid
+output: {out}
+time: {{dt: 0.4, steps: {steps}}}
+fluid:
+  mesh: {mesh}
+  density: 1000
+  viscosity: 4.0e-3
+  inlet:
+    type: parabolic
+    flow: 1.2566370614359172e-6
+  outlets: outlet
+  initial: zero
   output_interval: 0
 """
 
@@ -79,8 +99,8 @@ def main():
     results = json.load(open(resfile)) if os.path.exists(resfile) else []
     for geo in a.geometry.split(","):
         for lv in map(int, a.levels.split(",")):
-            p = (STRAIGHT if geo == "straight" else CURVED)[lv]
-            mesh = B.straight_mesh(a.work, **p) if geo == "straight" else B.curved_mesh(a.work, **p)
+            p = (CURVED if geo == "curved" else STRAIGHT)[lv]
+            mesh = B.curved_mesh(a.work, **p) if geo == "curved" else B.straight_mesh(a.work, **p)
             nodes = B.msh_nodes(mesh)
             for nr in map(int, a.ranks.split(",")):
                 # the options are part of the name, so that runs with other options never replace each other
@@ -89,7 +109,7 @@ def main():
                 os.makedirs(rd, exist_ok=True)
                 case = os.path.join(rd, "case.yaml")
                 with open(case, "w") as f:
-                    f.write(CASE.format(out=os.path.join(rd, "out"), steps=a.steps, mesh=mesh, repo=B.REPO))
+                    f.write((POISEUILLE if geo == "poiseuille" else CASE).format(out=os.path.join(rd, "out"), steps=a.steps, mesh=mesh, repo=B.REPO))
                 extra = ["-launch_fluid_ranks", str(nr)] + a.extra.split()
                 la0 = B.loadavg()
                 r = B.run(a.bin, case, rd, extra)
@@ -127,7 +147,7 @@ def table(results):
         print(f"| {label} | {x['nodes']} | {x['ranks']} | {st} | {cpu:.1f} | {sp['jacobian']:.2f} | {sp['residual']:.2f} | "
               f"{sp['linear']:.2f} ({sp['pcsetup']:.2f}) | {sp['rest']:.2f} | {nn / max(x['slabs'], 1):.1f} | {sum(x['gmres']) / nn:.0f} | "
               f"{sum(x['rss_mb']):.0f} | {' '.join('%.2f' % c for c in x.get('cpu_share', []))} | {x['load_before'][0]} |")
-    for geo in ("straight", "curved"):
+    for geo in ("straight", "curved", "poiseuille"):
         for nr in (1, 2):
             xs = [x for x in results if x["geometry"] == geo and x["ranks"] == nr and x["rc"] == 0 and not x["extra"] and not x.get("tag")]
             if len(xs) >= 2:
