@@ -136,10 +136,12 @@ def stl_artery():
         # 3%: the Womersley profile's flux on the discrete inlet (fluid/README.md: the discrete inflow
         # lies up to 3% under the waveform where the profile's wall layer is not resolved)
         check(abs(qin / want - 1) < 0.03, f"t = {t:.2f} s: inflow {qin:.4e} m^3/s is the waveform's {want:.4e} within 3% ({100 * (qin / want - 1):+.2f}%)")
-        # a rigid wall stores nothing: what flows in flows out, to 1%: PSPG enforces div u = 0 weakly,
-        # through a residual with the acceleration in it, so the first slab from rest (the flow
-        # starting) lets 0.4% more out than in on these tetrahedra; from the second slab on 1e-5
-        check(abs(qout / qin - 1) < 0.01, f"t = {t:.2f} s: outflow {qout:.6e} = inflow within 1% ({qout / qin - 1:+.1e})")
+        # a rigid wall stores nothing: what flows in flows out, to 1e-3 of the mean flow (4 mL/s). The
+        # mismatch is the sum of the continuity rows' residual, which Newton's tolerance bounds in
+        # absolute terms: in the first slab from rest (the flow 1% of its mean, the residual 1e-4 ->
+        # 8e-11) it is 2e-9 m^3/s, 4% of that slab's tiny flow (+0.4% with asm, -4.4% with amg); from
+        # the second slab on it is 1e-5 of the flow
+        check(abs(qout - qin) < 1e-3 * 4.0e-6, f"t = {t:.2f} s: outflow {qout:.6e} = inflow {qin:.6e} within 1e-3 of the mean flow")
     steps = 2
     e = fsirun(case("stl-artery", "elastic.yaml"), "-time_steps", str(steps), timeout=900)
     converged(e, steps)
