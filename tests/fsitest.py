@@ -46,6 +46,16 @@ class Run:
             return list(csv.DictReader(f))
 
 
+ICA_PERIOD = 0.951  # s, the period of cases/womersley/ica-flow-fourier.txt
+
+
+def ica_waveform():
+    """The ICA waveform's Fourier modes (k, a_k, b_k) of cases/womersley/ica-flow-fourier.txt:
+    q(t) = Q / Q_mean = 1 + sum_k a_k cos(k w t) + b_k sin(k w t), w = 2 pi / ICA_PERIOD."""
+    rows = [l.split() for l in open(case("womersley", "ica-flow-fourier.txt")) if l.strip() and not l.startswith("#")]
+    return [(int(r[0]), float(r[1]), float(r[2])) for r in rows]
+
+
 def lame_supported(E, nu, a, b, p, k):
     """Inner-surface radial displacement u(a) of Lame's thick cylinder (plane strain, small strain)
     under the inner pressure p with the support traction -k u(b) on its outer surface:

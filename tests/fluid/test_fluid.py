@@ -10,7 +10,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import case, check, check_outflow_volume, fail, fsirun, write_case  # noqa: E402
+from fsitest import ICA_PERIOD, case, check, check_outflow_volume, fail, fsirun, ica_waveform, write_case  # noqa: E402
 
 PIPE_GEO = case("poiseuille", "pipe.geo")
 
@@ -227,10 +227,9 @@ def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=1.5e-10):
     cases/windkessel/ica-pipe.yaml): p = Q R + sum_k Re(Q (a_k - i b_k) R / (1 + i k w R C) e^{i k w t})."""
     import cmath
     import math
-    rows = [l.split() for l in open(case("womersley", "ica-flow-fourier.txt")) if l.strip() and not l.startswith("#")]
-    w = 2 * math.pi / 0.951
+    w = 2 * math.pi / ICA_PERIOD
     p = q_mean * R
-    for k, a, b in ((int(r[0]), float(r[1]), float(r[2])) for r in rows):
+    for k, a, b in ica_waveform():
         p += (q_mean * (a - 1j * b) * R / (1 + 1j * k * w * R * C) * cmath.exp(1j * k * w * t)).real
     return p
 

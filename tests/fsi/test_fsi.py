@@ -22,7 +22,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import case, check, fail, fsirun, pulse_tube_pair, write_case  # noqa: E402
+from fsitest import ICA_PERIOD, case, check, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
 
 COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
 L, R, P, RHO = 0.05, 0.005, 1333.2, 1000.0
@@ -119,11 +119,8 @@ def mismatch():
 def ica_flow(t, mean=4.0e-6, ramp=0.1):
     """The inflow of cases/stl-artery (and cases/ica): the ICA waveform's Fourier series (20 modes),
     scaled to the mean flow, times the inlet's cosine ramp (fluid/fluidsolver.c FluidRamp)."""
-    q, w = 1.0, 2 * math.pi / 0.951
-    for line in open(case("womersley", "ica-flow-fourier.txt")):
-        if line.strip() and not line.startswith("#"):
-            k, a, b = line.split()[:3]
-            q += float(a) * math.cos(int(k) * w * t) + float(b) * math.sin(int(k) * w * t)
+    w = 2 * math.pi / ICA_PERIOD
+    q = 1.0 + sum(a * math.cos(k * w * t) + b * math.sin(k * w * t) for k, a, b in ica_waveform())
     return mean * q * (1 if t >= ramp else (1 - math.cos(math.pi * t / ramp)) / 2)
 
 
