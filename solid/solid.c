@@ -127,7 +127,7 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
   PetscCall(PetscOptionsReal("-support_stiffness", "elastic support: traction -k u on support_group (Pa/m)", NULL,
                              s->support_stiffness, &s->support_stiffness, NULL));
   PetscCall(PetscOptionsBool("-interface_prestress",
-                             "the reference geometry is in equilibrium with the first interface load (a prestress)",
+                             "the reference geometry is in equilibrium with the first step's interface load (a prestress)",
                              NULL, s->iface_prestress, &s->iface_prestress, NULL));
   PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group,
                                s->interface_group, sizeof(s->interface_group), NULL));
@@ -829,13 +829,17 @@ PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[])
   PetscScalar *g;
 
   PetscFunctionBeginUser;
-  /* interface_prestress: the wall of the mesh file is taken to be in equilibrium with the first load
-     it is given (the first coupling iteration of the first step: the flow's force on the wall at
-     rest), as if a prestress carried it; the wall then moves with the change of the load since
-     then. The prestress is held as that constant nodal force in the reference configuration, the
-     linearisation of a prestress field (its geometric stiffness left out). */
-  if (s->iface_prestress && !s->have_f0) {
-    PetscCall(PetscMalloc1(3 * s->niface + 1, &s->f0));
+  /* interface_prestress: the wall of the mesh file is taken to be in equilibrium with the load of the
+     first step (the flow's force on the wall at rest), as if a prestress carried it; the wall then
+     moves with the change of the load since then. The prestress is held as that constant nodal force
+     in the reference configuration, the linearisation of a prestress field (its geometric stiffness
+     left out). Every coupling iteration of the first step sets it anew, so that the first step's
+     displacement is zero exactly: taken from the first iteration only, the next iterations' loads
+     differ from it by the fluid's Newton tolerance (a solve that starts from the last iterate is not
+     bitwise the one before), and the coupler's relative displacement residual, noise over noise,
+     never fell below its tolerance. */
+  if (s->iface_prestress && s->step == 0) {
+    if (!s->have_f0) PetscCall(PetscMalloc1(3 * s->niface + 1, &s->f0));
     PetscCall(PetscArraycpy(s->f0, f, 3 * s->niface));
     s->have_f0 = PETSC_TRUE;
   }
