@@ -20,6 +20,11 @@ typedef enum { FLUID_VISCOUS_NONE = 0, FLUID_VISCOUS_PROJECTION, FLUID_VISCOUS_A
    consistent-flux traction), gradient (the recovered wall gradient) */
 typedef enum { FLUID_WSS_AUTO = 0, FLUID_WSS_FLUX, FLUID_WSS_GRADIENT } FluidWssMethod;
 extern const char *const FluidWssMethods[];
+/* Newton's initial guess on a new slab (FluidSolverSolveStep): constant (both levels = u_n^-), linear
+   (the t_{n+1} level extrapolated with the previous slab's slope), quadratic (the parabola through the
+   last three slab-end values u_n^-, u_{n-1}^-, u_{n-2}^-) */
+typedef enum { FLUID_PREDICTOR_CONSTANT = 0, FLUID_PREDICTOR_LINEAR, FLUID_PREDICTOR_QUADRATIC } FluidPredictor;
+extern const char *const FluidPredictors[];
 extern const char *const FluidInletProfiles[], *const FluidOutletModels[], *const FluidInitials[], *const FluidVerifyModes[],
   *const FluidMotions[], *const FluidViscousReconstructions[];
 
@@ -67,6 +72,13 @@ struct _p_FluidSolver {
   PetscBool   lsic, freeze_tau;
   FluidViscousReconstruction viscous_reconstruction;
   FluidWssMethod wss_method;
+  FluidPredictor predictor;
+  PetscReal      dt_prev[2];      /* the dt of the last two accepted slabs */
+  PetscInt       nsolved;         /* slabs accepted since the initial condition (the predictor's history) */
+  Vec            Uhist[2];        /* the accepted solutions of the two slabs before the one in Uprev (local) */
+  Vec            Uguess;          /* the constant guess, when the extrapolated one competes with it (global) */
+  PetscInt       extrapolated;    /* slabs that started from the extrapolated guess */
+  PetscInt       solves_in_step;  /* FluidSolverSolveStep calls since FluidSolverBeginStep (block iterations) */
   FluidInlet  inlet;
   PetscInt    noutlets;
   FluidOutlet outlet[FLUID_MAX_OUTLETS];
@@ -75,7 +87,7 @@ struct _p_FluidSolver {
   Mat         A, J;
   PetscInt    pc_lag, pc_age; /* the preconditioner is rebuilt every pc_lag Newton steps, counted across slabs */
   SNES        snes;
-  Vec         U, F, Fraw, Uloc, Floc, Uprev;
+  Vec         U, F, Fraw, Uloc, Floc, Uprev; /* Uprev: the last accepted slab's solution, both levels */
   PetscReal   t, dt, start_time, length;
   PetscInt    step;
   FluidInitial initial;

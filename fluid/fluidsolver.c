@@ -11,6 +11,7 @@ const char *const FluidOutletModels[]  = {"traction", "rc", "rcr", "FluidOutletM
 const char *const FluidInitials[]      = {"zero", "inflow", "file", "FluidInitial", "FLUID_INITIAL_", NULL};
 const char *const FluidVerifyModes[]   = {"none", "pipe", "uniform", "FluidVerify", "FLUID_VERIFY_", NULL};
 const char *const FluidMotions[]       = {"none", "interior", "radial", "FluidMotion", "FLUID_MOTION_", NULL};
+const char *const FluidPredictors[]     = {"constant", "linear", "quadratic", "FluidPredictor", "FLUID_PREDICTOR_", NULL};
 /* the preconditioner sets of FluidSetLinearSolverDefaults (key linear_solver) */
 enum { FLUID_LINEAR_SOLVER_ASM = 0, FLUID_LINEAR_SOLVER_AMG };
 static const char *const FluidLinearSolvers[] = {"asm", "amg"};
@@ -334,6 +335,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->freeze_tau = PETSC_FALSE;
   fs->viscous_reconstruction = FLUID_VISCOUS_NONE;
   fs->wss_method             = FLUID_WSS_AUTO;
+  fs->predictor              = FLUID_PREDICTOR_QUADRATIC;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
   PetscCall(PetscStrncpy(fs->wall_group, "wall", sizeof fs->wall_group));
@@ -354,6 +356,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsBool("-lsic", "add the LSIC term", NULL, fs->lsic, &fs->lsic, NULL));
   PetscCall(PetscOptionsBool("-freeze_tau", "Jacobian with frozen stabilisation parameters (Newton-like)", NULL, fs->freeze_tau, &fs->freeze_tau, NULL));
   PetscCall(PetscOptionsEnum("-wss_method", "WSS: auto (flux on hexahedra, gradient on tetrahedra), flux (consistent-flux traction), gradient (recovered wall gradient)", NULL, FluidWssMethods, (PetscEnum)fs->wss_method, (PetscEnum *)&fs->wss_method, NULL));
+  PetscCall(PetscOptionsEnum("-predictor", "Newton's initial guess on a new slab: quadratic (through the last three slab-end values, default), linear (the previous slab's slope) or constant (u_n^- on both levels)", NULL, FluidPredictors, (PetscEnum)fs->predictor, (PetscEnum *)&fs->predictor, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
     PetscInt ls = FLUID_LINEAR_SOLVER_AMG;
@@ -847,6 +850,8 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
   PetscScalar *up;
 
   PetscFunctionBeginUser;
+  fs->dt_prev[0] = fs->dt_prev[1] = 0;
+  fs->nsolved                     = 0; /* no solved slab: the first slab's predictor is constant */
   PetscCall(VecSet(fs->Uprev, 0));
   if (fs->initial == FLUID_INITIAL_INFLOW) {
     PetscCall(VecGetArray(fs->Uprev, &up));
@@ -1049,6 +1054,9 @@ PetscErrorCode FluidSolverSetUp(FluidSolver fs)
   PetscCall(DMCreateLocalVector(fs->dmU, &fs->Uloc));
   PetscCall(VecDuplicate(fs->Uloc, &fs->Floc));
   PetscCall(VecDuplicate(fs->Uloc, &fs->Uprev));
+  PetscCall(VecDuplicate(fs->U, &fs->Uguess));
+  PetscCall(VecDuplicate(fs->Uloc, &fs->Uhist[0]));
+  PetscCall(VecDuplicate(fs->Uloc, &fs->Uhist[1]));
   PetscCall(FluidSetUpBoundary(fs));
   PetscCall(DMCreateMatrix(fs->dmU, &fs->A));
   PetscCall(MatSetOption(fs->A, MAT_KEEP_NONZERO_PATTERN, PETSC_TRUE));
@@ -1072,6 +1080,10 @@ PetscErrorCode FluidSolverSetUp(FluidSolver fs)
   PetscCall(SNESSetFunction(fs->snes, fs->F, FluidFormFunction, fs));
   PetscCall(SNESSetJacobian(fs->snes, fs->J, fs->A, FluidFormJacobianPC, fs));
   PetscCall(SNESSetTolerances(fs->snes, 1e-14, 1e-6, 1e-12, 20, -1));
+  /* at least one Newton step per solve: a block iteration's warm start (FluidInitialGuess) can lie within
+     snes_atol of the slab's solution, and a solve that returned it unchanged would hide the interface's
+     latest change from the coupler (IQN-ILS on the ICA study: 5.6 iterations per step instead of 2.8) */
+  PetscCall(SNESSetForceIteration(fs->snes, PETSC_TRUE));
   PetscCall(SNESGetKSP(fs->snes, &ksp));
   PetscCall(FluidSetLinearSolverDefaults(fs, ksp));
   PetscCall(SNESSetFromOptions(fs->snes));
@@ -1163,6 +1175,7 @@ PetscErrorCode FluidSolverBeginStep(FluidSolver fs, PetscReal t, PetscReal dt)
   fs->ctx.dt = dt;
   fs->newton_step = fs->linear_step = 0;
   fs->seconds_step = 0;
+  fs->solves_in_step = 0;
   PetscCall(PetscArraycpy(fs->Xn1, fs->Xn, 3 * fs->nv));
   if (fs->motion != FLUID_MOTION_NONE) {
     for (PetscInt v = 0; v < fs->nv; v++) {
@@ -1181,12 +1194,87 @@ PetscErrorCode FluidSolverSetMeshDisplacement(FluidSolver fs, const PetscReal di
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* Newton's initial guess on the slab into fs->U, Dirichlet values imposed. A block iteration's second
+   and later solves of the same slab start from the last solution (fs->Uloc), which differs from the
+   answer only by the interface's latest change. The first solve of a slab takes the t_n^+ level = u_n^-
+   and extrapolates the t_{n+1}^- level (velocity and pressure) with the `predictor`: constant u_n^-,
+   linear u_n^- + (dt / dt_n)(u_n^- - u_{n-1}^+) (the previous slab's line), or quadratic (the Lagrange
+   parabola through the slab-end values u_n^-, u_{n-1}^-, u_{n-2}^-, the nodal values dG(1) is most
+   accurate at; 3, -3, 1 for equal steps). In smooth periodic flow the guess is then O(dt), O(dt^2),
+   O(dt^3) from the slab's solution: on the benchmark pipe (30k nodes, dt = 0.01 s, ICA waveform) the
+   initial residual falls from 1.1-1.4e-7 (constant) to 0.7-6e-8 (quadratic) and Newton meets the ICA
+   case's tolerance in one step instead of two (bench/fluid/README.md). In a transient that dG(1)
+   damps within a slab (the curved pipe started from a straight pipe's profile) extrapolation is worse
+   than the constant guess (2-4e-6 against 0.8e-6), so the extrapolated guess is taken only when its
+   residual is the smaller of the two: two residual evaluations per slab, ~2% of a Newton step. Only
+   solved slabs count as history: the initial condition (an analytic profile, a state file) is not a
+   dG(1) solution of this mesh, and a parabola through it amplified its mismatch 3x on the curved pipe
+   (the third slab's Newton diverged). */
+static PetscErrorCode FluidInitialGuess(FluidSolver fs)
+{
+  const PetscReal   h0 = fs->dt_prev[0], h1 = fs->dt_prev[1], x = fs->dt;
+  const PetscBool   warm = (PetscBool)(fs->solves_in_step > 0);
+  PetscReal         w[3] = {1, 0, 0}; /* weights of u_n^-, u_{n-1}^-, u_{n-2}^- (linear: of u_n^-, u_{n-1}^+) */
+  FluidPredictor    order = fs->predictor;
+  PetscReal         nx, nc;
+
+  PetscFunctionBeginUser;
+  if (order == FLUID_PREDICTOR_QUADRATIC && fs->nsolved < 3) order = FLUID_PREDICTOR_LINEAR;
+  if (order == FLUID_PREDICTOR_LINEAR && fs->nsolved < 1) order = FLUID_PREDICTOR_CONSTANT;
+  if (warm) order = FLUID_PREDICTOR_CONSTANT; /* unused: the last solution */
+  if (order == FLUID_PREDICTOR_LINEAR) {
+    w[0] = 1 + x / h0;
+    w[1] = -x / h0;
+  } else if (order == FLUID_PREDICTOR_QUADRATIC) { /* nodes 0, -h0, -h0 - h1, evaluated at x */
+    const PetscReal x1 = -h0, x2 = -h0 - h1;
+    w[0] = (x - x1) * (x - x2) / (x1 * x2);
+    w[1] = x * (x - x2) / (x1 * (x1 - x2));
+    w[2] = x * (x - x1) / (x2 * (x2 - x1));
+  }
+  for (PetscInt pass = 0; pass < (order == FLUID_PREDICTOR_CONSTANT ? 1 : 2); pass++) {
+    const FluidPredictor o = pass ? FLUID_PREDICTOR_CONSTANT : order;
+    const PetscScalar   *up, *uh0, *uh1;
+    PetscScalar         *u;
+    PetscCall(VecGetArrayRead(fs->Uprev, &up));
+    PetscCall(VecGetArrayRead(fs->Uhist[0], &uh0));
+    PetscCall(VecGetArrayRead(fs->Uhist[1], &uh1));
+    PetscCall(VecGetArray(fs->Uloc, &u));
+    for (PetscInt v = 0; v < fs->nv; v++)
+      for (PetscInt l = 0; l < 2; l++)
+        for (PetscInt c = 0; c < 4; c++) {
+          const PetscInt i = 8 * v + 4 * l + c, e = 8 * v + 4 + c; /* e: the t^- slot */
+          if (c < 3 && fs->bc[v] != FLUID_BC_NONE) u[i] = fs->gval[i];
+          else if (warm) continue;
+          else if (!l || o == FLUID_PREDICTOR_CONSTANT) u[i] = up[e];
+          else if (o == FLUID_PREDICTOR_LINEAR) u[i] = w[0] * up[e] + w[1] * up[8 * v + c];
+          else u[i] = w[0] * up[e] + w[1] * uh0[e] + w[2] * uh1[e];
+        }
+    PetscCall(VecRestoreArray(fs->Uloc, &u));
+    PetscCall(VecRestoreArrayRead(fs->Uhist[1], &uh1));
+    PetscCall(VecRestoreArrayRead(fs->Uhist[0], &uh0));
+    PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
+    if (order == FLUID_PREDICTOR_CONSTANT) {
+      PetscCall(DMLocalToGlobal(fs->dmU, fs->Uloc, INSERT_VALUES, fs->U));
+      break;
+    }
+    /* pass 0: the extrapolated guess into fs->U; pass 1: the constant one into fs->Uguess */
+    PetscCall(DMLocalToGlobal(fs->dmU, fs->Uloc, INSERT_VALUES, pass ? fs->Uguess : fs->U));
+    PetscCall(FluidFormFunction(fs->snes, pass ? fs->Uguess : fs->U, fs->F, fs));
+    PetscCall(VecNorm(fs->F, NORM_2, pass ? &nc : &nx));
+  }
+  if (order != FLUID_PREDICTOR_CONSTANT) {
+    PetscCall(PetscInfo(fs->snes, "slab %" PetscInt_FMT ": initial residual %g extrapolated (%s), %g constant\n", fs->step, (double)nx, FluidPredictors[order], (double)nc));
+    if (nc < nx) PetscCall(VecCopy(fs->Uguess, fs->U));
+    else fs->extrapolated++;
+  }
+  fs->solves_in_step++;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidSolverSolveStep(FluidSolver fs)
 {
   SNESConvergedReason reason;
   PetscInt            its, lits;
-  PetscScalar        *u;
-  const PetscScalar  *up;
   PetscLogDouble      t0, t1;
   PetscReal           fnorm;
 
@@ -1199,18 +1287,7 @@ PetscErrorCode FluidSolverSolveStep(FluidSolver fs)
     FluidOutlet *out = &fs->outlet[o];
     if (out->model != FLUID_OUTLET_TRACTION) PetscCall(FsiWindkesselStep(&out->wk, &out->state_n, 0, fs->dt, NULL, &out->dpdq, NULL));
   }
-  /* initial guess: both levels = the previous slab's t_n^- values, Dirichlet values imposed */
-  PetscCall(VecGetArrayRead(fs->Uprev, &up));
-  PetscCall(VecGetArray(fs->Uloc, &u));
-  for (PetscInt v = 0; v < fs->nv; v++)
-    for (PetscInt l = 0; l < 2; l++)
-      for (PetscInt c = 0; c < 4; c++) {
-        PetscInt i = 8 * v + 4 * l + c;
-        u[i]       = (c < 3 && fs->bc[v] != FLUID_BC_NONE) ? fs->gval[i] : up[8 * v + 4 + c];
-      }
-  PetscCall(VecRestoreArray(fs->Uloc, &u));
-  PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
-  PetscCall(DMLocalToGlobal(fs->dmU, fs->Uloc, INSERT_VALUES, fs->U));
+  PetscCall(FluidInitialGuess(fs));
   PetscCall(SNESSolve(fs->snes, NULL, fs->U));
   PetscCall(SNESGetConvergedReason(fs->snes, &reason));
   PetscCall(SNESGetIterationNumber(fs->snes, &its));
@@ -1265,8 +1342,13 @@ PetscErrorCode FluidSolverGetDM(FluidSolver fs, DM *dm, PetscInt *nv)
 PetscErrorCode FluidSolverAcceptStep(FluidSolver fs, FluidStepReport *rep)
 {
   PetscFunctionBeginUser;
+  PetscCall(VecCopy(fs->Uhist[0], fs->Uhist[1]));
+  PetscCall(VecCopy(fs->Uprev, fs->Uhist[0]));
   PetscCall(VecCopy(fs->Uloc, fs->Uprev));
   PetscCall(PetscArraycpy(fs->Xn, fs->Xn1, 3 * fs->nv));
+  fs->dt_prev[1] = fs->dt_prev[0];
+  fs->dt_prev[0] = fs->dt;
+  fs->nsolved++;
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     FluidOutlet *out = &fs->outlet[o];
     if (out->model == FLUID_OUTLET_TRACTION) continue;
@@ -1293,6 +1375,9 @@ PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
   PetscCall(VecDestroy(&fs->Uloc));
   PetscCall(VecDestroy(&fs->Floc));
   PetscCall(VecDestroy(&fs->Uprev));
+  PetscCall(VecDestroy(&fs->Uguess));
+  PetscCall(VecDestroy(&fs->Uhist[0]));
+  PetscCall(VecDestroy(&fs->Uhist[1]));
   PetscCall(VecDestroy(&fs->inlet.c));
   PetscCall(VecDestroy(&fs->inlet.bt));
   for (PetscInt o = 0; o < fs->noutlets; o++) {

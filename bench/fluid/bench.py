@@ -135,16 +135,22 @@ def main():
 
 
 def table(results):
-    print("\n| geometry | nodes | ranks | s/slab | CPU s/slab | Jacobian | residual | linear = KSPSolve + PCSetUp (PCSetUp) | rest | Newton/slab | GMRES/Newton | peak RSS MB (sum) | CPU/wall per rank | load |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    # s/slab is the mean over the run's slabs, the first one included (Newton from the initial condition
+    # with the constant predictor, and the first preconditioner); "later slab" is the median wall time
+    # (fluid.csv) of the others: the cost of a slab in a long run
+    print("\n| geometry | nodes | ranks | s/slab | later slab (s, median) | CPU s/slab | Jacobian | residual | linear = KSPSolve + PCSetUp (PCSetUp) | rest | Newton/slab | GMRES/Newton | peak RSS MB (sum) | CPU/wall per rank | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for x in sorted(results, key=lambda x: (x["geometry"], x["nodes"], x["ranks"], x["name"])):
         sp = x["split"]
         nn = sum(x["newton"]) or 1
         st = f"{sp['slab']:.2f}" if x["rc"] == 0 else f"failed ({sp['slab']:.2f} over {x['slabs']} slabs)"
+        later = sorted(x.get("slab_seconds", [])[1:])
+        k = len(later) // 2
+        lt = f"{later[k] if len(later) % 2 else 0.5 * (later[k - 1] + later[k]):.2f}" if later else "-"
         cs = x.get("cpu_share", [])
         cpu = sp["slab"] * sum(cs) / len(cs) if cs else float("nan")  # rank-mean CPU seconds of a slab (wall x CPU/wall)
         label = x["geometry"] + (" " + x["extra"] if x["extra"] else "") + (" " + x.get("tag", "").lstrip("-") if x.get("tag") else "")
-        print(f"| {label} | {x['nodes']} | {x['ranks']} | {st} | {cpu:.1f} | {sp['jacobian']:.2f} | {sp['residual']:.2f} | "
+        print(f"| {label} | {x['nodes']} | {x['ranks']} | {st} | {lt} | {cpu:.1f} | {sp['jacobian']:.2f} | {sp['residual']:.2f} | "
               f"{sp['linear']:.2f} ({sp['pcsetup']:.2f}) | {sp['rest']:.2f} | {nn / max(x['slabs'], 1):.1f} | {sum(x['gmres']) / nn:.0f} | "
               f"{sum(x['rss_mb']):.0f} | {' '.join('%.2f' % c for c in x.get('cpu_share', []))} | {x['load_before'][0]} |")
     for geo in ("straight", "curved", "poiseuille"):

@@ -234,6 +234,39 @@ def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=1.5e-10):
     return p
 
 
+def predictor():
+    """Newton's initial guess on a new slab (fluid/fluidsolver.c, FluidInitialGuess). The Womersley pipe
+    (hexahedra, 2057 nodes) from the analytic field at t = 0.06 s through the systolic upstroke, 10 slabs
+    of 0.01 s (the ICA case's step) with the ICA case's Newton tolerances (1e-5 relative, 1e-9
+    absolute), once with the constant guess (both levels = u_n^-) and once with the default quadratic
+    extrapolation (linear on slabs 2-3, which have a shorter history). The two must give the same slabs
+    within what the Newton tolerance leaves: the converged residual is <= 1e-9 against ~1e-7 at the
+    start of a slab, so either solution may be off by ~1% of the slab's change, which for the maximum
+    WSS (up to 15% per slab here) is ~1e-3 relative (measured 1.3e-4) and for the outlet flow, set by
+    the Dirichlet inflow and the mass balance, far less (bound 1e-6, measured 9e-9). The extrapolated
+    guess must win on the slabs with a history (measured: all 9) and save Newton steps on slabs 4-10
+    (measured 7 against 14): with wrong weights or history its residual would lose to the constant
+    guess's and no slab would start from it."""
+    wom = case("womersley", "womersley.yaml")
+    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    common = ("-fluid_mesh", mesh, "-time_dt", "0.01", "-time_steps", "10", "-fluid_start_time", "0.06", "-fluid_verify", "none",
+              "-fluid_snes_rtol", "1e-5", "-fluid_snes_atol", "1e-9")
+    runs = {p: fsirun(wom, *common, "-fluid_predictor", p) for p in ("constant", "quadratic")}
+    for p, r in runs.items():
+        ok(r, f"predictor {p}")
+    rc, rq = runs["constant"].csv("fluid.csv"), runs["quadratic"].csv("fluid.csv")
+    check(len(rc) == len(rq) == 10, f"10 slabs each ({len(rc)}, {len(rq)})")
+    for key, tol in (("outlet_flow", 1e-6), ("max_wss_pa", 1e-3)):
+        worst = max(abs(float(a[key]) - float(b[key])) / abs(float(a[key])) for a, b in zip(rc, rq))
+        check(worst < tol, f"the two guesses give the same slabs: {key} within {worst:.1e} < {tol:g} relative")
+    ext = runs["quadratic"].summary["fluid_extrapolated_slabs"]
+    check(runs["constant"].summary["fluid_extrapolated_slabs"] == 0, "predictor constant: no slab starts from an extrapolation")
+    check(ext >= 8, f"predictor quadratic: {ext:g} of the 9 slabs with a history start from the extrapolation (>= 8)")
+    nc = sum(int(x["newton_iterations"]) for x in rc[3:])
+    nq = sum(int(x["newton_iterations"]) for x in rq[3:])
+    check(nq < nc, f"slabs 4-10: {nq} Newton steps from the extrapolation against {nc} from the constant guess")
+
+
 def windkessel_ica():
     """One cardiac cycle (40 steps of T/40) of the ICA waveform into a short pipe with the RC outlet of
     cases/ica (R = 3.4e9, C = 1.5e-10), started in the periodic state: 80-120 mmHg after 0.2 s."""
@@ -254,7 +287,7 @@ def windkessel_ica():
     print(f"{r.seconds:.1f} s for the cycle, {r.summary['fluid_newton_iterations_mean']:.2f} Newton iterations per slab")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica)}
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
