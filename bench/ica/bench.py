@@ -2,7 +2,7 @@
 """The ICA elastic scene's benchmark (issue 6): what one cardiac cycle costs, split per component.
 
     python3 bench/ica/bench.py [--mesh seed|coarse|demo] [--steps 5] [--startup 10] [--dt 0.01]
-                               [--bin build/bin] [--work build/bench-ica] [-- fsirun options]
+                               [--bin build/bin] [--work build/bench-ica] [--reuse-startup] [-- fsirun options]
 
 1. Meshes: cases/ica/ica.geo at the level asked (seed: hexahedra, 29,786 fluid / 12,720 wall nodes,
    the seed's 29,643 / 11,808; made by gmsh into --work; coarse and demo are committed).
@@ -69,6 +69,8 @@ def main():
     ap.add_argument("--dt", type=float, default=0.01)
     ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
     ap.add_argument("--work", default=os.path.join(REPO, "build", "bench-ica"))
+    ap.add_argument("--reuse-startup", action="store_true",
+                    help="keep the start-up's state from an earlier run of the same mesh, dt and --startup")
     ap.add_argument("options", nargs="*")
     a = ap.parse_args()
     if a.steps < 1 or a.startup < 1 or a.dt <= 0:
@@ -80,9 +82,13 @@ def main():
     fluid, solid = meshes(a.mesh, work)
     tag = f"{a.mesh}-dt{a.dt:g}"
     load0 = load()
-    start, _ = fsirun(a.bin, "rigid.yaml", os.path.join(work, f"startup-{tag}"), a.startup, a.dt,
-                      ["-fluid_mesh", fluid, "-fluid_output_interval", "0", *a.options])
     state = os.path.join(work, f"startup-{tag}", "fluid-state.h5")
+    done = os.path.join(work, f"startup-{tag}", "summary.json")
+    if a.reuse_startup and os.path.exists(state) and os.path.exists(done) and json.load(open(done)).get("steps") == a.startup:
+        print(f"start-up: reusing {state} ({a.startup} steps)", flush=True)
+    else:
+        fsirun(a.bin, "rigid.yaml", os.path.join(work, f"startup-{tag}"), a.startup, a.dt,
+               ["-fluid_mesh", fluid, "-fluid_output_interval", "0", *a.options])
     s, wall = fsirun(a.bin, "elastic.yaml", os.path.join(work, f"elastic-{tag}"), a.steps, a.dt,
                      ["-fluid_mesh", fluid, "-solid_mesh", solid, "-fluid_initial", "file", "-fluid_initial_file", state,
                       "-fluid_inlet_ramp_time", "0", "-time_start", f"{a.startup * a.dt:.12g}", "-fluid_output_interval", "0",
