@@ -80,6 +80,11 @@ solid:
   # peak, back to 4 um at the cycle's end; cases/ica/README.md).
   support_group: outer
   support_stiffness: 1.0e7
+  # Newton to 1e-6 relative (the solid's default 1e-9 is for its verification cases): the coupling
+  # converges to 1e-4, and on the demo's 19 steps through the inflow peak the wall takes 2 solves per
+  # block iteration instead of 3 with the same coupling iterations (2.89 per step) and the same
+  # maximum displacement to 9 digits (2.3102216e-05 m)
+  newton_rtol: 1.0e-6
 meshmotion:
   chi: 1
   output_interval: 5
