@@ -1209,7 +1209,7 @@ PetscErrorCode FluidSolverSetMeshDisplacement(FluidSolver fs, const PetscReal di
    case's tolerance in one step instead of two (bench/fluid/README.md). In a transient that dG(1)
    damps within a slab (the curved pipe started from a straight pipe's profile) extrapolation is worse
    than the constant guess (2-4e-6 against 0.8e-6), so the extrapolated guess is taken only when its
-   residual is the smaller of the two: two residual evaluations per slab, ~2% of a Newton step. Only
+   residual is the smaller of the two: two residual evaluations per slab, ~5% of a one-step slab. Only
    solved slabs count as history: the initial condition (an analytic profile, a state file) is not a
    dG(1) solution of this mesh, and a parabola through it amplified its mismatch 3x on the curved pipe
    (the third slab's Newton diverged). */
