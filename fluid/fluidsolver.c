@@ -1216,15 +1216,25 @@ PetscErrorCode FluidSolverSetMeshDisplacement(FluidSolver fs, const PetscReal di
 static PetscErrorCode FluidInitialGuess(FluidSolver fs)
 {
   const PetscReal   h0 = fs->dt_prev[0], h1 = fs->dt_prev[1], x = fs->dt;
-  const PetscBool   warm = (PetscBool)(fs->solves_in_step > 0);
   PetscReal         w[3] = {1, 0, 0}; /* weights of u_n^-, u_{n-1}^-, u_{n-2}^- (linear: of u_n^-, u_{n-1}^+) */
   FluidPredictor    order = fs->predictor;
   PetscReal         nx, nc;
 
   PetscFunctionBeginUser;
+  if (fs->solves_in_step > 0) { /* a block iteration's later solve: the last solution, new Dirichlet values */
+    PetscScalar *u;
+    PetscCall(VecGetArray(fs->Uloc, &u));
+    for (PetscInt v = 0; v < fs->nv; v++)
+      if (fs->bc[v] != FLUID_BC_NONE)
+        for (PetscInt l = 0; l < 2; l++)
+          for (PetscInt c = 0; c < 3; c++) u[8 * v + 4 * l + c] = fs->gval[8 * v + 4 * l + c];
+    PetscCall(VecRestoreArray(fs->Uloc, &u));
+    PetscCall(DMLocalToGlobal(fs->dmU, fs->Uloc, INSERT_VALUES, fs->U));
+    fs->solves_in_step++;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   if (order == FLUID_PREDICTOR_QUADRATIC && fs->nsolved < 3) order = FLUID_PREDICTOR_LINEAR;
   if (order == FLUID_PREDICTOR_LINEAR && fs->nsolved < 1) order = FLUID_PREDICTOR_CONSTANT;
-  if (warm) order = FLUID_PREDICTOR_CONSTANT; /* unused: the last solution */
   if (order == FLUID_PREDICTOR_LINEAR) {
     w[0] = 1 + x / h0;
     w[1] = -x / h0;
@@ -1247,7 +1257,6 @@ static PetscErrorCode FluidInitialGuess(FluidSolver fs)
         for (PetscInt c = 0; c < 4; c++) {
           const PetscInt i = 8 * v + 4 * l + c, e = 8 * v + 4 + c; /* e: the t^- slot */
           if (c < 3 && fs->bc[v] != FLUID_BC_NONE) u[i] = fs->gval[i];
-          else if (warm) continue;
           else if (o == FLUID_PREDICTOR_CONSTANT) u[i] = up[e];
           else if (!l) u[i] = up[e] + (fs->nsolved >= 2 ? up[8 * v + c] - uh0[e] : 0.0); /* u_n^- + [u]_{n-1} */
           else if (o == FLUID_PREDICTOR_LINEAR) u[i] = w[0] * up[e] + w[1] * up[8 * v + c];
