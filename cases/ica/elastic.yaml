@@ -85,6 +85,15 @@ solid:
   # block iteration instead of 3 with the same coupling iterations (2.89 per step) and the same
   # maximum displacement to 9 digits (2.3102216e-05 m)
   newton_rtol: 1.0e-6
+  # The tangent factorised once by MUMPS LU and kept (modified Newton, refreshed when the residual stops
+  # falling 2x per iteration or dt changes) at every size: the wall moves microns, its tangent hardly
+  # changes, so 4-5 triangular solves per block iteration replace 2-3 AMG set-ups and GMRES solves.
+  # Seed-size wall (38,160 unknowns, bench/ica): 3.4 CPU s per coupled step against 17.0 with the
+  # solid's default above 10,000 unknowns (GMRES + ML, full Newton), the same coupling iterations and
+  # the displacement to 7 digits; 337 MB against 210 MB. Demo (the report-ica_study window, 19 steps):
+  # 3.2 against 9.5 CPU s, the elastic run 25.5 against 32.7 s, displacement the same to 9 digits
+  lu_max_size: 100000000
+  newton_tangent: frozen
 meshmotion:
   chi: 1
   output_interval: 5
