@@ -8,16 +8,26 @@
  *   /velocity [N,3], /pressure [N]    u, p at t^- of the last accepted slab, rows in mesh-file node order
  *                                     (the vertex_gid of fluid-mesh.h5), so any number of ranks can read it
  *   /outlet_<name> [2]                each Windkessel outlet's state (p_c, Q) at that time
+ *   /predictor/velocity [3,N,3], /predictor/pressure [3,N]   Newton's initial-guess history (the
+ *                                     `predictor`, FluidInitialGuess): the last slab's t^+ level, then
+ *                                     t^- of the two slabs before it; attributes dt [2] (their steps,
+ *                                     newest first) and slabs (how many of the three levels are solved
+ *                                     slabs, 0-3). Written when the run solved at least one slab.
  *   attributes on /: time (physical, s), step, nodes, mesh (the mesh file's path when written)
  * The reader checks the node count against its mesh and every Windkessel outlet's dataset; the
- * physical time becomes start_time unless fluid_start_time is given. */
+ * physical time becomes start_time unless fluid_start_time is given. A continued run's first slabs
+ * then start from the same extrapolated guesses as the uninterrupted run's (without /predictor, as in
+ * files of earlier versions, from the constant guess: Newton's first slabs take more steps, to the same
+ * solution). The history is used on the mesh it was computed on: the elastic scene's reference mesh is
+ * the rigid run's mesh, and the guess is taken only when its residual beats the constant one. */
 #include <hdf5.h>
 #include "fluidimpl.h"
 #include "fsimesh.h"
 #include "fsioutput.h"
 
-/* The owned vertices' (file id, u, p) gathered on rank 0 into file order: buf[4 * gid + c]. */
-static PetscErrorCode FluidGatherState(FluidSolver fs, PetscInt *nglobal, PetscReal **state)
+/* The owned vertices' (file id, u, p) of one time level of v (slot 4: t^-, 0: t^+) gathered on rank 0
+   into file order: buf[4 * gid + c]. */
+static PetscErrorCode FluidGatherState(FluidSolver fs, Vec v_local, PetscInt slot, PetscInt *nglobal, PetscReal **state)
 {
   const PetscInt    *gids;
   const PetscScalar *up;
@@ -32,13 +42,13 @@ static PetscErrorCode FluidGatherState(FluidSolver fs, PetscInt *nglobal, PetscR
   for (PetscInt v = 0; v < fs->nv; v++)
     if (fs->owned[v]) nown++;
   PetscCall(PetscMalloc1(5 * nown, &send));
-  PetscCall(VecGetArrayRead(fs->Uprev, &up));
+  PetscCall(VecGetArrayRead(v_local, &up));
   for (PetscInt v = 0; v < fs->nv; v++) {
     if (!fs->owned[v]) continue;
     send[k++] = (PetscReal)gids[v];
-    for (PetscInt c = 0; c < 4; c++) send[k++] = PetscRealPart(up[8 * v + 4 + c]); /* t_n^- slots */
+    for (PetscInt c = 0; c < 4; c++) send[k++] = PetscRealPart(up[8 * v + slot + c]);
   }
-  PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
+  PetscCall(VecRestoreArrayRead(v_local, &up));
   PetscCall(PetscMPIIntCast(5 * nown, &count));
   if (fs->rank == 0) PetscCall(PetscMalloc3(fs->size, &counts, fs->size, &displs, 5 * ng, &recv));
   PetscCallMPI(MPI_Gather(&count, 1, MPI_INT, counts, 1, MPI_INT, 0, fs->comm));
@@ -98,8 +108,12 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
   char      tmp[PETSC_MAX_PATH_LEN];
   int       ok = 1;
 
+  PetscReal *hist[3]  = {NULL, NULL, NULL}; /* the predictor's levels: Uprev's t^+, Uhist[0..1]'s t^- */
+  PetscInt   nhist    = fs->nsolved > 0 ? 3 : 0;
+
   PetscFunctionBeginUser;
-  PetscCall(FluidGatherState(fs, &ng, &state));
+  PetscCall(FluidGatherState(fs, fs->Uprev, 4, &ng, &state));
+  for (PetscInt h = 0; h < nhist; h++) PetscCall(FluidGatherState(fs, h ? fs->Uhist[h - 1] : fs->Uprev, h ? 4 : 0, &ng, &hist[h]));
   PetscCall(PetscSNPrintf(tmp, sizeof tmp, "%s.tmp", path));
   if (fs->rank == 0) {
     hid_t     file;
@@ -127,6 +141,32 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         PetscCall(PetscSNPrintf(name, sizeof name, "outlet_%s", out->name));
         ok = FluidH5WriteDouble(file, name, 1, two, s) >= 0;
       }
+      if (ok && nhist) {
+        hsize_t   hdims[3] = {3, (hsize_t)ng, 3};
+        double   *hv, *hp, hdt[2] = {(double)fs->dt_prev[0], (double)fs->dt_prev[1]};
+        long long slabs = (long long)PetscMin(fs->nsolved, 3);
+        hid_t     group = H5Gcreate2(file, "predictor", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        PetscCall(PetscMalloc2(9 * ng, &hv, 3 * ng, &hp));
+        for (PetscInt h = 0; h < 3; h++)
+          for (PetscInt i = 0; i < ng; i++) {
+            for (PetscInt d = 0; d < 3; d++) hv[(h * ng + i) * 3 + d] = (double)hist[h][4 * i + d];
+            hp[h * ng + i] = (double)hist[h][4 * i + 3];
+          }
+        ok = group >= 0;
+        ok = ok && FluidH5WriteDouble(group, "velocity", 3, hdims, hv) >= 0;
+        ok = ok && FluidH5WriteDouble(group, "pressure", 2, hdims, hp) >= 0;
+        if (ok) {
+          hsize_t two = 2;
+          hid_t   space = H5Screate_simple(1, &two, NULL), attr = -1;
+          if (space >= 0) attr = H5Acreate2(group, "dt", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+          ok = attr >= 0 && H5Awrite(attr, H5T_NATIVE_DOUBLE, hdt) >= 0;
+          if (attr >= 0) H5Aclose(attr);
+          if (space >= 0) H5Sclose(space);
+        }
+        ok = ok && FluidH5WriteAttribute(group, "slabs", H5T_NATIVE_LLONG, &slabs) >= 0;
+        if (group >= 0 && H5Gclose(group) < 0) ok = 0;
+        PetscCall(PetscFree2(hv, hp));
+      }
       ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, &time) >= 0;
       ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, &step) >= 0;
       ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, &nodes) >= 0;
@@ -138,6 +178,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     }
     PetscCall(PetscFree2(vel, p));
     PetscCall(PetscFree(state));
+    for (PetscInt h = 0; h < nhist; h++) PetscCall(PetscFree(hist[h]));
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, fs->comm));
   PetscCheck(ok, fs->comm, PETSC_ERR_FILE_WRITE, "cannot write the fluid state file %s (HDF5 error above)", tmp);
@@ -149,26 +190,72 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
 static int FluidH5ReadDouble(hid_t file, const char name[], hsize_t n, double *data)
 {
   hid_t   set, space;
-  hsize_t dims[2] = {0, 0};
+  hsize_t dims[H5S_MAX_RANK], size = 1;
   int     rank, ok;
 
   if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return 0;
   set = H5Dopen2(file, name, H5P_DEFAULT);
   if (set < 0) return -1;
   space = H5Dget_space(set);
-  rank  = space < 0 ? -1 : H5Sget_simple_extent_dims(space, dims, NULL);
-  ok    = rank >= 1 && dims[0] * (rank == 2 ? dims[1] : 1) == n;
+  rank  = space < 0 ? -1 : H5Sget_simple_extent_ndims(space);
+  if (rank >= 1 && rank <= H5S_MAX_RANK && H5Sget_simple_extent_dims(space, dims, NULL) == rank)
+    for (int r = 0; r < rank; r++) size *= dims[r];
+  else rank = -1;
+  ok = rank >= 1 && size == n;
   if (ok) ok = H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
   if (space >= 0) H5Sclose(space);
   H5Dclose(set);
   return ok ? 1 : -1;
 }
 
+/* The /predictor group into h[12 ng + 3] (4 per node and level, then dt [2] and the slab count); a
+   message in what[] if it does not fit. */
+static PetscErrorCode FluidReadPredictor(hid_t file, PetscInt ng, PetscReal h[], char what[], size_t len)
+{
+  double   *hv, *hp, dt[2] = {0, 0};
+  long long slabs = -1;
+  int       rv, rp, ra = 0;
+  hid_t     group;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc2(9 * ng, &hv, 3 * ng, &hp));
+  H5E_BEGIN_TRY
+  {
+    group = H5Gopen2(file, "predictor", H5P_DEFAULT);
+    rv    = group < 0 ? -1 : FluidH5ReadDouble(group, "velocity", 9 * (hsize_t)ng, hv);
+    rp    = group < 0 ? -1 : FluidH5ReadDouble(group, "pressure", 3 * (hsize_t)ng, hp);
+    if (group >= 0 && H5Aexists(group, "dt") > 0 && H5Aexists(group, "slabs") > 0) {
+      hid_t a = H5Aopen(group, "dt", H5P_DEFAULT), b = H5Aopen(group, "slabs", H5P_DEFAULT);
+      ra      = a >= 0 && b >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, dt) >= 0 && H5Aread(b, H5T_NATIVE_LLONG, &slabs) >= 0;
+      if (a >= 0) H5Aclose(a);
+      if (b >= 0) H5Aclose(b);
+    }
+    if (group >= 0) H5Gclose(group);
+  }
+  H5E_END_TRY;
+  if (rv != 1 || rp != 1 || !ra) PetscCall(PetscSNPrintf(what, len, "group predictor: datasets velocity [3,%" PetscInt_FMT ",3], pressure [3,%" PetscInt_FMT "] or attributes dt [2], slabs missing or of another size", ng, ng));
+  else if (slabs < 1 || slabs > 3 || !(dt[0] > 0) || (slabs > 1 && !(dt[1] > 0)))
+    PetscCall(PetscSNPrintf(what, len, "group predictor: slabs = %lld (1 to 3) with steps dt = %g, %g (positive)", slabs, dt[0], dt[1]));
+  else {
+    for (PetscInt l = 0; l < 3; l++)
+      for (PetscInt i = 0; i < ng; i++) {
+        for (PetscInt d = 0; d < 3; d++) h[4 * (l * ng + i) + d] = hv[3 * (l * ng + i) + d];
+        h[4 * (l * ng + i) + 3] = hp[l * ng + i];
+      }
+    h[12 * ng]     = dt[0];
+    h[12 * ng + 1] = dt[1];
+    h[12 * ng + 2] = (PetscReal)slabs;
+  }
+  PetscCall(PetscFree2(hv, hp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time)
 {
   PetscInt        ng;
   PetscReal      *buf; /* 4 per node (u, p), then (p_c, Q) per outlet, then the time */
-  PetscInt        nbuf;
+  PetscReal      *hbuf; /* the predictor's history: 3 levels of 4 per node, then dt [2] and the slab count */
+  PetscInt        nbuf, nh;
   const PetscInt *gids;
   PetscScalar    *up;
   char            what[256] = "";
@@ -177,7 +264,9 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
   PetscCall(FsiMeshGetGlobalVertexCount(fs->dm, &ng));
   PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &gids));
   nbuf = 4 * ng + 2 * fs->noutlets + 1;
+  nh   = 12 * ng + 3;
   PetscCall(PetscCalloc1(nbuf, &buf));
+  PetscCall(PetscCalloc1(nh, &hbuf));
   if (fs->rank == 0) {
     hid_t  file;
     double *vel, *p, time = 0;
@@ -225,6 +314,7 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
         if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &time) < 0) PetscCall(PetscSNPrintf(what, sizeof what, "attribute time missing"));
         if (a >= 0) H5Aclose(a);
       }
+      if (!what[0] && H5Lexists(file, "predictor", H5P_DEFAULT) > 0) PetscCall(FluidReadPredictor(file, ng, hbuf, what, sizeof what));
       H5Fclose(file);
     }
     for (PetscInt i = 0; !what[0] && i < ng; i++) {
@@ -244,6 +334,20 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     for (PetscInt l = 0; l < 2; l++)
       for (PetscInt c = 0; c < 4; c++) up[8 * v + 4 * l + c] = buf[4 * gids[v] + c];
   PetscCall(VecRestoreArray(fs->Uprev, &up));
+  PetscCallMPI(MPI_Bcast(hbuf, (PetscMPIInt)nh, MPIU_REAL, 0, fs->comm));
+  fs->nsolved = (PetscInt)hbuf[nh - 1];
+  if (fs->nsolved > 0) { /* the predictor's levels: Uprev's t^+, then t^- of Uhist[0] and Uhist[1] */
+    Vec lv[3] = {fs->Uprev, fs->Uhist[0], fs->Uhist[1]};
+    for (PetscInt h = 0; h < 3; h++) {
+      PetscCall(VecGetArray(lv[h], &up));
+      for (PetscInt v = 0; v < fs->nv; v++)
+        for (PetscInt c = 0; c < 4; c++) up[8 * v + (h ? 4 : 0) + c] = hbuf[4 * (h * ng + gids[v]) + c];
+      PetscCall(VecRestoreArray(lv[h], &up));
+    }
+    fs->dt_prev[0] = hbuf[12 * ng];
+    fs->dt_prev[1] = hbuf[12 * ng + 1];
+  }
+  PetscCall(PetscFree(hbuf));
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     FluidOutlet *out = &fs->outlet[o];
     if (out->model == FLUID_OUTLET_TRACTION) continue;

@@ -6,7 +6,8 @@ The ICA waveform into the RC outlet of cases/windkessel/ica-pipe.yaml on the coa
 run A does 6 slabs; run B does 3 and writes its state; run C starts from B's state on 2 ranks and does
 3 more. C's slabs 1-3 must be A's slabs 4-6: same physical times (the file's time becomes the start
 time), and inlet flow, outlet pressure (the Windkessel state travels in the file) and maximum WSS equal
-to 1e-7 relative. Newton and GMRES run to 1e-10 relative in all three, so the runs differ only by
+to 1e-7 relative, with as many Newton steps (the file carries the predictor's history, so C's first
+slabs start from A's extrapolated guesses). Newton and GMRES run to 1e-10 relative in all three, so the runs differ only by
 solver round-off (the 1 vs 2 rank check of test_fluid.py ranks finds 1e-13); 1e-7 leaves room for
 that and would still catch a lost Windkessel state (p changes by ~1% per slab here) or a wrong
 start time (the waveform changes by ~5% per slab). Bad input: a state of another mesh, a missing file."""
@@ -42,6 +43,12 @@ def main():
             va, vc = float(x[key]), float(y[key])
             rel = abs(vc - va) / abs(va)
             check(rel < 1e-7, f"t = {tc:.4f} s {key}: continued {vc:.9e}, uninterrupted {va:.9e} (relative {rel:.1e} < 1e-7)")
+        # the state carries Newton's initial-guess history (the predictor): C's slabs start from A's
+        # guesses, so Newton takes as many steps (from the constant guess C's first slab took 1-2 more)
+        check(x["newton_iterations"] == y["newton_iterations"],
+              f"t = {tc:.4f} s: Newton steps continued {y['newton_iterations']}, uninterrupted {x['newton_iterations']}")
+    check(c.summary.get("fluid_extrapolated_slabs") == 3, "run C: all 3 slabs from the extrapolated guess "
+          f"(the predictor's history from the state file), {c.summary.get('fluid_extrapolated_slabs')}")
     other = gmsh(PIPE_GEO, hex=1, n=4, nr=2, nz=10)
     d = fsirun(wk, "-fluid_mesh", other, "-time_steps", "1", "-fluid_initial", "file", "-fluid_initial_file", state)
     lines = d.error_lines()
