@@ -70,6 +70,7 @@ struct _p_FluidSolver {
   StContext   ctx;
   PetscReal   rho, mu;
   PetscBool   lsic, freeze_tau;
+  PetscBool   block_pc_keep; /* a block iteration's later solves keep the preconditioner's matrix (FluidFormJacobianPC) */
   FluidViscousReconstruction viscous_reconstruction;
   FluidWssMethod wss_method;
   FluidPredictor predictor;

@@ -336,6 +336,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->viscous_reconstruction = FLUID_VISCOUS_NONE;
   fs->wss_method             = FLUID_WSS_AUTO;
   fs->predictor              = FLUID_PREDICTOR_QUADRATIC;
+  fs->block_pc_keep          = PETSC_TRUE;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
   PetscCall(PetscStrncpy(fs->wall_group, "wall", sizeof fs->wall_group));
@@ -357,6 +358,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsBool("-freeze_tau", "Jacobian with frozen stabilisation parameters (Newton-like)", NULL, fs->freeze_tau, &fs->freeze_tau, NULL));
   PetscCall(PetscOptionsEnum("-wss_method", "WSS: auto (flux on hexahedra, gradient on tetrahedra), flux (consistent-flux traction), gradient (recovered wall gradient)", NULL, FluidWssMethods, (PetscEnum)fs->wss_method, (PetscEnum *)&fs->wss_method, NULL));
   PetscCall(PetscOptionsEnum("-predictor", "Newton's initial guess on a new slab: quadratic (through the last three slab-end values, default), linear (the previous slab's slope) or constant (u_n^- on both levels)", NULL, FluidPredictors, (PetscEnum)fs->predictor, (PetscEnum *)&fs->predictor, NULL));
+  PetscCall(PetscOptionsBool("-block_pc_keep", "a block iteration's second and later solves of a slab keep the preconditioner and its matrix of the first solve's last Newton step (the Jacobian itself stays exact)", NULL, fs->block_pc_keep, &fs->block_pc_keep, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
     PetscInt ls = FLUID_LINEAR_SOLVER_AMG;
@@ -1025,13 +1027,20 @@ static PetscErrorCode FluidCopyJacobianToAIJ(FluidSolver fs, Mat P)
    kept) converges where the kept whole does not (the Poiseuille test's first slab from rest: 11, 14,
    then > 1000 iterations at the third Newton step with P refreshed only at a rebuild, 11, 11, 12, 19
    with P refreshed). The pattern is the same, so a rebuild keeps GAMG's aggregates and interpolation.
-   SNES's own lag would count from each SNESSolve's first step. */
+   SNES's own lag would count from each SNESSolve's first step.
+   With block_pc_keep, a block iteration's second and later solves of a slab keep P and the
+   preconditioner as the first solve left them (no copy, no rebuild, no lag counted): the slab has
+   changed since only by the interface's relaxed update, a mesh motion of microns. Refreshing P also
+   refactors the finest level's ILU(0) smoother (the level's PCSetUpOnBlocks sees its matrix change),
+   ~1 s of a ~6 s Newton step at the seed's size. The Jacobian (the operator) is assembled as
+   always, so Newton and its convergence are unchanged; only GMRES may need a few more iterations. */
 static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *ctx)
 {
   FluidSolver fs = (FluidSolver)ctx;
 
   PetscFunctionBeginUser;
   PetscCall(FluidFormJacobian(snes, U, J, fs->A, fs));
+  if (fs->block_pc_keep && fs->solves_in_step > 1 && P != fs->A) PetscFunctionReturn(PETSC_SUCCESS);
   if (P != fs->A) PetscCall(FluidCopyJacobianToAIJ(fs, P));
   if (fs->pc_age >= fs->pc_lag) {
     PetscCall(SNESSetLagPreconditioner(snes, -2));
