@@ -43,5 +43,10 @@ solid:
   rho: 1200
   fixed: fixed_inlet,fixed_outlet
   interface: interface
+  # the wall's tangent factorised once (LU: 8,856 unknowns) and kept, Newton to 1e-6 relative: the
+  # block iterations solve the same nearly linear step 7-8 times (as in cases/ica/elastic.yaml); with
+  # full Newton to the default 1e-9 the wall took half of each step (16-17 s per step against 25-50)
+  newton_tangent: frozen
+  newton_rtol: 1.0e-6
 meshmotion:
   output_interval: 0
