@@ -10,8 +10,8 @@
 3. the elastic scene (cases/ica/elastic.yaml: coupler, fluid, solid, meshmotion, IQN-ILS) for
    --steps steps of --dt.
 Figures from the elastic run's summary.json: wall seconds per step; each component's CPU seconds per
-step (a component waiting for another sleeps, so CPU time is its own work) and its share of the wall
-time; coupling iterations per step; each component's peak memory. The cycle's cost is extrapolated as
+step on its rank 0 (a component waiting for another sleeps, so CPU time is its own work; a component
+on several ranks spends about that on each) and its share of the wall time; coupling iterations per step; each component's peak memory. The cycle's cost is extrapolated as
 seconds per step x steps per cycle (T = 0.951 s), printed beside the issue's target (15 minutes at
 dt = 0.01 s on 2 cores). The machine, its load and the date are printed with the figures: the
 README records them."""
@@ -102,14 +102,14 @@ def main():
     print(f"coupling iterations per step: mean {s['coupling_iterations_mean']:.2f}, max {s['coupling_iterations_max']:.0f}")
     print(f"wall time per step {per_step:.1f} s  ->  one cycle ({cycle_steps} steps) {per_step * cycle_steps / 60:.1f} min "
           f"(target: 15 min at dt = 0.01 s)")
-    print("component    CPU s/step  share of wall  peak memory (MB)")
+    print("component    CPU s/step (rank 0)  share of wall  peak memory (MB, all ranks)")
     for role in ("fluid", "solid", "meshmotion", "coupler"):
         frac = s.get(f"loop_cpu_fraction_{role}")  # CPU share during the time loop (set-up excluded)
         if frac is None:
             continue
         cpu = frac * s["wall_seconds"]
         mem = s.get(f"peak_memory_mb_{role}")
-        print(f"{role:<12} {cpu / steps:10.2f}  {100 * cpu / s['wall_seconds']:12.1f}%  {mem if mem is not None else float('nan'):16.0f}")
+        print(f"{role:<12} {cpu / steps:19.2f}  {100 * cpu / s['wall_seconds']:12.1f}%  {mem if mem is not None else float('nan'):27.0f}")
     busy = sum(s.get(f"loop_cpu_fraction_{r}", 0) * s["wall_seconds"] for r in ("fluid", "solid", "meshmotion", "coupler"))
     print(f"waiting (wall time no component computed, if they alternate): {100 * max(0.0, 1 - busy / s['wall_seconds']):.1f}%")
     if "fluid_linear_iterations_per_newton" in s:
