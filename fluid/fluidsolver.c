@@ -941,6 +941,16 @@ static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
   PetscCall(PetscOptionsGetString(NULL, "fluid_", "-pc_type", type, sizeof type, &set));
   if (set && strcmp(type, PCGAMG)) PetscFunctionReturn(PETSC_SUCCESS);
   for (size_t i = 0; i < sizeof levels / sizeof levels[0]; i++) {
+    /* a level smoother chosen by the user gets no sub-solver defaults it would not read (they would be
+       reported as unused keys of the case): the sub-PC defaults only under bjacobi/asm, the pivot
+       test only under a factorisation */
+    if (strstr(levels[i][0], "_sub_")) {
+      char lt[64] = PCBJACOBI, st[64] = PCILU;
+      PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mg_levels_pc_type", lt, sizeof lt, NULL));
+      if (strcmp(lt, PCBJACOBI) && strcmp(lt, PCASM)) continue;
+      PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mg_levels_sub_pc_type", st, sizeof st, NULL));
+      if (strstr(levels[i][0], "zeropivot") && strcmp(st, PCILU) && strcmp(st, PCLU) && strcmp(st, PCICC) && strcmp(st, PCCHOLESKY)) continue;
+    }
     PetscCall(PetscOptionsHasName(NULL, NULL, levels[i][0], &set));
     if (!set) PetscCall(PetscOptionsSetValue(NULL, levels[i][0], levels[i][1]));
   }

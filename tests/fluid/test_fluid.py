@@ -144,6 +144,13 @@ def bad_input():
     r = fsirun(wk, "-fluid_mesh", inverted, timeout=60)
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) >= 1 and "inverted" in errs[0], f"inverted element: one error line: {errs[:1]}")
+    # a level smoother of the user's own is no bad input: the code's ILU sub-solver defaults must not
+    # then be reported as unused keys of the case (they were, before the defaults looked at the choice)
+    # (a Krylov smoother: one Richardson step of point-block Jacobi diverges here; FGMRES outside it)
+    smoother = ("-fluid_mg_levels_pc_type", "pbjacobi", "-fluid_mg_levels_ksp_type", "gmres", "-fluid_mg_levels_ksp_max_it", "3",
+                "-fluid_ksp_type", "fgmres")
+    r = fsirun(wk, "-fluid_mesh", mesh, "-time_steps", "1", *smoother, timeout=60)
+    check(r.rc == 0 and not r.error_lines(), f"{' '.join(smoother)} runs (exit {r.rc}, {r.error_lines()[:1]})")
 
 
 def womersley():
