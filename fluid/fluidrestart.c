@@ -73,6 +73,23 @@ static PetscErrorCode FluidGatherState(FluidSolver fs, Vec v_local, PetscInt slo
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* n nodes' (u, p), 4 per node, split into the file's velocity [n,3] and pressure [n] and back. */
+static void FluidSplitState(PetscInt n, const PetscReal s4[], double vel[], double p[])
+{
+  for (PetscInt i = 0; i < n; i++) {
+    for (PetscInt d = 0; d < 3; d++) vel[3 * i + d] = (double)s4[4 * i + d];
+    p[i] = (double)s4[4 * i + 3];
+  }
+}
+
+static void FluidJoinState(PetscInt n, const double vel[], const double p[], PetscReal s4[])
+{
+  for (PetscInt i = 0; i < n; i++) {
+    for (PetscInt d = 0; d < 3; d++) s4[4 * i + d] = vel[3 * i + d];
+    s4[4 * i + 3] = p[i];
+  }
+}
+
 static herr_t FluidH5WriteDouble(hid_t file, const char name[], int rank, const hsize_t dims[], const double *data)
 {
   hid_t  space = H5Screate_simple(rank, dims, NULL), set;
@@ -87,9 +104,10 @@ static herr_t FluidH5WriteDouble(hid_t file, const char name[], int rank, const 
   return err;
 }
 
-static herr_t FluidH5WriteAttribute(hid_t file, const char name[], hid_t type, const void *value)
+/* An attribute of n values of type (n = 1: a scalar). */
+static herr_t FluidH5WriteAttribute(hid_t file, const char name[], hid_t type, hsize_t n, const void *value)
 {
-  hid_t  space = H5Screate(H5S_SCALAR), attr;
+  hid_t  space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, NULL), attr;
   herr_t err   = -1;
   if (space < 0) return -1;
   attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
@@ -123,10 +141,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     hid_t     str;
 
     PetscCall(PetscMalloc2(3 * ng, &vel, ng, &p));
-    for (PetscInt i = 0; i < ng; i++) {
-      for (PetscInt d = 0; d < 3; d++) vel[3 * i + d] = (double)state[4 * i + d];
-      p[i] = (double)state[4 * i + 3];
-    }
+    FluidSplitState(ng, state, vel, p);
     file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) ok = 0;
     else {
@@ -147,32 +162,21 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         long long slabs = (long long)PetscMin(fs->nsolved, 3);
         hid_t     group = H5Gcreate2(file, "predictor", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         PetscCall(PetscMalloc2(9 * ng, &hv, 3 * ng, &hp));
-        for (PetscInt h = 0; h < 3; h++)
-          for (PetscInt i = 0; i < ng; i++) {
-            for (PetscInt d = 0; d < 3; d++) hv[(h * ng + i) * 3 + d] = (double)hist[h][4 * i + d];
-            hp[h * ng + i] = (double)hist[h][4 * i + 3];
-          }
+        for (PetscInt h = 0; h < 3; h++) FluidSplitState(ng, hist[h], hv + 3 * h * ng, hp + h * ng);
         ok = group >= 0;
         ok = ok && FluidH5WriteDouble(group, "velocity", 3, hdims, hv) >= 0;
         ok = ok && FluidH5WriteDouble(group, "pressure", 2, hdims, hp) >= 0;
-        if (ok) {
-          hsize_t two = 2;
-          hid_t   space = H5Screate_simple(1, &two, NULL), attr = -1;
-          if (space >= 0) attr = H5Acreate2(group, "dt", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-          ok = attr >= 0 && H5Awrite(attr, H5T_NATIVE_DOUBLE, hdt) >= 0;
-          if (attr >= 0) H5Aclose(attr);
-          if (space >= 0) H5Sclose(space);
-        }
-        ok = ok && FluidH5WriteAttribute(group, "slabs", H5T_NATIVE_LLONG, &slabs) >= 0;
+        ok = ok && FluidH5WriteAttribute(group, "dt", H5T_NATIVE_DOUBLE, 2, hdt) >= 0;
+        ok = ok && FluidH5WriteAttribute(group, "slabs", H5T_NATIVE_LLONG, 1, &slabs) >= 0;
         if (group >= 0 && H5Gclose(group) < 0) ok = 0;
         PetscCall(PetscFree2(hv, hp));
       }
-      ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, &time) >= 0;
-      ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, &step) >= 0;
-      ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, &nodes) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
       ok  = ok && str >= 0 && H5Tset_size(str, strlen(fs->mesh_file) + 1) >= 0;
-      ok  = ok && FluidH5WriteAttribute(file, "mesh", str, fs->mesh_file) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "mesh", str, 1, fs->mesh_file) >= 0;
       if (str >= 0) H5Tclose(str);
       if (H5Fclose(file) < 0) ok = 0;
     }
@@ -237,11 +241,7 @@ static PetscErrorCode FluidReadPredictor(hid_t file, PetscInt ng, PetscReal h[],
   else if (slabs < 1 || slabs > 3 || !(dt[0] > 0) || (slabs > 1 && !(dt[1] > 0)))
     PetscCall(PetscSNPrintf(what, len, "group predictor: slabs = %lld (1 to 3) with steps dt = %g, %g (positive)", slabs, dt[0], dt[1]));
   else {
-    for (PetscInt l = 0; l < 3; l++)
-      for (PetscInt i = 0; i < ng; i++) {
-        for (PetscInt d = 0; d < 3; d++) h[4 * (l * ng + i) + d] = hv[3 * (l * ng + i) + d];
-        h[4 * (l * ng + i) + 3] = hp[l * ng + i];
-      }
+    for (PetscInt l = 0; l < 3; l++) FluidJoinState(ng, hv + 3 * l * ng, hp + l * ng, h + 4 * l * ng);
     h[12 * ng]     = dt[0];
     h[12 * ng + 1] = dt[1];
     h[12 * ng + 2] = (PetscReal)slabs;
@@ -317,9 +317,8 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
       if (!what[0] && H5Lexists(file, "predictor", H5P_DEFAULT) > 0) PetscCall(FluidReadPredictor(file, ng, hbuf, what, sizeof what));
       H5Fclose(file);
     }
+    if (!what[0]) FluidJoinState(ng, vel, p, buf);
     for (PetscInt i = 0; !what[0] && i < ng; i++) {
-      for (PetscInt d = 0; d < 3; d++) buf[4 * i + d] = vel[3 * i + d];
-      buf[4 * i + 3] = p[i];
       for (PetscInt c = 0; c < 4; c++)
         if (PetscIsInfOrNanReal(buf[4 * i + c])) PetscCall(PetscSNPrintf(what, sizeof what, "node %" PetscInt_FMT " holds a value that is not a number", i));
     }
@@ -334,10 +333,11 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     for (PetscInt l = 0; l < 2; l++)
       for (PetscInt c = 0; c < 4; c++) up[8 * v + 4 * l + c] = buf[4 * gids[v] + c];
   PetscCall(VecRestoreArray(fs->Uprev, &up));
-  PetscCallMPI(MPI_Bcast(hbuf, (PetscMPIInt)nh, MPIU_REAL, 0, fs->comm));
+  PetscCallMPI(MPI_Bcast(hbuf + 12 * ng, 3, MPIU_REAL, 0, fs->comm)); /* dt [2], slabs; the levels only if any */
   fs->nsolved = (PetscInt)hbuf[nh - 1];
   if (fs->nsolved > 0) { /* the predictor's levels: Uprev's t^+, then t^- of Uhist[0] and Uhist[1] */
     Vec lv[3] = {fs->Uprev, fs->Uhist[0], fs->Uhist[1]};
+    PetscCallMPI(MPI_Bcast(hbuf, (PetscMPIInt)(12 * ng), MPIU_REAL, 0, fs->comm));
     for (PetscInt h = 0; h < 3; h++) {
       PetscCall(VecGetArray(lv[h], &up));
       for (PetscInt v = 0; v < fs->nv; v++)

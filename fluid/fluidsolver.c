@@ -900,16 +900,26 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
    Both keep the preconditioner for 4 Newton steps, counted across slabs (fs->pc_lag, from
    -fluid_snes_lag_preconditioner): on the benchmark pipe a preconditioner 3 Newton steps old needs 0-3
    GMRES iterations more than a fresh one, and a fresh one costs as much as 10-25 iterations. */
+/* name = value in the options database unless the case or the command line set it */
+static PetscErrorCode FluidOptionDefault(const char name[], const char value[])
+{
+  PetscBool set;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsHasName(NULL, NULL, name, &set));
+  if (!set) PetscCall(PetscOptionsSetValue(NULL, name, value));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
 {
   const char *const levels[][2] = {
     {"-fluid_mg_levels_ksp_type", "richardson"},
     {"-fluid_mg_levels_ksp_max_it", "1"},
     {"-fluid_mg_levels_pc_type", "bjacobi"},
-    {"-fluid_mg_levels_sub_pc_type", "ilu"},
-    {"-fluid_mg_levels_sub_pc_factor_zeropivot", "0"},
     {"-fluid_pc_gamg_square_graph", "0"}, /* PETSc 3.18's PCSetFromOptions_GAMG overrides PCGAMGSetAggressiveLevels */
   };
+  char lt[64] = PCBJACOBI, st[64] = "";
   char      type[64] = "";
   PetscInt  ls       = FLUID_LINEAR_SOLVER_AMG;
   PetscBool set;
@@ -940,20 +950,16 @@ static PetscErrorCode FluidSetLinearSolverDefaults(FluidSolver fs, KSP ksp)
   PetscCall(PCGAMGSetReuseInterpolation(pc, PETSC_TRUE)); /* the aggregates of the first matrix for every later one (same graph) */
   PetscCall(PetscOptionsGetString(NULL, "fluid_", "-pc_type", type, sizeof type, &set));
   if (set && strcmp(type, PCGAMG)) PetscFunctionReturn(PETSC_SUCCESS);
-  for (size_t i = 0; i < sizeof levels / sizeof levels[0]; i++) {
-    /* a level smoother chosen by the user gets no sub-solver defaults it would not read (they would be
-       reported as unused keys of the case): the sub-PC defaults only under bjacobi/asm, the pivot
-       test only under a factorisation */
-    if (strstr(levels[i][0], "_sub_")) {
-      char lt[64] = PCBJACOBI, st[64] = PCILU;
-      PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mg_levels_pc_type", lt, sizeof lt, NULL));
-      if (strcmp(lt, PCBJACOBI) && strcmp(lt, PCASM)) continue;
-      PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mg_levels_sub_pc_type", st, sizeof st, NULL));
-      if (strstr(levels[i][0], "zeropivot") && strcmp(st, PCILU) && strcmp(st, PCLU) && strcmp(st, PCICC) && strcmp(st, PCCHOLESKY)) continue;
-    }
-    PetscCall(PetscOptionsHasName(NULL, NULL, levels[i][0], &set));
-    if (!set) PetscCall(PetscOptionsSetValue(NULL, levels[i][0], levels[i][1]));
-  }
+  for (size_t i = 0; i < sizeof levels / sizeof levels[0]; i++) PetscCall(FluidOptionDefault(levels[i][0], levels[i][1]));
+  /* the level sub-solver's defaults only where they are read, so that a level smoother chosen by the
+     user does not leave them as unused keys of the case: ILU(0) under bjacobi/asm, its pivot test
+     under a factorisation */
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mg_levels_pc_type", lt, sizeof lt, NULL));
+  if (strcmp(lt, PCBJACOBI) && strcmp(lt, PCASM)) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FluidOptionDefault("-fluid_mg_levels_sub_pc_type", PCILU));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-fluid_mg_levels_sub_pc_type", st, sizeof st, NULL));
+  if (strcmp(st, PCILU) && strcmp(st, PCLU) && strcmp(st, PCICC) && strcmp(st, PCCHOLESKY)) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FluidOptionDefault("-fluid_mg_levels_sub_pc_factor_zeropivot", "0"));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -1050,8 +1056,10 @@ static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *
 
   PetscFunctionBeginUser;
   PetscCall(FluidFormJacobian(snes, U, J, fs->A, fs));
-  if (fs->block_pc_keep && fs->solves_in_step > 1 && P != fs->A) PetscFunctionReturn(PETSC_SUCCESS);
-  if (P != fs->A) PetscCall(FluidCopyJacobianToAIJ(fs, P));
+  if (P != fs->A) {
+    if (fs->block_pc_keep && fs->solves_in_step > 1) PetscFunctionReturn(PETSC_SUCCESS);
+    PetscCall(FluidCopyJacobianToAIJ(fs, P));
+  }
   if (fs->pc_age >= fs->pc_lag) {
     PetscCall(SNESSetLagPreconditioner(snes, -2));
     fs->pc_age = 0;
