@@ -13,6 +13,19 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# The element kernels (the fluid's space-time Jacobian and residual above all) vectorise and use FMA
+# for the CPU that builds them: at the seed's size the fluid's Jacobian assembly takes 25-30% less
+# time than with the generic x86-64 code (README.md, Performance). Turn it off to build on one CPU for
+# another (a login node for older compute nodes).
+option(FSI_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+if(FSI_NATIVE)
+  include(CheckCCompilerFlag)
+  check_c_compiler_flag(-march=native FSI_HAVE_MARCH_NATIVE)
+  if(FSI_HAVE_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+
 option(FSI_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(FSI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -26,8 +26,8 @@ static PetscErrorCode Extrema(const FsiWaveform *w, PetscInt n, PetscReal *qmax,
                               PetscReal *tmin)
 {
   PetscFunctionBeginUser;
-  *qmax = -1e300;
-  *qmin = 1e300;
+  *qmax = -1e300, *tmax = 0;
+  *qmin = 1e300, *tmin = 0;
   for (PetscInt i = 0; i < n; i++) {
     PetscReal t = w->period * i / n, q;
     PetscCall(FsiWaveformEval(w, t, &q));
