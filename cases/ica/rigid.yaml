@@ -41,4 +41,13 @@ fluid:
   # the residual non-smooth on the curved vessel; r now comes from the previous slab (fluid/stkernel.h),
   # and Newton with an exact LU solve goes 9.5e-5 -> 7.9e-11 -> 9.2e-16 in the first slab from rest.
   snes_atol: 1.0e-9
+  # GMRES to 1e-4 of each Newton step's initial residual (the fluid's default 1e-6 is for its
+  # verification cases). One Newton step from the extrapolated guess leaves ~1e-2 of its initial
+  # residual (3.5e-8 -> 2.8e-10 on the coarse mesh), so the last two digits of 1e-6 bought nothing, and
+  # a block iteration's later solve still resolves the interface's change to 1e-4 of itself. Coarse
+  # mesh, 30 rigid steps from rest: 924 instead of 1368 GMRES iterations, 66 instead of 63 Newton
+  # steps, 87 instead of 102 s, max WSS the same to 5e-7; 8 elastic steps after them: the same
+  # coupling iterations (3.12), 17.0 instead of 24.8 GMRES iterations per Newton step, 4.1 instead of
+  # 5.0 s per step. At 1e-3 the block iterations rose to 3.5 per step.
+  ksp_rtol: 1.0e-4
   output_interval: 5
