@@ -105,4 +105,9 @@ solid:
   newton_tangent: frozen
 meshmotion:
   chi: 1
+  # CG to 1e-6 of the warm start's residual (the mesh motion's default 1e-10 is for its tests): the
+  # interior nodes then sit within ~1e-6 of their increment, picometres here. Coarse mesh, 8 elastic
+  # steps: 7.9 instead of 17.0 CG iterations per solve, the same coupling iterations and wall
+  # displacement to 1e-10
+  ksp_rtol: 1.0e-6
   output_interval: 5
