@@ -1048,7 +1048,7 @@ static PetscErrorCode FluidCopyJacobianToAIJ(FluidSolver fs, Mat P)
    preconditioner as the first solve left them (no copy, no rebuild, no lag counted): the slab has
    changed since only by the interface's relaxed update, a mesh motion of microns. Refreshing P also
    refactors the finest level's ILU(0) smoother (the level's PCSetUpOnBlocks sees its matrix change),
-   ~1 s of a ~6 s Newton step at the seed's size. The Jacobian (the operator) is assembled as
+   ~1 s of a ~6 s Newton step at the seed's size (reference BLAS, before -march=native). The Jacobian (the operator) is assembled as
    always, so Newton and its convergence are unchanged; only GMRES may need a few more iterations. */
 static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *ctx)
 {
