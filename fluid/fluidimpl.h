@@ -71,6 +71,8 @@ struct _p_FluidSolver {
   PetscReal   rho, mu;
   PetscBool   lsic, freeze_tau;
   PetscBool   block_pc_keep; /* a block iteration's later solves keep the preconditioner's matrix (FluidFormJacobianPC) */
+  PetscBool   block_jacobian_keep; /* ... and their first Newton step keeps the Jacobian as well (FluidFormJacobianPC) */
+  PetscInt    jacobians_kept;      /* Newton steps that took the Jacobian of the solve before (block_jacobian_keep) */
   FluidViscousReconstruction viscous_reconstruction;
   FluidWssMethod wss_method;
   FluidPredictor predictor;

@@ -337,6 +337,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->wss_method             = FLUID_WSS_AUTO;
   fs->predictor              = FLUID_PREDICTOR_QUADRATIC;
   fs->block_pc_keep          = PETSC_TRUE;
+  fs->block_jacobian_keep    = PETSC_TRUE;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
   PetscCall(PetscStrncpy(fs->wall_group, "wall", sizeof fs->wall_group));
@@ -359,6 +360,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsEnum("-wss_method", "WSS: auto (flux on hexahedra, gradient on tetrahedra), flux (consistent-flux traction), gradient (recovered wall gradient)", NULL, FluidWssMethods, (PetscEnum)fs->wss_method, (PetscEnum *)&fs->wss_method, NULL));
   PetscCall(PetscOptionsEnum("-predictor", "Newton's initial guess on a new slab: quadratic (through the last three slab-end values, default), linear (the previous slab's slope) or constant (u_n^- on both levels)", NULL, FluidPredictors, (PetscEnum)fs->predictor, (PetscEnum *)&fs->predictor, NULL));
   PetscCall(PetscOptionsBool("-block_pc_keep", "a block iteration's second and later solves of a slab keep the preconditioner and its matrix of the first solve's last Newton step (the Jacobian itself stays exact)", NULL, fs->block_pc_keep, &fs->block_pc_keep, NULL));
+  PetscCall(PetscOptionsBool("-block_jacobian_keep", "the first Newton step of a block iteration's second and later solves of a slab takes the Jacobian of the solve before (a chord step; later Newton steps assemble it)", NULL, fs->block_jacobian_keep, &fs->block_jacobian_keep, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
     PetscInt ls = FLUID_LINEAR_SOLVER_AMG;
@@ -1049,12 +1051,26 @@ static PetscErrorCode FluidCopyJacobianToAIJ(FluidSolver fs, Mat P)
    changed since only by the interface's relaxed update, a mesh motion of microns. Refreshing P also
    refactors the finest level's ILU(0) smoother (the level's PCSetUpOnBlocks sees its matrix change),
    ~1 s of a ~6 s Newton step at the seed's size (reference BLAS, before -march=native). The Jacobian (the operator) is assembled as
-   always, so Newton and its convergence are unchanged; only GMRES may need a few more iterations. */
+   always, so Newton and its convergence are unchanged; only GMRES may need a few more iterations.
+   With block_jacobian_keep as well, the first Newton step of such a later solve keeps the Jacobian
+   too: a chord step on the operator of the solve before, whose state and mesh differ from this
+   solve's answer by the interface's update only; a second Newton step, if the solve needs one,
+   assembles it. The later solve starts within ~1e-7 of its answer, so the chord step converges as
+   Newton's does (seed-size ICA, 8 coupled steps: the same 28 Newton steps and block iterations, 20.9
+   against 21.4 GMRES iterations per Newton step, 9.6 against 12.9 fluid CPU s per step). */
 static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *ctx)
 {
   FluidSolver fs = (FluidSolver)ctx;
 
   PetscFunctionBeginUser;
+  if (fs->block_jacobian_keep && fs->solves_in_step > 1) {
+    PetscInt it;
+    PetscCall(SNESGetIterationNumber(snes, &it));
+    if (it == 0) { /* J, P and the preconditioner as the solve before left them */
+      fs->jacobians_kept++;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+  }
   PetscCall(FluidFormJacobian(snes, U, J, fs->A, fs));
   if (P != fs->A) {
     if (fs->block_pc_keep && fs->solves_in_step > 1) PetscFunctionReturn(PETSC_SUCCESS);

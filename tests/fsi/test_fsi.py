@@ -8,6 +8,10 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
                  displacement through the mesh motion), inflow driven by the traction inlet
   ranks          fluid and meshmotion on 2 ranks against 1: the same wall motion to the coupling
                  tolerance after 3 steps
+  jacobian_keep  the fluid's block_jacobian_keep (a block iteration's later solves start with a chord
+                 step on the Jacobian of the solve before) against a Jacobian assembled at every
+                 Newton step: the first Newton step of every later solve kept it, and the wall motion
+                 and the coupling iterations are the same to the coupling tolerance
   traction_inlet the fluid alone (rigid scene) with the traction inlet: the flow accelerates as
                  A p / (rho L) at the start; a traction inlet without a pressure is one error line
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
@@ -82,6 +86,34 @@ def ranks():
         check(rel < 2e-3, f"{key} at step 3: 1 rank {x:.6e}, 2 ranks {y:.6e} (difference {rel:.1e}, coupling rtol 1e-4)")
 
 
+def jacobian_keep():
+    steps = 3
+    opts = meshes() + ["-time_steps", str(steps)]
+    runs = {}
+    for keep in (0, 1):
+        r = fsirun(COARSE, *opts, "-fluid_block_jacobian_keep", str(keep), timeout=200)
+        converged(r, steps)
+        runs[keep] = r
+    exact, kept = runs[0].summary, runs[1].summary
+    later = kept["coupling_iterations_total"] - steps  # the block iterations' second and later solves
+    check(later > 0 and kept.get("fluid_jacobians_kept") == later,
+          f"each of the {later:.0f} later solves took the Jacobian of the solve before ({kept.get('fluid_jacobians_kept')} kept)")
+    check("fluid_jacobians_kept" not in exact, "with block_jacobian_keep 0 every Newton step assembles its Jacobian")
+    # the chord step changes only the path to the same fixed point: the wall motion agrees to the
+    # coupling tolerance (rtol 1e-4; 2e-3 as in `ranks`, the probe's displacement being the smallest)
+    a, b = runs[0].csv("fluid.csv"), runs[1].csv("fluid.csv")
+    for key in ("max_wall_displacement_m", "probe_0_radial_m", "inlet_flow"):
+        x, y = float(a[-1][key]), float(b[-1][key])
+        rel = abs(x - y) / abs(x)
+        check(rel < 2e-3, f"{key} at step {steps}: Jacobian assembled {x:.6e}, kept {y:.6e} (difference {rel:.1e})")
+    ie, ik = exact["coupling_iterations_total"], kept["coupling_iterations_total"]
+    check(ik <= ie + steps, f"no more block iterations: {ik:.0f} with the kept Jacobian, {ie:.0f} without")
+    ne, nk = (s["fluid_newton_iterations_mean"] * steps for s in (exact, kept))
+    check(nk <= ne + steps, f"no more Newton steps: {nk:.0f} with the kept Jacobian, {ne:.0f} without")
+    print(f"figures: block iterations {ie:.0f} / {ik:.0f}, Newton steps {ne:.0f} / {nk:.0f} (assembled / kept), "
+          f"fluid {exact['fluid_seconds_per_step']:.2f} / {kept['fluid_seconds_per_step']:.2f} s per step")
+
+
 def traction_inlet():
     m = meshes()
     rigid = write_case(f"""scene: rigid
@@ -148,7 +180,7 @@ def stl_artery():
     check(0 < e.summary["max_displacement_m"] < 1e-4, f"then the wall moves with the change of pressure ({e.summary['max_displacement_m']:.3e} m)")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, ranks, traction_inlet, mismatch, stl_artery)}
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
