@@ -25,7 +25,14 @@ launch:
 cpl:
   accel_type: iqnils
   accel_relaxation: 0.1
-  rtol: 1.0e-4
+  # Block iterations to 1e-3 relative change of the interface displacement and force (47 nm at the
+  # cycle's largest displacement). What the tolerance costs and buys, the coarse mesh's elastic cycle
+  # (95 steps) of cases/ica/study against rtol 1e-6 (bench/ica/tolerance.py):
+  #   rtol 1e-6: 3.36 block iterations per step, the reference
+  #   rtol 1e-4: 2.39 per step; max WSS and max displacement within 1.2e-4 and 6.6e-5 of their peaks
+  #   rtol 1e-3: 2.17 per step; within 1.5e-4 and 3.3e-4; max WSS over the cycle 3e-5 off
+  # far below the discretisation's own error (the max WSS doubles from the coarse to the demo mesh)
+  rtol: 1.0e-3
   max_iterations: 60
 time:
   dt: 0.01

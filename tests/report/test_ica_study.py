@@ -46,7 +46,16 @@ from fsitest import case, check, lame_supported  # noqa: E402
 STEPS = 19
 A, H = 2.0e-3, 0.4e-3  # lumen radius, wall thickness (cases/ica/README.md)
 E, NU, K = 1.0e6, 0.49, 1.0e7  # cases/ica/elastic.yaml: E, nu, support_stiffness
-RTOL = 1.0e-4  # elastic.yaml cpl rtol
+
+
+def case_rtol():
+    """The block iterations' tolerance of cases/ica/elastic.yaml (its cpl: rtol)."""
+    m = re.search(r"^cpl:\n(?:[ ]+.*\n)*?[ ]+rtol:\s*([0-9.eE+-]+)", open(case("ica", "elastic.yaml")).read(), re.M)
+    check(m is not None, "cases/ica/elastic.yaml has a cpl: rtol")
+    return float(m.group(1))
+
+
+RTOL = case_rtol()
 P0 = "11525"  # rigid.yaml's initial_pressure (the RC's periodic state at t = 0)
 T = 0.951  # the waveform's period (cases/womersley/ica-flow-fourier.txt)
 
