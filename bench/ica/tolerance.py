@@ -29,9 +29,10 @@ def fail(msg):
     sys.exit(1)
 
 
-def series(run, key):
+def series(run):
+    """The run's max WSS and max wall displacement per step (fluid.csv)."""
     rows = list(csv.DictReader(open(os.path.join(run, "fluid.csv"))))
-    return [float(r[key]) for r in rows]
+    return [float(r["max_wss_pa"]) for r in rows], [float(r["max_wall_displacement_m"]) for r in rows]
 
 
 def main():
@@ -67,16 +68,16 @@ def main():
         its = [int(r["iterations"]) for r in csv.DictReader(open(os.path.join(run, "coupling.csv")))]
         rows.append((tol, run, s, its))
     ref = rows[0][1]
-    wss0, u0 = series(ref, "max_wss_pa"), series(ref, "max_wall_displacement_m")
+    wss0, u0 = series(ref)
     print(f"\nICA elastic cycle, mesh {a.mesh}, {len(rows[0][3])} steps; reference rtol {tols[0]:g}")
     print("| cpl rtol | block iterations per step (steps with 2/3/4+) | fluid Newton steps per step | elastic run s | "
           "max WSS: largest difference over the cycle / peak | max displacement: same | max WSS over the run (Pa) | max displacement (m) |")
     print("|---:|---|---:|---:|---:|---:|---:|---:|")
     for tol, run, s, its in rows:
-        wss, u = series(run, "max_wss_pa"), series(run, "max_wall_displacement_m")
+        wss, u = series(run)
         dw = max(abs(x - y) for x, y in zip(wss, wss0)) / max(abs(x) for x in wss0)
         du = max(abs(x - y) for x, y in zip(u, u0)) / max(abs(x) for x in u0)
-        hist = "/".join(str(sum(1 for k in its if k == n)) for n in (2, 3)) + f"/{sum(1 for k in its if k >= 4)}"
+        hist = f"{its.count(2)}/{its.count(3)}/{sum(1 for k in its if k >= 4)}"
         print(f"| {tol:g} | {sum(its) / len(its):.3f} ({hist}) | {s['fluid_newton_iterations_mean']:.3f} | {s['wall_seconds']:.0f} | "
               f"{dw:.1e} | {du:.1e} | {s['max_wss_pa']:.6g} | {s['max_displacement_m']:.7g} |")
 

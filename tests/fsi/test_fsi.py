@@ -72,6 +72,15 @@ def pulse_tube():
           f"fluid {s['fluid_seconds_per_step']:.2f} s/step, wall {r.seconds:.1f} s")
 
 
+def same_wall_motion(r1, r2, name1, name2, step, why=""):
+    """The two runs' last fluid.csv rows agree to 2e-3 in the wall's motion and the inflow."""
+    a, b = r1.csv("fluid.csv")[-1], r2.csv("fluid.csv")[-1]
+    for key in ("max_wall_displacement_m", "probe_0_radial_m", "inlet_flow"):
+        x, y = float(a[key]), float(b[key])
+        rel = abs(x - y) / abs(x)
+        check(rel < 2e-3, f"{key} at step {step}: {name1} {x:.6e}, {name2} {y:.6e} (difference {rel:.1e}{why})")
+
+
 def ranks():
     opts = meshes() + ["-time_steps", "3"]
     one = fsirun(COARSE, *opts, timeout=200)
@@ -79,11 +88,7 @@ def ranks():
     two = fsirun(COARSE, *opts, "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=200)
     converged(two, 3)
     check(two.summary["fluid_ranks"] == 2, "the fluid ran on 2 ranks")
-    a, b = one.csv("fluid.csv"), two.csv("fluid.csv")
-    for key in ("max_wall_displacement_m", "probe_0_radial_m", "inlet_flow"):
-        x, y = float(a[-1][key]), float(b[-1][key])
-        rel = abs(x - y) / abs(x)
-        check(rel < 2e-3, f"{key} at step 3: 1 rank {x:.6e}, 2 ranks {y:.6e} (difference {rel:.1e}, coupling rtol 1e-4)")
+    same_wall_motion(one, two, "1 rank", "2 ranks", 3, ", coupling rtol 1e-4")
 
 
 def jacobian_keep():
@@ -101,11 +106,7 @@ def jacobian_keep():
     check("fluid_jacobians_kept" not in exact, "with block_jacobian_keep 0 every Newton step assembles its Jacobian")
     # the chord step changes only the path to the same fixed point: the wall motion agrees to the
     # coupling tolerance (rtol 1e-4; 2e-3 as in `ranks`, the probe's displacement being the smallest)
-    a, b = runs[0].csv("fluid.csv"), runs[1].csv("fluid.csv")
-    for key in ("max_wall_displacement_m", "probe_0_radial_m", "inlet_flow"):
-        x, y = float(a[-1][key]), float(b[-1][key])
-        rel = abs(x - y) / abs(x)
-        check(rel < 2e-3, f"{key} at step {steps}: Jacobian assembled {x:.6e}, kept {y:.6e} (difference {rel:.1e})")
+    same_wall_motion(runs[0], runs[1], "Jacobian assembled", "kept", steps)
     ie, ik = exact["coupling_iterations_total"], kept["coupling_iterations_total"]
     check(ik <= ie + steps, f"no more block iterations: {ik:.0f} with the kept Jacobian, {ie:.0f} without")
     ne, nk = (s["fluid_newton_iterations_mean"] * steps for s in (exact, kept))
