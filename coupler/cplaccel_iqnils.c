@@ -9,7 +9,11 @@
  * part orthogonal to the newer ones is below `filter` times its own norm (preCICE's QR2 filter), so
  * that near-dependent columns never make the model singular.
  * Options: -cpl_accel_max_columns (50), -cpl_accel_reuse (8 steps), -cpl_accel_filter (1e-3),
- * -cpl_accel_relaxation (the first iteration's factor). */
+ * -cpl_accel_relaxation (the first iteration's factor).
+ * `reuse` counts the steps that gave columns: a step that converged at its first iteration
+ * (-cpl_first_iteration residual) has no pair of iterations to give one, and does not push the
+ * older steps' columns out (on the ICA study's coarse cycle such steps would otherwise leave the
+ * next one with fewer columns and three iterations instead of two). */
 #include "coupler.h"
 #include <math.h>
 
@@ -17,9 +21,9 @@ typedef struct {
   PetscInt max_cols, reuse, ncols, step;
   PetscReal filter;
   PetscReal *V, *W;   /* n x max_cols, column j at V + j n, newest at j = 0 */
-  PetscInt *col_step; /* the step each column came from */
+  PetscInt *col_step; /* the step each column came from, counted over the steps that gave columns */
   PetscReal *r_prev, *xt_prev, *r, *Q, *R, *rhs, *c;
-  PetscBool have_prev;
+  PetscBool have_prev, added; /* added: this step gave a column */
 } CplIQNILS;
 
 static void CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
@@ -53,6 +57,7 @@ static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[]
     }
     q->col_step[0] = q->step;
     q->ncols++;
+    q->added = PETSC_TRUE;
   }
   PetscCall(PetscArraycpy(q->r_prev, q->r, n));
   PetscCall(PetscArraycpy(q->xt_prev, xt, n));
@@ -111,11 +116,14 @@ static PetscErrorCode CplAccelEndStep_IQNILS(CplAccel a)
   CplIQNILS *q = (CplIQNILS *)a->data;
 
   PetscFunctionBeginUser;
-  /* keep the columns of the last `reuse` steps for the next one */
-  for (PetscInt j = q->ncols - 1; j >= 0; j--)
-    if (q->col_step[j] <= q->step - q->reuse) CplIQNILSDeleteColumn(a, q, j);
-  q->step++;
+  /* keep the columns of the last `reuse` steps that gave columns for the next one */
+  if (q->added) {
+    for (PetscInt j = q->ncols - 1; j >= 0; j--)
+      if (q->col_step[j] <= q->step - q->reuse) CplIQNILSDeleteColumn(a, q, j);
+    q->step++;
+  }
   q->have_prev = PETSC_FALSE;
+  q->added     = PETSC_FALSE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

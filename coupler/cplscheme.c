@@ -4,7 +4,8 @@
  *   x_0 = predictor from the accepted values of earlier steps
  *   k = 0, 1, ...: the flow side (meshmotion, fluid) solves with x_k and writes the force f_k,
  *                  the solid solves with f_k and writes x~_k;
- *                  converged when every exchanged field's change is below its tolerance,
+ *                  converged when every exchanged field's change is below its tolerance
+ *                  (at k = 0 with -cpl_first_iteration residual: the solid's fields alone),
  *                  otherwise x_{k+1} = acceleration(x_k, x~_k)
  *   ACCEPT to all; CSV row and a progress line.
  * The accelerated data x are the fields the solid writes (the displacement, or the tube's area). */
@@ -16,6 +17,18 @@
 typedef enum { CPL_PREDICTOR_CONSTANT, CPL_PREDICTOR_LINEAR, CPL_PREDICTOR_QUADRATIC } CplPredictor;
 static const char *const CplPredictorNames[] = {"constant",     "linear",         "quadratic",
                                                 "CplPredictor", "CPL_PREDICTOR_", NULL};
+
+/* How the first block iteration of a step is judged (-cpl_first_iteration).
+   all: every field, as at later iterations (preCICE's way). A field the flow side writes (the force)
+        is then measured against the last step's value: its change over the step, the change of
+        load, not an iteration error, so a step takes two iterations unless the load stands still.
+   residual: the solid's fields alone, whose measure is the residual |x~_0 - x_0| / |x~_0| of the
+        interface's fixed point (the wall's displacement under the flow's force against the
+        displacement the flow solved with: the interface equations' own residual); the other fields
+        count from the second iteration on, where their change is the iteration's. A step whose
+        predicted displacement the wall confirms to rtol takes one block iteration. */
+typedef enum { CPL_FIRST_ALL, CPL_FIRST_RESIDUAL } CplFirstIteration;
+static const char *const CplFirstIterationNames[] = {"all", "residual", "CplFirstIteration", "CPL_FIRST_", NULL};
 
 static struct {
   CplExchange ex;
@@ -98,6 +111,7 @@ PetscErrorCode CplRun(void)
   PetscInt nsteps = 0, max_its = 50, min_its = 1, n = 0;
   PetscBool set, quiet = PETSC_FALSE;
   CplPredictor predictor = CPL_PREDICTOR_LINEAR;
+  CplFirstIteration first = CPL_FIRST_ALL;
   PetscReal *x, *xt, *hist[3];
   PetscInt nhist = 0;
   FILE *csv;
@@ -136,6 +150,7 @@ PetscErrorCode CplRun(void)
   PetscCheck(rtol > 0 || atol > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "cpl_rtol = %g and cpl_atol = %g in %s: at least one must be positive", (double)rtol, (double)atol, cf);
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-cpl_predictor", CplPredictorNames, (PetscEnum *)&predictor, NULL));
+  PetscCall(PetscOptionsGetEnum(NULL, NULL, "-cpl_first_iteration", CplFirstIterationNames, (PetscEnum *)&first, NULL));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-cpl_quiet", &quiet, NULL));
   PetscCall(FsiGetOutputDir(ex->outdir, sizeof ex->outdir));
   cpl.active = PETSC_TRUE;
@@ -225,7 +240,9 @@ PetscErrorCode CplRun(void)
         }
         f->res_abs = PetscSqrtReal(d2);
         f->res_rel = v2 > 0 ? PetscSqrtReal(d2 / v2) : (d2 > 0 ? PETSC_INFINITY : 0);
-        if (!((f->rtol > 0 && f->res_rel < f->rtol) || (f->atol > 0 && f->res_abs < f->atol))) converged = PETSC_FALSE;
+        if ((k > 0 || first == CPL_FIRST_ALL || f->accelerated) && /* CplFirstIteration */
+            !((f->rtol > 0 && f->res_rel < f->rtol) || (f->atol > 0 && f->res_abs < f->atol)))
+          converged = PETSC_FALSE;
         if (f->accelerated) {
           PetscCall(PetscArraycpy(xt + o, f->values, ex->N * f->ncomp));
           o += ex->N * f->ncomp;

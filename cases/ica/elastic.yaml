@@ -33,6 +33,14 @@ cpl:
   #   rtol 1e-3: 2.17 per step; within 1.5e-4 and 3.3e-4; max WSS over the cycle 3e-5 off
   # far below the discretisation's own error (the max WSS doubles from the coarse to the demo mesh)
   rtol: 1.0e-3
+  # A step ends at its first block iteration when the wall confirms the predicted displacement to
+  # rtol (|x~ - x| / |x~|, the interface's residual); the force's change is counted from the second
+  # iteration on, since at the first it is the step's change of load (README.md, coupler options).
+  # The same coarse cycle: 1.79 block iterations per step instead of 2.17 (one iteration in 28 of the
+  # 95 steps: the first, where the prestressed wall stands still, and 27 in diastole), max WSS and max displacement within 4.2e-4 and 8.9e-4 of their peaks
+  # (1.5e-4 and 3.3e-4 with `all`), the cycle's max WSS and max displacement 7e-5 and 8e-5 off; the
+  # elastic run 219 instead of 242 s
+  first_iteration: residual
   max_iterations: 60
 time:
   dt: 0.01

@@ -43,6 +43,32 @@ def toy_accels():
     check(max(means["iqnils"], means["aitken"]) < means["constant"], "IQN-ILS and Aitken need fewer iterations than constant relaxation")
 
 
+def toy_first_iteration():
+    """-cpl_first_iteration residual: a step whose predicted area the solid confirms to rtol ends after
+    one iteration, and its answer is as close to the closed form as the tolerance promises."""
+    rtol = 1e-2
+    runs = {}
+    for first in ("all", "residual"):
+        r = fsirun(TOY, "-cpl_rtol", str(rtol), "-cpl_first_iteration", first)
+        check(r.rc == 0 and r.summary["status"] == "ok", f"first_iteration {first}: status ok")
+        runs[first] = (r.summary, [int(x["iterations"]) for x in r.csv("coupling.csv")])
+    its_all, its_res = runs["all"][1], runs["residual"][1]
+    print("iterations per step: all", its_all, "residual", its_res)
+    # all: the pressure's change over the step (its sin(t) term, ~0.1 relative) is measured at the
+    # first iteration, so no step can end there
+    check(min(its_all) >= 2, "all: every step takes at least two iterations")
+    # residual: from the third step on the linear predictor is off by dt^2 a''/2 ~ 1e-3 and the
+    # residual (1 - c s) times that, 3e-3 < rtol, so such a step ends at its first iteration; the
+    # accepted areas carry up to 2/3 rtol of error into the next predictions, which then miss at times
+    check(its_res[0] >= 2 and its_res.count(1) >= 3, "residual: at least 3 steps end at the first iteration")
+    check(sum(its_res) < sum(its_all), f"residual: fewer iterations in all ({sum(its_res)} < {sum(its_all)})")
+    # the accepted area x~ = S(F(x)) lies c s / (c s - 1) r = 2/3 r from the coupled answer (a linear
+    # map with slope c s = -2), with |r| < rtol |x~|_2 and |x~|_2 < sqrt(10) (1 + 0.5/3) on 10 nodes
+    bound = 2 / 3 * rtol * 10 ** 0.5 * (1 + 0.5 / 3)
+    err = runs["residual"][0]["area_error_max"]
+    check(err < bound, f"residual: the last step's area within the tolerance's bound ({err:.2e} < {bound:.2e})")
+
+
 def gauss_seidel_diverges():
     # plain Gauss-Seidel: the iteration map has slope c s = -2, the residual doubles each iteration
     r = fsirun(TOY, "-cpl_accel_type", "constant", "-cpl_accel_relaxation", "1")
@@ -171,6 +197,7 @@ TESTS = {
     "toy_iqnils": toy_iqnils,
     "toy_ranks": toy_ranks,
     "toy_accels": toy_accels,
+    "toy_first_iteration": toy_first_iteration,
     "gauss_seidel_diverges": gauss_seidel_diverges,
     "die_exit": lambda: die("exit"),
     "die_abort": lambda: die("abort"),
