@@ -26,6 +26,7 @@ PetscErrorCode MeshMotionCreate(MPI_Comm comm, MeshMotion *mm)
   PetscCallMPI(MPI_Comm_size(comm, &m->size));
   m->elas.chi = 1.0;
   m->poisson  = 0.3;
+  m->matrix_lag = 1;
   PetscCall(PetscStrncpy(m->wall, "wall", sizeof m->wall));
   PetscCall(PetscLogEventRegister("MMAssembly", mm_classid, &m->ev_assembly));
   PetscCall(PetscLogEventRegister("MMSolve", mm_classid, &m->ev_solve));
@@ -51,6 +52,10 @@ PetscErrorCode MeshMotionSetFromOptions(MeshMotion mm)
       "meshmotion_chi = %g in %s: the stiffening exponent must lie in [0, 10] (1: Jacobian-based stiffening, 0: none)",
       (double)mm->elas.chi, CaseName());
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-meshmotion_poisson", &mm->poisson, NULL));
+  PetscCall(PetscOptionsGetInt(NULL, NULL, "-meshmotion_matrix_lag", &mm->matrix_lag, NULL));
+  PetscCheck(mm->matrix_lag >= 1, mm->comm, PETSC_ERR_USER_INPUT,
+             "meshmotion_matrix_lag = %" PetscInt_FMT " in %s: the matrix is assembled every matrix_lag steps, at least every 1",
+             mm->matrix_lag, CaseName());
   PetscCheck(mm->poisson > -1 && mm->poisson < 0.5, mm->comm, PETSC_ERR_USER_INPUT,
              "meshmotion_poisson = %g in %s: a Poisson ratio lies in (-1, 0.5)", (double)mm->poisson, CaseName());
   PetscCall(PetscOptionsGetString(NULL, NULL, "-meshmotion_wall", mm->wall, sizeof mm->wall, NULL));
@@ -542,6 +547,13 @@ static void RotateElementMatrix(MeshMotion mm, const PetscInt cv[], PetscReal K[
   }
 }
 
+/* The matrix of the step's increment on the configuration x_n = X + u_n, its Dirichlet form and its
+   preconditioner; with matrix_lag N > 1 only at every Nth step, kept in between: the increment is
+   then that of the elasticity of an earlier configuration. The wall nodes still take the wall's
+   displacement exactly, and any smooth valid motion of the interior nodes is a valid mesh motion
+   for the space-time fluid (which moves with whatever mesh it gets); what changes is only how the
+   interior follows, by the change of the stiffening since the assembly (the mesh moves microns on
+   the ICA study: the Jacobians change by < 5%; every solve still checks the moved mesh). */
 PetscErrorCode MeshMotionBeginStep(MeshMotion mm)
 {
   const PetscInt *cgid;
@@ -550,6 +562,12 @@ PetscErrorCode MeshMotionBeginStep(MeshMotion mm)
   Vec dg;
 
   PetscFunctionBeginUser;
+  if (mm->assemblies && ++mm->matrix_age < mm->matrix_lag) {
+    mm->step_begun = PETSC_TRUE;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  mm->matrix_age = 0;
+  mm->assemblies++;
   PetscCall(PetscLogEventBegin(mm->ev_assembly, 0, 0, 0, 0));
   PetscCall(FsiMeshGetCellGlobalIds(mm->dm, &cgid));
   PetscCall(MatZeroEntries(mm->A));
@@ -695,6 +713,13 @@ PetscErrorCode MeshMotionGetStats(MeshMotion mm, MeshMotionStats *last, MeshMoti
   PetscFunctionBeginUser;
   if (last) *last = mm->last;
   if (initial) *initial = mm->initial;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MeshMotionGetAssemblies(MeshMotion mm, PetscInt *n)
+{
+  PetscFunctionBeginUser;
+  *n = mm->assemblies;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -83,6 +83,7 @@ PetscErrorCode MeshMotionAccept(MeshMotion mm);
 PetscErrorCode MeshMotionGetDisplacement(MeshMotion mm, const PetscReal **u);
 /* The figures of the last solve and of the initial mesh. Not collective. */
 PetscErrorCode MeshMotionGetStats(MeshMotion mm, MeshMotionStats *last, MeshMotionStats *initial);
+PetscErrorCode MeshMotionGetAssemblies(MeshMotion mm, PetscInt *n); /* matrices assembled so far (matrix_lag) */
 /* The stiffening exponent. Not collective. */
 PetscErrorCode MeshMotionGetChi(MeshMotion mm, PetscReal *chi);
 

@@ -167,6 +167,11 @@ PetscErrorCode MeshMotionRun(void)
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_ratio", tot.solves ? tot.min_jacobian_ratio : 1));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_max_displacement_m", tot.max_displacement));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_solves", (PetscReal)tot.solves));
+  {
+    PetscInt na;
+    PetscCall(MeshMotionGetAssemblies(mm, &na));
+    PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_assemblies", (PetscReal)na));
+  }
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_ksp_iterations_mean",
                                      tot.solves ? (PetscReal)tot.iterations / tot.solves : 0));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_ksp_iterations_max", (PetscReal)tot.iterations_max));

@@ -51,6 +51,8 @@ struct _p_MeshMotion {
   Vec b, du, xbc, du_local;
   KSP ksp;
   PetscReal diag;
+  PetscInt matrix_lag, matrix_age; /* the matrix is assembled every matrix_lag steps; steps since (MeshMotionBeginStep) */
+  PetscInt assemblies;             /* how many times */
 
   MeshMotionStats last, initial;
   PetscBool step_begun;

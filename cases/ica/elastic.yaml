@@ -125,4 +125,9 @@ meshmotion:
   # steps: 7.9 instead of 17.0 CG iterations per solve, the same coupling iterations and wall
   # displacement to 1e-10
   ksp_rtol: 1.0e-6
+  # The matrix and its preconditioner assembled every 10 steps, kept in between (the wall moves at
+  # most ~5 um in 10 steps, 0.25% of the radius, so the stiffening hardly changes). The coarse cycle:
+  # mesh-motion CPU 10.4 instead of 18.0 s, the same CG iterations (9.6 per solve) and block
+  # iterations, max WSS 70.1829 against 70.1836 Pa, max displacement the same to 2e-6
+  matrix_lag: 10
   output_interval: 5

@@ -9,7 +9,7 @@ target_link_libraries(mm-solid-standin PRIVATE fsicommon)
 find_program(PYTHON3 python3 REQUIRED)
 find_program(GMSH gmsh)
 if(GMSH)
-  foreach(t expand bend ranks invert scene coupled bad_input fluid)
+  foreach(t expand bend ranks matrix_lag invert scene coupled bad_input fluid)
     add_test(NAME meshmotion-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_meshmotion.py ${t})
     set_tests_properties(meshmotion-${t} PROPERTIES
       ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};FSI_MPIRUN=${FSI_MPIRUN};GMSH=${GMSH}"

@@ -5,6 +5,7 @@ The wall motion is the case's prescribed one (meshmotion_motion_*), a sine profi
 amplitude at the last step (t = 0.25 s, period 1 s). Runs start fsi-meshmotion with mpirun directly
 (it runs alone without a coupler) or through fsirun in the prescribed scene with mm-fluid-standin."""
 import csv
+import math
 import os
 import subprocess
 import sys
@@ -128,6 +129,34 @@ def ranks():
         print(f"{kind}: CG+GAMG iterations per solve {[int(float(x['ksp_iterations'])) for x in rows]} on 2 ranks, {r1.summary['meshmotion_ksp_iterations_mean']} mean on 1")
 
 
+def matrix_lag():
+    """-meshmotion_matrix_lag 4: the matrix (and GAMG) of every 4th step's configuration, kept in
+    between. The wall expanded by 10% of R in 8 steps: 2 assemblies instead of 8, the wall nodes where
+    the wall puts them (exact, as with every step's matrix), the interior within a few percent of the
+    per-step motion's largest displacement (the kept matrix is that of a configuration up to 3 steps
+    = 3.75% of R of wall motion back, so its stiffening differs by about that strain) and the mesh
+    as good (minimum quality and Jacobian ratio within 1%)."""
+    c = write_case(CASE.format(dt=0.25 / 8, steps=8, mesh=mesh("tet")))
+    opts = ("-meshmotion_motion_radial", str(0.1 * R), "-meshmotion_final_displacement")
+    r1 = meshmotion(c, *opts)
+    r4 = meshmotion(c, *opts, "-meshmotion_matrix_lag", "4")
+    check(r1.rc == 0 and r4.rc == 0, "lag 1 and lag 4 run")
+    check(r1.summary["meshmotion_assemblies"] == 8 and r4.summary["meshmotion_assemblies"] == 2,
+          f"assemblies: {r1.summary['meshmotion_assemblies']:g} and {r4.summary['meshmotion_assemblies']:g} (8 and 2)")
+    u1, u4 = read_final(r1), read_final(r4)
+    umax = max(max(abs(c) for c in v) for v in u1.values())
+    with open(os.path.join(r1.outdir, "meshmotion-final.csv")) as f:  # the wall: the nodes at radius R of the mesh file
+        wall = [int(row["gid"]) for row in csv.DictReader(f) if abs(math.hypot(float(row["x"]), float(row["y"])) - R) < 1e-6 * R]
+    diff = max(max(abs(a - b) for a, b in zip(u1[g], u4[g])) for g in u1)
+    wdiff = max(max(abs(a - b) for a, b in zip(u1[g], u4[g])) for g in wall)
+    print(f"{len(wall)} wall nodes; largest difference {diff / umax:.2e} of the largest displacement, on the wall {wdiff / umax:.1e}")
+    check(len(wall) > 100 and wdiff <= 1e-10 * umax, f"the wall nodes where the wall puts them ({wdiff / umax:.1e} relative)")
+    check(diff <= 0.05 * umax, f"the interior within 5% of the largest displacement ({diff / umax:.2e})")
+    for k in ("min_quality", "min_jacobian_ratio"):
+        a, b = r1.summary["meshmotion_" + k], r4.summary["meshmotion_" + k]
+        check(abs(a - b) <= 0.01 * a, f"{k}: {a:.4f} with every step's matrix, {b:.4f} with lag 4")
+
+
 def invert():
     # the wall pushed through the axis: 1.2 R inwards in one step
     c = case("tet", steps=1)
@@ -241,7 +270,7 @@ def fluid():
     check("meshmotion_min_quality" in r.summary, "summary.json (the fluid's) carries meshmotion's figures")
 
 
-TESTS = {f.__name__: f for f in (expand, bend, ranks, invert, scene, coupled, bad_input, fluid)}
+TESTS = {f.__name__: f for f in (expand, bend, ranks, matrix_lag, invert, scene, coupled, bad_input, fluid)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
