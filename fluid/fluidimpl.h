@@ -73,6 +73,13 @@ struct _p_FluidSolver {
   PetscBool   block_pc_keep; /* a block iteration's later solves keep the preconditioner's matrix (FluidFormJacobianPC) */
   PetscBool   block_jacobian_keep; /* ... and their first Newton step keeps the Jacobian as well (FluidFormJacobianPC) */
   PetscInt    jacobians_kept;      /* Newton steps that took the Jacobian of the solve before (block_jacobian_keep) */
+  PetscBool   slab_jacobian_keep;  /* a slab's first Newton step takes the previous slab's last Jacobian (FluidFormJacobianPC) */
+  PetscInt    slab_jacobians_kept; /* how many did */
+  PetscReal   jacobian_dt;         /* the time step of the last assembled Jacobian (0: none yet) */
+  PetscInt    jacobian_slab;       /* and the slab (fs->step) it was assembled in */
+  PetscInt    first_solve_newton;  /* Newton steps of the last slab's first solve */
+  PetscInt    keep_failed_slab;    /* the last slab whose kept Jacobian needed a second Newton step */
+  PetscBool   kept_this_slab;      /* this slab's first solve started from the kept Jacobian */
   FluidViscousReconstruction viscous_reconstruction;
   FluidWssMethod wss_method;
   FluidPredictor predictor;

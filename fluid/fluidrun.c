@@ -422,6 +422,7 @@ PetscErrorCode FluidRun(void)
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_seconds_per_step", seconds / steps));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_extrapolated_slabs", (PetscReal)fs->extrapolated));
     if (fs->block_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_jacobians_kept", (PetscReal)fs->jacobians_kept));
+    if (fs->slab_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_slab_jacobians_kept", (PetscReal)fs->slab_jacobians_kept));
     PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_flow", rep.inlet_flow));
     for (PetscInt o = 0; o < fs->noutlets; o++) {
       char key[128];

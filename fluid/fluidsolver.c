@@ -338,6 +338,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->predictor              = FLUID_PREDICTOR_QUADRATIC;
   fs->block_pc_keep          = PETSC_TRUE;
   fs->block_jacobian_keep    = PETSC_TRUE;
+  fs->slab_jacobian_keep     = PETSC_FALSE;
+  fs->keep_failed_slab       = PETSC_MIN_INT / 2;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
   PetscCall(PetscStrncpy(fs->wall_group, "wall", sizeof fs->wall_group));
@@ -361,6 +363,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsEnum("-predictor", "Newton's initial guess on a new slab: quadratic (through the last three slab-end values, default), linear (the previous slab's slope) or constant (u_n^- on both levels)", NULL, FluidPredictors, (PetscEnum)fs->predictor, (PetscEnum *)&fs->predictor, NULL));
   PetscCall(PetscOptionsBool("-block_pc_keep", "a block iteration's second and later solves of a slab keep the preconditioner and its matrix of the first solve's last Newton step (the Jacobian itself stays exact)", NULL, fs->block_pc_keep, &fs->block_pc_keep, NULL));
   PetscCall(PetscOptionsBool("-block_jacobian_keep", "the first Newton step of a block iteration's second and later solves of a slab takes the Jacobian of the solve before (a chord step; later Newton steps assemble it)", NULL, fs->block_jacobian_keep, &fs->block_jacobian_keep, NULL));
+  PetscCall(PetscOptionsBool("-slab_jacobian_keep", "the first Newton step of a slab's first solve takes the Jacobian and preconditioner of the slab before (a chord step; later Newton steps assemble it)", NULL, fs->slab_jacobian_keep, &fs->slab_jacobian_keep, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
     PetscInt ls = FLUID_LINEAR_SOLVER_AMG;
@@ -1071,7 +1074,19 @@ static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *
       PetscFunctionReturn(PETSC_SUCCESS);
     }
   }
+  if (fs->slab_jacobian_keep && fs->solves_in_step == 1 && fs->jacobian_dt == fs->dt && fs->jacobian_slab == fs->step - 1 && fs->first_solve_newton == 1 &&
+      fs->step - fs->keep_failed_slab > 4) {
+    PetscInt it;
+    PetscCall(SNESGetIterationNumber(snes, &it));
+    if (it == 0) { /* the slab before's last J, P and preconditioner */
+      fs->slab_jacobians_kept++;
+      fs->kept_this_slab = PETSC_TRUE;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+  }
   PetscCall(FluidFormJacobian(snes, U, J, fs->A, fs));
+  fs->jacobian_dt   = fs->dt;
+  fs->jacobian_slab = fs->step;
   if (P != fs->A) {
     if (fs->block_pc_keep && fs->solves_in_step > 1) PetscFunctionReturn(PETSC_SUCCESS);
     PetscCall(FluidCopyJacobianToAIJ(fs, P));
@@ -1353,6 +1368,11 @@ PetscErrorCode FluidSolverSolveStep(FluidSolver fs)
   PetscCheck(!PetscIsInfOrNanReal(fnorm), fs->comm, PETSC_ERR_FP, "NaN in the fluid residual at step %" PetscInt_FMT, fs->step);
   fs->newton_step += its;
   fs->linear_step += lits;
+  if (fs->solves_in_step == 1) {
+    fs->first_solve_newton = its;
+    if (fs->kept_this_slab && its > 1) fs->keep_failed_slab = fs->step; /* not again for 4 slabs */
+    fs->kept_this_slab = PETSC_FALSE;
+  }
   /* the residual at the solution, for the reaction force (and the Windkessel state): SNES's last
      evaluation is normally there already (Newton's line search ends at the accepted iterate) */
   {

@@ -80,6 +80,12 @@ fluid:
   # coupling iterations (3.12), 17.0 instead of 24.8 GMRES iterations per Newton step, 4.1 instead of
   # 5.0 s per step. At 1e-3 the block iterations rose to 3.5 per step.
   ksp_rtol: 1.0e-4
+  # A slab's first Newton step takes the Jacobian (and preconditioner) of the slab before when that
+  # one assembled it and took one Newton step (none fell short in the 4 slabs before): a chord step
+  # in the smooth parts of the cycle (fluid/README.md). Coarse elastic cycle: 29 of 95 slabs kept,
+  # 2.16 instead of 2.10 Newton steps per step, the same block iterations (1.80 and 1.79), fluid CPU
+  # 17% less against the wall's (the machine's yardstick), max WSS and displacement the same to 5e-5
+  slab_jacobian_keep: true
   output_interval: 5
 solid:
   mesh: hex-coarse-solid.msh

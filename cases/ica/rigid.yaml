@@ -50,4 +50,6 @@ fluid:
   # coupling iterations (3.12), 17.0 instead of 24.8 GMRES iterations per Newton step, 4.1 instead of
   # 5.0 s per step. At 1e-3 the block iterations rose to 3.5 per step.
   ksp_rtol: 1.0e-4
+  # a slab's first Newton step may take the Jacobian of the slab before, as in elastic.yaml (see there)
+  slab_jacobian_keep: true
   output_interval: 5

@@ -294,7 +294,50 @@ def windkessel_ica():
     print(f"{r.seconds:.1f} s for the cycle, {r.summary['fluid_newton_iterations_mean']:.2f} Newton iterations per slab")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor)}
+def log_count(path, event):
+    """The call count of a -log_view event (its first column)."""
+    for line in open(path):
+        f = line.split()
+        if f and f[0] == event:
+            return int(f[1])
+    fail(f"no event {event} in {path}")
+
+
+def slab_jacobian_keep():
+    """-fluid_slab_jacobian_keep (fluid/fluidsolver.c, FluidFormJacobianPC): a slab's first Newton step
+    takes the Jacobian of the slab before when that one was assembled there and its first solve took
+    one Newton step (and no kept Jacobian fell short in the 4 slabs before). The Womersley pipe of the
+    predictor test, 10 slabs of diastole (from t = 0.5 s: in the systolic upstroke the chord steps fall
+    short and it keeps 2 slabs, costing a Newton step each) with the ICA case's tolerances, with and
+    without: the same slabs within what the Newton tolerance
+    leaves (as in the predictor test: 1e-3 relative for the maximum WSS, 1e-6 for the outlet flow),
+    at least 3 slabs kept, and fewer Jacobian assemblies (-log_view event FluidJacobian) in all,
+    with at most as many Newton steps more as there were kept slabs (a chord step that falls short
+    of the tolerance costs one more step, which assembles)."""
+    wom = case("womersley", "womersley.yaml")
+    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    common = ("-fluid_mesh", mesh, "-time_dt", "0.01", "-time_steps", "10", "-fluid_start_time", "0.5", "-fluid_verify", "none",
+              "-fluid_snes_rtol", "1e-5", "-fluid_snes_atol", "1e-9")
+    runs, logs = {}, {}
+    for flag in ("false", "true"):
+        logs[flag] = os.path.join(tempfile.mkdtemp(prefix="fsilog-"), "log.txt")
+        runs[flag] = fsirun(wom, *common, "-fluid_slab_jacobian_keep", flag, "-log_view", ":" + logs[flag])
+        ok(runs[flag], f"slab_jacobian_keep {flag}")
+    a, b = runs["false"].csv("fluid.csv"), runs["true"].csv("fluid.csv")
+    check(len(a) == len(b) == 10, f"10 slabs each ({len(a)}, {len(b)})")
+    for key, tol in (("outlet_flow", 1e-6), ("max_wss_pa", 1e-3)):
+        worst = max(abs(float(x[key]) - float(y[key])) / abs(float(x[key])) for x, y in zip(a, b))
+        check(worst < tol, f"the same slabs: {key} within {worst:.1e} < {tol:g} relative")
+    kept = runs["true"].summary["fluid_slab_jacobians_kept"]
+    ja, jb = log_count(logs["false"], "FluidJacobian"), log_count(logs["true"], "FluidJacobian")
+    na, nb = (sum(int(x["newton_iterations"]) for x in rows) for rows in (a, b))
+    print(f"kept {kept:g} slabs; Jacobians {ja} and {jb}; Newton steps {na} and {nb}")
+    check(kept >= 3, f"at least 3 of the 10 slabs keep the Jacobian ({kept:g})")
+    check(jb < ja, f"fewer Jacobian assemblies ({jb} < {ja})")
+    check(nb <= na + kept, f"at most one Newton step more per kept slab ({nb} <= {na} + {kept:g})")
+
+
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor, slab_jacobian_keep)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
