@@ -241,6 +241,14 @@ def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=1.5e-10):
     return p
 
 
+def ica_tolerance_slabs(start):
+    """The Womersley case and the options of 10 slabs of 0.01 s from t = start on a hexahedral pipe
+    (2057 nodes) with the ICA case's Newton tolerances (1e-5 relative, 1e-9 absolute)."""
+    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    return case("womersley", "womersley.yaml"), ("-fluid_mesh", mesh, "-time_dt", "0.01", "-time_steps", "10", "-fluid_start_time", str(start),
+                                                 "-fluid_verify", "none", "-fluid_snes_rtol", "1e-5", "-fluid_snes_atol", "1e-9")
+
+
 def predictor():
     """Newton's initial guess on a new slab (fluid/fluidsolver.c, FluidInitialGuess). The Womersley pipe
     (hexahedra, 2057 nodes) from the analytic field at t = 0.06 s through the systolic upstroke, 10 slabs
@@ -254,10 +262,7 @@ def predictor():
     guess must win on the slabs with a history (measured: all 9) and save Newton steps on slabs 4-10
     (measured 7 against 14): with wrong weights or history its residual would lose to the constant
     guess's and no slab would start from it."""
-    wom = case("womersley", "womersley.yaml")
-    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
-    common = ("-fluid_mesh", mesh, "-time_dt", "0.01", "-time_steps", "10", "-fluid_start_time", "0.06", "-fluid_verify", "none",
-              "-fluid_snes_rtol", "1e-5", "-fluid_snes_atol", "1e-9")
+    wom, common = ica_tolerance_slabs(0.06)
     runs = {p: fsirun(wom, *common, "-fluid_predictor", p) for p in ("constant", "quadratic")}
     for p, r in runs.items():
         ok(r, f"predictor {p}")
@@ -314,10 +319,7 @@ def slab_jacobian_keep():
     at least 3 slabs kept, and fewer Jacobian assemblies (-log_view event FluidJacobian) in all,
     with at most as many Newton steps more as there were kept slabs (a chord step that falls short
     of the tolerance costs one more step, which assembles)."""
-    wom = case("womersley", "womersley.yaml")
-    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
-    common = ("-fluid_mesh", mesh, "-time_dt", "0.01", "-time_steps", "10", "-fluid_start_time", "0.5", "-fluid_verify", "none",
-              "-fluid_snes_rtol", "1e-5", "-fluid_snes_atol", "1e-9")
+    wom, common = ica_tolerance_slabs(0.5)
     runs, logs = {}, {}
     for flag in ("false", "true"):
         logs[flag] = os.path.join(tempfile.mkdtemp(prefix="fsilog-"), "log.txt")
