@@ -1066,21 +1066,20 @@ static PetscErrorCode FluidFormJacobianPC(SNES snes, Vec U, Mat J, Mat P, void *
   FluidSolver fs = (FluidSolver)ctx;
 
   PetscFunctionBeginUser;
-  if (fs->block_jacobian_keep && fs->solves_in_step > 1) {
-    PetscInt it;
+  {
+    /* a block iteration's later solve: J, P and the preconditioner as the solve before left them;
+       a slab's first solve (slab_jacobian_keep): the slab before's last ones */
+    const PetscBool later = (PetscBool)(fs->block_jacobian_keep && fs->solves_in_step > 1);
+    const PetscBool slab  = (PetscBool)(fs->slab_jacobian_keep && fs->solves_in_step == 1 && fs->jacobian_dt == fs->dt &&
+                                       fs->jacobian_slab == fs->step - 1 && fs->first_solve_newton == 1 && fs->step - fs->keep_failed_slab > 4);
+    PetscInt        it;
     PetscCall(SNESGetIterationNumber(snes, &it));
-    if (it == 0) { /* J, P and the preconditioner as the solve before left them */
-      fs->jacobians_kept++;
-      PetscFunctionReturn(PETSC_SUCCESS);
-    }
-  }
-  if (fs->slab_jacobian_keep && fs->solves_in_step == 1 && fs->jacobian_dt == fs->dt && fs->jacobian_slab == fs->step - 1 && fs->first_solve_newton == 1 &&
-      fs->step - fs->keep_failed_slab > 4) {
-    PetscInt it;
-    PetscCall(SNESGetIterationNumber(snes, &it));
-    if (it == 0) { /* the slab before's last J, P and preconditioner */
-      fs->slab_jacobians_kept++;
-      fs->kept_this_slab = PETSC_TRUE;
+    if (it == 0 && (later || slab)) {
+      if (later) fs->jacobians_kept++;
+      else {
+        fs->slab_jacobians_kept++;
+        fs->kept_this_slab = PETSC_TRUE;
+      }
       PetscFunctionReturn(PETSC_SUCCESS);
     }
   }
