@@ -46,6 +46,7 @@ typedef struct {
      time levels of |u - U| / |U|, and the pressure's spread (max - min) / (rho |U|^2) */
   PetscReal uniform_deviation_rel, uniform_pressure_deviation_rel;
   PetscReal max_mesh_displacement; /* largest |x_{n+1} - x_file| over the nodes (m) */
+  PetscReal volume;                /* of the fluid mesh at t_{n+1} (m^3): the lumen's */
 } FluidStepReport;
 
 PetscErrorCode FluidSolverCreate(MPI_Comm comm, FluidSolver *fs);

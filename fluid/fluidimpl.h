@@ -129,6 +129,7 @@ void           FluidPipeCoordinates(FluidSolver fs, const PetscReal x[3], PetscR
 PetscErrorCode FluidWallPost(FluidSolver fs);
 PetscErrorCode FluidGroupWeights(FluidSolver fs, const char group[], const PetscReal X[], PetscReal wn[], PetscReal wa[]);
 PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep);
+PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *volume);
 PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs);
 /* State files (fluidrestart.c): u, p at t^- of the last accepted slab and the Windkessel states.
    Read: into the previous-slab state; set_time: the file's time becomes start_time. Collective. */

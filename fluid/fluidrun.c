@@ -239,7 +239,7 @@ PetscErrorCode FluidRun(void)
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
-  PetscReal      *tau_int, *tau_abs, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
+  PetscReal      *tau_int, *tau_abs, volume0 = 0, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
   PetscBool       t0_set;
   FluidProbes     probes = {0};
   char            probe_names[FLUID_MAX_PROBES][64];
@@ -286,6 +286,7 @@ PetscErrorCode FluidRun(void)
              (double)fs->start_time, FsiCaseFile() ? FsiCaseFile() : "the case", (double)fs->start_time);
   PetscCall(FluidSolverSetUpPreconditioner(fs));
   PetscCall(FsiCheckOptionsLeft("fluid_"));
+  PetscCall(FluidMeshVolume(fs, fs->Xn, &volume0)); /* fluid.csv's volume_m3 at t_0 */
 
   PetscCall(FsiGetOutputDir(dir, sizeof dir));
   PetscCall(PetscSNPrintf(state_path, sizeof state_path, "%s/fluid-state.h5", dir));
@@ -309,6 +310,7 @@ PetscErrorCode FluidRun(void)
   cols[ncols++] = "uniform_deviation_rel";
   cols[ncols++] = "uniform_pressure_deviation_rel";
   cols[ncols++] = "max_wall_displacement_m";
+  cols[ncols++] = "volume_m3";
   for (PetscInt k = 0; k < probes.n; k++) {
     PetscCall(PetscSNPrintf(probe_names[k], sizeof probe_names[k], "probe_%" PetscInt_FMT "_radial_m", k));
     cols[ncols++] = probe_names[k];
@@ -367,6 +369,7 @@ PetscErrorCode FluidRun(void)
       row[k++] = rep.uniform_deviation_rel;
       row[k++] = rep.uniform_pressure_deviation_rel;
       row[k++] = umax;
+      row[k++] = rep.volume;
       for (PetscInt j = 0; j < probes.n; j++) row[k++] = radial[j];
       PetscCall(FsiCsvWriteRow(csv, row));
       if (fs->verify != FLUID_VERIFY_NONE && rep.time >= fs->verify_start - 1e-12) {
@@ -413,6 +416,7 @@ PetscErrorCode FluidRun(void)
     PetscInt ng;
     PetscCall(FsiMeshGetGlobalVertexCount(fs->dm, &ng));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_nodes", (PetscReal)ng));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_volume_initial_m3", volume0));
   }
   PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_ranks", (PetscReal)fs->size));
   if (steps > 0) {

@@ -1,0 +1,112 @@
+"""Hard cases stay numerically stable: a high Reynolds number, a strong added mass, a large wall
+motion. Each is run with the real executables through fsirun and checked against what the physics
+demands, not only for a run that ends.
+
+  high_re       Womersley flow (cases/womersley, the fluid alone) with 10 and 100 times the ICA's flow
+                at the same viscosity: Re 3,180 and 31,800 instead of 318. Laminar Womersley flow is an
+                exact solution of Navier-Stokes at any Reynolds number (its convective term vanishes),
+                and scaling the flow scales it, so the relative errors must stay what they are at
+                Re 318: velocity within 3% of the peak and WSS within 5%, the bounds of fluid-womersley
+                (measured at 1x / 10x / 100x: velocity 1.20 / 1.45 / 1.51%, WSS 0.69 / 1.75 / 2.17%),
+                with Newton converging in at most 3 steps per slab (2.17 measured at every factor).
+                An unstable or over-diffusive stabilisation at high cell Reynolds numbers fails this.
+  added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
+                tests/fsi) with a wall 10 times lighter (rho_s = 120 kg/m^3): the added-mass ratio
+                rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step (15.6
+                block iterations per step measured, at most 23); the control, Aitken's relaxation,
+                does not converge within 60 iterations in the first step (plain under-relaxation
+                diverges there). The wall stores what flows in: the lumen's volume change against
+                the inflow less the outflow (below).
+  large_motion  The same tube with 8 times the inlet pressure (10,666 Pa, 80 mmHg): the wall near the
+                inlet moves out by more than 20% of the radius (1.22 mm, 24%, in 30 steps). Every step
+                converges, the moving mesh keeps its quality (0.923 of the initial minimum measured,
+                bound 0.8) and no element inverts, and the mass balance holds: the lumen volume's
+                change per step (fluid.csv volume_m3, the moved fluid mesh's) equals the inflow less
+                the outflow within 1% of the inflow (0.27% measured, the lumen 14% larger at the end;
+                the fluid conserves mass only weakly, through its continuity equation and the PSPG
+                term, so not to round-off). With 10 times the pressure the wall next to the clamped
+                inlet folds (30% of R on 2.5 mm elements) and the wall's Newton stalls at step 25:
+                the limit of this mesh.
+"""
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+sys.path.insert(0, os.path.join(HERE, "..", "fluid"))
+from fsitest import case, check, fail, fsirun, pulse_tube_pair  # noqa: E402
+from test_fluid import PIPE_GEO, gmsh  # noqa: E402
+
+PULSE = case("pulse-tube", "pulse-tube.yaml")
+R, DT = 0.005, 1e-4
+
+
+def meshes():
+    """The ctest pair of tests/fsi (16 around, 2 + 2 radial, 2.5 mm layers), made once per build folder."""
+    d = os.environ.get("FSI_WORK") or os.path.join(os.path.dirname(HERE), "work")
+    return pulse_tube_pair(d, "x", 2.5e-3)
+
+
+def converged(r, steps, rtol=1e-4):
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the coupled run ends ok ({r.summary and r.summary.get('reason', '')})")
+    rows = r.csv("coupling.csv")
+    check(len(rows) == steps, f"{steps} steps in coupling.csv")
+    its = [int(x["iterations"]) for x in rows]
+    bad = [x["step"] for x in rows if float(x["force_residual_rel"]) > rtol or float(x["displacement_residual_rel"]) > rtol]
+    check(not bad, f"every step converged below rtol {rtol}: iterations {its} (mean {sum(its) / len(its):.2f}, max {max(its)})")
+
+
+def mass_balance(r, tol):
+    """(V_{n+1} - V_n) / dt = Q_in - Q_out at every step, within tol of the inflow."""
+    rows = r.csv("fluid.csv")
+    v = [r.summary["fluid_volume_initial_m3"]] + [float(x["volume_m3"]) for x in rows]
+    worst = 0
+    for n, x in enumerate(rows):
+        qin = float(x["inlet_flow"])
+        dv = (v[n + 1] - v[n]) / DT
+        worst = max(worst, abs(dv - (qin - float(x["outlet_flow"]))) / abs(qin))
+    check(worst < tol, f"the lumen's volume change per step is the inflow less the outflow within {100 * tol:g}% of the inflow ({100 * worst:.2f}% at worst; stored {v[-1] - v[0]:.3e} m^3, {100 * (v[-1] / v[0] - 1):.1f}% of the lumen)")
+
+
+def high_re():
+    wom = case("womersley", "womersley.yaml")
+    mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
+    for k in (10, 100):
+        r = fsirun(wom, "-fluid_mesh", mesh, "-fluid_inlet_flow", repr(4.0e-6 * k))
+        check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"Re {318 * k}: the run ends ok")
+        s = r.summary
+        check(s["velocity_error_rel"] < 0.03, f"Re {318 * k}: velocity within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
+        check(s["wss_error_rel"] < 0.05, f"Re {318 * k}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
+        newton = [int(float(x["newton_iterations"])) for x in r.csv("fluid.csv")]
+        check(max(newton) <= 3, f"Re {318 * k}: Newton converges in at most 3 steps per slab ({newton})")
+
+
+def added_mass():
+    steps = 10
+    r = fsirun(PULSE, *meshes(), "-solid_rho", "120", "-time_steps", str(steps), timeout=360)
+    converged(r, steps)
+    mass_balance(r, 0.01)
+    print(f"figures: coupling iterations mean {r.summary['coupling_iterations_mean']:.2f} max {r.summary['coupling_iterations_max']:.0f}, wall {r.seconds:.1f} s")
+    c = fsirun(PULSE, *meshes(), "-solid_rho", "120", "-time_steps", "1", "-cpl_accel_type", "aitken", timeout=240)
+    check(c.rc != 0 and c.summary and c.summary["status"] == "failed" and "did not converge" in c.summary.get("reason", ""),
+          f"control: Aitken's relaxation does not converge in the first step ({c.summary and c.summary.get('reason', '')[:120]})")
+
+
+def large_motion():
+    steps = 30
+    r = fsirun(PULSE, *meshes(), "-fluid_inlet_pressure", "10666", "-time_steps", str(steps), timeout=360)
+    converged(r, steps)
+    s = r.summary
+    check(s["max_displacement_m"] > 0.2 * R, f"the wall moves by more than 20% of the radius ({1e3 * s['max_displacement_m']:.3f} mm, {100 * s['max_displacement_m'] / R:.1f}%)")
+    check(abs(s["max_wall_displacement_m"] / s["max_displacement_m"] - 1) < 0.01, "the fluid's wall moved with the solid's")
+    check(s["meshmotion_min_quality_ratio"] > 0.8 and s["meshmotion_min_jacobian_m3"] > 0,
+          f"the moved mesh keeps its quality: min quality {s['meshmotion_min_quality_ratio']:.3f} of the initial, min Jacobian {s['meshmotion_min_jacobian_m3']:.2e} m^3 > 0")
+    mass_balance(r, 0.01)
+
+
+TESTS = {f.__name__: f for f in (high_re, added_mass, large_motion)}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
+        fail("usage: test_hard.py " + "|".join(TESTS))
+    TESTS[sys.argv[1]]()
