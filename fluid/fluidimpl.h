@@ -89,6 +89,8 @@ struct _p_FluidSolver {
   Vec            Uguess;          /* the constant guess, when the extrapolated one competes with it (global) */
   PetscInt       extrapolated;    /* slabs that started from the extrapolated guess */
   PetscInt       solves_in_step;  /* FluidSolverSolveStep calls since FluidSolverBeginStep (block iterations) */
+  PetscReal      backflow_beta;   /* outlet backflow stabilisation: - beta rho (u.n)_- u on the outlets (0: off) */
+  PetscReal     *outlet_n, *outlet_a; /* outward unit normal (3) and area (1) of the outlet nodes at X_{n+1} */
   FluidInlet  inlet;
   PetscInt    noutlets;
   FluidOutlet outlet[FLUID_MAX_OUTLETS];

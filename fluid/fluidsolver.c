@@ -339,6 +339,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->block_pc_keep          = PETSC_TRUE;
   fs->block_jacobian_keep    = PETSC_TRUE;
   fs->slab_jacobian_keep     = PETSC_FALSE;
+  fs->backflow_beta          = 0;
   fs->keep_failed_slab       = PETSC_MIN_INT / 2;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
@@ -363,6 +364,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsEnum("-predictor", "Newton's initial guess on a new slab: quadratic (through the last three slab-end values, default), linear (the previous slab's slope) or constant (u_n^- on both levels)", NULL, FluidPredictors, (PetscEnum)fs->predictor, (PetscEnum *)&fs->predictor, NULL));
   PetscCall(PetscOptionsBool("-block_pc_keep", "a block iteration's second and later solves of a slab keep the preconditioner and its matrix of the first solve's last Newton step (the Jacobian itself stays exact)", NULL, fs->block_pc_keep, &fs->block_pc_keep, NULL));
   PetscCall(PetscOptionsBool("-block_jacobian_keep", "the first Newton step of a block iteration's second and later solves of a slab takes the Jacobian of the solve before (a chord step; later Newton steps assemble it)", NULL, fs->block_jacobian_keep, &fs->block_jacobian_keep, NULL));
+  PetscCall(PetscOptionsReal("-backflow_beta", "outlet backflow stabilisation: the traction beta rho (u.n)_- u on the outlets where the flow enters (0: off)", NULL, fs->backflow_beta, &fs->backflow_beta, NULL));
+  PetscCheck(fs->backflow_beta >= 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_backflow_beta = %g in %s: must be 0 (off) or positive", (double)fs->backflow_beta, FsiCaseFile() ? FsiCaseFile() : "the options");
   PetscCall(PetscOptionsBool("-slab_jacobian_keep", "the first Newton step of a slab's first solve takes the Jacobian and preconditioner of the slab before (a chord step; later Newton steps assemble it)", NULL, fs->slab_jacobian_keep, &fs->slab_jacobian_keep, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));
   {
@@ -473,6 +476,36 @@ static void FluidGather(FluidSolver fs, PetscInt c, const PetscScalar *u, const 
   }
 }
 
+/* Outlet backflow stabilisation (Esmaily Moghadam et al., Comput. Mech. 48 (2011) 277): the traction
+   beta rho (u.n)_- u on the outlets, (u.n)_- = min(u.n, 0), which takes out the kinetic energy that
+   flow entering through an outlet would bring in (the zero-traction and Windkessel outlets let it in
+   unbounded: at a high Reynolds number the vortices leaving the ICA siphon turn Newton's slab problem
+   into one without a solution nearby). Nodal quadrature on the outlet faces (the node's area and
+   area-weighted unit normal at X_{n+1}), 2-point Gauss in time. Into the global residual rows of the
+   owned outlet nodes (f: F's array) and, if blk, their 8x8 diagonal Jacobian blocks (row-major). */
+static void FluidBackflowNode(FluidSolver fs, PetscInt v, const PetscScalar *u, PetscScalar *f, PetscReal blk[64])
+{
+  const PetscReal *n = &fs->outlet_n[3 * v], c = fs->backflow_beta * fs->rho * fs->outlet_a[v] * fs->dt / 2, g = 1 / PetscSqrtReal(3.0);
+  if (blk)
+    for (PetscInt i = 0; i < 64; i++) blk[i] = 0;
+  for (PetscInt q = 0; q < 2; q++) {
+    const PetscReal T[2] = {(1 - (q ? g : -g)) / 2, (1 + (q ? g : -g)) / 2};
+    PetscReal       ug[3], un = 0;
+    for (PetscInt d = 0; d < 3; d++) {
+      ug[d] = T[0] * PetscRealPart(u[8 * v + d]) + T[1] * PetscRealPart(u[8 * v + 4 + d]);
+      un += ug[d] * n[d];
+    }
+    if (un >= 0) continue;
+    for (PetscInt l = 0; l < 2; l++)
+      for (PetscInt i = 0; i < 3; i++) {
+        if (f) f[4 * l + i] -= c * T[l] * un * ug[i];
+        if (blk)
+          for (PetscInt m = 0; m < 2; m++)
+            for (PetscInt k = 0; k < 3; k++) blk[(4 * l + i) * 8 + 4 * m + k] -= c * T[l] * T[m] * ((i == k ? un : 0) + ug[i] * n[k]);
+      }
+  }
+}
+
 PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
 {
   FluidSolver        fs = (FluidSolver)ctx;
@@ -502,6 +535,14 @@ PetscErrorCode FluidFormFunction(SNES snes, Vec U, Vec F, void *ctx)
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
   PetscCall(VecSet(F, 0));
   PetscCall(DMLocalToGlobal(fs->dmU, fs->Floc, ADD_VALUES, F));
+  if (fs->backflow_beta > 0 && fs->outlet_n) { /* (from the first slab's outlet geometry on) */
+    PetscCall(VecGetArray(F, &f));
+    PetscCall(VecGetArrayRead(fs->Uloc, &u));
+    for (PetscInt v = 0; v < fs->nv; v++)
+      if (fs->owned[v] && fs->outlet_a[v] > 0) FluidBackflowNode(fs, v, u, &f[fs->row[v]], NULL);
+    PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
+    PetscCall(VecRestoreArray(F, &f));
+  }
   /* Windkessel outlets: + int w . p n over the slab, p linear in time from p^n to p^{n+1}(Q^{n+1}) */
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     FluidOutlet *out = &fs->outlet[o];
@@ -572,6 +613,13 @@ static PetscErrorCode FluidFormJacobian(SNES snes, Vec U, Mat J, Mat P, void *ct
         for (PetscInt b = 0; b < fs->nen; b++) PetscCall(PetscArraycpy(&Js[(8 * a + i) * n + 8 * b], &Je[(8 * perm[a] + i) * n + 8 * perm[b]], 8));
     PetscCall(MatSetValuesBlockedLocal(P, fs->nen, nodes, fs->nen, nodes, Js, ADD_VALUES));
   }
+  if (fs->backflow_beta > 0 && fs->outlet_n)
+    for (PetscInt v = 0; v < fs->nv; v++)
+      if (fs->owned[v] && fs->outlet_a[v] > 0) {
+        PetscReal blk[64];
+        FluidBackflowNode(fs, v, u, NULL, blk);
+        PetscCall(MatSetValuesBlockedLocal(P, 1, &v, 1, &v, blk, ADD_VALUES));
+      }
   PetscCall(VecRestoreArrayRead(fs->Uprev, &up));
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
   PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
@@ -829,14 +877,34 @@ static PetscErrorCode FluidOutletGeometry(FluidSolver fs)
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(3 * fs->nv, &wn));
+  if (fs->backflow_beta > 0) {
+    if (!fs->outlet_n) PetscCall(PetscMalloc2(3 * fs->nv, &fs->outlet_n, fs->nv, &fs->outlet_a));
+    PetscCall(PetscArrayzero(fs->outlet_n, 3 * fs->nv));
+    PetscCall(PetscArrayzero(fs->outlet_a, fs->nv));
+  }
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     FluidOutlet    *out = &fs->outlet[o];
     const PetscReal sc[2] = {0, 1}, s0[2] = {fs->dt / 3, fs->dt / 6}, s1[2] = {fs->dt / 6, fs->dt / 3};
+    if (fs->backflow_beta > 0) {
+      PetscReal *wa;
+      PetscCall(PetscMalloc1(fs->nv, &wa));
+      PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, wn, wa));
+      for (PetscInt v = 0; v < fs->nv; v++) {
+        for (PetscInt d = 0; d < 3; d++) fs->outlet_n[3 * v + d] += wn[3 * v + d];
+        fs->outlet_a[v] += wa[v];
+      }
+      PetscCall(PetscFree(wa));
+    }
     PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, wn, NULL));
     PetscCall(FluidSetVelocitySlots(fs, wn, sc, out->c));
     PetscCall(FluidSetVelocitySlots(fs, wn, s0, out->b0));
     PetscCall(FluidSetVelocitySlots(fs, wn, s1, out->b1));
   }
+  if (fs->backflow_beta > 0)
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      PetscReal *n = &fs->outlet_n[3 * v], m = PetscSqrtReal(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (PetscInt d = 0; d < 3; d++) n[d] = m > 0 ? n[d] / m : 0;
+    }
   if (fs->inlet.profile == FLUID_INLET_TRACTION) {
     /* int over the slab of N_l(t) p(t), N_0 = 1 - theta, N_1 = theta, p = P for theta < theta_e */
     FluidInlet *in = &fs->inlet;
@@ -1471,6 +1539,7 @@ PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
   PetscCall(PetscFree(fs->wall_gids));
   PetscCall(PetscFree(fs->wall_coords));
   PetscCall(PetscFree3(fs->force, fs->wss, fs->wall_weights));
+  PetscCall(PetscFree2(fs->outlet_n, fs->outlet_a));
   PetscCall(DMDestroy(&fs->dmU));
   PetscCall(DMDestroy(&fs->dm));
   PetscCall(PetscFree(fs));

@@ -10,6 +10,14 @@ demands, not only for a run that ends.
                 (measured at 1x / 10x / 100x: velocity 1.20 / 1.45 / 1.51%, WSS 0.69 / 1.75 / 2.17%),
                 with Newton converging in at most 3 steps per slab (2.17 measured at every factor).
                 An unstable or over-diffusive stabilisation at high cell Reynolds numbers fails this.
+                Then the curved ICA (cases/ica/rigid.yaml, coarse mesh) at 3 times its flow (Re 954
+                mean, t = 0 to 0.15 s, the ramp into the first systole) with the outlet's backflow
+                stabilisation (fluid backflow_beta 0.2): Newton converges at every slab and the
+                rigid tube passes on what enters (outflow = inflow within 1e-4). Without the
+                stabilisation Newton fails at t = 0.14 s, where the vortices of the siphon reach the
+                outlet and flow enters through it (measured; with an exact LU solve as well, and
+                in sub-slabs of dt / 8 too: the slab problem has no solution nearby, not a too long
+                slab). At 5 times the flow it still fails at t = 0.1 s with beta 0.2.
   added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
                 tests/fsi) with a wall 10 times lighter (rho_s = 120 kg/m^3): the added-mass ratio
                 rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step (15.6
@@ -79,6 +87,14 @@ def high_re():
         check(s["wss_error_rel"] < 0.05, f"Re {318 * k}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
         newton = [int(float(x["newton_iterations"])) for x in r.csv("fluid.csv")]
         check(max(newton) <= 3, f"Re {318 * k}: Newton converges in at most 3 steps per slab ({newton})")
+    steps, k = 15, 3
+    r = fsirun(case("ica", "rigid.yaml"), "-fluid_inlet_flow", repr(4.0e-6 * k), "-fluid_outlet_resistance", repr(3.4e9 / k),
+               "-fluid_backflow_beta", "0.2", "-time_steps", str(steps), timeout=360)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the ICA at {k} times its flow (Re {318 * k} mean) runs {steps} slabs with backflow stabilisation ({r.summary and r.summary.get('reason', '')})")
+    rows = r.csv("fluid.csv")
+    check(len(rows) == steps, f"{steps} slabs, Newton steps {[int(float(x['newton_iterations'])) for x in rows]}")
+    worst = max(abs(float(x["inlet_flow"]) - float(x["outlet_flow"])) / float(x["inlet_flow"]) for x in rows[2:])
+    check(worst < 1e-4, f"the rigid tube passes on what enters: |Q_in - Q_out| / Q_in = {worst:.1e} < 1e-4 from the third slab on")
 
 
 def added_mass():
