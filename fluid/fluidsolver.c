@@ -479,8 +479,8 @@ static void FluidGather(FluidSolver fs, PetscInt c, const PetscScalar *u, const 
 /* Outlet backflow stabilisation (Esmaily Moghadam et al., Comput. Mech. 48 (2011) 277): the traction
    beta rho (u.n)_- u on the outlets, (u.n)_- = min(u.n, 0), which takes out the kinetic energy that
    flow entering through an outlet would bring in (the zero-traction and Windkessel outlets let it in
-   unbounded: at a high Reynolds number the vortices leaving the ICA siphon turn Newton's slab problem
-   into one without a solution nearby). Nodal quadrature on the outlet faces (the node's area and
+   unbounded: the coarse ICA at 3 times its flow stalled Newton at t = 0.14 s without it, also in
+   sub-slabs of dt / 8, and runs with beta 0.2; fluid/README.md). Nodal quadrature on the outlet faces (the node's area and
    area-weighted unit normal at X_{n+1}), 2-point Gauss in time. Into the global residual rows of the
    owned outlet nodes (f: F's array) and, if blk, their 8x8 diagonal Jacobian blocks (row-major). */
 static void FluidBackflowNode(FluidSolver fs, PetscInt v, const PetscScalar *u, PetscScalar *f, PetscReal blk[64])

@@ -14,10 +14,10 @@ demands, not only for a run that ends.
                 mean, t = 0 to 0.15 s, the ramp into the first systole) with the outlet's backflow
                 stabilisation (fluid backflow_beta 0.2): Newton converges at every slab and the
                 rigid tube passes on what enters (outflow = inflow within 1e-4). Without the
-                stabilisation Newton fails at t = 0.14 s, where the vortices of the siphon reach the
-                outlet and flow enters through it (measured; with an exact LU solve as well, and
-                in sub-slabs of dt / 8 too: the slab problem has no solution nearby, not a too long
-                slab). At 5 times the flow it still fails at t = 0.1 s with beta 0.2.
+                stabilisation Newton fails at t = 0.14 s (measured; in a trial with sub-slabs of
+                dt / 8 as well: not a too long slab): flow enters through the outlet there (the
+                stabilisation, which acts only where it does, leaves the Newton steps of the first
+                13 slabs as they were). At 5 times the flow it still fails at t = 0.1 s with 0.2.
   added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
                 tests/fsi) with a wall 10 times lighter (rho_s = 120 kg/m^3): the added-mass ratio
                 rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step (15.6
