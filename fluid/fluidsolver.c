@@ -339,7 +339,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   fs->block_pc_keep          = PETSC_TRUE;
   fs->block_jacobian_keep    = PETSC_TRUE;
   fs->slab_jacobian_keep     = PETSC_FALSE;
-  fs->backflow_beta          = 0;
+  fs->backflow_beta          = 0.2; /* fluid/README.md: a departure from the seed's outlets, none at its Re */
   fs->keep_failed_slab       = PETSC_MIN_INT / 2;
   fs->lsic = PETSC_FALSE;
   PetscCall(PetscStrncpy(fs->inlet_group, "inlet", sizeof fs->inlet_group));
@@ -364,7 +364,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsEnum("-predictor", "Newton's initial guess on a new slab: quadratic (through the last three slab-end values, default), linear (the previous slab's slope) or constant (u_n^- on both levels)", NULL, FluidPredictors, (PetscEnum)fs->predictor, (PetscEnum *)&fs->predictor, NULL));
   PetscCall(PetscOptionsBool("-block_pc_keep", "a block iteration's second and later solves of a slab keep the preconditioner and its matrix of the first solve's last Newton step (the Jacobian itself stays exact)", NULL, fs->block_pc_keep, &fs->block_pc_keep, NULL));
   PetscCall(PetscOptionsBool("-block_jacobian_keep", "the first Newton step of a block iteration's second and later solves of a slab takes the Jacobian of the solve before (a chord step; later Newton steps assemble it)", NULL, fs->block_jacobian_keep, &fs->block_jacobian_keep, NULL));
-  PetscCall(PetscOptionsReal("-backflow_beta", "outlet backflow stabilisation: the traction beta rho (u.n)_- u on the outlets where the flow enters (0: off)", NULL, fs->backflow_beta, &fs->backflow_beta, NULL));
+  PetscCall(PetscOptionsReal("-backflow_beta", "outlet backflow stabilisation: the traction beta rho (u.n)_- u on the outlets where the flow enters (0: off, the seed's outlets)", NULL, fs->backflow_beta, &fs->backflow_beta, NULL));
   PetscCheck(fs->backflow_beta >= 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_backflow_beta = %g in %s: must be 0 (off) or positive", (double)fs->backflow_beta, FsiCaseFile() ? FsiCaseFile() : "the options");
   PetscCall(PetscOptionsBool("-slab_jacobian_keep", "the first Newton step of a slab's first solve takes the Jacobian and preconditioner of the slab before (a chord step; later Newton steps assemble it)", NULL, fs->slab_jacobian_keep, &fs->slab_jacobian_keep, NULL));
   PetscCall(PetscOptionsEnum("-viscous_reconstruction", "viscous term of the SUPG/PSPG strong residual: none (seed eq. 7), projection (L2-projected gradient), analytic (straight-pipe diagnostic)", NULL, FluidViscousReconstructions, (PetscEnum)fs->viscous_reconstruction, (PetscEnum *)&fs->viscous_reconstruction, NULL));

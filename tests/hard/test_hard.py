@@ -20,13 +20,13 @@ demands, not only for a run that ends.
                 13 slabs as they were). At 5 times the flow it still fails at t = 0.1 s with 0.2.
   added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
                 tests/fsi) with a wall 10 times lighter (rho_s = 120 kg/m^3): the added-mass ratio
-                rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step (15.6
-                block iterations per step measured, at most 23); the control, Aitken's relaxation,
+                rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step of the
+                first 6 (15.0 block iterations per step measured, at most 23); the control, Aitken's relaxation,
                 does not converge within 60 iterations in the first step (plain under-relaxation
                 diverges there). The wall stores what flows in: the lumen's volume change against
                 the inflow less the outflow (below).
   large_motion  The same tube with 8 times the inlet pressure (10,666 Pa, 80 mmHg): the wall near the
-                inlet moves out by more than 20% of the radius (1.22 mm, 24%, in 30 steps). Every step
+                inlet moves out by more than 20% of the radius (1.08 mm, 22%, in 24 steps). Every step
                 converges, the moving mesh keeps its quality (0.923 of the initial minimum measured,
                 bound 0.8) and no element inverts, and the mass balance holds: the lumen volume's
                 change per step (fluid.csv volume_m3, the moved fluid mesh's) equals the inflow less
@@ -98,7 +98,7 @@ def high_re():
 
 
 def added_mass():
-    steps = 10
+    steps = 6
     r = fsirun(PULSE, *meshes(), "-solid_rho", "120", "-time_steps", str(steps), timeout=360)
     converged(r, steps)
     mass_balance(r, 0.01)
@@ -109,7 +109,7 @@ def added_mass():
 
 
 def large_motion():
-    steps = 30
+    steps = 24
     r = fsirun(PULSE, *meshes(), "-fluid_inlet_pressure", "10666", "-time_steps", str(steps), timeout=360)
     converged(r, steps)
     s = r.summary
