@@ -12,7 +12,7 @@ demands, not only for a run that ends.
                 An unstable or over-diffusive stabilisation at high cell Reynolds numbers fails this.
                 Then the curved ICA (cases/ica/rigid.yaml, coarse mesh) at 3 times its flow (Re 954
                 mean, t = 0 to 0.15 s, the ramp into the first systole) with the outlet's backflow
-                stabilisation (fluid backflow_beta 0.2): Newton converges at every slab and the
+                stabilisation (the fluid's backflow_beta, default 0.2): Newton converges at every slab and the
                 rigid tube passes on what enters (outflow = inflow within 1e-4). Without the
                 stabilisation Newton fails at t = 0.14 s (measured; in a trial with sub-slabs of
                 dt / 8 as well: not a too long slab): flow enters through the outlet there (the
@@ -26,11 +26,11 @@ demands, not only for a run that ends.
                 diverges there). The wall stores what flows in: the lumen's volume change against
                 the inflow less the outflow (below).
   large_motion  The same tube with 8 times the inlet pressure (10,666 Pa, 80 mmHg): the wall near the
-                inlet moves out by more than 20% of the radius (1.08 mm, 22%, in 24 steps). Every step
-                converges, the moving mesh keeps its quality (0.923 of the initial minimum measured,
+                inlet moves out by more than 20% of the radius (1.06 mm, 21%, in 24 steps). Every step
+                converges, the moving mesh keeps its quality (0.933 of the initial minimum measured,
                 bound 0.8) and no element inverts, and the mass balance holds: the lumen volume's
                 change per step (fluid.csv volume_m3, the moved fluid mesh's) equals the inflow less
-                the outflow within 1% of the inflow (0.27% measured, the lumen 14% larger at the end;
+                the outflow within 1% of the inflow (0.27% measured, the lumen 10% larger at the end;
                 the fluid conserves mass only weakly, through its continuity equation and the PSPG
                 term, so not to round-off). With 10 times the pressure the wall next to the clamped
                 inlet folds (30% of R on 2.5 mm elements) and the wall's Newton stalls at step 25:
