@@ -17,7 +17,8 @@ demands, not only for a run that ends.
                 stabilisation Newton fails at t = 0.14 s (measured; in a trial with sub-slabs of
                 dt / 8 as well: not a too long slab): flow enters through the outlet there (the
                 stabilisation, which acts only where it does, leaves the Newton steps of the first
-                13 slabs as they were). At 5 times the flow it still fails at t = 0.1 s with 0.2.
+                13 slabs as they were). At 5 times the flow it still fails at t = 0.1 s with 0.2, and
+                runs through systole at dt = 0.005 s.
   added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
                 tests/fsi) with a wall 10 times lighter (rho_s = 120 kg/m^3): the added-mass ratio
                 rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step of the
