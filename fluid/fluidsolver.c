@@ -873,29 +873,25 @@ static PetscErrorCode FluidSetUpBoundary(FluidSolver fs)
 /* Outlet flux and traction vectors at the current t_{n+1} geometry. */
 static PetscErrorCode FluidOutletGeometry(FluidSolver fs)
 {
-  PetscReal *wn;
+  PetscReal *wn, *wa = NULL;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(3 * fs->nv, &wn));
-  if (fs->backflow_beta > 0) {
+  if (fs->backflow_beta > 0) { /* the outlet nodes' areas and normals for the backflow term */
     if (!fs->outlet_n) PetscCall(PetscMalloc2(3 * fs->nv, &fs->outlet_n, fs->nv, &fs->outlet_a));
     PetscCall(PetscArrayzero(fs->outlet_n, 3 * fs->nv));
     PetscCall(PetscArrayzero(fs->outlet_a, fs->nv));
+    PetscCall(PetscMalloc1(fs->nv, &wa));
   }
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     FluidOutlet    *out = &fs->outlet[o];
     const PetscReal sc[2] = {0, 1}, s0[2] = {fs->dt / 3, fs->dt / 6}, s1[2] = {fs->dt / 6, fs->dt / 3};
-    if (fs->backflow_beta > 0) {
-      PetscReal *wa;
-      PetscCall(PetscMalloc1(fs->nv, &wa));
-      PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, wn, wa));
+    PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, wn, wa));
+    if (wa)
       for (PetscInt v = 0; v < fs->nv; v++) {
         for (PetscInt d = 0; d < 3; d++) fs->outlet_n[3 * v + d] += wn[3 * v + d];
         fs->outlet_a[v] += wa[v];
       }
-      PetscCall(PetscFree(wa));
-    }
-    PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, wn, NULL));
     PetscCall(FluidSetVelocitySlots(fs, wn, sc, out->c));
     PetscCall(FluidSetVelocitySlots(fs, wn, s0, out->b0));
     PetscCall(FluidSetVelocitySlots(fs, wn, s1, out->b1));
@@ -915,6 +911,7 @@ static PetscErrorCode FluidOutletGeometry(FluidSolver fs)
     PetscCall(FluidGroupWeights(fs, fs->inlet_group, fs->Xn1, wn, NULL));
     PetscCall(FluidSetVelocitySlots(fs, wn, sc, in->bt));
   }
+  PetscCall(PetscFree(wa));
   PetscCall(PetscFree(wn));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
