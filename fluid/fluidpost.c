@@ -498,39 +498,27 @@ static PetscErrorCode FluidVerifyUniform(FluidSolver fs, FluidStepReport *rep)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The volume of the fluid mesh at the positions X (3 per local vertex): tetrahedra det / 6, trilinear
-   hexahedra the 2x2x2 Gauss rule of det(dx/dxi) (exact: det is of degree 2 in each coordinate). The
-   lumen's volume, whose change against the inflow less the outflow is the mass balance of a
-   moving wall (tests/hard). Collective. */
+/* The volume of the fluid mesh at the positions X (3 per local vertex): the space-time kernel's
+   quadrature weights of a slab that does not move (xn = xn1 = X), summed and divided by dt; exact for
+   tetrahedra and trilinear hexahedra (stkernel.h). The lumen's volume, whose change against the
+   inflow less the outflow is the mass balance of a moving wall (tests/hard). Collective. */
 PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *volume)
 {
-  static const PetscReal hx[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
-  PetscReal              loc = 0;
+  const PetscReal zero[ST_MAX_DOF] = {0};
+  StContext       ctx = fs->ctx;
+  PetscReal       loc = 0;
 
   PetscFunctionBeginUser;
   for (PetscInt c = 0; c < fs->ncells; c++) {
-    const PetscInt *cv = &fs->conn[fs->nen * c];
-    if (fs->etype == ST_TET4) {
-      PetscReal a[3][3];
-      for (PetscInt k = 0; k < 3; k++)
-        for (PetscInt d = 0; d < 3; d++) a[k][d] = X[3 * cv[k + 1] + d] - X[3 * cv[0] + d];
-      loc += (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])) / 6;
-    } else {
-      const PetscReal g = 1 / PetscSqrtReal(3.0);
-      for (PetscInt q = 0; q < 8; q++) { /* Gauss point g hx[q], weight 1 */
-        PetscReal J[3][3] = {{0}};
-        for (PetscInt a = 0; a < 8; a++) {
-          PetscReal f[3], dN[3];
-          for (PetscInt k = 0; k < 3; k++) f[k] = 1 + hx[a][k] * g * hx[q][k];
-          dN[0] = hx[a][0] * f[1] * f[2] / 8;
-          dN[1] = hx[a][1] * f[0] * f[2] / 8;
-          dN[2] = hx[a][2] * f[0] * f[1] / 8;
-          for (PetscInt d = 0; d < 3; d++)
-            for (PetscInt k = 0; k < 3; k++) J[d][k] += X[3 * cv[a] + d] * dN[k];
-        }
-        loc += J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-      }
-    }
+    PetscReal   x[ST_MAX_NODES][3];
+    StPointData data[ST_MAX_QPOINTS];
+    for (PetscInt a = 0; a < fs->nen; a++)
+      for (PetscInt d = 0; d < 3; d++) x[a][d] = X[3 * fs->conn[fs->nen * c + a] + d];
+    int         err;
+    ctx.dt = 1; /* any slab length: the weights are divided by it */
+    err    = StElementPointData(&ctx, fs->etype, (const double(*)[3])x, (const double(*)[3])x, zero, zero, data);
+    PetscCheck(!err, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "fluid: volume of cell %" PetscInt_FMT " of %s: %s", c, fs->mesh_file, StErrorString(err));
+    for (PetscInt q = 0; q < StElementNumQuadraturePoints(fs->etype); q++) loc += data[q].weight;
   }
   PetscCall(MPIU_Allreduce(&loc, volume, 1, MPIU_REAL, MPIU_SUM, fs->comm));
   PetscFunctionReturn(PETSC_SUCCESS);
