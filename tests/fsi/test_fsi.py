@@ -26,7 +26,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import ICA_PERIOD, case, check, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
+from fsitest import ICA_PERIOD, case, check, converged, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
 
 COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
 L, R, P, RHO = 0.05, 0.005, 1333.2, 1000.0
@@ -36,17 +36,6 @@ def meshes():
     """The coarse hexahedral fluid/solid pair (made once per build folder)."""
     d = os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-pulse-tube-meshes")
     return pulse_tube_pair(d, "x", 2.5e-3)
-
-
-def converged(r, steps, rtol=1e-4, max_it=60):
-    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the coupled run ends ok ({r.summary and r.summary.get('reason', '')})")
-    rows = r.csv("coupling.csv")
-    check(len(rows) == steps, f"{steps} steps in coupling.csv")
-    its = [int(x["iterations"]) for x in rows]
-    bad = [(x["step"], x["iterations"]) for x in rows if int(x["iterations"]) >= max_it
-           or float(x["force_residual_rel"]) > rtol or float(x["displacement_residual_rel"]) > rtol]
-    check(not bad, f"every step converged with IQN-ILS below rtol {rtol}: iterations {its} (mean {sum(its) / len(its):.2f}, max {max(its)})")
-    return rows
 
 
 def pulse_tube():

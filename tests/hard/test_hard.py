@@ -43,7 +43,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, ".."))
 sys.path.insert(0, os.path.join(HERE, "..", "fluid"))
-from fsitest import case, check, fail, fsirun, pulse_tube_pair  # noqa: E402
+from fsitest import case, check, converged, fail, fsirun, pulse_tube_pair  # noqa: E402
 from test_fluid import PIPE_GEO, gmsh  # noqa: E402
 
 PULSE = case("pulse-tube", "pulse-tube.yaml")
@@ -54,15 +54,6 @@ def meshes():
     """The ctest pair of tests/fsi (16 around, 2 + 2 radial, 2.5 mm layers), made once per build folder."""
     d = os.environ.get("FSI_WORK") or os.path.join(os.path.dirname(HERE), "work")
     return pulse_tube_pair(d, "x", 2.5e-3)
-
-
-def converged(r, steps, rtol=1e-4):
-    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the coupled run ends ok ({r.summary and r.summary.get('reason', '')})")
-    rows = r.csv("coupling.csv")
-    check(len(rows) == steps, f"{steps} steps in coupling.csv")
-    its = [int(x["iterations"]) for x in rows]
-    bad = [x["step"] for x in rows if float(x["force_residual_rel"]) > rtol or float(x["displacement_residual_rel"]) > rtol]
-    check(not bad, f"every step converged below rtol {rtol}: iterations {its} (mean {sum(its) / len(its):.2f}, max {max(its)})")
 
 
 def mass_balance(r, tol):
