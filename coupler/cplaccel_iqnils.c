@@ -26,14 +26,16 @@ typedef struct {
   PetscBool have_prev, added; /* added: this step gave a column */
 } CplIQNILS;
 
-static void CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
+static PetscErrorCode CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
 {
+  PetscFunctionBeginUser;
   for (PetscInt m = j; m + 1 < q->ncols; m++) {
-    PetscArraycpy(q->V + m * a->n, q->V + (m + 1) * a->n, a->n);
-    PetscArraycpy(q->W + m * a->n, q->W + (m + 1) * a->n, a->n);
+    PetscCall(PetscArraycpy(q->V + m * a->n, q->V + (m + 1) * a->n, a->n));
+    PetscCall(PetscArraycpy(q->W + m * a->n, q->W + (m + 1) * a->n, a->n));
     q->col_step[m] = q->col_step[m + 1];
   }
   q->ncols--;
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[], const PetscReal xt[])
@@ -79,7 +81,7 @@ static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[]
     for (PetscInt i = 0; i < n; i++) norm += qj[i] * qj[i];
     norm = PetscSqrtReal(norm);
     if (norm0 == 0 || norm < q->filter * norm0) {
-      CplIQNILSDeleteColumn(a, q, j);
+      PetscCall(CplIQNILSDeleteColumn(a, q, j));
       continue;
     }
     for (PetscInt i = 0; i < n; i++) qj[i] /= norm;
@@ -119,7 +121,7 @@ static PetscErrorCode CplAccelEndStep_IQNILS(CplAccel a)
   /* keep the columns of the last `reuse` steps that gave columns for the next one */
   if (q->added) {
     for (PetscInt j = q->ncols - 1; j >= 0; j--)
-      if (q->col_step[j] <= q->step - q->reuse) CplIQNILSDeleteColumn(a, q, j);
+      if (q->col_step[j] <= q->step - q->reuse) PetscCall(CplIQNILSDeleteColumn(a, q, j));
     q->step++;
   }
   q->have_prev = PETSC_FALSE;

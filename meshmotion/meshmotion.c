@@ -378,11 +378,19 @@ static PetscErrorCode SetUpNearNullSpace(MeshMotion mm)
 {
   Vec modes[6], loc;
   MatNullSpace nsp;
-  PetscReal c[3] = {0, 0, 0};
+  PetscReal c[4] = {0, 0, 0, 0};
 
   PetscFunctionBeginUser;
-  for (PetscInt v = 0; v < mm->nv; v++)
-    for (PetscInt d = 0; d < 3; d++) c[d] += mm->X0[3 * v + d] / mm->nv;
+  /* the rotations about one point on every rank: the centroid of the owned vertices of all ranks */
+  for (PetscInt v = 0; v < mm->nv; v++) {
+    PetscBool owned;
+    PetscCall(FsiMeshIsVertexOwned(mm->dm, v + mm->vStart, &owned));
+    if (!owned) continue;
+    for (PetscInt d = 0; d < 3; d++) c[d] += mm->X0[3 * v + d];
+    c[3] += 1;
+  }
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, c, 4, MPIU_REAL, MPI_SUM, mm->comm));
+  for (PetscInt d = 0; d < 3; d++) c[d] /= PetscMax(c[3], 1);
   PetscCall(VecDuplicate(mm->du_local, &loc));
   for (PetscInt k = 0; k < 6; k++) {
     PetscScalar *l;

@@ -4,6 +4,7 @@
 #include "fsioutput.h"
 #include <petscsf.h>
 #include <petsctime.h>
+#include <limits.h>
 
 #define SOLID_MAX_GROUPS 16
 #define SOLID_NAME_LEN 256
@@ -741,6 +742,10 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &ct_max, 1, MPIU_INT, MPI_MAX, s->comm));
   PetscCheck(ct_min == ct_max, s->comm, PETSC_ERR_USER_INPUT,
              "solid: mesh %s mixes tetrahedra and hexahedra; use one cell type", s->mesh_file);
+  /* one rank holding both types gives ct_min = ct_max = PETSC_MAX_INT, which the check above passes */
+  PetscCheck(ct_min == DM_POLYTOPE_TETRAHEDRON || ct_min == DM_POLYTOPE_HEXAHEDRON, s->comm, PETSC_ERR_USER_INPUT,
+             "solid: mesh %s %s; the wall takes linear tetrahedra or trilinear hexahedra, one type per mesh", s->mesh_file,
+             ct_min == PETSC_MAX_INT ? "mixes cell types" : "has cells that are neither tetrahedra nor hexahedra");
   s->ct  = (DMPolytopeType)ct_min;
   s->nen = s->ct == DM_POLYTOPE_TETRAHEDRON ? 4 : 8;
   /* auto: SRI on hexahedra; on tetrahedra the mixed form where locking matters (nu > 0.25), plain
@@ -1041,7 +1046,7 @@ PetscErrorCode FsiSolidProbe(FsiSolid s, const PetscReal X[3], PetscInt comp, Pe
   struct {
     double d;
     int gid;
-  } best         = {PETSC_MAX_REAL, PETSC_MAX_INT}, gbest;
+  } best         = {PETSC_MAX_REAL, INT_MAX}, gbest; /* MPI_DOUBLE_INT: an int, whatever PetscInt is */
   PetscReal val  = 0;
   PetscInt bestv = -1;
 

@@ -48,6 +48,7 @@ def msh_nodes(path):
 
 
 def gmsh(args, log):
+    os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
     with open(log, "w") as f:
         subprocess.run(["gmsh"] + args, check=True, stdout=f, stderr=subprocess.STDOUT)
 

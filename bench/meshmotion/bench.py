@@ -16,7 +16,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import benchlib as B
 import bench as FB
 
-CASE = FB.CASE.replace("scene: rigid", "scene: prescribed") + """meshmotion:
+# both components start where bench/fluid's analytic field starts (fluid start_time 0.06 s)
+CASE = FB.CASE.replace("scene: rigid", "scene: prescribed").replace("time: {{", "time: {{start: 0.06, ") + """meshmotion:
   chi: 1
   slip: inlet,outlet
   motion_type: sine
@@ -41,7 +42,7 @@ def main():
     ap.add_argument("--tag", default="")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
-    mesh = B.straight_mesh(os.path.join(B.REPO, "build-bench", "bench-fluid"), **FB.STRAIGHT[a.level]) if True else None
+    mesh = B.straight_mesh(os.path.join(B.REPO, "build-bench", "bench-fluid"), **FB.STRAIGHT[a.level])
     nodes = B.msh_nodes(mesh)
     name = f"straight-L{a.level}-np{a.ranks}-{a.fluid}{a.tag}"
     rd = os.path.join(a.work, name)

@@ -108,10 +108,8 @@ int main(int argc, char **argv)
     PetscCall(FsiOutputDestroy(&out));
     {
       /* the mesh file read back: the shapes the XDMF index states, connectivity within the vertices */
-      PetscMPIInt rank;
       PetscInt ncells, nlocal = cEnd - cStart, bad = 0;
       PetscCall(MPIU_Allreduce(&nlocal, &ncells, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
-      PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
       if (!rank) {
         char path[PETSC_MAX_PATH_LEN];
         hid_t f, ds, sp;
@@ -135,22 +133,22 @@ int main(int argc, char **argv)
         {
           /* VTK/XDMF orientation: det(p1 - p0, p2 - p0, p3 - p0) > 0 (tetrahedron), det(p1 - p0,
              p3 - p0, p4 - p0) > 0 (hexahedron) */
-          double *x;
+          double *xf;
           hid_t dc = H5Dopen2(f, "coordinates", H5P_DEFAULT);
-          PetscCall(PetscMalloc1(3 * nglobal, &x));
-          H5Dread(dc, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x);
+          PetscCall(PetscMalloc1(3 * nglobal, &xf));
+          H5Dread(dc, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, xf);
           H5Dclose(dc);
           for (hsize_t c = 0; !bad && c < dims[0]; c++) {
             const int *r = &conn[c * dims[1]];
             int q[3]     = {r[1], dims[1] == 4 ? r[2] : r[3], dims[1] == 4 ? r[3] : r[4]};
-                double e[3][3], det;
+            double e[3][3], det;
             for (int k = 0; k < 3; k++)
-              for (int d = 0; d < 3; d++) e[k][d] = x[3 * q[k] + d] - x[3 * r[0] + d];
+              for (int d = 0; d < 3; d++) e[k][d] = xf[3 * q[k] + d] - xf[3 * r[0] + d];
             det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
                   e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) + e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
             bad += !(det > 0);
           }
-          PetscCall(PetscFree(x));
+          PetscCall(PetscFree(xf));
         }
         PetscCall(PetscFree(conn));
         H5Sclose(sp);

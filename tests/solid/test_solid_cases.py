@@ -94,6 +94,28 @@ def inverted_mesh():
     return path, elem
 
 
+def mixed_mesh():
+    """A copy of the hexahedral Lame mesh with one tetrahedron added (on four vertices of its first
+    hexahedron) in a block of its own: a mesh of two cell types."""
+    src = open(os.path.join(os.environ["FSI_SOURCE"], "cases", "lame", "lame-hex.msh")).read().split("\n")
+    i = src.index("$Elements") + 1
+    nblocks, nelem, emin, emax = map(int, src[i].split())
+    j = i + 1
+    while True:
+        dim, tag, etype, n = map(int, src[j].split())
+        if dim == 3:
+            f = src[j + 1].split()
+            break
+        j += n + 1
+    src[i] = f"{nblocks + 1} {nelem + 1} {emin} {emax + 1}"
+    end = src.index("$EndElements")
+    src[end:end] = [f"3 {tag} 4 1", f"{emax + 1} {f[1]} {f[2]} {f[4]} {f[5]}"]
+    d = tempfile.mkdtemp(prefix="solid-bad-")
+    path = os.path.join(d, "mixed.msh")
+    open(path, "w").write("\n".join(src))
+    return path
+
+
 def bad(what):
     opts = {
         "nu_half": (["-solid_nu", "0.5"], "Poisson"),
@@ -109,6 +131,8 @@ def bad(what):
     if what == "inverted_mesh":
         path, elem = inverted_mesh()
         args, expect = ["-solid_mesh", path], "inverted or degenerate"
+    elif what == "mixed_mesh":
+        args, expect = ["-solid_mesh", mixed_mesh()], "mixes cell types"
     else:
         args, expect = opts[what]
     r = fsirun(LAME_HEX, *args)

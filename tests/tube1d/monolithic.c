@@ -37,10 +37,10 @@ static PetscErrorCode MonolithicRun(void)
   PetscCall(FsiGetOutputDir(dir, sizeof dir));
   PetscCall(Tube1dCSVOpen(dir, "tube1d-monolithic", &csv));
   PetscCall(FsiParticipantInitialize(fp));
+  Tube1dNewtonInfo newton_info = {0}; /* set by ITERATE, written by the ACCEPT of a later pass */
   for (;;) {
     FsiAction action;
     FsiStepInfo info;
-    Tube1dNewtonInfo newton_info;
 
     PetscCall(FsiParticipantNextAction(fp, &action, &info));
     if (action == FSI_ACTION_FINISH) break;
