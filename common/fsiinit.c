@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -16,6 +17,8 @@ static struct {
   char name[FSI_NAME_LEN];
   char casefile[PETSC_MAX_PATH_LEN];
   PetscBool have_case;
+  int argc; /* the command line, whose options override the case file's */
+  char **argv;
   PetscInt step;
   PetscBool finished, reported, quiet_exit;
   FsiProcInfo *table;
@@ -197,6 +200,41 @@ static PetscErrorCode FsiFindCaseFile(int argc, char **argv)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+static PetscBool FsiIsFileKey(const char *key)
+{
+  size_t l = strlen(key);
+  return (l >= 4 && (!strcasecmp(key + l - 4, "mesh") || !strcasecmp(key + l - 4, "file"))) ? PETSC_TRUE : PETSC_FALSE;
+}
+
+/* A file named on the command line is the user's, relative to the working directory; one named in
+   the case file is relative to the case file's folder (FsiResolvePath). So each relative file value
+   of the command line (a key ending in mesh or file) is made absolute here. */
+static PetscErrorCode FsiCommandLinePaths(void)
+{
+  char cwd[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN];
+
+  PetscFunctionBeginUser;
+  for (int i = 1; i + 1 < fsi.argc; i++) {
+    const char *key = fsi.argv[i], *val = fsi.argv[i + 1];
+    if (key[0] != '-' || !FsiIsFileKey(key) || !val[0] || val[0] == '-' || val[0] == '/') continue;
+    PetscCheck(getcwd(cwd, sizeof cwd), PETSC_COMM_SELF, PETSC_ERR_SYS, "%s %s: cannot read the working directory: %s", key, val, strerror(errno));
+    PetscCall(PetscSNPrintf(path, sizeof path, "%s/%s", cwd, val));
+    PetscCall(PetscOptionsSetValue(NULL, key, path));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+const char *FsiOptionOrigin(const char name[])
+{
+  static char in_case[PETSC_MAX_PATH_LEN + 3];
+  if (name[0] == '-') name++;
+  for (int i = 1; i < fsi.argc; i++)
+    if (fsi.argv[i][0] == '-' && !strcasecmp(fsi.argv[i] + 1, name)) return "on the command line";
+  if (!fsi.have_case) return "in the options";
+  snprintf(in_case, sizeof in_case, "in %s", fsi.casefile);
+  return in_case;
+}
+
 PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[])
 {
   int flag = 0, *appnum_attr = NULL, appnum = 0, wrank, initialized;
@@ -236,6 +274,8 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   signal(SIGTERM, FsiSignal);
 
   PetscFunctionBeginUser;
+  fsi.argc = *argc;
+  fsi.argv = *argv;
   PetscCall(FsiFindCaseFile(*argc, *argv));
   if (fsi.have_case) {
     FILE *f = fopen(fsi.casefile, "r");
@@ -244,6 +284,7 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
     PetscCall(PetscOptionsInsertFileYAML(PETSC_COMM_WORLD, NULL, fsi.casefile, PETSC_TRUE));
     /* the command line overrides the case file */
     PetscCall(PetscOptionsInsertArgs(NULL, *argc - 1, *argv + 1));
+    PetscCall(FsiCommandLinePaths());
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -277,6 +318,7 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
   size_t plen;
   char bad[4096] = "";
   int nbad       = 0;
+  const char *where = NULL;
 
   PetscFunctionBeginUser;
   PetscCall(PetscStrlen(prefix, &plen));
@@ -287,14 +329,16 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
     if (!match) continue;
     /* viewer and monitor options are queried only when a solve happens: never flag those */
     if (strstr(names[i], "_view") || strstr(names[i], "monitor") || strstr(names[i], "converged_reason")) continue;
+    if (!where) where = FsiOptionOrigin(names[i]);
+    else if (strcmp(where, FsiOptionOrigin(names[i]))) where = "in the case file and on the command line";
     if (nbad++ < 8) {
       size_t l = strlen(bad);
       snprintf(bad + l, sizeof bad - l, "%s%s", nbad > 1 ? ", " : "", names[i]);
     }
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s in %s: no part of %s uses %s",
-             nbad > 1 ? "s" : "", bad, fsi.have_case ? fsi.casefile : "the options", fsi.name,
+  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s %s: no part of %s uses %s",
+             nbad > 1 ? "s" : "", bad, where ? where : "in the options", fsi.name,
              nbad > 1 ? "them" : "it");
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -83,12 +83,15 @@ void FsiAbort(PetscErrorCode ierr);
 
 /* The case file's path (NULL when none was given), this component's role and name. Not collective. */
 const char *FsiCaseFile(void);
+/* Where an option was given, for messages: "on the command line" or "in <the case file>". */
+const char *FsiOptionOrigin(const char name[]);
 FsiRole FsiGetRole(void);
 const char *FsiGetName(void);
 /* The output folder (case key `output`, option -output), created if missing. */
 PetscErrorCode FsiGetOutputDir(char dir[], size_t len);
 /* A file named in the case (a key ending in `mesh` or `file`): relative paths are relative to the
-   case file's folder, so that a case runs from any working directory. Not collective. */
+   case file's folder, so that a case runs from any working directory; one given on the command line
+   is relative to the working directory (FsiInitialize makes it absolute). Not collective. */
 PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len);
 /* Tell the error reporting which step is running, so that messages name it. Not collective. */
 void FsiSetCurrentStep(PetscInt step);

@@ -82,6 +82,29 @@ static PetscBool IsGlobalKey(const char *key)
   return PETSC_FALSE;
 }
 
+/* The case file's own recipe for a missing file, a comment line "# Mesh: gmsh ... -o FILE" (cases/make-meshes
+   runs them), as a hint for the message; "" if it has none. */
+static void MeshHint(const char *file, char hint[], size_t len)
+{
+  char line[2048];
+  FILE *f = FsiCaseFile() ? fopen(FsiCaseFile(), "r") : NULL;
+
+  hint[0] = 0;
+  if (!f) return;
+  while (fgets(line, sizeof line, f)) {
+    const char *o = strstr(line, " -o ");
+    size_t n;
+    if (strncmp(line, "# Mesh: gmsh ", 13) || !o) continue;
+    o += 4;
+    n = strcspn(o, " \t\n");
+    if (n != strlen(file) || strncmp(o, file, n)) continue;
+    line[strcspn(line, "\n")] = 0;
+    snprintf(hint, len, "; make it with cases/make-meshes, or in the case file's folder: %s", line + 8);
+    break;
+  }
+  fclose(f);
+}
+
 /* Every file a case names must exist before anything starts. */
 static PetscErrorCode CheckFiles(void)
 {
@@ -95,12 +118,14 @@ static PetscErrorCode CheckFiles(void)
   for (PetscInt i = 0; i < n; i++) {
     size_t l          = strlen(names[i]);
     PetscBool is_file = (l >= 4 && !strcmp(names[i] + l - 4, "mesh")) || (l >= 4 && !strcmp(names[i] + l - 4, "file"));
-    char path[PETSC_MAX_PATH_LEN];
+    char path[PETSC_MAX_PATH_LEN], hint[2200];
     struct stat st;
     if (!is_file || !values[i] || !values[i][0]) continue;
     PetscCall(FsiResolvePath(values[i], path, sizeof path));
-    PetscCheck(!stat(path, &st), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "%s = %s in %s: no such file (%s)", names[i],
-               values[i], Case(), path);
+    if (!stat(path, &st)) continue;
+    MeshHint(values[i], hint, sizeof hint);
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "%s = %s %s: no such file (%s)%s", names[i], values[i],
+            FsiOptionOrigin(names[i]), path, hint);
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -134,9 +159,9 @@ static PetscErrorCode CheckTopLevelKeys(void)
     for (int j = 0; owned[j] && !ok; j++)
       ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "unknown key %s in %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
+               "unknown key %s %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
                "steps, start}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)",
-               names[i], Case());
+               names[i], FsiOptionOrigin(names[i]));
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   PetscFunctionReturn(PETSC_SUCCESS);

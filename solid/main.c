@@ -3,25 +3,22 @@
  * the interface nodal forces and writes the interface displacement at every block iteration.
  * The physics is in solid.c (libfsisolid); see solid.h for the options (prefix solid_). */
 #include <fsiparticipant.h>
-#include <libgen.h>
 #include "solid.h"
 #include "solidverify.h"
 
 static const char help[] = "fsi-solid: Total-Lagrangian St.Venant-Kirchhoff wall, Newmark-beta\n";
 
-/* A relative mesh path is taken from the current directory, else from the case file's folder. */
+/* A relative mesh path: from the case file's folder, or the working directory for one given on the
+   command line (FsiResolvePath), as in every component. */
 static PetscErrorCode SolidResolveMesh(FsiSolid s)
 {
-  char mesh[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN], casedir[PETSC_MAX_PATH_LEN];
-  PetscBool set, exists;
+  char mesh[PETSC_MAX_PATH_LEN] = "", path[PETSC_MAX_PATH_LEN];
+  PetscBool set;
 
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-solid_mesh", mesh, sizeof mesh, &set));
   if (!set || mesh[0] == '/' || !FsiCaseFile()) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(PetscTestFile(mesh, 'r', &exists));
-  if (exists) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(PetscStrncpy(casedir, FsiCaseFile(), sizeof casedir));
-  PetscCall(PetscSNPrintf(path, sizeof path, "%s/%s", dirname(casedir), mesh));
+  PetscCall(FsiResolvePath(mesh, path, sizeof path));
   PetscCall(FsiSolidSetMeshFile(s, path));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -1,7 +1,7 @@
 # Prescribed wall motion on a straight pipe (R = 2 mm, L = 20 mm): the wall expands by 20% of R and
 # the axis bends so that the mid-section moves by 20% of the diameter, both with the sine profile
-# (peak at t = 0.25 s). First make the mesh beside this file:
-#   gmsh -3 -format msh41 pipe.geo -o pipe.msh
+# (peak at t = 0.25 s). First make the mesh beside this file (cases/make-meshes runs this line):
+# Mesh: gmsh -3 -format msh41 pipe.geo -o pipe.msh
 # then: build/bin/fsirun cases/meshmotion-pipe/pipe.yaml
 # The fluid role here is mm-fluid-standin (tests/meshmotion), which receives the mesh displacement over
 # the mesh link and prints the moved volume; fluid-radial.yaml beside this file runs the real

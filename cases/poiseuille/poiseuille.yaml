@@ -2,11 +2,11 @@
 # mu = 4 mPa s, nu = 4e-6 m^2/s), parabolic inflow with mean velocity 0.1 m/s (Q = 1.2566e-6 m^3/s,
 # Re = 100), zero-traction outlet, from rest; three slabs of 0.4 s (R^2/nu = 1 s) reach the steady state.
 # Checks in summary.json, over the nodes more than 2R from the ends (REFERENCES.md, Poiseuille):
-#   wss_error_rel            max relative error of the axial WSS against 4 mu Q/(pi R^3) = 0.16 Pa
+#   wss_error_rel            max relative error of the axial WSS against 4 mu Q/(pi R^3) = 0.80 Pa
 #   pressure_drop_error_rel  least-squares slope of p along the axis against -8 mu Q/(pi R^4) = -800 Pa/m
 #   velocity_error_rel       L2 norm of the velocity error there over sqrt(volume), over the centreline velocity
-# The mesh (hexahedra, 5945 nodes) comes from pipe.geo:
-#   gmsh -3 pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 4 -setnumber nz 40 -format msh41 -o pipe-hex.msh
+# The mesh (hexahedra, 5945 nodes) comes from pipe.geo (cases/make-meshes runs this line):
+# Mesh: gmsh -3 pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 4 -setnumber nz 40 -format msh41 -o pipe-hex.msh
 # (tetrahedra: -setnumber hex 0 -setnumber n 6, 1498 nodes: WSS 6.4% max, 2.6% RMS, fluid/README.md;
 # layered tetrahedra on the nodes of the hexahedra, -setnumber hex 2 and the same n, nr, nz: WSS 0.69%
 # max with the recovered gradient (the default on tetrahedra), 1.99% with -fluid_wss_method flux,

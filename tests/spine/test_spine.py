@@ -152,6 +152,32 @@ def override():
     check(r.rc == 0 and r.summary["steps"] == 3, "a command-line option overrides the case file (time_steps 3)")
 
 
+def paths():
+    """A file in the case file is relative to the case file's folder; one on the command line is
+    relative to the working directory (fsitest's fsirun runs in its output folder)."""
+    import shutil
+    import tempfile
+    lame = case("lame", "lame-hex.yaml")
+    r = fsirun(lame, "-time_steps", "1")
+    check(r.rc == 0 and r.summary["status"] == "ok", "the case's mesh (lame-hex.msh, relative) is found beside the case file from another folder")
+    od = tempfile.mkdtemp(prefix="fsitest-")
+    shutil.copy(case("lame", "lame-hex.msh"), os.path.join(od, "mine.msh"))
+    r = fsirun(lame, "-solid_mesh", "mine.msh", "-time_steps", "1", outdir=od)
+    check(r.rc == 0 and r.summary["status"] == "ok", "-solid_mesh mine.msh on the command line is read from the working directory")
+    r = fsirun(lame, "-solid_mesh", "lame-hex.msh", "-time_steps", "1")
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "on the command line" in errs[0] and "no such file" in errs[0],
+          f"-solid_mesh lame-hex.msh on the command line is not taken from the case's folder: {errs}")
+    r = fsirun(TOY, "-cpl_bogus", "1")
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "cpl_bogus on the command line" in errs[0], f"an unknown key typed on the command line is said to be there: {errs}")
+    c = write_case(GOOD + "fluid: {mesh: nothere.msh}\n# Mesh: gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh\n")
+    r = fsirun(c)
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "cases/make-meshes" in errs[0] and "gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh" in errs[0],
+          f"a missing mesh the case file can make: the message gives its '# Mesh:' line: {errs}")
+
+
 def bad(name, text, expect_words, before_start=True):
     c = write_case(text)
     r = fsirun(c, timeout=60)
@@ -209,6 +235,7 @@ TESTS = {
     "scenes": scenes,
     "override": override,
     "bad_cases": bad_cases,
+    "paths": paths,
 }
 
 if __name__ == "__main__":
