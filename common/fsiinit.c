@@ -295,6 +295,7 @@ PetscErrorCode FsiFinalize(void)
   fsi.finished = PETSC_TRUE;
   free(fsi.table);
   fsi.table = NULL;
+  PetscCall(PetscPopErrorHandler());
   PetscCall(PetscFinalize());
   MPI_Finalize();
   PetscFunctionReturn(PETSC_SUCCESS);

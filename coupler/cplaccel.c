@@ -4,6 +4,15 @@
 #include <math.h>
 
 static PetscFunctionList CplAccelList;
+static PetscBool CplAccelRegistered;
+
+static PetscErrorCode CplAccelFinalizePackage(void)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFunctionListDestroy(&CplAccelList));
+  CplAccelRegistered = PETSC_FALSE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 PetscErrorCode CplAccelRegister(const char name[], PetscErrorCode (*create)(CplAccel))
 {
@@ -14,11 +23,10 @@ PetscErrorCode CplAccelRegister(const char name[], PetscErrorCode (*create)(CplA
 
 PetscErrorCode CplAccelRegisterAll(void)
 {
-  static PetscBool done;
-
   PetscFunctionBeginUser;
-  if (done) PetscFunctionReturn(PETSC_SUCCESS);
-  done = PETSC_TRUE;
+  if (CplAccelRegistered) PetscFunctionReturn(PETSC_SUCCESS);
+  CplAccelRegistered = PETSC_TRUE;
+  PetscCall(PetscRegisterFinalize(CplAccelFinalizePackage));
   PetscCall(CplAccelRegister("constant", CplAccelCreate_Constant));
   PetscCall(CplAccelRegister("aitken", CplAccelCreate_Aitken));
   PetscCall(CplAccelRegister("iqnils", CplAccelCreate_IQNILS));

@@ -50,6 +50,13 @@ static PetscErrorCode GetDirection(MeshMotion mm, const char key[], PetscReal v[
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+static PetscErrorCode MMProfilesDestroy(void)
+{
+  PetscFunctionBeginUser;
+  PetscCall(PetscFunctionListDestroy(&mm_profiles));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode MMPrescribedSetFromOptions(MeshMotion mm)
 {
   MMPrescribed *m = &mm->motion;
@@ -57,6 +64,7 @@ PetscErrorCode MMPrescribedSetFromOptions(MeshMotion mm)
 
   PetscFunctionBeginUser;
   if (!mm_profiles) {
+    PetscCall(PetscRegisterFinalize(MMProfilesDestroy));
     PetscCall(PetscFunctionListAdd(&mm_profiles, "sine", ProfileSine));
     PetscCall(PetscFunctionListAdd(&mm_profiles, "ramp", ProfileRamp));
   }
