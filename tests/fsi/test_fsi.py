@@ -170,7 +170,17 @@ def stl_artery():
     check(0 < e.summary["max_displacement_m"] < 1e-4, f"then the wall moves with the change of pressure ({e.summary['max_displacement_m']:.3e} m)")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery)}
+def no_leaks():
+    """All four executables free what they allocate through PETSc: -malloc_dump lists every block
+    still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each."""
+    import re
+    r = fsirun(COARSE, *meshes(), "-time_steps", "1", "-malloc_debug", "-malloc_dump", timeout=240)
+    converged(r, 1)
+    held = [l for l in r.err.splitlines() + r.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
+    check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
+
+
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, no_leaks)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
