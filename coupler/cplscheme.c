@@ -35,7 +35,7 @@ static struct {
   double accel_seconds, exchange_seconds;
   PetscLogEvent ev_accel, ev_iterate;
   PetscInt steps_done, its_total, its_max;
-  double t0, loop_wall0, loop_cpu0;
+  double t0, loop_wall0, loop_cpu0, step1_wall0; /* step1_wall0: when step 0 ended */
   char accel[64];
   PetscBool active;
 } cpl;
@@ -291,7 +291,11 @@ PetscErrorCode CplRun(void)
     cpl.its_total += k;
     cpl.its_max = PetscMax(cpl.its_max, k);
     {
-      double wall = MPI_Wtime() - ts, left = (MPI_Wtime() - cpl.t0) / (double)(step + 1) * (double)(nsteps - step - 1);
+      /* time left from the steps after the first: the first carries the components' first
+         assemblies and factorisations */
+      double now = MPI_Wtime(), wall = now - ts, left;
+      if (step == 0) cpl.step1_wall0 = now;
+      left = (step == 0 ? wall : (now - cpl.step1_wall0) / (double)step) * (double)(nsteps - step - 1);
       char a[32], b[32], res[256] = "";
       fprintf(csv, "%" PetscInt_FMT ",%.10g,%" PetscInt_FMT, step, (double)(t + dt), k);
       for (int g = 0; g < ex->nfields; g++) {

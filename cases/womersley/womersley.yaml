@@ -11,8 +11,12 @@
 # velocity_error_rel (L2 norm of the velocity error over that part of the pipe, over the square root of
 # its volume and over the centreline velocity), wss_error_rel (max) and
 # wss_error_rms_rel of the axial WSS (slab mean, against the analytic WSS at mid-slab),
-# pressure_drop_error_rel (axial pressure gradient). fluid/README.md has the figures and the study
-# against h and dt (bench/fluid/womersley_study.py).
+# pressure_drop_error_rel (axial pressure gradient, relative to the analytic gradient at the time: 18-30%
+# at peak systole, where the gradient is small; near end diastole it passes through zero and the ratio
+# means nothing, 4.3 there; fluid/README.md, "dG(1) in time"). fluid/README.md has the figures and the
+# study against h and dt (bench/fluid/womersley_study.py).
+# The start time is the fluid's own key (fluid: start_time, where the analytic field is taken): in this
+# rigid scene the fluid is the only clock; a coupled scene sets time: {start} for every component.
 # Mesh: gmsh -3 ../poiseuille/pipe.geo -setnumber hex 1 -setnumber n 6 -setnumber nr 3 -setnumber nz 16 -format msh41 -o pipe-womersley.msh
 # (tetrahedra, as in the test: layered, -setnumber hex 2 -setnumber n 8 -setnumber nr 4 -setnumber nz 16,
 # 3553 nodes, with -fluid_wss_method flux: WSS 1.25% / 2.6% max at peak systole / end diastole;
