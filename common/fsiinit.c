@@ -208,7 +208,9 @@ static PetscBool FsiIsFileKey(const char *key)
 
 /* A file named on the command line is the user's, relative to the working directory; one named in
    the case file is relative to the case file's folder (FsiResolvePath). So each relative file value
-   of the command line (a key ending in mesh or file) is made absolute here. */
+   of the command line (a component's key ending in mesh or file: fluid_, solid_, meshmotion_; not
+   PETSc's own -options_file) is made absolute here, in the database and in argv,
+   so that the mpirun line the launcher prints from argv runs the same from any folder. */
 static PetscErrorCode FsiCommandLinePaths(void)
 {
   char cwd[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN];
@@ -216,10 +218,18 @@ static PetscErrorCode FsiCommandLinePaths(void)
   PetscFunctionBeginUser;
   for (int i = 1; i + 1 < fsi.argc; i++) {
     const char *key = fsi.argv[i], *val = fsi.argv[i + 1];
+    PetscBool ours = PETSC_FALSE;
     if (key[0] != '-' || !FsiIsFileKey(key) || !val[0] || val[0] == '-' || val[0] == '/') continue;
+    for (int r = 1; r < FSI_NUM_ROLES; r++) { /* a component's key: not PETSc's -options_file */
+      size_t l = strlen(FsiRoleNames[r]);
+      if (!strncasecmp(key + 1, FsiRoleNames[r], l) && key[1 + l] == '_') ours = PETSC_TRUE;
+    }
+    if (!ours) continue;
     PetscCheck(getcwd(cwd, sizeof cwd), PETSC_COMM_SELF, PETSC_ERR_SYS, "%s %s: cannot read the working directory: %s", key, val, strerror(errno));
     PetscCall(PetscSNPrintf(path, sizeof path, "%s/%s", cwd, val));
     PetscCall(PetscOptionsSetValue(NULL, key, path));
+    fsi.argv[i + 1] = strdup(path); /* lives as long as argv */
+    PetscCheck(fsi.argv[i + 1], PETSC_COMM_SELF, PETSC_ERR_MEM, "out of memory");
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -319,7 +329,7 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
   size_t plen;
   char bad[4096] = "";
   int nbad       = 0;
-  const char *where = NULL;
+  char where[PETSC_MAX_PATH_LEN + 64] = "";
 
   PetscFunctionBeginUser;
   PetscCall(PetscStrlen(prefix, &plen));
@@ -330,8 +340,8 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
     if (!match) continue;
     /* viewer and monitor options are queried only when a solve happens: never flag those */
     if (strstr(names[i], "_view") || strstr(names[i], "monitor") || strstr(names[i], "converged_reason")) continue;
-    if (!where) where = FsiOptionOrigin(names[i]);
-    else if (strcmp(where, FsiOptionOrigin(names[i]))) where = "in the case file and on the command line";
+    if (!where[0]) snprintf(where, sizeof where, "%s", FsiOptionOrigin(names[i]));
+    else if (strcmp(where, FsiOptionOrigin(names[i]))) snprintf(where, sizeof where, "in the case file and on the command line");
     if (nbad++ < 8) {
       size_t l = strlen(bad);
       snprintf(bad + l, sizeof bad - l, "%s%s", nbad > 1 ? ", " : "", names[i]);
@@ -339,7 +349,7 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
   PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s %s: no part of %s uses %s",
-             nbad > 1 ? "s" : "", bad, where ? where : "in the options", fsi.name,
+             nbad > 1 ? "s" : "", bad, where[0] ? where : "in the options", fsi.name,
              nbad > 1 ? "them" : "it");
   PetscFunctionReturn(PETSC_SUCCESS);
 }

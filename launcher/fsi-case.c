@@ -53,6 +53,14 @@ static const char *Case(void)
   return FsiCaseFile() ? FsiCaseFile() : "the command line";
 }
 
+/* FsiOptionOrigin of the key launch_<role>_<what> */
+static const char *Origin(const char *fmt, const char *role)
+{
+  char key[64];
+  snprintf(key, sizeof key, fmt, role);
+  return FsiOptionOrigin(key);
+}
+
 static PetscErrorCode FindExecutable(const char bindir[], const char role[], const char name[], char path[], size_t len)
 {
   struct stat st;
@@ -70,8 +78,8 @@ static PetscErrorCode FindExecutable(const char bindir[], const char role[], con
     snprintf(path, len, "%.2000s/%.2000s", bindir, name);
   PetscCheck(
       !stat(path, &st) && S_ISREG(st.st_mode) && !access(path, X_OK), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
-      "launch_%s_exe = %s in %s: no such executable (%s); build it, or name one that speaks the coupling protocol",
-      role, name, Case(), path);
+      "launch_%s_exe = %s %s: no such executable (%s); build it, or name one that speaks the coupling protocol",
+      role, name, Origin("launch_%s_exe", role), path);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -99,7 +107,13 @@ static void MeshHint(const char *file, char hint[], size_t len)
     n = strcspn(o, " \t\n");
     if (n != strlen(file) || strncmp(o, file, n)) continue;
     line[strcspn(line, "\n")] = 0;
-    snprintf(hint, len, "; make it with cases/make-meshes, or in the case file's folder: %s", line + 8);
+    {
+      /* cases/make-meshes makes the meshes of the cases beside it: name it only for those */
+      char tool[PETSC_MAX_PATH_LEN + 32];
+      const char *slash = strrchr(FsiCaseFile(), '/');
+      snprintf(tool, sizeof tool, "%.*s../make-meshes", slash ? (int)(slash - FsiCaseFile() + 1) : 0, FsiCaseFile());
+      snprintf(hint, len, "; make it %sin the case file's folder with: %s", access(tool, X_OK) ? "" : "with cases/make-meshes, or ", line + 8);
+    }
     break;
   }
   fclose(f);
@@ -197,13 +211,13 @@ static PetscErrorCode Run(int argc, char **argv)
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no time step: key time: {dt: ...} in %s",
              Case());
-  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g in %s: the time step must be positive",
-             (double)dt, Case());
+  PetscCheck(dt > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "time_dt = %g %s: the time step must be positive",
+             (double)dt, FsiOptionOrigin("time_dt"));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-time_steps", &steps, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "the case has no number of steps: key time: {steps: ...} in %s", Case());
   PetscCheck(steps >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-             "time_steps = %" PetscInt_FMT " in %s must not be negative", steps, Case());
+             "time_steps = %" PetscInt_FMT " %s must not be negative", steps, FsiOptionOrigin("time_steps"));
 
   switch (scene) {
   case SCENE_RIGID:
@@ -228,19 +242,19 @@ static PetscErrorCode Run(int argc, char **argv)
     PetscCall(PetscOptionsGetString(NULL, NULL, key, name, sizeof name, &set));
     if (set && !strcmp(name, "none")) {
       PetscCheck(r == FSI_ROLE_MESHMOTION, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-                 "launch_%s_exe = none in %s: the %s scene needs a %s", FsiRoleNames[r], Case(), SceneNames[scene],
+                 "launch_%s_exe = none %s: the %s scene needs a %s", FsiRoleNames[r], Origin("launch_%s_exe", FsiRoleNames[r]), SceneNames[scene],
                  FsiRoleNames[r]);
       need[r] = PETSC_FALSE;
     }
     PetscCheck(!set || need[r] || !strcmp(name, "none"), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "launch_%s_exe = %s in %s: the %s scene does not run a %s", FsiRoleNames[r], name, Case(),
+               "launch_%s_exe = %s %s: the %s scene does not run a %s", FsiRoleNames[r], name, Origin("launch_%s_exe", FsiRoleNames[r]),
                SceneNames[scene], FsiRoleNames[r]);
     snprintf(key, sizeof key, "-launch_%s_ranks", FsiRoleNames[r]);
     PetscCall(PetscOptionsGetInt(NULL, NULL, key, &ranks[r], NULL));
     PetscCheck(ranks[r] >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "launch_%s_ranks = %" PetscInt_FMT " in %s must be at least 1", FsiRoleNames[r], ranks[r], Case());
+               "launch_%s_ranks = %" PetscInt_FMT " %s must be at least 1", FsiRoleNames[r], ranks[r], Origin("launch_%s_ranks", FsiRoleNames[r]));
     PetscCheck(r != FSI_ROLE_COUPLER || ranks[r] == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "launch_coupler_ranks = %" PetscInt_FMT " in %s: the coupler runs on one process", ranks[r], Case());
+               "launch_coupler_ranks = %" PetscInt_FMT " %s: the coupler runs on one process", ranks[r], FsiOptionOrigin("launch_coupler_ranks"));
     if (!need[r]) continue;
     PetscCall(FindExecutable(bindir, FsiRoleNames[r], name, exe[r], sizeof exe[r]));
     total += ranks[r];

@@ -171,11 +171,45 @@ def paths():
     r = fsirun(TOY, "-cpl_bogus", "1")
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) == 1 and "cpl_bogus on the command line" in errs[0], f"an unknown key typed on the command line is said to be there: {errs}")
-    c = write_case(GOOD + "fluid: {mesh: nothere.msh}\n# Mesh: gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh\n")
-    r = fsirun(c)
+    text = GOOD + "fluid: {mesh: nothere.msh}\n# Mesh: gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh\n"
+    r = fsirun(write_case(text))
     errs = r.error_lines()
-    check(r.rc != 0 and len(errs) == 1 and "cases/make-meshes" in errs[0] and "gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh" in errs[0],
+    check(r.rc != 0 and len(errs) == 1 and "gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh" in errs[0] and "make-meshes" not in errs[0],
           f"a missing mesh the case file can make: the message gives its '# Mesh:' line: {errs}")
+    top = tempfile.mkdtemp(prefix="fsicases-")  # a case beside cases/make-meshes: the message names the tool
+    os.makedirs(os.path.join(top, "x"))
+    shutil.copy(os.path.join(os.environ["FSI_SOURCE"], "cases", "make-meshes"), top)
+    with open(os.path.join(top, "x", "case.yaml"), "w") as f:
+        f.write(text)
+    r = fsirun(os.path.join(top, "x", "case.yaml"))
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "with cases/make-meshes" in errs[0], f"and under cases/ it names cases/make-meshes: {errs}")
+    r = fsirun(lame, "-options_file", os.devnull, "-time_steps", "1")
+    check(r.rc == 0 and r.summary["status"] == "ok", "PETSc's own -options_file (a key ending in file) still works")
+
+
+def make_meshes():
+    """cases/make-meshes makes a case's mesh from its '# Mesh: gmsh' line (here womersley's, on a copy
+    of the two case folders), after which the case runs; a second call makes nothing."""
+    import shutil
+    import tempfile
+    src = os.path.join(os.environ["FSI_SOURCE"], "cases")
+    top = tempfile.mkdtemp(prefix="fsicases-")
+    shutil.copy(os.path.join(src, "make-meshes"), top)
+    for d, files in (("womersley", ("womersley.yaml", "ica-flow-fourier.txt")), ("poiseuille", ("pipe.geo",))):
+        os.makedirs(os.path.join(top, d))
+        for f in files:
+            shutil.copy(os.path.join(src, d, f), os.path.join(top, d))
+    tool = [sys.executable, os.path.join(top, "make-meshes")]
+    p = subprocess.run(tool, capture_output=True, text=True, timeout=120)
+    mesh = os.path.join(top, "womersley", "pipe-womersley.msh")
+    check(p.returncode == 0 and os.path.exists(mesh) and "1 made" in p.stdout, f"make-meshes made womersley's mesh: {p.stdout.strip()} {p.stderr.strip()[-300:]}")
+    p = subprocess.run(tool, capture_output=True, text=True, timeout=60)
+    check(p.returncode == 0 and "0 made, 1 already there" in p.stdout, f"a second call makes nothing: {p.stdout.strip()}")
+    r = fsirun(os.path.join(top, "womersley", "womersley.yaml"), "-time_steps", "1")
+    check(r.rc == 0 and r.summary["status"] == "ok", "the case runs on it")
+    p = subprocess.run(tool + ["--force"], capture_output=True, text=True, timeout=60, env=dict(os.environ, GMSH="/nonexistent/gmsh"))
+    check(p.returncode != 0 and p.stderr.startswith("error: make-meshes:") and "Traceback" not in p.stderr, f"without gmsh: one error line, {p.stderr.strip()[:160]}")
 
 
 def bad(name, text, expect_words, before_start=True):
@@ -236,6 +270,7 @@ TESTS = {
     "override": override,
     "bad_cases": bad_cases,
     "paths": paths,
+    "make_meshes": make_meshes,
 }
 
 if __name__ == "__main__":
