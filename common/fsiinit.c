@@ -200,7 +200,7 @@ static PetscErrorCode FsiFindCaseFile(int argc, char **argv)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscBool FsiIsFileKey(const char *key)
+PetscBool FsiIsFileKey(const char key[])
 {
   size_t l = strlen(key);
   return (l >= 4 && (!strcasecmp(key + l - 4, "mesh") || !strcasecmp(key + l - 4, "file"))) ? PETSC_TRUE : PETSC_FALSE;

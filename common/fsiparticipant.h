@@ -93,6 +93,8 @@ PetscErrorCode FsiGetOutputDir(char dir[], size_t len);
    case file's folder, so that a case runs from any working directory; one given on the command line
    is relative to the working directory (FsiInitialize makes it absolute). Not collective. */
 PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len);
+/* Whether a key names a file: it ends in `mesh` or `file` (any case). */
+PetscBool FsiIsFileKey(const char key[]);
 /* Tell the error reporting which step is running, so that messages name it. Not collective. */
 void FsiSetCurrentStep(PetscInt step);
 PetscInt FsiGetCurrentStep(void);

@@ -130,8 +130,7 @@ static PetscErrorCode CheckFiles(void)
      launcher never reads, so all of them are in that list */
   PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
   for (PetscInt i = 0; i < n; i++) {
-    size_t l          = strlen(names[i]);
-    PetscBool is_file = (l >= 4 && !strcmp(names[i] + l - 4, "mesh")) || (l >= 4 && !strcmp(names[i] + l - 4, "file"));
+    PetscBool is_file = FsiIsFileKey(names[i]);
     char path[PETSC_MAX_PATH_LEN], hint[2200];
     struct stat st;
     if (!is_file || !values[i] || !values[i][0]) continue;
