@@ -499,7 +499,7 @@ static PetscErrorCode FluidVerifyUniform(FluidSolver fs, FluidStepReport *rep)
 }
 
 /* The volume of the fluid mesh at the positions X (3 per local vertex): the space-time kernel's
-   quadrature weights of a slab that does not move (xn = xn1 = X), summed and divided by dt; exact for
+   quadrature weights of a slab of unit length that does not move (xn = xn1 = X), summed; exact for
    tetrahedra and trilinear hexahedra (stkernel.h). The lumen's volume, whose change against the
    inflow less the outflow is the mass balance of a moving wall (tests/hard). Collective. */
 PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *volume)
@@ -509,14 +509,14 @@ PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *v
   PetscReal       loc = 0;
 
   PetscFunctionBeginUser;
+  ctx.dt = 1; /* a slab of unit length: its weights are the cell's volume */
   for (PetscInt c = 0; c < fs->ncells; c++) {
     PetscReal   x[ST_MAX_NODES][3];
     StPointData data[ST_MAX_QPOINTS];
     for (PetscInt a = 0; a < fs->nen; a++)
       for (PetscInt d = 0; d < 3; d++) x[a][d] = X[3 * fs->conn[fs->nen * c + a] + d];
     int         err;
-    ctx.dt = 1; /* any slab length: the weights are divided by it */
-    err    = StElementPointData(&ctx, fs->etype, (const double(*)[3])x, (const double(*)[3])x, zero, zero, data);
+    err = StElementPointData(&ctx, fs->etype, (const double(*)[3])x, (const double(*)[3])x, zero, zero, data);
     PetscCheck(!err, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "fluid: volume of cell %" PetscInt_FMT " of %s: %s", c, fs->mesh_file, StErrorString(err));
     for (PetscInt q = 0; q < StElementNumQuadraturePoints(fs->etype); q++) loc += data[q].weight;
   }

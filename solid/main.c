@@ -17,7 +17,7 @@ static PetscErrorCode SolidResolveMesh(FsiSolid s)
 
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-solid_mesh", mesh, sizeof mesh, &set));
-  if (!set || mesh[0] == '/' || !FsiCaseFile()) PetscFunctionReturn(PETSC_SUCCESS);
+  if (!set) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(FsiResolvePath(mesh, path, sizeof path));
   PetscCall(FsiSolidSetMeshFile(s, path));
   PetscFunctionReturn(PETSC_SUCCESS);

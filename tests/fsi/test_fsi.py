@@ -22,6 +22,7 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
 """
 import math
 import os
+import re
 import sys
 import tempfile
 
@@ -173,7 +174,6 @@ def stl_artery():
 def no_leaks():
     """All four executables free what they allocate through PETSc: -malloc_dump lists every block
     still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each."""
-    import re
     r = fsirun(COARSE, *meshes(), "-time_steps", "1", "-malloc_debug", "-malloc_dump", timeout=240)
     converged(r, 1)
     held = [l for l in r.err.splitlines() + r.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]

@@ -1,8 +1,10 @@
 """The coupling spine across processes, with the toy components of toy.c (closed-form answer) and
 the real fsi-coupler, started by fsirun. Usage: test_spine.py TEST (see TESTS below)."""
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
@@ -155,8 +157,6 @@ def override():
 def paths():
     """A file in the case file is relative to the case file's folder; one on the command line is
     relative to the working directory (fsitest's fsirun runs in its output folder)."""
-    import shutil
-    import tempfile
     lame = case("lame", "lame-hex.yaml")
     r = fsirun(lame, "-time_steps", "1")
     check(r.rc == 0 and r.summary["status"] == "ok", "the case's mesh (lame-hex.msh, relative) is found beside the case file from another folder")
@@ -191,8 +191,6 @@ def paths():
 def make_meshes():
     """cases/make-meshes makes a case's mesh from its '# Mesh: gmsh' line (here womersley's, on a copy
     of the two case folders), after which the case runs; a second call makes nothing."""
-    import shutil
-    import tempfile
     src = os.path.join(os.environ["FSI_SOURCE"], "cases")
     top = tempfile.mkdtemp(prefix="fsicases-")
     shutil.copy(os.path.join(src, "make-meshes"), top)
