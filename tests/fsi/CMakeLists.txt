@@ -3,12 +3,14 @@
 find_program(PYTHON3 python3 REQUIRED)
 find_program(GMSH gmsh)
 if(GMSH)
-  foreach(t pulse_tube ranks jacobian_keep traction_inlet mismatch no_leaks)
+  foreach(t pulse_tube ranks jacobian_keep traction_inlet mismatch no_leaks pulse_speed)
     add_test(NAME fsi-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsi.py ${t})
     set_tests_properties(fsi-${t} PROPERTIES
       ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"
       PROCESSORS 2 TIMEOUT 300 RESOURCE_LOCK fsi-pulse-tube-meshes)
   endforeach()
+  # 55 coupled steps, 110-140 s on 2 cores: the time-out leaves room for a loaded machine
+  set_tests_properties(fsi-pulse_speed PROPERTIES TIMEOUT 900)
 else()
   message(STATUS "gmsh not found: the fsi tests are not registered")
 endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The pulse-tube speed check of issue 6 (proof 1), on a finished run of cases/pulse-tube/pulse-tube.yaml
-(too long for ctest: 200 coupled steps; cases/pulse-tube/README.md, "Pulse speed", has the figures):
+(200 coupled steps, too long for ctest; ctest fsi-pulse_speed runs check_speeds on a coarse 55-step
+version, tests/fsi/test_fsi.py; cases/pulse-tube/README.md, "Pulse speed", has the figures):
 
   build/bin/fsirun cases/pulse-tube/pulse-tube.yaml                 # writes out/pulse-tube
   python3 tests/fsi/pulse_speed.py out/pulse-tube                   # checks it
@@ -36,6 +37,21 @@ def half_time(t, q):
     return t[j - 1] + (0.5 * q[i] - q[j - 1]) / (q[j] - q[j - 1]) * (t[j] - t[j - 1])
 
 
+def check_speeds(s):
+    """The wave speeds of a run's summary.json: the front (half-peak) speed asserted within the issue's
+    10 % of the thick wall's long-wave speed, the peak speed (the issue's measure) printed against both
+    references. Returns (front, peak)."""
+    for k in ("wave_speed_m_s", "wave_speed_half_peak_m_s"):
+        check(k in s, f"summary.json has {k} (both probes' peaks inside the run)")
+    front, peak = s["wave_speed_half_peak_m_s"], s["wave_speed_m_s"]
+    # the issue's 10 %, about the speed this wall has (pulse-model.py: the front of a converged model
+    # travels at 5.07-5.19 m/s, the long-wave speed; the remaining error is the discretisation's)
+    check(abs(front / C_L - 1) < 0.10, f"front (half-peak) speed {front:.3f} m/s within 10% of the thick-wall long-wave speed {C_L:.3f} m/s "
+          f"({front / C_L - 1:+.1%}; {front / C_MK - 1:+.1%} against thin-wall Moens-Korteweg {C_MK:.3f} m/s)")
+    print(f"peak speed {peak:.3f} m/s: {peak / C_L - 1:+.1%} against {C_L:.3f}, {peak / C_MK - 1:+.1%} against {C_MK:.3f} m/s (not asserted: README.md)")
+    return front, peak
+
+
 def check_run(r, rtol=1e-4, max_it=60):
     s = r.summary
     check(s is not None and s["status"] == "ok", f"the coupled run ended ok ({s and s.get('reason', '')})")
@@ -46,14 +62,7 @@ def check_run(r, rtol=1e-4, max_it=60):
     check(not bad, f"all {len(rows)} steps converged with IQN-ILS below rtol {rtol}: iterations mean {sum(its) / len(its):.2f}, max {max(its)}")
     fl = r.csv("fluid.csv")
     check(float(fl[-1]["time"]) > 0.0195, f"the run reached 20 ms ({float(fl[-1]['time']) * 1e3:.1f} ms)")
-    for k in ("wave_speed_m_s", "wave_speed_half_peak_m_s"):
-        check(k in s, f"summary.json has {k}")
-    front, peak = s["wave_speed_half_peak_m_s"], s["wave_speed_m_s"]
-    # the issue's 10 %, about the speed this wall has (pulse-model.py: the front of a converged model
-    # travels at 5.07-5.19 m/s, the long-wave speed; the remaining error is the discretisation's)
-    check(abs(front / C_L - 1) < 0.10, f"front (half-peak) speed {front:.3f} m/s within 10% of the thick-wall long-wave speed {C_L:.3f} m/s "
-          f"({front / C_L - 1:+.1%}; {front / C_MK - 1:+.1%} against thin-wall Moens-Korteweg {C_MK:.3f} m/s)")
-    print(f"peak speed {peak:.3f} m/s: {peak / C_L - 1:+.1%} against {C_L:.3f}, {peak / C_MK - 1:+.1%} against {C_MK:.3f} m/s (not asserted: README.md)")
+    front, peak = check_speeds(s)
     t = [float(x["time"]) for x in fl]
     q = [float(x["outlet_flow"]) for x in fl]
     ta = half_time(t, q)

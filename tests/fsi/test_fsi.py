@@ -15,6 +15,10 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
   traction_inlet the fluid alone (rigid scene) with the traction inlet: the flow accelerates as
                  A p / (rho L) at the start; a traction inlet without a pressure is one error line
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
+  pulse_speed    the case file pulse-tube.yaml itself on this pair at dt = 2e-4 s to 11 ms (55 coupled
+                 steps): every step converges with IQN-ILS; the pulse's front travels at the thick wall's
+                 long-wave speed within the issue's 10 % (pulse_speed.py), at one speed along the tube,
+                 and the first station bulges by the thick ring's p / K; the peak speed is printed
   stl_artery     the case built on the STL path (cases/stl-artery: meshes from lumen.stl by
                  tools/geometry/stl2meshes, tetrahedra): the rigid scene for 3 steps (the inflow is
                  the ramped ICA waveform's, all of it leaves by the outlet) and the elastic scene for
@@ -28,8 +32,10 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 from fsitest import ICA_PERIOD, case, check, converged, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
+from pulse_speed import C_L, C_MK, K_LAME, check_speeds  # noqa: E402
 
 COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
+FULL = case("pulse-tube", "pulse-tube.yaml")
 L, R, P, RHO = 0.05, 0.005, 1333.2, 1000.0
 
 
@@ -171,6 +177,32 @@ def stl_artery():
     check(0 < e.summary["max_displacement_m"] < 1e-4, f"then the wall moves with the change of pressure ({e.summary['max_displacement_m']:.3e} m)")
 
 
+def pulse_speed():
+    """Issue 6's proof 1 in ctest. Coarser than the case in time as well as space: dt = 2e-4 s (the
+    case's 1e-4 s takes twice the steps; the front is then 4.645 m/s on this pair, -8.3 %, against
+    4.857 m/s at 2e-4 s, cases/pulse-tube/README.md), so the 3 stations' peaks fall inside 55 steps."""
+    steps = 55
+    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), timeout=900)
+    rows = converged(r, steps)
+    s = r.summary
+    front, peak = check_speeds(s)
+    st = (0.0125, 0.025, 0.0375)  # the case file's wall_probes
+    th = [s[f"probe_{k}_half_peak_time_s"] for k in range(3)]
+    tp = [s[f"probe_{k}_peak_time_s"] for k in range(3)]
+    check(th[0] < th[1] < th[2] and tp[0] < tp[1] < tp[2], f"the pulse passes the stations in order (half-peak at {[round(t * 1e3, 2) for t in th]} ms)")
+    c01, c12 = (st[1] - st[0]) / (th[1] - th[0]), (st[2] - st[1]) / (th[2] - th[1])
+    # a linear wave in a uniform tube keeps its speed: no end effect 12.5 mm from the clamps (their
+    # bending layer is sqrt(R h) = 2 mm); 10 % is the budget of the speed check itself
+    check(abs(c12 / c01 - 1) < 0.10, f"the front keeps its speed along the tube: {c01:.3f} then {c12:.3f} m/s")
+    u0, want = s["probe_0_peak_radial_m"], P / K_LAME
+    # the wall's compliance: the pulse's 1333.2 Pa over the thick ring's lumen stiffness (the thin-wall
+    # E h / R^2 would give 1.11e-4 m, 15 % less)
+    check(abs(u0 / want - 1) < 0.10, f"the wall at 12.5 mm bulges by the thick ring's p / K = {want:.3e} m within 10%: {u0:.3e} m")
+    its = [int(x["iterations"]) for x in rows]
+    print(f"figures: front {front:.3f} m/s ({front / C_L - 1:+.1%} thick, {front / C_MK - 1:+.1%} thin), peak {peak:.3f} m/s "
+          f"({peak / C_L - 1:+.1%} thick, {peak / C_MK - 1:+.1%} thin), iterations mean {sum(its) / len(its):.2f} max {max(its)}, wall {r.seconds:.0f} s")
+
+
 def no_leaks():
     """All four executables free what they allocate through PETSc: -malloc_dump lists every block
     still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each."""
@@ -180,7 +212,7 @@ def no_leaks():
     check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, no_leaks)}
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, no_leaks, pulse_speed)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
