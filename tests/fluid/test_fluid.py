@@ -229,7 +229,7 @@ def uniform():
 MMHG = 133.322387415
 
 
-def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=1.5e-10):
+def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=2.0e-10):
     """The RC Windkessel's periodic pressure under the ICA waveform's 20 harmonics (the formula of
     cases/windkessel/ica-pipe.yaml): p = Q R + sum_k Re(Q (a_k - i b_k) R / (1 + i k w R C) e^{i k w t})."""
     import cmath
@@ -281,7 +281,7 @@ def predictor():
 
 def windkessel_ica():
     """One cardiac cycle (40 steps of T/40) of the ICA waveform into a short pipe with the RC outlet of
-    cases/ica (R = 3.4e9, C = 1.5e-10), started in the periodic state: 80-120 mmHg after 0.2 s."""
+    cases/ica (R = 3.4e9, C = 2.0e-10), started in the periodic state: 80-120 mmHg after 0.2 s."""
     r = fsirun(case("windkessel", "ica-pipe.yaml"), "-fluid_mesh", coarse_pipe())
     ok(r, "ICA waveform into an RC outlet")
     rows = r.csv("fluid.csv")
@@ -290,11 +290,11 @@ def windkessel_ica():
     p = [float(x["outlet_pressure"]) for x in rows]
     later = [pi for ti, pi in zip(t, p) if ti >= 0.2]
     lo, hi = min(later) / MMHG, max(later) / MMHG
-    print(f"outlet pressure over the cycle: {min(p) / MMHG:.2f} to {max(p) / MMHG:.2f} mmHg; RC formula 80.29 to 119.46 mmHg")
+    print(f"outlet pressure over the cycle: {min(p) / MMHG:.2f} to {max(p) / MMHG:.2f} mmHg; RC formula 85.06 to 114.85 mmHg")
     check(80 <= lo and hi <= 120, f"outlet pressure within 80-120 mmHg from t = 0.2 s: {lo:.2f} to {hi:.2f} mmHg")
     dev = max(abs(pi / rc_periodic_pressure(ti) - 1) for ti, pi in zip(t, p))
     check(dev < 0.03, f"within 3% of the RC model's periodic response at every step ({100 * dev:.2f}% max)")
-    p0 = 10906
+    p0 = 11525
     check(abs(p[-1] / p0 - 1) < 0.01, f"periodic: p(T) = {p[-1]:.0f} Pa vs p(0) = {p0} Pa ({100 * (p[-1] / p0 - 1):+.2f}%)")
     print(f"{r.seconds:.1f} s for the cycle, {r.summary['fluid_newton_iterations_mean']:.2f} Newton iterations per slab")
 
