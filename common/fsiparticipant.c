@@ -35,6 +35,7 @@ struct _p_FsiParticipant {
   PetscReal dt, t0; /* time step, time_start */
   PetscInt nsteps;
   double t_start, t_step, loop_wall0, loop_cpu0;
+  double loop_wait; /* wall time spent waiting in FsiWaitAll during the time loop (rank 0's) */
   /* summary.json figures, as `  "key": value` lines */
   char *summary;
   size_t summary_len, summary_cap;
@@ -182,8 +183,11 @@ PetscErrorCode FsiWaitAll(FsiParticipant p, int n, MPI_Request reqs[], const cha
   PetscBool aborted;
   FsiCommandMsg msg;
 
+  double t0 = MPI_Wtime();
+
   PetscFunctionBeginUser;
   PetscCall(FsiPollAll(n, reqs, 1, &p->cpl, what, &aborted, &msg));
+  if (p->initialized) p->loop_wait += MPI_Wtime() - t0;
   if (aborted) PetscCall(FsiParticipantAborted(p, &msg));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -494,6 +498,14 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
     snprintf(key, sizeof key, "loop_cpu_fraction_%s", FsiRoleNames[p->role]);
     PetscCall(FsiParticipantSummaryAdd(p, key,
                                        (FsiCPUSeconds() - p->loop_cpu0) / PetscMax(MPI_Wtime() - p->loop_wall0, 1e-9)));
+    if (p->coupled) {
+      /* the wall-time split of a coupled run: the time loop's wall time and the part of it this
+         component spent waiting for the coupler or a peer (the rest it was busy: solving, writing) */
+      snprintf(key, sizeof key, "loop_wall_seconds_%s", FsiRoleNames[p->role]);
+      PetscCall(FsiParticipantSummaryAdd(p, key, MPI_Wtime() - p->loop_wall0));
+      snprintf(key, sizeof key, "loop_wait_seconds_%s", FsiRoleNames[p->role]);
+      PetscCall(FsiParticipantSummaryAdd(p, key, p->loop_wait));
+    }
     { /* peak resident memory of the component: its ranks' peaks added up (ru_maxrss is in KiB on Linux) */
       struct rusage ru;
       double        mine = 0, sum = 0;

@@ -63,6 +63,8 @@ typedef struct {
   PetscReal *coords; /* 3 N */
   long long *gids;   /* canonical node -> gid in the first component with nodes */
   char outdir[PETSC_MAX_PATH_LEN];
+  PetscBool timing;    /* the time loop runs: CplWait adds to wait_seconds */
+  double wait_seconds; /* wall time the coupler waited on components in the time loop */
 } CplExchange;
 
 PetscErrorCode CplExchangeSetUp(CplExchange *ex);

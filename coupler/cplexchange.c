@@ -18,10 +18,13 @@ PetscErrorCode CplWait(CplExchange *ex, int n, MPI_Request reqs[], const char wh
   PetscBool aborted;
   FsiCommandMsg msg;
 
+  double t0 = MPI_Wtime();
+
   PetscFunctionBeginUser;
   for (int r = 1; r < FSI_NUM_ROLES; r++)
     if (ex->comp[r].present && ex->comp[r].inter != MPI_COMM_NULL) watch[nw++] = ex->comp[r].inter;
   PetscCall(FsiPollAll(n, reqs, nw, watch, what, &aborted, &msg));
+  if (ex->timing) ex->wait_seconds += MPI_Wtime() - t0;
   if (aborted) {
     /* the component printed its one line; keep it for summary.json and stop */
     FsiMarkReported(msg.reason);

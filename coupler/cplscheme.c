@@ -36,6 +36,7 @@ static struct {
   PetscLogEvent ev_accel, ev_iterate;
   PetscInt steps_done, its_total, its_max;
   double t0, loop_wall0, loop_cpu0, step1_wall0; /* step1_wall0: when step 0 ended */
+  double loop_wall1;                             /* when the time loop ended (0: still running) */
   char accel[64];
   PetscBool active;
 } cpl;
@@ -46,16 +47,18 @@ static void CplSummaryExtra(char buf[], size_t len)
       buf, len,
       "  \"coupler_accel_seconds\": %.6g,\n  \"coupler_exchange_seconds\": %.6g,\n  \"cpu_seconds_coupler\": %.6g,\n  "
       "\"loop_cpu_fraction_coupler\": %.6g,\n  \"coupling_iterations_mean\": %.6g,\n  \"coupling_iterations_max\": "
-      "%" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\"",
+      "%" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\",\n  "
+      "\"loop_wall_seconds_coupler\": %.6g,\n  \"loop_wait_seconds_coupler\": %.6g",
       cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(),
       cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0,
-      cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel);
+      cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel,
+      cpl.loop_wall0 > 0 ? (cpl.loop_wall1 > 0 ? cpl.loop_wall1 : MPI_Wtime()) - cpl.loop_wall0 : 0.0, cpl.ex.wait_seconds);
 }
 
 /* The run is failing (an error here, an abort from a component, or a signal): summary.json says so. */
 static void CplAbortHook(const char *reason, int sig, void *ctx)
 {
-  char extra[512];
+  char extra[1024];
   if (!cpl.active || !cpl.ex.outdir[0]) return;
   cpl.active = PETSC_FALSE;
   CplSummaryExtra(extra, sizeof extra);
@@ -199,6 +202,7 @@ PetscErrorCode CplRun(void)
 
   cpl.loop_wall0 = MPI_Wtime();
   cpl.loop_cpu0  = FsiCPUSeconds();
+  ex->timing     = PETSC_TRUE;
   for (PetscInt step = 0; step < nsteps; step++) {
     PetscReal t = t0 + (PetscReal)step * dt;
     double ts   = MPI_Wtime();
@@ -315,6 +319,8 @@ PetscErrorCode CplRun(void)
     }
   }
   fclose(csv);
+  ex->timing     = PETSC_FALSE;
+  cpl.loop_wall1 = MPI_Wtime();
   FsiSetCurrentStep(-1);
   PetscCall(CplBroadcast(FSI_CMD_FINISH, nsteps, nsteps * dt, dt, 0));
   PetscCall(CplExchangeReceiveSummaries(ex, &components_json));

@@ -9,9 +9,12 @@
 2. A rigid start-up of --startup steps from rest (the inflow ramp), whose state starts
 3. the elastic scene (cases/ica/elastic.yaml: coupler, fluid, solid, meshmotion, IQN-ILS) for
    --steps steps of --dt.
-Figures from the elastic run's summary.json: wall seconds per step; each component's CPU seconds per
-step on its rank 0 (a component waiting for another sleeps, so CPU time is its own work; a component
-on several ranks spends about that on each) and its share of the wall time; coupling iterations per step; each component's peak memory. The cycle's cost is extrapolated as
+Figures from the elastic run's summary.json: wall seconds per step; the wall-time split: each
+component's busy wall time per step (its time loop less the time it waited in the framework's waits,
+loop_wall_seconds_<role> - loop_wait_seconds_<role>, rank 0), its share of the coupler's loop, the
+share it waited, and what is left in between (messages); each component's CPU seconds per step on its
+rank 0 (a component waiting for another sleeps, so CPU time is its own work; busy wall above CPU means
+the component waited for a core); coupling iterations per step; each component's peak memory. The cycle's cost is extrapolated as
 seconds per step x steps per cycle (T = 0.951 s), printed beside the issue's target (15 minutes at
 dt = 0.01 s on 2 cores). The machine, its load and the date are printed with the figures: the
 README records them."""
@@ -102,16 +105,36 @@ def main():
     print(f"coupling iterations per step: mean {s['coupling_iterations_mean']:.2f}, max {s['coupling_iterations_max']:.0f}")
     print(f"wall time per step {per_step:.1f} s  ->  one cycle ({cycle_steps} steps) {per_step * cycle_steps / 60:.1f} min "
           f"(target: 15 min at dt = 0.01 s)")
-    print("component    CPU s/step (rank 0)  share of wall  peak memory (MB, all ranks)")
-    for role in ("fluid", "solid", "meshmotion", "coupler"):
-        frac = s.get(f"loop_cpu_fraction_{role}")  # CPU share during the time loop (set-up excluded)
-        if frac is None:
-            continue
-        cpu = frac * s["wall_seconds"]
-        mem = s.get(f"peak_memory_mb_{role}")
-        print(f"{role:<12} {cpu / steps:19.2f}  {100 * cpu / s['wall_seconds']:12.1f}%  {mem if mem is not None else float('nan'):27.0f}")
-    busy = sum(s.get(f"loop_cpu_fraction_{r}", 0) * s["wall_seconds"] for r in ("fluid", "solid", "meshmotion", "coupler"))
-    print(f"waiting (wall time no component computed, if they alternate): {100 * max(0.0, 1 - busy / s['wall_seconds']):.1f}%")
+    roles = ("fluid", "solid", "meshmotion", "coupler")
+    loop = s.get("loop_wall_seconds_coupler")
+    if loop:
+        # the wall-time split: each process's time loop less the part it waited in the framework's
+        # waits (FsiWaitAll, CplWait) is the wall time it was busy (rank 0 of each component)
+        print("component    busy wall s/step  share of the loop  waiting  CPU s/step (rank 0)  peak memory (MB, all ranks)")
+        busy_all = 0.0
+        for role in roles:
+            if f"loop_wall_seconds_{role}" not in s:
+                continue
+            lw, wt = s[f"loop_wall_seconds_{role}"], s[f"loop_wait_seconds_{role}"]
+            busy = lw - wt
+            busy_all += busy
+            cpu = s.get(f"loop_cpu_fraction_{role}", 0) * lw
+            mem = s.get(f"peak_memory_mb_{role}")
+            print(f"{role:<12} {busy / steps:16.2f}  {100 * busy / loop:16.1f}%  {100 * wt / lw:6.1f}%  {cpu / steps:19.2f}  "
+                  + (f"{mem:27.0f}" if mem is not None else f"{'-':>27}"))
+        print(f"in between (messages; negative where components overlap): {100 * (1 - busy_all / loop):.1f}% of the loop's "
+              f"{loop:.0f} s")
+    else:  # a summary.json from before the wait timers: CPU shares only
+        print("component    CPU s/step (rank 0)  share of wall  peak memory (MB, all ranks)")
+        for role in roles:
+            frac = s.get(f"loop_cpu_fraction_{role}")  # CPU share during the time loop (set-up excluded)
+            if frac is None:
+                continue
+            cpu = frac * s["wall_seconds"]
+            mem = s.get(f"peak_memory_mb_{role}")
+            print(f"{role:<12} {cpu / steps:19.2f}  {100 * cpu / s['wall_seconds']:12.1f}%  {mem if mem is not None else float('nan'):27.0f}")
+        busy = sum(s.get(f"loop_cpu_fraction_{r}", 0) * s["wall_seconds"] for r in roles)
+        print(f"waiting (wall time no component computed, if they alternate): {100 * max(0.0, 1 - busy / s['wall_seconds']):.1f}%")
     if "fluid_linear_iterations_per_newton" in s:
         print(f"fluid: {s['fluid_newton_iterations_mean']:.2f} Newton iterations per step, "
               f"{s['fluid_linear_iterations_per_newton']:.1f} linear iterations per Newton step")

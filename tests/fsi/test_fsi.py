@@ -5,7 +5,8 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
 
   pulse_tube     8 coupled steps: every step converges with IQN-ILS, the three components' interface
                  nodes are matched by the coupler, the wall moves (the fluid sees the solid's
-                 displacement through the mesh motion), inflow driven by the traction inlet
+                 displacement through the mesh motion), inflow driven by the traction inlet; the
+                 wall-time split of summary.json (loop_wall/wait_seconds_<role>) adds up
   ranks          fluid and meshmotion on 2 ranks against 1: the same wall motion to the coupling
                  tolerance after 3 steps
   jacobian_keep  the fluid's block_jacobian_keep (a block iteration's later solves start with a chord
@@ -64,6 +65,18 @@ def pulse_tube():
     q = [float(x["inlet_flow"]) for x in fl]
     check(all(v > 0 for v in q), f"the traction inlet drives an inflow ({q[-1]:.3e} m^3/s at 0.8 ms)")
     check(abs(float(fl[-1]["outlet_flow"])) < q[-1], "less flows out than in: the compliant wall stores volume")
+    # the wall-time split (bench/ica): every process's time loop and the part it waited; the block
+    # iterations run one component at a time (mesh motion, fluid, solid), so their busy times add up to
+    # the coupler's loop at most (15 % for the steps' ends, where all of them accept and write at once)
+    loop = s["loop_wall_seconds_coupler"]
+    busy = {}
+    for role in ("coupler", "fluid", "solid", "meshmotion"):
+        lw, wt = s[f"loop_wall_seconds_{role}"], s[f"loop_wait_seconds_{role}"]
+        check(0 < wt < lw and abs(lw / loop - 1) < 0.2, f"{role}: waited {wt:.2f} of its loop's {lw:.2f} s (the coupler's {loop:.2f} s)")
+        busy[role] = lw - wt
+    check(sum(busy.values()) < 1.15 * loop, f"the components' busy times {', '.join(f'{k} {v:.2f}' for k, v in busy.items())} s add up to "
+          f"{sum(busy.values()):.2f} s, within the coupler's loop")
+    check(busy["coupler"] < 0.2 * loop, f"the coupler mostly waits: busy {busy['coupler']:.2f} s")
     print(f"figures: coupling iterations mean {s['coupling_iterations_mean']:.2f} max {s['coupling_iterations_max']:.0f}, "
           f"fluid {s['fluid_seconds_per_step']:.2f} s/step, wall {r.seconds:.1f} s")
 
