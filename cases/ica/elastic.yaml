@@ -106,14 +106,14 @@ solid:
   # (EI = E pi R^3 h = 1e-5 N m^2) under a pressure force p A ~ 0.13 N on its bends: without support
   # (with the prestress, which has no geometric stiffness) its displacement grew 3x per step (0.9 mm
   # after 5 steps); with k = 1e6 it grew ~10% per step after systole and turned an element inside out
-  # at step 63; with k = 1e7 it follows the pressure through the whole cycle (max 56 um at the pressure
-  # peak, back to 4 um at the cycle's end; cases/ica/README.md).
+  # at step 63; with k = 1e7 it follows the pressure through the whole cycle (its largest displacement
+  # at the pressure peak, back to a few um at the cycle's end; the figures per mesh: cases/ica/README.md).
   support_group: outer
   support_stiffness: 1.0e7
   # Newton to 1e-6 relative (the solid's default 1e-9 is for its verification cases): the coupling
-  # converges to 1e-4, and on the demo's 19 steps through the inflow peak the wall takes 2 solves per
-  # block iteration instead of 3 with the same coupling iterations (2.89 per step) and the same
-  # maximum displacement to 9 digits (2.3102216e-05 m)
+  # converges to 1e-3 (cpl: rtol above; 1e-4 when this was measured), and on the demo's 19 steps
+  # through the inflow peak the wall takes 2 solves per block iteration instead of 3 with the same
+  # coupling iterations (2.89 per step) and the same maximum displacement to 9 digits (2.3102216e-05 m)
   newton_rtol: 1.0e-6
   # The tangent factorised once by MUMPS LU and kept (modified Newton, refreshed when the residual stops
   # falling 2x per iteration or dt changes) at every size: the wall moves microns, its tangent hardly
