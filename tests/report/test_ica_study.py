@@ -25,7 +25,10 @@ clock this way). Checked:
   4. one clock: every component's CSV and field index (fluid, solid, mesh motion, coupler) runs from
      T + dt to T + 19 dt, so the report finds the elastic wall's sections at peak systole (t = T +
      0.11 s) and gives their area change; the report's figures for both walls are there and finite;
-  5. an elastic run from a fluid state file of another time than the case's time_start stops at the
+  5. the study's checks of issue 6 in report.md (every step ran, outlet pressure in 80-120 mmHg for
+     both walls, max_wss_pa / max_displacement_m / coupling_iterations_mean in summary.json) all met,
+     the WSS difference file written; a report whose pressure is 125 mmHg fails its check;
+  6. an elastic run from a fluid state file of another time than the case's time_start stops at the
      set-up with one line naming time_start (the components' clocks would disagree).
 """
 import csv
@@ -168,6 +171,26 @@ def report(out):
     check(abs(r["peak_time_s"] - (T + 0.11)) < 1e-9, f"peak systole at t = {r['peak_time_s']} s (T + 0.11)")
     area = r["section_A"].get("area_change")
     check(area is not None and math.isfinite(area), f"section A: the elastic wall's area change at peak systole ({area})")
+    check(os.path.exists(os.path.join(out, "report", "wss-difference.xdmf")), "the WSS difference field for ParaView (wss-difference.xdmf)")
+    md = open(os.path.join(out, "report", "report.md")).read()
+    rows = re.findall(r"^\| (.*) \| (yes|\*\*no\*\*) \|$", md.split("## Checks", 1)[-1], re.M)
+    print("\n".join(f"  {what}: {met}" for what, met in rows))
+    check("## Checks" in md and len(rows) == 5 and all(met == "yes" for _, met in rows),
+          "report.md's Checks: every step ran and the outlet pressure stayed in 80-120 mmHg for both walls, the summary.json figures are there")
+
+
+def checks_fail(out):
+    """The study's checks say no when a figure is out of bounds: the same report with the elastic
+    wall's outlet pressure raised to 125 mmHg."""
+    from importlib.machinery import SourceFileLoader
+    study = SourceFileLoader("study", case("ica", "study")).load_module()
+    bad = os.path.join(out, "report-bad")
+    shutil.copytree(os.path.join(out, "report"), bad)
+    r = json.load(open(os.path.join(bad, "report.json")))
+    r["elastic"]["pressure_max_mmhg"] = 125.0
+    json.dump(r, open(os.path.join(bad, "report.json"), "w"))
+    failed = study.checks(out, STEPS, 0, bad)
+    check(len(failed) == 1 and "elastic wall: outlet pressure" in failed[0], f"a pressure of 125 mmHg fails the check: {failed}")
 
 
 def clock_mismatch(out):
@@ -192,6 +215,7 @@ def main():
     for scene in ("rigid", "elastic"):
         clocks(os.path.join(out, scene), scene)
     report(out)
+    checks_fail(out)
     clock_mismatch(out)
 
 
