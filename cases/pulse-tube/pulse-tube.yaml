@@ -34,6 +34,10 @@ fluid:
     pressure: 1333.2
     pressure_duration: 3.0e-3
   outlets: outlet
+  # the issue's zero-traction outlet, also where flow enters it: no backflow stabilisation (the
+  # fluid's default 0.2 acts only there; on the ctest pair, dt 2e-4 s to 20 ms, 0 and 0.2 give the
+  # same probe times, speeds and outlet arrival to 5 digits, the least outlet flow 0.3% apart)
+  backflow_beta: 0
   output_interval: 0
   wall_probes: 0.0125,0.025,0.0375
 solid:
