@@ -3,6 +3,8 @@
 
     python3 bench/ica/bench.py [--mesh seed|coarse|demo] [--steps 5] [--startup 10] [--dt 0.01]
                                [--bin build/bin] [--work build/bench-ica] [--reuse-startup] [-- fsirun options]
+    python3 bench/ica/bench.py --from DIR [--dt 0.01]   # the figures of a finished elastic run, e.g.
+                                                        # cases/ica/study's elastic/ (the developed cycle)
 
 1. Meshes: cases/ica/ica.geo at the level asked (seed: hexahedra, 29,786 fluid / 12,720 wall nodes,
    the seed's 29,643 / 11,808; made by gmsh into --work; coarse and demo are committed).
@@ -74,8 +76,19 @@ def main():
     ap.add_argument("--work", default=os.path.join(REPO, "build", "bench-ica"))
     ap.add_argument("--reuse-startup", action="store_true",
                     help="keep the start-up's state from an earlier run of the same mesh, dt and --startup")
+    ap.add_argument("--from", dest="run", metavar="DIR",
+                    help="print the figures of a finished elastic run (its summary.json; e.g. the elastic stage of cases/ica/study) instead of running")
     ap.add_argument("options", nargs="*")
     a = ap.parse_args()
+    if a.run:
+        path = os.path.join(a.run, "summary.json")
+        if not os.path.exists(path):
+            fail(f"no summary.json in {a.run}")
+        s = json.load(open(path))
+        if s.get("status") != "ok" or not s.get("steps"):
+            fail(f"{path}: the run did not end ok ({s.get('status')})")
+        figures(s, a.dt, f"run {a.run}", load())
+        return
     if a.steps < 1 or a.startup < 1 or a.dt <= 0:
         fail("--steps and --startup at least 1, --dt positive")
     if not shutil.which("gmsh") and a.mesh == "seed":
@@ -96,12 +109,16 @@ def main():
                      ["-fluid_mesh", fluid, "-solid_mesh", solid, "-fluid_initial", "file", "-fluid_initial_file", state,
                       "-fluid_inlet_ramp_time", "0", "-time_start", f"{a.startup * a.dt:.12g}", "-fluid_output_interval", "0",
                       "-meshmotion_output_interval", "0", *a.options])
+    figures(s, a.dt, f"mesh {a.mesh}, from t = {a.startup * a.dt:.2f} s (after a rigid start-up of {a.startup} steps)", load0, work, tag)
+
+
+def figures(s, dt, title, load0, work=None, tag=None):
+    """The benchmark's figures of a finished elastic run's summary.json."""
     steps = s["steps"]
     per_step = s["wall_seconds"] / steps
-    cycle_steps = round(PERIOD / a.dt)
+    cycle_steps = round(PERIOD / dt)
     print(f"\nICA elastic benchmark, {datetime.date.today()}, {cpu_name()}, {os.cpu_count()} cores, load {load0} -> {load()}")
-    print(f"mesh {a.mesh}: {s.get('fluid_nodes', '?'):.0f} fluid nodes, {s.get('fluid_ranks', 1):.0f} fluid rank(s); "
-          f"dt {a.dt} s; {steps} elastic steps from t = {a.startup * a.dt:.2f} s (after a rigid start-up of {a.startup} steps)")
+    print(f"{title}: {s.get('fluid_nodes', '?'):.0f} fluid nodes, {s.get('fluid_ranks', 1):.0f} fluid rank(s); dt {dt} s; {steps} elastic steps")
     print(f"coupling iterations per step: mean {s['coupling_iterations_mean']:.2f}, max {s['coupling_iterations_max']:.0f}")
     print(f"wall time per step {per_step:.1f} s  ->  one cycle ({cycle_steps} steps) {per_step * cycle_steps / 60:.1f} min "
           f"(target: 15 min at dt = 0.01 s)")
@@ -138,9 +155,12 @@ def main():
     if "fluid_linear_iterations_per_newton" in s:
         print(f"fluid: {s['fluid_newton_iterations_mean']:.2f} Newton iterations per step, "
               f"{s['fluid_linear_iterations_per_newton']:.1f} linear iterations per Newton step")
-    json.dump({"summary": s, "wall_seconds_per_step": per_step, "cycle_minutes": per_step * cycle_steps / 60,
-               "load_before": load0, "load_after": load(), "cpu": cpu_name(), "date": str(datetime.date.today())},
-              open(os.path.join(work, f"bench-{tag}.json"), "w"), indent=1)
+    if work:
+        json.dump({"summary": s, "wall_seconds_per_step": per_step, "cycle_minutes": per_step * cycle_steps / 60,
+                   "load_before": load0, "load_after": load(), "cpu": cpu_name(), "date": str(datetime.date.today())},
+                  open(os.path.join(work, f"bench-{tag}.json"), "w"), indent=1)
+
+
 
 
 if __name__ == "__main__":
