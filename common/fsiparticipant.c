@@ -35,6 +35,7 @@ struct _p_FsiParticipant {
   PetscReal dt, t0; /* time step, time_start */
   PetscInt nsteps;
   double t_start, t_step, loop_wall0, loop_cpu0;
+  double loop_wall1, loop_cpu1; /* when the time loop ended (FINISH; 0 before) */
   double loop_wait; /* wall time spent waiting in FsiWaitAll during the time loop (rank 0's) */
   /* summary.json figures, as `  "key": value` lines */
   char *summary;
@@ -421,6 +422,10 @@ PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, Fsi
     }
   } else
     PetscCall(FsiStandaloneNext(p, action));
+  if (*action == FSI_ACTION_FINISH && p->loop_wall1 == 0) { /* the loop's clocks stop at FINISH, as the coupler's */
+    p->loop_wall1 = MPI_Wtime();
+    p->loop_cpu1  = FsiCPUSeconds();
+  }
   p->last = *action;
   FsiSetCurrentStep(p->info.step);
   if (info) *info = p->info;
@@ -496,13 +501,12 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
     PetscCall(FsiParticipantSummaryAdd(p, key, MPI_Wtime() - p->t_start));
     /* the share of a core this process used during the time loop (start-up excluded) */
     snprintf(key, sizeof key, "loop_cpu_fraction_%s", FsiRoleNames[p->role]);
-    PetscCall(FsiParticipantSummaryAdd(p, key,
-                                       (FsiCPUSeconds() - p->loop_cpu0) / PetscMax(MPI_Wtime() - p->loop_wall0, 1e-9)));
+    PetscCall(FsiParticipantSummaryAdd(p, key, (p->loop_cpu1 - p->loop_cpu0) / PetscMax(p->loop_wall1 - p->loop_wall0, 1e-9)));
     if (p->coupled) {
       /* the wall-time split of a coupled run: the time loop's wall time and the part of it this
          component spent waiting for the coupler or a peer (the rest it was busy: solving, writing) */
       snprintf(key, sizeof key, "loop_wall_seconds_%s", FsiRoleNames[p->role]);
-      PetscCall(FsiParticipantSummaryAdd(p, key, MPI_Wtime() - p->loop_wall0));
+      PetscCall(FsiParticipantSummaryAdd(p, key, p->loop_wall1 - p->loop_wall0));
       snprintf(key, sizeof key, "loop_wait_seconds_%s", FsiRoleNames[p->role]);
       PetscCall(FsiParticipantSummaryAdd(p, key, p->loop_wait));
     }

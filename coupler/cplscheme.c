@@ -36,7 +36,7 @@ static struct {
   PetscLogEvent ev_accel, ev_iterate;
   PetscInt steps_done, its_total, its_max;
   double t0, loop_wall0, loop_cpu0, step1_wall0; /* step1_wall0: when step 0 ended */
-  double loop_wall1;                             /* when the time loop ended (0: still running) */
+  double loop_wall1, loop_cpu1;                  /* when the time loop ended (0: still running) */
   char accel[64];
   PetscBool active;
 } cpl;
@@ -50,7 +50,9 @@ static void CplSummaryExtra(char buf[], size_t len)
       "%" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\",\n  "
       "\"loop_wall_seconds_coupler\": %.6g,\n  \"loop_wait_seconds_coupler\": %.6g",
       cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(),
-      cpl.loop_wall0 > 0 ? (FsiCPUSeconds() - cpl.loop_cpu0) / PetscMax(MPI_Wtime() - cpl.loop_wall0, 1e-9) : 0.0,
+      cpl.loop_wall0 > 0 ? ((cpl.loop_wall1 > 0 ? cpl.loop_cpu1 : FsiCPUSeconds()) - cpl.loop_cpu0) /
+                               PetscMax((cpl.loop_wall1 > 0 ? cpl.loop_wall1 : MPI_Wtime()) - cpl.loop_wall0, 1e-9)
+                         : 0.0,
       cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel,
       cpl.loop_wall0 > 0 ? (cpl.loop_wall1 > 0 ? cpl.loop_wall1 : MPI_Wtime()) - cpl.loop_wall0 : 0.0, cpl.ex.wait_seconds);
 }
@@ -321,6 +323,7 @@ PetscErrorCode CplRun(void)
   fclose(csv);
   ex->timing     = PETSC_FALSE;
   cpl.loop_wall1 = MPI_Wtime();
+  cpl.loop_cpu1  = FsiCPUSeconds();
   FsiSetCurrentStep(-1);
   PetscCall(CplBroadcast(FSI_CMD_FINISH, nsteps, nsteps * dt, dt, 0));
   PetscCall(CplExchangeReceiveSummaries(ex, &components_json));

@@ -278,6 +278,9 @@ static PetscErrorCode Run(int argc, char **argv)
     if (geteuid() == 0) fprintf(o, "--allow-run-as-root%c", 0);
     if (total > ncores) fprintf(o, "--oversubscribe%c", 0);
     fprintf(o, "-q%c", 0);
+    /* a yield the user chose for Open MPI stays: fsi-solid turns it off only when it is mpirun's own
+       (solid/README.md, "Waiting for a core") */
+    if (getenv("OMPI_MCA_mpi_yield_when_idle")) fprintf(o, "-x%cFSI_MPI_YIELD=user%c", 0, 0);
     for (int i = 0, first = 1; i < FSI_NUM_ROLES; i++) {
       FsiRole r = order[i];
       if (!need[r]) continue;

@@ -112,8 +112,9 @@ int main(int argc, char **argv)
      run (a coupled run has more processes than cores), every such probe gives the core away
      (sched_yield), and on a machine with other work the wall then took 12 times its CPU time
      (solid/README.md, "Waiting for a core"). The framework's own waits sleep (common/fsiwait.c), so
-     this process does not need MPI to yield. Read by MPI_Init in FsiInitialize. */
-  setenv("OMPI_MCA_mpi_yield_when_idle", "0", 1);
+     this process does not need MPI to yield. Read by MPI_Init in FsiInitialize. FSI_MPI_YIELD (set by
+     fsirun when the user's environment has OMPI_MCA_mpi_yield_when_idle, or by hand) keeps MPI's. */
+  if (!getenv("FSI_MPI_YIELD")) setenv("OMPI_MCA_mpi_yield_when_idle", "0", 1);
   ierr = FsiInitialize(&argc, &argv, FSI_ROLE_SOLID, "fsi-solid", help);
   if (!ierr) ierr = SolidRun();
   if (ierr) FsiAbort(ierr);

@@ -87,7 +87,14 @@ def main():
         s = json.load(open(path))
         if s.get("status") != "ok" or not s.get("steps"):
             fail(f"{path}: the run did not end ok ({s.get('status')})")
-        figures(s, a.dt, f"run {a.run}", load())
+        dt = a.dt
+        try:  # the run's own step, from its fluid.csv
+            import csv
+            t = [float(r["time"]) for r in csv.DictReader(open(os.path.join(a.run, "fluid.csv")))]
+            dt = (t[-1] - t[0]) / (len(t) - 1) if len(t) > 1 else dt
+        except (OSError, KeyError, ValueError):
+            pass
+        figures(s, dt, f"run {a.run}", load())
         return
     if a.steps < 1 or a.startup < 1 or a.dt <= 0:
         fail("--steps and --startup at least 1, --dt positive")
@@ -159,8 +166,6 @@ def figures(s, dt, title, load0, work=None, tag=None):
         json.dump({"summary": s, "wall_seconds_per_step": per_step, "cycle_minutes": per_step * cycle_steps / 60,
                    "load_before": load0, "load_after": load(), "cpu": cpu_name(), "date": str(datetime.date.today())},
                   open(os.path.join(work, f"bench-{tag}.json"), "w"), indent=1)
-
-
 
 
 if __name__ == "__main__":

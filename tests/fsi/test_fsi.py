@@ -195,7 +195,7 @@ def pulse_speed():
     case's 1e-4 s takes twice the steps; the front is then 4.645 m/s on this pair, -8.3 %, against
     4.857 m/s at 2e-4 s, cases/pulse-tube/README.md), so the 3 stations' peaks fall inside 55 steps."""
     steps = 55
-    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), timeout=900)
+    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), timeout=780)  # inside ctest's 900
     rows = converged(r, steps)
     s = r.summary
     front, peak = check_speeds(s)

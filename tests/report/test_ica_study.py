@@ -182,8 +182,12 @@ def report(out):
 def checks_fail(out):
     """The study's checks say no when a figure is out of bounds: the same report with the elastic
     wall's outlet pressure raised to 125 mmHg."""
+    import importlib.util
     from importlib.machinery import SourceFileLoader
-    study = SourceFileLoader("study", case("ica", "study")).load_module()
+    sys.dont_write_bytecode = True  # no __pycache__ in cases/ica
+    loader = SourceFileLoader("study", case("ica", "study"))  # a script without .py: its loader by hand
+    study = importlib.util.module_from_spec(importlib.util.spec_from_loader("study", loader))
+    loader.exec_module(study)
     bad = os.path.join(out, "report-bad")
     shutil.copytree(os.path.join(out, "report"), bad)
     r = json.load(open(os.path.join(bad, "report.json")))
