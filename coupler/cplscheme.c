@@ -43,6 +43,10 @@ static struct {
 
 static void CplSummaryExtra(char buf[], size_t len)
 {
+  /* the loop's end: when it ended, or now (a run that fails inside it) */
+  const double w1 = cpl.loop_wall1 > 0 ? cpl.loop_wall1 : MPI_Wtime();
+  const double c1 = cpl.loop_wall1 > 0 ? cpl.loop_cpu1 : FsiCPUSeconds();
+
   snprintf(
       buf, len,
       "  \"coupler_accel_seconds\": %.6g,\n  \"coupler_exchange_seconds\": %.6g,\n  \"cpu_seconds_coupler\": %.6g,\n  "
@@ -50,11 +54,9 @@ static void CplSummaryExtra(char buf[], size_t len)
       "%" PetscInt_FMT ",\n  \"coupling_iterations_total\": %" PetscInt_FMT ",\n  \"accel_type\": \"%s\",\n  "
       "\"loop_wall_seconds_coupler\": %.6g,\n  \"loop_wait_seconds_coupler\": %.6g",
       cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(),
-      cpl.loop_wall0 > 0 ? ((cpl.loop_wall1 > 0 ? cpl.loop_cpu1 : FsiCPUSeconds()) - cpl.loop_cpu0) /
-                               PetscMax((cpl.loop_wall1 > 0 ? cpl.loop_wall1 : MPI_Wtime()) - cpl.loop_wall0, 1e-9)
-                         : 0.0,
+      cpl.loop_wall0 > 0 ? (c1 - cpl.loop_cpu0) / PetscMax(w1 - cpl.loop_wall0, 1e-9) : 0.0,
       cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel,
-      cpl.loop_wall0 > 0 ? (cpl.loop_wall1 > 0 ? cpl.loop_wall1 : MPI_Wtime()) - cpl.loop_wall0 : 0.0, cpl.ex.wait_seconds);
+      cpl.loop_wall0 > 0 ? w1 - cpl.loop_wall0 : 0.0, cpl.ex.wait_seconds);
 }
 
 /* The run is failing (an error here, an abort from a component, or a signal): summary.json says so. */
