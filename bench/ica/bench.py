@@ -21,6 +21,7 @@ seconds per step x steps per cycle (T = 0.951 s), printed beside the issue's tar
 dt = 0.01 s on 2 cores). The machine, its load and the date are printed with the figures: the
 README records them."""
 import argparse
+import csv
 import datetime
 import json
 import os
@@ -89,7 +90,6 @@ def main():
             fail(f"{path}: the run did not end ok ({s.get('status')})")
         dt = a.dt
         try:  # the run's own step, from its fluid.csv
-            import csv
             t = [float(r["time"]) for r in csv.DictReader(open(os.path.join(a.run, "fluid.csv")))]
             dt = (t[-1] - t[0]) / (len(t) - 1) if len(t) > 1 else dt
         except (OSError, KeyError, ValueError):
@@ -131,34 +131,24 @@ def figures(s, dt, title, load0, work=None, tag=None):
           f"(target: 15 min at dt = 0.01 s)")
     roles = ("fluid", "solid", "meshmotion", "coupler")
     loop = s.get("loop_wall_seconds_coupler")
-    if loop:
-        # the wall-time split: each process's time loop less the part it waited in the framework's
-        # waits (FsiWaitAll, CplWait) is the wall time it was busy (rank 0 of each component)
-        print("component    busy wall s/step  share of the loop  waiting  CPU s/step (rank 0)  peak memory (MB, all ranks)")
-        busy_all = 0.0
-        for role in roles:
-            if f"loop_wall_seconds_{role}" not in s:
-                continue
-            lw, wt = s[f"loop_wall_seconds_{role}"], s[f"loop_wait_seconds_{role}"]
-            busy = lw - wt
-            busy_all += busy
-            cpu = s.get(f"loop_cpu_fraction_{role}", 0) * lw
-            mem = s.get(f"peak_memory_mb_{role}")
-            print(f"{role:<12} {busy / steps:16.2f}  {100 * busy / loop:16.1f}%  {100 * wt / lw:6.1f}%  {cpu / steps:19.2f}  "
-                  + (f"{mem:27.0f}" if mem is not None else f"{'-':>27}"))
-        print(f"in between (messages; negative where components overlap): {100 * (1 - busy_all / loop):.1f}% of the loop's "
-              f"{loop:.0f} s")
-    else:  # a summary.json from before the wait timers: CPU shares only
-        print("component    CPU s/step (rank 0)  share of wall  peak memory (MB, all ranks)")
-        for role in roles:
-            frac = s.get(f"loop_cpu_fraction_{role}")  # CPU share during the time loop (set-up excluded)
-            if frac is None:
-                continue
-            cpu = frac * s["wall_seconds"]
-            mem = s.get(f"peak_memory_mb_{role}")
-            print(f"{role:<12} {cpu / steps:19.2f}  {100 * cpu / s['wall_seconds']:12.1f}%  {mem if mem is not None else float('nan'):27.0f}")
-        busy = sum(s.get(f"loop_cpu_fraction_{r}", 0) * s["wall_seconds"] for r in roles)
-        print(f"waiting (wall time no component computed, if they alternate): {100 * max(0.0, 1 - busy / s['wall_seconds']):.1f}%")
+    if not loop:
+        fail("summary.json has no loop_wall_seconds_coupler: a run from before the wait timers (23b7bb3)")
+    # the wall-time split: each process's time loop less the part it waited in the framework's waits
+    # (FsiWaitAll, CplWait) is the wall time it was busy (rank 0 of each component)
+    print("component    busy wall s/step  share of the loop  waiting  CPU s/step (rank 0)  peak memory (MB, all ranks)")
+    busy_all = 0.0
+    for role in roles:
+        if f"loop_wall_seconds_{role}" not in s:
+            continue
+        lw, wt = s[f"loop_wall_seconds_{role}"], s[f"loop_wait_seconds_{role}"]
+        busy = lw - wt
+        busy_all += busy
+        cpu = s.get(f"loop_cpu_fraction_{role}", 0) * lw
+        mem = s.get(f"peak_memory_mb_{role}")
+        print(f"{role:<12} {busy / steps:16.2f}  {100 * busy / loop:16.1f}%  {100 * wt / lw:6.1f}%  {cpu / steps:19.2f}  "
+              + (f"{mem:27.0f}" if mem is not None else f"{'-':>27}"))
+    print(f"in between (messages; negative where components overlap): {100 * (1 - busy_all / loop):.1f}% of the loop's "
+          f"{loop:.0f} s")
     if "fluid_linear_iterations_per_newton" in s:
         print(f"fluid: {s['fluid_newton_iterations_mean']:.2f} Newton iterations per step, "
               f"{s['fluid_linear_iterations_per_newton']:.1f} linear iterations per Newton step")
