@@ -25,6 +25,7 @@ clock this way). Checked:
   4. one clock: every component's CSV and field index (fluid, solid, mesh motion, coupler) runs from
      T + dt to T + 19 dt, so the report finds the elastic wall's sections at peak systole (t = T +
      0.11 s) and gives their area change; the report's figures for both walls are there and finite;
+     its TAWSS and OSI at every wall node are the fluid's own (both summed over every step of the run);
   5. the study's checks of issue 6 in report.md (every step ran, outlet pressure in 80-120 mmHg for
      both walls, max_wss_pa / max_displacement_m / coupling_iterations_mean in summary.json) all met,
      the WSS difference file written; a report whose pressure is 125 mmHg fails its check;
@@ -172,6 +173,21 @@ def report(out):
     area = r["section_A"].get("area_change")
     check(area is not None and math.isfinite(area), f"section A: the elastic wall's area change at peak systole ({area})")
     check(os.path.exists(os.path.join(out, "report", "wss-difference.xdmf")), "the WSS difference field for ParaView (wss-difference.xdmf)")
+    # the report's TAWSS and OSI (from the outputs of every step, over the whole common run here: no full
+    # cycle) are the fluid's own, summed at every step (its last field file), at every wall node
+    h = h5py.File(os.path.join(out, "report", "wss-difference.h5"), "r")
+    gid = h["vertex_gid"][:].ravel()
+    for wall in ("rigid", "elastic"):
+        run = os.path.join(out, wall)
+        own = h5py.File(os.path.join(run, f"fluid-{1000000 + STEPS:07d}.h5"), "r")
+        row = {int(g): i for i, g in enumerate(h5py.File(os.path.join(run, "fluid-mesh.h5"), "r")["vertex_gid"][:].ravel())}
+        k = np.array([row[int(g)] for g in gid])
+        ta, osi = own["tawss"][:].ravel()[k], own["osi"][:].ravel()[k]
+        dta = float(np.max(np.abs(h[f"tawss_{wall}"][:].ravel() - ta) / np.maximum(ta, 1.0)))
+        dosi = float(np.max(np.abs(h[f"osi_{wall}"][:].ravel() - osi)))
+        check(dta < 1e-10 and dosi < 1e-9 and 0 <= r[f"{wall}_max_osi"] <= float(np.max(osi)) + 1e-9,
+              f"{wall}: the report's TAWSS and OSI at {len(gid)} wall nodes are the fluid's own (differences {dta:.1e} relative, {dosi:.1e}); "
+              f"max OSI {r[f'{wall}_max_osi']:.4f} without the rims, {100 * r[f'{wall}_osi_area_fraction']:.3g}% of the wall above 0.1")
     md = open(os.path.join(out, "report", "report.md")).read()
     rows = re.findall(r"^\| (.*) \| (yes|\*\*no\*\*) \|$", md.split("## Checks", 1)[-1], re.M)
     print("\n".join(f"  {what}: {met}" for what, met in rows))

@@ -7,7 +7,7 @@
               report of the two, and its figures against the runs' raw files: peak systole is the step
               of largest inlet flow, the max WSS at it is fluid.csv's for each wall (and the maximum of
               the fluid's WSS field without the rims), the difference fields at nodes are the
-              differences of the two runs' values there (the time average: the fluid's own TAWSS), the
+              differences of the two runs' values there (the time average and the OSI: the fluid's own), the
               max wall displacement and its node are the mesh motion's, the area change of section A
               is the polygon of the displaced wall ring through that node, the same from the solid's
               output; valid PNG files; one error line each for a mesh, a peak time or field output
@@ -19,7 +19,9 @@
               solver), the elastic one's mesh rows in another order (another partition): the sections
               through the max-WSS nodes in the bend are normal to the centreline, their area change is
               the prescribed dilation's and their centroid shift the prescribed translation; the max
-              displacement is found at its node; the difference fields match node by node
+              displacement is found at its node; the difference fields match node by node; the OSI is
+              1/3 where the shear reverses between the two outputs (weights 0.5 and 1) and 0.127 where it
+              turns by 90 degrees, and the share of the wall above 0.1 is that of the turned layers
 """
 import csv
 import json
@@ -143,7 +145,10 @@ def pulse_tube():
     we = np.linalg.norm(h5py.File(os.path.join(el.outdir, f"fluid-{step:06d}.h5"), "r")["wss"][:], axis=1)
     tr = h5py.File(os.path.join(ri.outdir, f"fluid-{1000000 + STEPS:07d}.h5"), "r")["tawss"][:].ravel()
     te = h5py.File(os.path.join(el.outdir, f"fluid-{1000000 + STEPS:07d}.h5"), "r")["tawss"][:].ravel()
-    d, dt = h["wss_difference"][:].ravel(), h["tawss_difference"][:].ravel()
+    orr = h5py.File(os.path.join(ri.outdir, f"fluid-{1000000 + STEPS:07d}.h5"), "r")["osi"][:].ravel()
+    ore = h5py.File(os.path.join(el.outdir, f"fluid-{1000000 + STEPS:07d}.h5"), "r")["osi"][:].ravel()
+    d, dt, do = h["wss_difference"][:].ravel(), h["tawss_difference"][:].ravel(), h["osi_difference"][:].ravel()
+    oe = h["osi_elastic"][:].ravel()
     check(len(gids) == 176 and h["connectivity"].shape == (160, 4),
           f"the difference field lives on the lumen wall: {len(gids)} nodes (16 around x 11 layers), {h['connectivity'].shape[0]} quadrilaterals")
     for i in sorted({int(np.argmax(d)), int(np.argmin(d)), len(d) // 3}):
@@ -156,6 +161,14 @@ def pulse_tube():
         want = te[re_[g]] - tr[rr[g]]
         check(abs(dt[i] - want) <= 1e-10 * max(1.0, abs(te[re_[g]])),
               f"node {g}: tawss_difference {dt[i]:.10g} Pa = the fluid's TAWSS elastic - rigid {want:.10g} Pa")
+    # the OSI: the report's from the WSS vectors of the outputs, the fluid's own summed at every step
+    # (fluid/fluidrun.c); the same sums, so the same to round-off (1e-9 of the OSI's range 1/2)
+    ko = int(np.argmax(np.abs(do)))
+    for i in sorted({int(np.argmax(oe)), ko, len(oe) // 3}):
+        g = int(gids[i])
+        check(abs(oe[i] - ore[re_[g]]) <= 5e-10 and abs(do[i] - (ore[re_[g]] - orr[rr[g]])) <= 1e-9,
+              f"node {g}: osi_elastic {oe[i]:.10g} = the fluid's OSI {ore[re_[g]]:.10g}; osi_difference {do[i]:.6g} = the fluid's elastic - rigid")
+    check("| OSI over the window: max" in md and f"{fig['elastic_max_osi']:.3f}" in md, f"report.md shows the OSI (elastic max {fig['elastic_max_osi']:.3f})")
 
     # the maximum wall displacement and where: the mesh motion's field on the fluid's wall nodes
     um = fig["elastic"]["max_wall_displacement_m"]
@@ -424,8 +437,15 @@ def bend():
     base_dir = fresh("runs")
     rng = np.random.default_rng(6)
     rigid, elastic = os.path.join(base_dir, "rigid"), os.path.join(base_dir, "elastic")
-    write_run(rigid, x, cells, np.arange(len(x)), times, flows, [vec(wr, 0.5), vec(wr, 1.0)], [0.5 * mx(wr), mx(wr)])
-    write_run(elastic, x, cells, rng.permutation(len(x)), times, flows, [vec(we, 0.5), vec(we, 1.0)], [0.5 * mx(we), mx(we)], disp)
+    # the shear's direction, for the OSI (the magnitudes above stay): the rigid wall's reverses everywhere
+    # between the two outputs, so OSI = (1 - |0.5 - 1| / (0.5 + 1)) / 2 = 1/3 at every wall node; the
+    # elastic wall's turns by 90 degrees in layers 10-19 (OSI = (1 - sqrt(0.5^2 + 1) / 1.5) / 2 = 0.1273,
+    # above the report's 0.1) and keeps its direction elsewhere (OSI 0)
+    turned = wall & (layer >= 10) & (layer < 20)
+    e_first = vec(we, 0.5)
+    e_first[turned] = np.outer(0.5 * we[turned], [0, 1, 0])
+    write_run(rigid, x, cells, np.arange(len(x)), times, flows, [-vec(wr, 0.5), vec(wr, 1.0)], [0.5 * mx(wr), mx(wr)])
+    write_run(elastic, x, cells, rng.permutation(len(x)), times, flows, [e_first, vec(we, 1.0)], [0.5 * mx(we), mx(we)], disp)
     p, out, fig = report("--rigid", rigid, "--elastic", elastic)
     check(p.returncode == 0 and fig, f"the report of two runs on a bent tube, the elastic one's rows in another order {p.stderr.strip()[-300:]}")
     check(fig["peak_time_s"] == 0.02 and fig["wall_nodes"] == int(wall.sum()), f"peak systole at 0.02 s; {fig['wall_nodes']} wall nodes (16 x 31)")
@@ -435,10 +455,22 @@ def bend():
           "the max-WSS nodes are the ones in the bend, not the inlet rim's 100 Pa")
     gid = h5py.File(os.path.join(out, "wss-difference.h5"), "r")["vertex_gid"][:].ravel()
     h = h5py.File(os.path.join(out, "wss-difference.h5"), "r")
+    c = 0.5 * (1 - math.sqrt(1.25) / 1.5)
     for i in (0, len(gid) // 2, int(np.flatnonzero(gid == ka)[0]), int(np.flatnonzero(gid == kb)[0])):
         g = int(gid[i])
         check(abs(h["wss_difference"][i, 0] - (we[g] - wr[g])) < 1e-12 and abs(h["tawss_difference"][i, 0] - 0.75 * (we[g] - wr[g])) < 1e-12,
               f"node {g}: difference {h['wss_difference'][i, 0]:.6g} Pa at peak systole, {h['tawss_difference'][i, 0]:.6g} Pa time-averaged (0.75 of it)")
+        oe = c if turned[g] else 0.0
+        check(abs(h["osi_rigid"][i, 0] - 1 / 3) < 1e-12 and abs(h["osi_elastic"][i, 0] - oe) < 1e-12 and abs(h["osi_difference"][i, 0] - (oe - 1 / 3)) < 1e-12,
+              f"node {g} (layer {layer[g]}): OSI rigid {h['osi_rigid'][i, 0]:.6f} (1/3: the shear reverses), elastic {h['osi_elastic'][i, 0]:.6f} ({oe:.6f})")
+    # every layer inside the rims stands for one ring of the wall's quadrilaterals (all alike on the
+    # torus), so layers 10-19 are 10 of the 29 inner layers' area
+    check(abs(fig["rigid_max_osi"] - 1 / 3) < 1e-12 and abs(fig["rigid_mean_osi"] - 1 / 3) < 1e-12 and abs(fig["rigid_osi_area_fraction"] - 1) < 1e-12,
+          f"rigid wall: max and mean OSI 1/3, all of the wall above 0.1 ({fig['rigid_osi_area_fraction']:.12g})")
+    check(abs(fig["elastic_max_osi"] - c) < 1e-12 and abs(fig["elastic_osi_area_fraction"] - 10 / 29) < 1e-9
+          and abs(fig["elastic_mean_osi"] - c * fig["elastic_osi_area_fraction"]) < 1e-12,
+          f"elastic wall: max OSI {fig['elastic_max_osi']:.6f} = {c:.6f}, above 0.1 on {100 * fig['elastic_osi_area_fraction']:.4f}% "
+          f"of the wall (layers 10-19: 10/29 = {100 * 10 / 29:.4f}%), mean OSI {fig['elastic_mean_osi']:.6f} = {c:.4f} x that share")
 
     def tangent(k):
         t = THETA * k / LAYERS

@@ -11,13 +11,18 @@ writes into OUT
   inlet_flow.png, outlet_pressure.png, max_wss.png, max_displacement.png, coupling_iterations.png
                        (and wall_probes.png when the fluid recorded wall probes)
   wss-difference.h5/.xdmf   the lumen wall surface with |WSS| of both walls at peak systole, the
-                       time-averaged |WSS| (TAWSS) of both, their differences (elastic minus rigid)
-                       and the elastic wall displacement at peak systole; open the .xdmf in ParaView
+                       time-averaged |WSS| (TAWSS) and the oscillatory shear index (OSI) of both, their
+                       differences (elastic minus rigid) and the elastic wall displacement at peak
+                       systole; open the .xdmf in ParaView
 
 Peak systole is the step of largest inlet flow in the last full cardiac cycle of the common time
 range of the two runs (cycles start at t = 0 and last --period seconds); without --period, or when
-the runs are shorter than a cycle, in the whole common time range. The time average is taken over
-the same window. --peak-time picks the step nearest to a given time instead.
+the runs are shorter than a cycle, in the whole common time range; --peak-time picks the step nearest
+to a given time instead. The time-averaged WSS (TAWSS) and the oscillatory shear index,
+OSI = (1 - |int WSS dt| / int |WSS| dt) / 2, are taken over the same window from the field outputs in
+it (each stands for the interval since the one before: exact when the fields are written every step,
+as cases/ica/study does). The table gives the OSI's maximum, its area-weighted mean and the share of
+the wall where it exceeds 0.1, the inlet and outlet rims left out as for the maximum WSS.
 
 Needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib, for
 /usr/bin/python3). Either run may be left out (--rigid or --elastic alone): its own figures, plots and
@@ -32,6 +37,7 @@ import xml.etree.ElementTree as ET
 
 MMHG = 133.322
 FLAT = 5e-3  # two runs' inflow peaks at different steps are one peak if each run's inflow there is this close to its maximum
+OSI_THRESHOLD = 0.1  # the report gives the share of the wall where the OSI is above this (a common marker of oscillating shear)
 SEED = {"wss_ratio": 139.0 / 186.0, "displacement_over_diameter": 0.815e-3 / 4.0e-3, "area_change_A": 0.06}
 
 
@@ -342,11 +348,18 @@ class Run:
 
     def wss(self, t):
         """|WSS| per node (sorted by id) at the output time t."""
+        return np.linalg.norm(self.wss_vector(t), axis=1)
+
+    def wss_vector(self, t):
+        """The WSS vector per node (sorted by id, one row of 3 per node) at the output time t."""
         for tt, attrs in self.grids:
             if abs(tt - t) <= 1e-3 * self.dt:
                 if "wss" not in attrs:
                     raise ReportError(f"{self.label} run: the output at t = {t:.6g} s has no wss")
-                return np.linalg.norm(self.mesh.field(*attrs["wss"]), axis=1)
+                v = self.mesh.field(*attrs["wss"])
+                if v.ndim != 2 or v.shape[1] != 3:
+                    raise ReportError(f"{self.label} run: the wss field at t = {t:.6g} s has shape {v.shape}, not one vector per node")
+                return v
         ft = self.field_times()
         raise ReportError(f"{self.label} run: no field output at t = {t:.6g} s in {self.folder}/fluid.xdmf "
                           f"(fields at {len(ft)} times{', ' + ', '.join(f'{v:.6g}' for v in ft[:8]) if len(ft) else ''}"
@@ -571,15 +584,35 @@ def field_figures(runs, a, fig):
     fig["tawss_outputs"] = len(ts)
     if ts:
         fig["tawss_window_s"] = [ws, ts[-1]]
+        # the wall area each node stands for (a third of its triangles'), for the OSI's area figures
+        node_area = np.zeros(len(mesh.x))
+        for j in range(3):
+            np.add.at(node_area, bd.tri[:, j], bd.tri_area / 3)
+        inner_area = float(node_area[inner].sum())
+        fig["osi_threshold"] = OSI_THRESHOLD
         for r in runs:
-            tawss, prev = np.zeros(len(mesh.x)), ws
+            tawss, tvec, prev = np.zeros(len(mesh.x)), np.zeros((len(mesh.x), 3)), ws
             for t in ts:  # each output stands for the interval since the previous one (the fluid's own sum, every step)
-                tawss += (t - prev) * r.wss(t)
+                v = r.wss_vector(t)
+                tawss += (t - prev) * np.linalg.norm(v, axis=1)
+                tvec += (t - prev) * v
                 prev = t
+            # OSI = (1 - |int tau dt| / int |tau| dt) / 2: 0 where the shear keeps its direction, 1/2 where it
+            # averages out (fluid/README.md, the fluid's own from every step)
+            mean = np.linalg.norm(tvec, axis=1)
+            osi = np.where(tawss > 0, 0.5 * (1 - mean / np.where(tawss > 0, tawss, 1)), 0.0)
             fields[f"tawss_{r.label}"] = tawss / (prev - ws)
+            fields[f"osi_{r.label}"] = np.clip(osi, 0.0, 0.5)  # round-off can take 1 - |mean| / mean|.| below 0
             fig[f"{r.label}_max_tawss_pa"] = float(np.max(np.where(inner, fields[f"tawss_{r.label}"], -1)))
+            o = fields[f"osi_{r.label}"]
+            k = int(np.argmax(np.where(inner, o, -1)))
+            fig[f"{r.label}_max_osi"] = float(o[k])
+            fig[f"{r.label}_max_osi_xyz_m"] = mesh.x[k].tolist()
+            fig[f"{r.label}_mean_osi"] = float((o * node_area)[inner].sum() / inner_area) if inner_area > 0 else None
+            fig[f"{r.label}_osi_area_fraction"] = float(node_area[inner & (o > OSI_THRESHOLD)].sum() / inner_area) if inner_area > 0 else None
         if len(w) == 2:
             fields["tawss_difference"] = fields["tawss_elastic"] - fields["tawss_rigid"]
+            fields["osi_difference"] = fields["osi_elastic"] - fields["osi_rigid"]
     if u_peak is not None:
         fields["displacement"] = u_peak
     fig["wall_file"] = "wss-difference" if len(w) == 2 else "wall-wss"
@@ -640,6 +673,10 @@ def table(fig, runs):
         rows.append(("where (node id, x y z), peak systole", [f"{fig[l + '_peak_max_wss_node']}, {xyz(fig[l + '_peak_max_wss_xyz_m'])}" for l in labels]))
     if all(f"{l}_max_tawss_pa" in fig for l in labels):
         rows.append(("max time-averaged WSS over the window (Pa)", [fmt(fig[l + "_max_tawss_pa"]) for l in labels]))
+        rows.append(("OSI over the window: max, at (x y z) / area-weighted mean",
+                     [f"{fmt(fig[l + '_max_osi'], '.3f')}, {xyz(fig[l + '_max_osi_xyz_m'])} / {fmt(fig[l + '_mean_osi'], '.3g')}" for l in labels]))
+        rows.append((f"wall area with OSI > {fig['osi_threshold']:g} (% of the wall)",
+                     [fmt(100 * fig[l + "_osi_area_fraction"] if fig[l + "_osi_area_fraction"] is not None else None, ".3g") for l in labels]))
     rows += [("max wall displacement (m), at t (s)", [f"{fmt(fig[l].get('max_wall_displacement_m'))}, {fmt(fig[l].get('max_wall_displacement_time_s'))}" for l in labels]),
              ("wall displacement at peak systole (m)", T("peak_wall_displacement_m")),
              ("max solid displacement, whole wall (m)", T("max_displacement_m")),
@@ -756,7 +793,7 @@ def report(a):
     if "wall_file" in fig:
         ta = (f"time-averaged over {fig['tawss_outputs']} field outputs in t in ({fig['tawss_window_s'][0]:.4g}, {fig['tawss_window_s'][1]:.4g}] s"
               if fig["tawss_outputs"] else "no time average (no field outputs of all runs in the window)")
-        notes = ["`wss_*`: |WSS| in Pa at peak systole", f"`tawss_*`: {ta}"]
+        notes = ["`wss_*`: |WSS| in Pa at peak systole", f"`tawss_*`: {ta}", "`osi_*`: the oscillatory shear index over the same outputs"]
         if "wss_difference" in fig["wall_fields"]:
             notes.append("`*_difference`: elastic minus rigid")
         if "displacement" in fig["wall_fields"]:
