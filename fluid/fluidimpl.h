@@ -101,6 +101,8 @@ struct _p_FluidSolver {
   SNES        snes;
   Vec         U, F, Fraw, Uloc, Floc, Uprev; /* Uprev: the last accepted slab's solution, both levels */
   PetscReal   t, dt, start_time, length;
+  PetscReal   ramp_origin; /* the inflow ramp (inlet: ramp_time) runs from this physical time: the start of the run that
+                             began from rest, carried by the state file into the runs that continue it */
   PetscInt    step;
   FluidInitial initial;
   char         initial_file[PETSC_MAX_PATH_LEN]; /* initial: file, a state file of fluidrestart.c */
@@ -134,6 +136,7 @@ PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep);
 PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *volume);
 PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs);
 /* State files (fluidrestart.c): u, p at t^- of the last accepted slab and the Windkessel states.
-   Read: into the previous-slab state; set_time: the file's time becomes start_time. Collective. */
+   Read: into the previous-slab state, with the inflow ramp's origin; set_time: the file's time becomes
+   start_time. Collective. */
 PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[]);
 PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time);

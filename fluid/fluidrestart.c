@@ -13,9 +13,14 @@
  *                                     t^- of the two slabs before it; attributes dt [2] (their steps,
  *                                     newest first) and slabs (how many of the three levels are solved
  *                                     slabs, 0-3). Written when the run solved at least one slab.
- *   attributes on /: time (physical, s), step, nodes, mesh (the mesh file's path when written)
+ *   attributes on /: time (physical, s), step, nodes, mesh (the mesh file's path when written),
+ *                    ramp_origin (s: where the inflow ramp, inlet: ramp_time, began: the start of the
+ *                    run from rest that this state continues)
  * The reader checks the node count against its mesh and every Windkessel outlet's dataset; the
- * physical time becomes start_time unless fluid_start_time is given. A continued run's first slabs
+ * physical time becomes start_time unless fluid_start_time is given, and the ramp goes on from the
+ * file's ramp_origin, so a run continued mid-ramp ramps as the uninterrupted run does and one continued
+ * after the ramp does not ramp again (a file without ramp_origin, of an earlier version, counts as a
+ * developed flow: no ramp). A continued run's first slabs
  * then start from the same extrapolated guesses as the uninterrupted run's (without /predictor, as in
  * files of earlier versions, from the constant guess: Newton's first slabs take more steps, to the same
  * solution). The history is used on the mesh it was computed on: the elastic scene's reference mesh is
@@ -136,7 +141,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
   if (fs->rank == 0) {
     hid_t     file;
     hsize_t   dims[2] = {(hsize_t)ng, 3};
-    double   *vel, *p, time = (double)(fs->start_time + fs->t + fs->dt); /* t_{n+1} of the accepted slab */
+    double   *vel, *p, time = (double)(fs->start_time + fs->t + fs->dt), origin = (double)fs->ramp_origin; /* time: t_{n+1} of the accepted slab */
     long long step = (long long)fs->step, nodes = (long long)ng;
     hid_t     str;
 
@@ -172,6 +177,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         PetscCall(PetscFree2(hv, hp));
       }
       ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
+      ok  = ok && FluidH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0;
       ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
       ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
@@ -253,7 +259,7 @@ static PetscErrorCode FluidReadPredictor(hid_t file, PetscInt ng, PetscReal h[],
 PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time)
 {
   PetscInt        ng;
-  PetscReal      *buf; /* 4 per node (u, p), then (p_c, Q) per outlet, then the time */
+  PetscReal      *buf; /* 4 per node (u, p), then (p_c, Q) per outlet, then the ramp's origin and the time */
   PetscReal      *hbuf; /* the predictor's history: 3 levels of 4 per node, then dt [2] and the slab count */
   PetscInt        nbuf, nh;
   const PetscInt *gids;
@@ -263,13 +269,13 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetGlobalVertexCount(fs->dm, &ng));
   PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &gids));
-  nbuf = 4 * ng + 2 * fs->noutlets + 1;
+  nbuf = 4 * ng + 2 * fs->noutlets + 2;
   nh   = 12 * ng + 3;
   PetscCall(PetscCalloc1(nbuf, &buf));
   PetscCall(PetscCalloc1(nh, &hbuf));
   if (fs->rank == 0) {
     hid_t  file;
-    double *vel, *p, time = 0;
+    double *vel, *p, time = 0, origin = -PETSC_MAX_REAL; /* no ramp_origin (an earlier version's file): no ramp */
     PetscCall(PetscMalloc2(3 * ng, &vel, ng, &p));
     H5E_BEGIN_TRY { file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); }
     H5E_END_TRY;
@@ -313,6 +319,11 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
         hid_t a = H5Aexists(file, "time") > 0 ? H5Aopen(file, "time", H5P_DEFAULT) : -1;
         if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &time) < 0) PetscCall(PetscSNPrintf(what, sizeof what, "attribute time missing"));
         if (a >= 0) H5Aclose(a);
+        if (!what[0] && H5Aexists(file, "ramp_origin") > 0) {
+          a = H5Aopen(file, "ramp_origin", H5P_DEFAULT);
+          if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &origin) < 0) PetscCall(PetscSNPrintf(what, sizeof what, "attribute ramp_origin unreadable"));
+          if (a >= 0) H5Aclose(a);
+        }
       }
       if (!what[0] && H5Lexists(file, "predictor", H5P_DEFAULT) > 0) PetscCall(FluidReadPredictor(file, ng, hbuf, what, sizeof what));
       H5Fclose(file);
@@ -322,6 +333,7 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
       for (PetscInt c = 0; c < 4; c++)
         if (PetscIsInfOrNanReal(buf[4 * i + c])) PetscCall(PetscSNPrintf(what, sizeof what, "node %" PetscInt_FMT " holds a value that is not a number", i));
     }
+    buf[nbuf - 2] = origin;
     buf[nbuf - 1] = time;
     PetscCall(PetscFree2(vel, p));
   }
@@ -355,6 +367,7 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     out->state_n.q   = buf[4 * ng + 2 * o + 1];
     PetscCall(FsiWindkesselPressure(&out->wk, &out->state_n, &out->p_n));
   }
+  fs->ramp_origin = buf[nbuf - 2];
   if (set_time) fs->start_time = buf[nbuf - 1];
   PetscCall(PetscFree(buf));
   PetscFunctionReturn(PETSC_SUCCESS);

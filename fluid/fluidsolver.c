@@ -198,6 +198,7 @@ static PetscErrorCode FluidSetVelocitySlots(FluidSolver fs, const PetscReal wn[]
 }
 
 /* ------------------------------------------------------------------ inflow profile */
+/* The inflow's smooth start from rest, at time t since the ramp's origin (fs->ramp_origin). */
 static PetscReal FluidRamp(FluidSolver fs, PetscReal t)
 {
   if (fs->inlet.ramp_time <= 0 || t >= fs->inlet.ramp_time) return 1;
@@ -241,7 +242,7 @@ PetscErrorCode FluidProfileVelocity(FluidSolver fs, PetscReal r, const PetscComp
     *u = 0;
     break;
   }
-  *u *= FluidRamp(fs, t - fs->start_time);
+  *u *= FluidRamp(fs, t - fs->ramp_origin);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -924,6 +925,8 @@ static PetscErrorCode FluidSetInitial(FluidSolver fs)
   PetscFunctionBeginUser;
   fs->dt_prev[0] = fs->dt_prev[1] = 0;
   fs->nsolved                     = 0; /* no solved slab: the first slab's predictor is constant */
+  fs->ramp_origin                 = fs->start_time; /* a run from rest ramps its inflow from its start; a
+                                                       state file gives the origin of the run it continues */
   PetscCall(VecSet(fs->Uprev, 0));
   if (fs->initial == FLUID_INITIAL_INFLOW) {
     PetscCall(VecGetArray(fs->Uprev, &up));

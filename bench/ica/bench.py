@@ -114,7 +114,7 @@ def main():
                ["-fluid_mesh", fluid, "-fluid_output_interval", "0", *a.options])
     s, wall = fsirun(a.bin, "elastic.yaml", os.path.join(work, f"elastic-{tag}"), a.steps, a.dt,
                      ["-fluid_mesh", fluid, "-solid_mesh", solid, "-fluid_initial", "file", "-fluid_initial_file", state,
-                      "-fluid_inlet_ramp_time", "0", "-time_start", f"{a.startup * a.dt:.12g}", "-fluid_output_interval", "0",
+                      "-time_start", f"{a.startup * a.dt:.12g}", "-fluid_output_interval", "0",
                       "-meshmotion_output_interval", "0", *a.options])
     figures(s, a.dt, f"mesh {a.mesh}, from t = {a.startup * a.dt:.2f} s (after a rigid start-up of {a.startup} steps)", load0, work, tag)
 
