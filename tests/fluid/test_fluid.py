@@ -82,6 +82,80 @@ def windkessel():
     check(abs(s["outlet_pressure"] / p_ref - 1) < 1e-5, f"RCR: outlet pressure {s['outlet_pressure']:.4f} Pa -> p_d + Q (R_p + R_d) = {p_ref:.4f} Pa")
 
 
+def bifurcation():
+    """Two Windkessel outlets on a Y (cases/bifurcation/two-outlets.yaml): each outlet keeps its own
+    R, C and state, the flow splits as two RC elements in parallel, and a run continued from its
+    state file on 2 ranks carries both outlets' states."""
+    mesh = gmsh(case("bifurcation", "bifurcation.geo"), lc=0.8e-3)
+    yaml = case("bifurcation", "two-outlets.yaml")
+    tight = ("-fluid_mesh", mesh, "-fluid_snes_rtol", "1e-10", "-fluid_snes_atol", "1e-20", "-fluid_ksp_rtol", "1e-12")
+    r = fsirun(yaml, *tight)
+    ok(r, "two RC outlets")
+    rows = r.csv("fluid.csv")
+    R, C, dt, Q = (4.0e9, 8.0e9), (2.0e-12, 8.0e-12), 0.01, 4.0e-6
+    t = [float(x["time"]) for x in rows]
+    q = [[float(x[f"outlet_{i}_flow"]) for x in rows] for i in (1, 2)]
+    p = [[float(x[f"outlet_{i}_pressure"]) for x in rows] for i in (1, 2)]
+    qin = [float(x["inlet_flow"]) for x in rows]
+    check(len(rows) == 20 and all(k in r.summary for k in ("outlet_1_flow", "outlet_1_pressure", "outlet_2_flow", "outlet_2_pressure")),
+          "20 steps; fluid.csv and summary.json have a flow and a pressure per outlet")
+    # rigid walls, incompressible: what flows in flows out, at every step (Newton to 1e-10)
+    dm = max(abs(a + b - c) / Q for a, b, c in zip(q[0], q[1], qin))
+    check(dm < 1e-7, f"outflow 1 + outflow 2 = inflow at every step to {dm:.1e} of Q")
+    # each outlet's pressure is its own RC element's (the trapezoidal rule of windkessel.h) fed by its
+    # own recorded flow, from p = 0 and Q = 0: a mixed-up R, C or state of the other outlet is off by
+    # tens of percent; fluid.csv's 10 digits bound the agreement
+    for i in range(2):
+        pc, qp, err = 0.0, 0.0, 0.0
+        for n in range(len(t)):
+            pc = (C[i] * pc / dt + 0.5 * (q[i][n] + qp) - 0.5 * pc / R[i]) / (C[i] / dt + 0.5 / R[i])
+            qp = q[i][n]
+            err = max(err, abs(pc - p[i][n]) / abs(p[i][-1]))
+        check(err < 1e-8, f"outlet_{i + 1}: its pressure is its own RC element's (R {R[i]:.1e}, C {C[i]:.1e}) under its own flow, to {err:.1e}")
+    # the physics: two RC elements in parallel under one pressure, (C1 + C2) dp/dt = Q - p (1/R1 + 1/R2),
+    # Q_i = p / R_i + C_i dp/dt, integrated with the same rule. The daughters' own resistance (1-2% of
+    # R_i: the outlet pressures differ by 1.7%) is left out, so 3%; from t = 0.05 s (two R_eq C_eq, after
+    # the trapezoidal rule's start-up oscillation of the jump in Q)
+    pm, qp, worst = 0.0, 0.0, 0.0
+    for n in range(len(t)):
+        pn = ((C[0] + C[1]) * pm / dt + 0.5 * (qin[n] + qp) - 0.5 * pm * (1 / R[0] + 1 / R[1])) / ((C[0] + C[1]) / dt + 0.5 * (1 / R[0] + 1 / R[1]))
+        dpdt = (pn - pm) / dt
+        if t[n] >= 0.05 - 1e-9:
+            for i in range(2):
+                worst = max(worst, abs(pn / R[i] + C[i] * dpdt - q[i][n]) / Q)
+        if abs(t[n] - 0.02) < 1e-9:
+            early = (q[1][n] / q[0][n], (pn / R[1] + C[1] * dpdt) / (pn / R[0] + C[0] * dpdt))
+        pm, qp = pn, qin[n]
+    check(worst < 0.03, f"from t = 0.05 s each outlet's flow is the parallel RC model's within {100 * worst:.2f}% of Q (bound 3%)")
+    check(early[0] > 1.5 and early[1] > 1.5, f"at t = 0.02 s the compliant outlet_2 takes more flow despite its double R: Q2/Q1 = {early[0]:.2f} (model {early[1]:.2f})")
+    split = q[0][-1] / q[1][-1]
+    check(abs(split / (R[1] / R[0]) - 1) < 0.03, f"at the end outlet_1 takes {split:.4f} times outlet_2's flow, R2/R1 = 2 within 3% (the daughters' own resistance)")
+    check(p[0][-1] < p[1][-1], f"the branch with twice the flow loses more pressure: p1 {p[0][-1]:.1f} < p2 {p[1][-1]:.1f} Pa")
+    # continued from its state file after 10 steps, on 2 ranks: steps 11-20 as the whole run's
+    b = fsirun(yaml, *tight, "-time_steps", "10")
+    ok(b, "the first 10 steps")
+    c = fsirun(yaml, *tight, "-time_steps", "10", "-fluid_initial", "file", "-fluid_initial_file", os.path.join(b.outdir, "fluid-state.h5"),
+               "-launch_fluid_ranks", "2")
+    ok(c, "10 more from its fluid-state.h5 on 2 ranks")
+    rc = c.csv("fluid.csv")
+    dev = max(abs(float(y[f"outlet_{i}_{k}"]) / float(x[f"outlet_{i}_{k}"]) - 1) for x, y in zip(rows[10:], rc) for i in (1, 2) for k in ("flow", "pressure"))
+    check(len(rc) == 10 and all(abs(float(y["time"]) - float(x["time"])) < 1e-12 for x, y in zip(rows[10:], rc)) and dev < 1e-7,
+          f"the continued run's steps are the whole run's 11-20, both outlets' flow and pressure to {dev:.1e} (its inflow is not ramped again)")
+    # continued in the middle of the inflow's ramp (0.05 s here, from the state at 0.03 s): the ramp goes on
+    # from the first run's start, as in the uninterrupted run
+    ramp = ("-fluid_inlet_ramp_time", "0.05")
+    a = fsirun(yaml, *tight, *ramp, "-time_steps", "6")
+    b = fsirun(yaml, *tight, *ramp, "-time_steps", "3")
+    ok(a, "6 steps with a 0.05 s ramp")
+    ok(b, "its first 3")
+    c = fsirun(yaml, *tight, *ramp, "-time_steps", "3", "-fluid_initial", "file", "-fluid_initial_file", os.path.join(b.outdir, "fluid-state.h5"))
+    ok(c, "3 more from the state at 0.03 s")
+    ra, rc = a.csv("fluid.csv"), c.csv("fluid.csv")
+    dev = max(abs(float(y[k]) / float(x[k]) - 1) for x, y in zip(ra[3:], rc) for k in ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
+    check(len(rc) == 3 and dev < 1e-7 and float(ra[3]["inlet_flow"]) < 0.95 * Q,
+          f"mid-ramp (inflow {float(ra[3]['inlet_flow']) / Q:.3f} Q at 0.04 s): the continued run's inflow and outlets are the uninterrupted run's to {dev:.1e}")
+
+
 def read_velocity(run):
     rows = run.csv("fluid-velocity.csv")
     return {int(r["gid"]): [float(r[k]) for k in ("ux", "uy", "uz")] for r in rows}
@@ -339,7 +413,7 @@ def slab_jacobian_keep():
     check(nb <= na + kept, f"at most one Newton step more per kept slab ({nb} <= {na} + {kept:g})")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor, slab_jacobian_keep)}
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor, slab_jacobian_keep, bifurcation)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
