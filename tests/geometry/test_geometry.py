@@ -214,6 +214,17 @@ def main():
             vf, vs = stl_sample_volumes()
             meshcheck.check_pair(os.path.join(work, "closed-fluid.msh"), os.path.join(work, "closed-solid.msh"),
                                  (3000, 8000), (5000, 12000), vf, vs, 0.02)
+            # broken STL files: one error line each, no Python traceback
+            import struct
+            bad = {"empty-ascii.stl": b"solid x\nendsolid x\n", "empty-binary.stl": b"\0" * 80 + struct.pack("<I", 0),
+                   "word.stl": b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 zz\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n"}
+            for name, data in bad.items():
+                path = os.path.join(work, name)
+                open(path, "wb").write(data)
+                p = subprocess.run([sys.executable, STL_TOOL, path, "--thickness", "0.4", "--gmsh", args.gmsh], capture_output=True, text=True, timeout=60)
+                lines = p.stderr.strip().splitlines()
+                meshcheck.check(p.returncode != 0 and len(lines) == 1 and lines[0].startswith("error: stl2meshes:") and name in lines[0],
+                                "%s is refused with one line: %s" % (name, lines[-1] if lines else "(none)"))
         elif args.case == "committed":
             # the meshes in the repository pass the same checks (they are what a case file points at)
             for d, geom, names in (("pulse-tube", TUBE, ("tet-coarse", "hex-coarse")),
