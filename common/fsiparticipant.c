@@ -163,6 +163,17 @@ PetscErrorCode FsiParticipantIsCoupled(FsiParticipant p, PetscBool *coupled)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FsiParticipantSetStartTime(FsiParticipant p, PetscReal t0)
+{
+  PetscFunctionBeginUser;
+  PetscCheck(p->is_setup && !p->initialized, PETSC_COMM_SELF, PETSC_ERR_ORDER,
+             "FsiParticipantSetStartTime() goes between FsiParticipantSetUp() and FsiParticipantInitialize()");
+  PetscCheck(!p->coupled, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE,
+             "FsiParticipantSetStartTime(): in a coupled job the coupler's clock (time_start) is every component's");
+  p->t0 = t0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiParticipantGetPeerComm(FsiParticipant p, FsiRole peer, MPI_Comm *inter)
 {
   PetscFunctionBeginUser;

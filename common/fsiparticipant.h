@@ -121,6 +121,10 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *p);
 
 /* PETSC_TRUE when a coupler runs this job (otherwise the participant drives its own time loop). */
 PetscErrorCode FsiParticipantIsCoupled(FsiParticipant p, PetscBool *coupled);
+/* Without a coupler: the participant's clock starts at t0 instead of the case's time_start (a fluid
+   continued from its state file's time), so that info.time and the progress line are physical times.
+   Between FsiParticipantSetUp() and FsiParticipantInitialize(); an error in a coupled job. */
+PetscErrorCode FsiParticipantSetStartTime(FsiParticipant p, PetscReal t0);
 /* The case's time_start (physical time of step 0, s; 0 when not given) and whether it was given.
    Not collective. */
 PetscErrorCode FsiGetStartTime(PetscReal *t0, PetscBool *set);

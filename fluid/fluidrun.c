@@ -284,6 +284,10 @@ PetscErrorCode FluidRun(void)
              "the fluid starts at t = %g s (%s), the other components at time_start = %g s: give time: {start: %g} in %s (or -time_start %g)",
              (double)fs->start_time, fs->initial == FLUID_INITIAL_FILE ? "the time of its state file" : "fluid_start_time", (double)t0,
              (double)fs->start_time, FsiCaseFile() ? FsiCaseFile() : "the case", (double)fs->start_time);
+  if (!coupled && link.motion == MPI_COMM_NULL) { /* alone: the participant runs on the fluid's clock (a state file's time) */
+    t0 = fs->start_time;
+    PetscCall(FsiParticipantSetStartTime(link.p, t0));
+  }
   PetscCall(FluidSolverSetUpPreconditioner(fs));
   PetscCall(FsiCheckOptionsLeft("fluid_"));
   PetscCall(FluidMeshVolume(fs, fs->Xn, &volume0)); /* fluid.csv's volume_m3 at t_0 */

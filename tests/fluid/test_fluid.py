@@ -141,6 +141,7 @@ def bifurcation():
     dev = max(abs(float(y[f"outlet_{i}_{k}"]) / float(x[f"outlet_{i}_{k}"]) - 1) for x, y in zip(rows[10:], rc) for i in (1, 2) for k in ("flow", "pressure"))
     check(len(rc) == 10 and all(abs(float(y["time"]) - float(x["time"])) < 1e-12 for x, y in zip(rows[10:], rc)) and dev < 1e-7,
           f"the continued run's steps are the whole run's 11-20, both outlets' flow and pressure to {dev:.1e} (its inflow is not ramped again)")
+    check("step 1/10 t = 0.11 s" in c.out, "its progress line gives the physical time (step 1/10 t = 0.11 s: the state file's clock)")
     # continued in the middle of the inflow's ramp (0.05 s here, from the state at 0.03 s): the ramp goes on
     # from the first run's start, as in the uninterrupted run
     ramp = ("-fluid_inlet_ramp_time", "0.05")
