@@ -92,15 +92,18 @@ def write_case(text, name="case.yaml"):
     return path
 
 
-def converged(r, steps, rtol=1e-4, max_it=60):
+def converged(r, steps, rtol=1e-4, max_it=60, first_iteration="all"):
     """A coupled run that ended ok with steps rows in coupling.csv, every one converged: both
-    interface residuals below rtol and fewer than max_it block iterations. Returns the rows."""
+    interface residuals below rtol and fewer than max_it block iterations. With the coupler's
+    first_iteration: residual a step may end at its first iteration on the displacement residual
+    alone (the force's change then is the step's change of load, coupler options). Returns the rows."""
     check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the coupled run ends ok ({r.summary and r.summary.get('reason', '')})")
     rows = r.csv("coupling.csv")
     check(len(rows) == steps, f"{steps} steps in coupling.csv")
     its = [int(x["iterations"]) for x in rows]
     bad = [(x["step"], x["iterations"]) for x in rows if int(x["iterations"]) >= max_it
-           or float(x["force_residual_rel"]) > rtol or float(x["displacement_residual_rel"]) > rtol]
+           or (float(x["force_residual_rel"]) > rtol and not (first_iteration == "residual" and int(x["iterations"]) == 1))
+           or float(x["displacement_residual_rel"]) > rtol]
     check(not bad, f"every step converged below rtol {rtol}: iterations {its} (mean {sum(its) / len(its):.2f}, max {max(its)})")
     return rows
 

@@ -1,5 +1,6 @@
-# A branching artery with a rigid wall (fsirun starts the fluid alone): the Y of bifurcation.geo (a
-# 4 mm parent into two 3 mm daughters at +-30 degrees), blood and inflow as in cases/ica (rho = 1000
+# A branching artery with a rigid wall (fsirun starts the fluid alone): the sample lumen.stl (the Y of
+# bifurcation.geo, a 4 mm parent into two 3 mm daughters at +-30 degrees, its branch region rounded;
+# README.md) through tools/geometry/stl2meshes, the same meshes as elastic.yaml; blood and inflow as in cases/ica (rho = 1000
 # kg/m^3, mu = 4 mPa s; the ICA waveform's Womersley profile at Q_mean = 4.0 mL/s, ramped in over
 # 0.1 s), and one RC Windkessel per daughter (README.md): outlet_1 R = 5.1e9, outlet_2 R = 10.2e9
 # Pa s/m^3 (in parallel the ICA's 3.4e9: the same 102 mmHg mean pressure, two thirds of the flow
@@ -7,14 +8,13 @@
 # 2.0e-10), so both have the ICA's R C = 0.68 s and start in its periodic state, 11525 Pa.
 #   build/bin/fsirun cases/bifurcation/rigid.yaml                  # 10 steps
 #   build/bin/fsirun cases/bifurcation/rigid.yaml -time_steps 95   # a cycle
-# Mesh: gmsh -3 bifurcation.geo -format msh41 -o bifurcation-fluid.msh
 scene: rigid
 output: out/bifurcation-rigid
 time:
   dt: 0.01
   steps: 10
 fluid:
-  mesh: bifurcation-fluid.msh
+  mesh: lumen-fluid.msh
   density: 1000
   viscosity: 4.0e-3
   inlet:

@@ -14,7 +14,9 @@ if(GMSH)
 else()
   message(STATUS "gmsh not found: the fsi tests are not registered")
 endif()
-# The case on the STL path's committed meshes (cases/stl-artery), rigid and elastic: no gmsh needed.
-add_test(NAME fsi-stl_artery COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsi.py stl_artery)
-set_tests_properties(fsi-stl_artery PROPERTIES
-  ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}" PROCESSORS 2 TIMEOUT 900)
+# The cases on the STL path's committed meshes (cases/stl-artery, cases/bifurcation), rigid and elastic: no gmsh needed.
+foreach(t stl_artery bifurcation)
+  add_test(NAME fsi-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsi.py ${t})
+  set_tests_properties(fsi-${t} PROPERTIES
+    ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}" PROCESSORS 2 TIMEOUT 900)
+endforeach()

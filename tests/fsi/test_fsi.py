@@ -24,6 +24,9 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
                  tools/geometry/stl2meshes, tetrahedra): the rigid scene for 3 steps (the inflow is
                  the ramped ICA waveform's, all of it leaves by the outlet) and the elastic scene for
                  2 steps (every step converges; the first step's load is the prestress)
+  bifurcation    a branching artery on the STL path (cases/bifurcation: two outlets, an RC Windkessel
+                 each): the rigid scene for 3 steps (both daughters carry all the inflow) and the
+                 elastic scene for 2 steps (every step converges; inflow - outflow = the mesh's dV/dt)
 """
 import math
 import os
@@ -190,6 +193,37 @@ def stl_artery():
     check(0 < e.summary["max_displacement_m"] < 1e-4, f"then the wall moves with the change of pressure ({e.summary['max_displacement_m']:.3e} m)")
 
 
+def bifurcation():
+    """A branching artery on the STL path (cases/bifurcation: lumen.stl through stl2meshes, two
+    outlets, an RC Windkessel each), both scenes."""
+    r = fsirun(case("bifurcation", "rigid.yaml"), "-time_steps", "3", timeout=600)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", "the rigid scene on the branching STL meshes ends ok")
+    for row in r.csv("fluid.csv"):
+        t, qin = float(row["time"]), float(row["inlet_flow"])
+        q1, q2 = float(row["outlet_1_flow"]), float(row["outlet_2_flow"])
+        # the inflow as in stl_artery (3%: the Womersley profile on the discrete inlet); a rigid wall stores
+        # nothing, so the two daughters carry all of it
+        check(abs(qin / ica_flow(t) - 1) < 0.03, f"t = {t:.2f} s: inflow {qin:.4e} m^3/s is the ramped waveform's within 3%")
+        check(q1 > 0 and q2 > 0 and abs(q1 + q2 - qin) < 1e-3 * 4.0e-6, f"t = {t:.2f} s: outlet_1 {q1:.4e} + outlet_2 {q2:.4e} = inflow {qin:.4e} m^3/s")
+    steps = 2
+    e = fsirun(case("bifurcation", "elastic.yaml"), "-time_steps", str(steps), timeout=900)
+    converged(e, steps, first_iteration="residual")  # as elastic.yaml
+    rows = e.csv("fluid.csv")
+    sol = e.csv("solid.csv")
+    first = [row for row in sol if int(row["step"]) == 1]
+    check(len(first) == 1 and float(first[0]["max_displacement_m"]) == 0.0, "the first step's load is the wall's prestress: no displacement then")
+    check(0 < e.summary["max_displacement_m"] < 1e-4, f"then the wall moves with the change of pressure ({e.summary['max_displacement_m']:.3e} m)")
+    # what the moving wall stores: inflow - outflow = dV/dt of the fluid's mesh (the space-time slab conserves
+    # mass on the moving mesh, fluid-moving), to 1e-3 of the mean flow (4 mL/s) as in stl_artery: GMRES to
+    # 1e-4 leaves 4e-11 m^3/s in the first slab; the second step's dV/dt, 4.8e-8, is 12 times the bound
+    v = e.summary["fluid_volume_initial_m3"]
+    for row in rows:
+        qin, qout, vn = float(row["inlet_flow"]), float(row["outlet_1_flow"]) + float(row["outlet_2_flow"]), float(row["volume_m3"])
+        dv = (vn - v) / 0.01  # elastic.yaml's dt
+        check(abs(qin - qout - dv) < 1e-3 * 4.0e-6, f"t = {row['time']} s: inflow - outflow {qin - qout:+.4e} = dV/dt {dv:+.4e} m^3/s (the wall stores it)")
+        v = vn
+
+
 def pulse_speed():
     """Issue 6's proof 1 in ctest. Coarser than the case in time as well as space: dt = 2e-4 s (the
     case's 1e-4 s takes twice the steps; the front is then 4.645 m/s on this pair, -8.3 %, against
@@ -225,7 +259,7 @@ def no_leaks():
     check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, no_leaks, pulse_speed)}
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, bifurcation, no_leaks, pulse_speed)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:

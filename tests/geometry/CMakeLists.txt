@@ -12,7 +12,7 @@ if(NOT GMSH_EXE)
   set(GMSH_EXE "")
 endif()
 set(GEOMETRY_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
-foreach(t pulse-tube-tet pulse-tube-hex pulse-tube-msh22 ica-tet ica-hex stl-artery stl-closed committed)
+foreach(t pulse-tube-tet pulse-tube-hex pulse-tube-msh22 ica-tet ica-hex stl-artery stl-closed stl-bifurcation committed)
   add_test(NAME geometry-${t}
     COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_geometry.py ${t} --gmsh "${GMSH_EXE}"
             --workdir ${GEOMETRY_WORK} --loader $<TARGET_FILE:geo_load> --mpirun ${FSI_MPIRUN})

@@ -6,7 +6,9 @@ FsiMeshLoad) on 1 and 2 ranks.
 
 CASE: pulse-tube-tet, pulse-tube-hex, pulse-tube-msh22, ica-tet, ica-hex, stl-artery (the sample
 STL, open ends; MSH 4.1 and 2.2), stl-closed (the same surface closed by flat caps, found by gmsh's
-feature angle), committed (the meshes in the repository).
+feature angle), stl-bifurcation (cases/bifurcation's sample: make_sample_stl.py reproduces the
+committed lumen.stl, stl2meshes finds two outlets at the daughters' ends), committed (the meshes in
+the repository).
 Exit code 77 (ctest's SKIP_RETURN_CODE) when gmsh is missing."""
 import argparse
 import math
@@ -225,6 +227,35 @@ def main():
                 lines = p.stderr.strip().splitlines()
                 meshcheck.check(p.returncode != 0 and len(lines) == 1 and lines[0].startswith("error: stl2meshes:") and name in lines[0],
                                 "%s is refused with one line: %s" % (name, lines[-1] if lines else "(none)"))
+        elif args.case == "stl-bifurcation":
+            # the branching sample (cases/bifurcation): gmsh's surface of bifurcation.geo, its ends opened and its
+            # branch region smoothed, then the STL path; two outlets
+            stl = os.path.join(work, "lumen.stl")
+            run([sys.executable, os.path.join(SOURCE, "cases", "bifurcation", "make_sample_stl.py"), stl, "--gmsh", args.gmsh])
+            committed = os.path.join(SOURCE, "cases", "bifurcation", "lumen.stl")
+            meshcheck.check(open(stl, "rb").read() == open(committed, "rb").read(),
+                            "make_sample_stl.py writes the committed lumen.stl byte for byte")
+            out, dt = run([sys.executable, STL_TOOL, stl, "--thickness", "0.3e-3", "--size", "0.6e-3", "--inlet", "0,0,0",
+                           "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "lumen")])
+            print(out)
+            meshcheck.check("2 outlet(s)" in out, "stl2meshes finds the inlet and two outlets")
+            f, s_ = (os.path.join(work, "lumen-%s.msh" % k) for k in ("fluid", "solid"))
+            fig = meshcheck.check_pair(f, s_, (2500, 4000), (5000, 7000))
+            # the union of bifurcation.geo holds 3.513e-7 m^3 (its 0.5 mm tetrahedra); the smoothing of the branch
+            # region takes 3.6% of it (make_sample_stl.py), the remeshing a little more
+            meshcheck.check(0.94 < fig["fluid_volume"] / 3.513e-7 < 0.98, "fluid volume %.4e m^3: 2-6%% under the sharp-edged union's" % fig["fluid_volume"])
+            import mshread
+            m = mshread.read(f)
+            counts = {"nodes": fig["fluid_nodes"], "fluid": fig["fluid_nodes"]}
+            counts.update({g: fig["fluid_%s_nodes" % g] for g in meshcheck.FLUID_GROUPS[1:]})
+            for g, sign in (("outlet_1", 1), ("outlet_2", -1)):
+                x = [m.nodes[t] for t in m.group_nodes(g)]
+                cx = sum(p[0] for p in x) / len(x)
+                meshcheck.check(len(x) > 10 and abs(cx - sign * 15e-3 * math.sin(math.radians(30))) < 2e-4,
+                                "%s: %d nodes around x = %+.2f mm, its daughter's end" % (g, len(x), 1e3 * cx))
+                counts[g] = len(x)
+            meshcheck.check(counts["outlet_1"] + counts["outlet_2"] == counts["outlet"], "outlet is outlet_1 and outlet_2 (%d nodes)" % counts["outlet"])
+            load(args, f, ",".join(list(meshcheck.FLUID_GROUPS) + ["outlet_1", "outlet_2"]), counts)
         elif args.case == "committed":
             # the meshes in the repository pass the same checks (they are what a case file points at)
             for d, geom, names in (("pulse-tube", TUBE, ("tet-coarse", "hex-coarse")),
@@ -236,6 +267,8 @@ def main():
             f, s = (os.path.join(SOURCE, "cases", "stl-artery", "coarse-%s.msh" % k) for k in ("fluid", "solid"))
             vf, vs = stl_sample_volumes()
             meshcheck.check_pair(f, s, None, None, vf, vs, 0.02)
+            f, s = (os.path.join(SOURCE, "cases", "bifurcation", "lumen-%s.msh" % k) for k in ("fluid", "solid"))
+            meshcheck.check_pair(f, s)
         else:
             print("unknown case " + args.case)
             return 2
