@@ -18,9 +18,10 @@
  *                    run from rest that this state continues)
  * The reader checks the node count against its mesh and every Windkessel outlet's dataset; the
  * physical time becomes start_time unless fluid_start_time is given, and the ramp goes on from the
- * file's ramp_origin, so a run continued mid-ramp ramps as the uninterrupted run does and one continued
- * after the ramp does not ramp again (a file without ramp_origin, of an earlier version, counts as a
- * developed flow: no ramp). A continued run's first slabs
+ * file's ramp_origin (shifted with the clock when a start time is given), so a run continued mid-ramp
+ * ramps as the uninterrupted run does and one continued after the ramp does not ramp again (a file
+ * without ramp_origin, of an earlier version, counts as a developed flow: no ramp, and the continued
+ * run's own state file has none either). A continued run's first slabs
  * then start from the same extrapolated guesses as the uninterrupted run's (without /predictor, as in
  * files of earlier versions, from the constant guess: Newton's first slabs take more steps, to the same
  * solution). The history is used on the mesh it was computed on: the elastic scene's reference mesh is
@@ -177,7 +178,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         PetscCall(PetscFree2(hv, hp));
       }
       ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
-      ok  = ok && FluidH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0;
+      if (origin > -PETSC_MAX_REAL) ok = ok && FluidH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0; /* none: a developed flow, as the file it came from */
       ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
       ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
@@ -367,8 +368,10 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     out->state_n.q   = buf[4 * ng + 2 * o + 1];
     PetscCall(FsiWindkesselPressure(&out->wk, &out->state_n, &out->p_n));
   }
-  fs->ramp_origin = buf[nbuf - 2];
   if (set_time) fs->start_time = buf[nbuf - 1];
+  /* the ramp goes on where it was: as far past its origin as the file's time is, on this run's clock
+     (a start time given with the file, fluid_start_time or time_start, moves the origin with it) */
+  fs->ramp_origin = buf[nbuf - 2] == -PETSC_MAX_REAL ? -PETSC_MAX_REAL : fs->start_time - (buf[nbuf - 1] - buf[nbuf - 2]);
   PetscCall(PetscFree(buf));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -1,7 +1,8 @@
-// A Y-shaped bifurcation: a parent vessel branching into two daughters, fluid mesh only (rigid wall).
-// For the fluid's several outlets (each its own Windkessel): cases/bifurcation/README.md.
-//   gmsh -3 bifurcation.geo -format msh41 -o bifurcation-fluid.msh               (lc = 0.5 mm)
-//   gmsh -3 bifurcation.geo -setnumber lc 0.8e-3 -format msh41 -o coarse.msh    (the ctest's)
+// A Y-shaped bifurcation: a parent vessel branching into two daughters (cases/bifurcation/README.md).
+// Its fluid mesh serves two-outlets.yaml; its surface, smoothed, is the sample lumen.stl of the rigid
+// and elastic scenes (make_sample_stl.py).
+//   gmsh -3 bifurcation.geo -setnumber lc 0.8e-3 -format msh41 -o bifurcation-coarse.msh   (two-outlets.yaml)
+//   gmsh -3 bifurcation.geo -format msh41 -o bifurcation-fluid.msh                          (lc = 0.5 mm)
 // In metres: the parent, radius R, runs along +z from the inlet at the origin to z = Lp, where it
 // ends in a ball of its own radius (tangent to it: no edge); from the ball's centre two daughters of
 // radius rd run Ld along directions at +-ang degrees from +z in the x-z plane (outlet_1 towards +x,

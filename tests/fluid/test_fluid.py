@@ -1,7 +1,8 @@
 """fsi-fluid verification cases through fsirun: Poiseuille, Womersley, Windkessel steady limits and
 the ICA waveform into an RC outlet, moving meshes (radial wall, uniform flow on moving interior nodes),
-1 vs 2 ranks, bad input. Meshes are generated at test time from the cases' .geo scripts with gmsh
-(the case files name them; the test passes -fluid_mesh). Usage: test_fluid.py TEST"""
+1 vs 2 ranks, bad input, two Windkessel outlets on a Y (bifurcation: the parallel-RC split, continued
+runs). Meshes are generated at test time from the cases' .geo scripts with gmsh (the case files name
+them; the test passes -fluid_mesh). Usage: test_fluid.py TEST"""
 import json
 import os
 import shutil
@@ -113,8 +114,8 @@ def bifurcation():
             err = max(err, abs(pc - p[i][n]) / abs(p[i][-1]))
         check(err < 1e-8, f"outlet_{i + 1}: its pressure is its own RC element's (R {R[i]:.1e}, C {C[i]:.1e}) under its own flow, to {err:.1e}")
     # the physics: two RC elements in parallel under one pressure, (C1 + C2) dp/dt = Q - p (1/R1 + 1/R2),
-    # Q_i = p / R_i + C_i dp/dt, integrated with the same rule. The daughters' own resistance (1-2% of
-    # R_i: the outlet pressures differ by 1.7%) is left out, so 3%; from t = 0.05 s (two R_eq C_eq, after
+    # Q_i = p / R_i + C_i dp/dt, integrated with the same rule. The daughters' own resistance (1.75-3.5%
+    # of R_i: the outlet pressures differ by 1.7%) is left out, so 3%; from t = 0.05 s (two R_eq C_eq, after
     # the trapezoidal rule's start-up oscillation of the jump in Q)
     pm, qp, worst = 0.0, 0.0, 0.0
     for n in range(len(t)):
@@ -155,6 +156,15 @@ def bifurcation():
     dev = max(abs(float(y[k]) / float(x[k]) - 1) for x, y in zip(ra[3:], rc) for k in ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
     check(len(rc) == 3 and dev < 1e-7 and float(ra[3]["inlet_flow"]) < 0.95 * Q,
           f"mid-ramp (inflow {float(ra[3]['inlet_flow']) / Q:.3f} Q at 0.04 s): the continued run's inflow and outlets are the uninterrupted run's to {dev:.1e}")
+    # the same state on another clock (fluid_start_time 10.03 s): the ramp moves with it (this steady inflow
+    # has no waveform, so nothing else depends on the time)
+    c = fsirun(yaml, *tight, *ramp, "-time_steps", "3", "-fluid_initial", "file", "-fluid_initial_file", os.path.join(b.outdir, "fluid-state.h5"),
+               "-fluid_start_time", "10.03")
+    ok(c, "3 more from the same state, its clock at 10.03 s")
+    rc = c.csv("fluid.csv")
+    dev = max(abs(float(y[k]) / float(x[k]) - 1) for x, y in zip(ra[3:], rc) for k in ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
+    check(len(rc) == 3 and abs(float(rc[0]["time"]) - 10.04) < 1e-9 and dev < 1e-7,
+          f"on a clock started at 10.03 s the ramp goes on as it was (steps at {rc[0]['time']} s ...; to {dev:.1e})")
 
 
 def read_velocity(run):

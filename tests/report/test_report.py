@@ -168,6 +168,7 @@ def pulse_tube():
         g = int(gids[i])
         check(abs(oe[i] - ore[re_[g]]) <= 5e-10 and abs(do[i] - (ore[re_[g]] - orr[rr[g]])) <= 1e-9,
               f"node {g}: osi_elastic {oe[i]:.10g} = the fluid's OSI {ore[re_[g]]:.10g}; osi_difference {do[i]:.6g} = the fluid's elastic - rigid")
+    check(float(oe.max()) > 0.1, f"the pulse's passage reverses the wall shear somewhere: max OSI {float(oe.max()):.3f} (so the comparison above bites)")
     check("| OSI over the window: max" in md and f"{fig['elastic_max_osi']:.3f}" in md, f"report.md shows the OSI (elastic max {fig['elastic_max_osi']:.3f})")
 
     # the maximum wall displacement and where: the mesh motion's field on the fluid's wall nodes

@@ -584,10 +584,14 @@ def field_figures(runs, a, fig):
     fig["tawss_outputs"] = len(ts)
     if ts:
         fig["tawss_window_s"] = [ws, ts[-1]]
-        # the wall area each node stands for (a third of its triangles'), for the OSI's area figures
+        # the wall area each node stands for, for the OSI's area figures: a third of each wall triangle's, a
+        # quarter of each quadrilateral's (bd.tri splits it along one diagonal, which would give its corners
+        # 1/3, 1/6, 1/3, 1/6)
         node_area = np.zeros(len(mesh.x))
-        for j in range(3):
-            np.add.at(node_area, bd.tri[:, j], bd.tri_area / 3)
+        wf = bd.wall_faces
+        face_area = bd.tri_area.reshape(2, -1).sum(axis=0) if wf.shape[1] == 4 else bd.tri_area
+        for j in range(wf.shape[1]):
+            np.add.at(node_area, wf[:, j], face_area / wf.shape[1])
         inner_area = float(node_area[inner].sum())
         fig["osi_threshold"] = OSI_THRESHOLD
         for r in runs:
