@@ -30,7 +30,9 @@ clock this way). Checked:
      both walls, max_wss_pa / max_displacement_m / coupling_iterations_mean in summary.json) all met,
      the WSS difference file written; a report whose pressure is 125 mmHg fails its check;
   6. an elastic run from a fluid state file of another time than the case's time_start stops at the
-     set-up with one line naming time_start (the components' clocks would disagree).
+     set-up with one line naming time_start (the components' clocks would disagree);
+  7. the study on another case folder (--case cases/bifurcation, two outlets), 3 steps each: its
+     report's pressure range spans both outlets and its checks are met; --mesh with --case is refused.
 """
 import csv
 import json
@@ -213,6 +215,33 @@ def checks_fail(out):
     check(len(failed) == 1 and "elastic wall: outlet pressure" in failed[0], f"a pressure of 125 mmHg fails the check: {failed}")
 
 
+def other_case(out):
+    """The study on another case folder (--case cases/bifurcation: two outlets, the meshes its case files
+    name), 3 steps rigid and elastic from rest: the same stages, a report, the checks for both outlets;
+    --mesh with --case is one error line."""
+    other = os.path.join(out, "bifurcation")
+    env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
+    cmd = [sys.executable, case("ica", "study"), "--case", case("bifurcation"), "--startup-cycles", "0", "--cycles", "0.03", "--out", other]
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+    print(p.stdout[-1500:])
+    check(p.returncode == 0, f"the study on cases/bifurcation ends with exit 0 ({p.stderr.strip()[-300:]})")
+    r = json.load(open(os.path.join(other, "report", "report.json")))
+    rows = {}
+    for wall in ("rigid", "elastic"):
+        with open(os.path.join(other, wall, "fluid.csv")) as f:
+            rows[wall] = list(csv.DictReader(f))
+        ps = [float(x[k]) / 133.322387415 for x in rows[wall] for k in ("outlet_1_pressure", "outlet_2_pressure")]
+        check(len(rows[wall]) == 3 and abs(r[wall]["pressure_min_mmhg"] - min(ps)) < 0.05 and abs(r[wall]["pressure_max_mmhg"] - max(ps)) < 0.05,
+              f"{wall}: 3 steps; the report's outlet pressure range {r[wall]['pressure_min_mmhg']:.1f} .. {r[wall]['pressure_max_mmhg']:.1f} mmHg spans both outlets")
+    md = open(os.path.join(other, "report", "report.md")).read()
+    met = re.findall(r"^\| (.*) \| (yes|\*\*no\*\*) \|$", md.split("## Checks", 1)[-1], re.M)
+    check(len(met) == 5 and all(m == "yes" for _, m in met), f"its checks are all met ({len(met)} rows)")
+    p = subprocess.run([sys.executable, case("ica", "study"), "--case", case("bifurcation"), "--mesh", "seed", "--out", other],
+                       capture_output=True, text=True, env=env, timeout=60)
+    lines = [l for l in p.stderr.splitlines() if l.startswith("error:")]
+    check(p.returncode != 0 and len(lines) == 1 and "--mesh" in lines[0], f"--mesh with --case: one error line ({lines})")
+
+
 def clock_mismatch(out):
     """A state file at T + 19 dt, a case starting at 0: one line naming time_start."""
     cmd = [os.path.join(os.environ["FSI_BIN"], "fsirun"), case("ica", "elastic.yaml"), "-output", os.path.join(out, "mismatch"),
@@ -236,6 +265,7 @@ def main():
         clocks(os.path.join(out, scene), scene)
     report(out)
     checks_fail(out)
+    other_case(out)
     clock_mismatch(out)
 
 
