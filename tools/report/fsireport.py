@@ -667,6 +667,8 @@ def figures(runs, a):
 
 def table(fig, runs):
     labels = [r.label for r in runs]
+    n = len(runs[0].pressure_keys())
+    every = ", both outlets" if n == 2 else f", all {n} outlets" if n > 2 else ""
     T = lambda k, spec=".4g", s=1.0: [fmt(fig[l].get(k) * s if fig[l].get(k) is not None else None, spec) for l in labels]  # noqa: E731
     rows = [("status", [str(fig[l]["status"]) for l in labels]),
             ("steps, dt (s), end time (s)", [f"{fig[l]['steps']}, {fmt(fig[l]['dt_s'])}, {fmt(fig[l]['end_time_s'])}" for l in labels]),
@@ -684,8 +686,8 @@ def table(fig, runs):
     rows += [("max wall displacement (m), at t (s)", [f"{fmt(fig[l].get('max_wall_displacement_m'))}, {fmt(fig[l].get('max_wall_displacement_time_s'))}" for l in labels]),
              ("wall displacement at peak systole (m)", T("peak_wall_displacement_m")),
              ("max solid displacement, whole wall (m)", T("max_displacement_m")),
-             ("outlet pressure over the run (mmHg)", [f"{fmt(fig[l].get('pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('pressure_max_mmhg'), '.1f')}" for l in labels]),
-             ("outlet pressure in the window (mmHg)", [f"{fmt(fig[l].get('window_pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('window_pressure_max_mmhg'), '.1f')}" for l in labels]),
+             (f"outlet pressure over the run{every} (mmHg)", [f"{fmt(fig[l].get('pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('pressure_max_mmhg'), '.1f')}" for l in labels]),
+             (f"outlet pressure in the window{every} (mmHg)", [f"{fmt(fig[l].get('window_pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('window_pressure_max_mmhg'), '.1f')}" for l in labels]),
              ("coupling iterations per step, mean / max", [f"{fmt(fig[l].get('coupling_iterations_mean'), '.2f')} / {fmt(fig[l].get('coupling_iterations_max'), '.0f')}" for l in labels]),
              ("wall time (s)", T("wall_seconds", ".1f")),
              ("fluid s per step (its solves, all block iterations)", T("fluid_seconds_per_step", ".2f")),
