@@ -33,6 +33,8 @@ struct _p_FsiSolid {
   DM dm;
   PetscSection section;
   PetscInt ndof, nen, vStart, vEnd, cStart, cEnd;
+  PetscInt *cell_off;   /* per cell, nen local offsets of its vertices' dofs (closure order) */
+  PetscReal *cell_X;    /* per cell, nen x 3 reference coordinates (the same order) */
   DMPolytopeType ct;
   Mat J, M;
   KSP ksp, ksp_mass;
@@ -285,19 +287,34 @@ static PetscErrorCode FsiSolidCreateSection(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode FsiSolidCellData(FsiSolid s, PetscInt c, Vec loc, PetscReal X[], PetscReal u[])
+/* The cells' vertex dof offsets and reference coordinates, once: the section has dofs on vertices only
+   and no closure permutation, so DMPlexVecGetClosure / DMPlexVecSetClosure would visit exactly these
+   entries in this order; the element loop then reads and adds by index (the closures cost about 4 us
+   per tetrahedron, most of a residual assembly: 0.1 s for 23,000 tetrahedra, cases/bifurcation). */
+static PetscErrorCode FsiSolidCellCache(FsiSolid s)
 {
-  PetscInt nv, csize = s->nen * s->ndof;
-  PetscScalar *vals = NULL;
+  PetscInt nc = s->cEnd - s->cStart, verts[SOLID_MAX_NEN], nv;
 
   PetscFunctionBeginUser;
-  PetscCall(FsiMeshGetPointVertices(s->dm, c, &nv, NULL, X));
-  if (u) {
-    PetscCall(DMPlexVecGetClosure(s->dm, s->section, loc, c, &csize, &vals));
-    for (PetscInt i = 0; i < s->nen * s->ndof; i++) u[i] = PetscRealPart(vals[i]);
-    PetscCall(DMPlexVecRestoreClosure(s->dm, s->section, loc, c, &csize, &vals));
+  PetscCall(PetscMalloc2(nc * s->nen, &s->cell_off, nc * s->nen * 3, &s->cell_X));
+  for (PetscInt c = s->cStart; c < s->cEnd; c++) {
+    PetscCall(FsiMeshGetPointVertices(s->dm, c, &nv, verts, &s->cell_X[(c - s->cStart) * s->nen * 3]));
+    PetscCheck(nv == s->nen, PETSC_COMM_SELF, PETSC_ERR_PLIB, "solid: cell %" PetscInt_FMT " has %" PetscInt_FMT " vertices, not %" PetscInt_FMT, c, nv, s->nen);
+    for (PetscInt a = 0; a < nv; a++) PetscCall(PetscSectionGetOffset(s->section, verts[a], &s->cell_off[(c - s->cStart) * s->nen + a]));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Cell c's reference coordinates X (nen x 3) and, if u, its nodal unknowns (nen x ndof) from the local array y. */
+static void FsiSolidCellData(FsiSolid s, PetscInt c, const PetscScalar *y, PetscReal X[], PetscReal u[])
+{
+  const PetscInt  *off = &s->cell_off[(c - s->cStart) * s->nen];
+  const PetscReal *x   = &s->cell_X[(c - s->cStart) * s->nen * 3];
+
+  for (PetscInt i = 0; i < 3 * s->nen; i++) X[i] = x[i];
+  if (u)
+    for (PetscInt a = 0; a < s->nen; a++)
+      for (PetscInt k = 0; k < s->ndof; k++) u[a * s->ndof + k] = PetscRealPart(y[off[a] + k]);
 }
 
 static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[],
@@ -315,6 +332,8 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
   PetscReal X[3 * SOLID_MAX_NEN], u[SOLID_MAX_EDOF], Re[SOLID_MAX_EDOF], *Ke = NULL, minJ = PETSC_MAX_REAL, e = 0;
   PetscInt badcell = PETSC_MAX_INT, gbad;
   const PetscInt *cgid;
+  const PetscScalar *y;
+  PetscScalar *g = NULL;
 
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(s->ev_assemble, 0, 0, 0, 0));
@@ -326,18 +345,26 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
     PetscCall(MatZeroEntries(K));
     PetscCall(PetscMalloc1(SOLID_MAX_EDOF * SOLID_MAX_EDOF, &Ke));
   }
+  PetscCall(VecGetArrayRead(s->Yloc, &y));
+  if (Fint) PetscCall(VecGetArray(s->Gloc, &g));
   for (PetscInt c = s->cStart; c < s->cEnd; c++) {
     SolidElementInfo info;
-    PetscCall(FsiSolidCellData(s, c, s->Yloc, X, u));
+    FsiSolidCellData(s, c, y, X, u);
     FsiSolidElement(s, X, u, Fint ? Re : NULL, Ke, &info);
     e += info.energy;
     if (s->ectx.model == SOLID_MODEL_SVK && !(info.min_detF > 0) && cgid[c - s->cStart] < badcell) {
       badcell = cgid[c - s->cStart];
       minJ    = info.min_detF;
     }
-    if (Fint) PetscCall(DMPlexVecSetClosure(s->dm, s->section, s->Gloc, c, Re, ADD_VALUES));
+    if (Fint) { /* as DMPlexVecSetClosure(ADD_VALUES), also into the fixed dofs, which the global vector does not hold */
+      const PetscInt *off = &s->cell_off[(c - s->cStart) * s->nen];
+      for (PetscInt a = 0; a < s->nen; a++)
+        for (PetscInt k = 0; k < s->ndof; k++) g[off[a] + k] += Re[a * s->ndof + k];
+    }
     if (K) PetscCall(DMPlexMatSetClosure(s->dm, s->section, NULL, K, c, Ke, ADD_VALUES));
   }
+  if (Fint) PetscCall(VecRestoreArray(s->Gloc, &g));
+  PetscCall(VecRestoreArrayRead(s->Yloc, &y));
   PetscCall(PetscFree(Ke));
   PetscCall(MPIU_Allreduce(&badcell, &gbad, 1, MPIU_INT, MPI_MIN, s->comm));
   PetscCheck(gbad == PETSC_MAX_INT, s->comm, PETSC_ERR_NOT_CONVERGED,
@@ -364,7 +391,7 @@ static PetscErrorCode FsiSolidAssembleMass(FsiSolid s)
   PetscFunctionBeginUser;
   PetscCall(MatZeroEntries(s->M));
   for (PetscInt c = s->cStart; c < s->cEnd; c++) {
-    PetscCall(FsiSolidCellData(s, c, NULL, X, NULL));
+    FsiSolidCellData(s, c, NULL, X, NULL);
     SolidElementMass(s->nen, s->rho, X, Me);
     for (PetscInt i = 0; i < n * n; i++) Ke[i] = 0;
     for (PetscInt a = 0; a < s->nen; a++)
@@ -789,6 +816,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   }
 
   PetscCall(FsiSolidCreateSection(s));
+  PetscCall(FsiSolidCellCache(s));
   PetscCall(DMSetMatType(s->dm, MATAIJ));
   PetscCall(DMCreateMatrix(s->dm, &s->J));
   PetscCall(MatSetOption(s->J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
@@ -1181,15 +1209,15 @@ PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, Pe
       for (PetscInt d = 0; d < 3; d++) u[3 * v + d] = PetscRealPart(y[off + d]);
       if (p) p[v] = s->ectx.pscale * PetscRealPart(y[off + 3]);
     }
-    PetscCall(VecRestoreArrayRead(s->Yloc, &y));
     for (PetscInt c = s->cStart; c < s->cEnd; c++) {
       PetscReal X[3 * SOLID_MAX_NEN], ue[SOLID_MAX_EDOF];
       SolidElementInfo info;
-      PetscCall(FsiSolidCellData(s, c, s->Yloc, X, ue));
+      FsiSolidCellData(s, c, y, X, ue);
       FsiSolidElement(s, X, ue, NULL, NULL, &info);
       for (PetscInt k = 0; k < 6; k++) stress[6 * (c - s->cStart) + k] = info.stress[k];
       mean[c - s->cStart] = (info.stress[0] + info.stress[1] + info.stress[2]) / 3.0;
     }
+    PetscCall(VecRestoreArrayRead(s->Yloc, &y));
     PetscCall(FsiOutputBeginStep(s->out, step < 0 ? s->step : step, time));
     PetscCall(FsiOutputAddNodalField(s->out, "displacement", 3, u));
     PetscCall(FsiOutputAddNodalField(s->out, "velocity", 3, vel));
@@ -1270,6 +1298,7 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
     for (PetscInt g = 0; g < s->nfixed[k]; g++) PetscCall(PetscFree(s->fixed[k][g]));
   PetscCall(FsiOutputDestroy(&s->out));
   PetscCall(FsiCsvDestroy(&s->csv));
+  PetscCall(PetscFree2(s->cell_off, s->cell_X));
   PetscCall(MatDestroy(&s->J));
   PetscCall(MatDestroy(&s->M));
   PetscCall(KSPDestroy(&s->ksp));
