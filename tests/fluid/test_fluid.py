@@ -83,6 +83,22 @@ def windkessel():
     check(abs(s["outlet_pressure"] / p_ref - 1) < 1e-5, f"RCR: outlet pressure {s['outlet_pressure']:.4f} Pa -> p_d + Q (R_p + R_d) = {p_ref:.4f} Pa")
 
 
+def rc_trapezoidal(q, R, C, dt):
+    """The pressures of an RC element (C dp/dt = Q - p / R) fed by the flows q (one per step), from
+    p = 0 and Q = 0, by the trapezoidal rule of fluid/windkessel.h."""
+    p, pc, qp = [], 0.0, 0.0
+    for qn in q:
+        pc = (C * pc / dt + 0.5 * (qn + qp) - 0.5 * pc / R) / (C / dt + 0.5 / R)
+        p.append(pc)
+        qp = qn
+    return p
+
+
+def rel_dev(a, b, keys):
+    """The largest relative difference of the columns keys between the CSV rows a and b, row by row."""
+    return max(abs(float(y[k]) / float(x[k]) - 1) for x, y in zip(a, b) for k in keys)
+
+
 def bifurcation():
     """Two Windkessel outlets on a Y (cases/bifurcation/two-outlets.yaml): each outlet keeps its own
     R, C and state, the flow splits as two RC elements in parallel, and a run continued from its
@@ -107,26 +123,21 @@ def bifurcation():
     # own recorded flow, from p = 0 and Q = 0: a mixed-up R, C or state of the other outlet is off by
     # tens of percent; fluid.csv's 10 digits bound the agreement
     for i in range(2):
-        pc, qp, err = 0.0, 0.0, 0.0
-        for n in range(len(t)):
-            pc = (C[i] * pc / dt + 0.5 * (q[i][n] + qp) - 0.5 * pc / R[i]) / (C[i] / dt + 0.5 / R[i])
-            qp = q[i][n]
-            err = max(err, abs(pc - p[i][n]) / abs(p[i][-1]))
+        err = max(abs(a - b) / abs(p[i][-1]) for a, b in zip(rc_trapezoidal(q[i], R[i], C[i], dt), p[i]))
         check(err < 1e-8, f"outlet_{i + 1}: its pressure is its own RC element's (R {R[i]:.1e}, C {C[i]:.1e}) under its own flow, to {err:.1e}")
     # the physics: two RC elements in parallel under one pressure, (C1 + C2) dp/dt = Q - p (1/R1 + 1/R2),
     # Q_i = p / R_i + C_i dp/dt, integrated with the same rule. The daughters' own resistance (1.75-3.5%
     # of R_i: the outlet pressures differ by 1.7%) is left out, so 3%; from t = 0.05 s (two R_eq C_eq, after
     # the trapezoidal rule's start-up oscillation of the jump in Q)
-    pm, qp, worst = 0.0, 0.0, 0.0
-    for n in range(len(t)):
-        pn = ((C[0] + C[1]) * pm / dt + 0.5 * (qin[n] + qp) - 0.5 * pm * (1 / R[0] + 1 / R[1])) / ((C[0] + C[1]) / dt + 0.5 * (1 / R[0] + 1 / R[1]))
+    pm, worst = 0.0, 0.0
+    for n, pn in enumerate(rc_trapezoidal(qin, R[0] * R[1] / (R[0] + R[1]), C[0] + C[1], dt)):  # the pair as one RC element
         dpdt = (pn - pm) / dt
         if t[n] >= 0.05 - 1e-9:
             for i in range(2):
                 worst = max(worst, abs(pn / R[i] + C[i] * dpdt - q[i][n]) / Q)
         if abs(t[n] - 0.02) < 1e-9:
             early = (q[1][n] / q[0][n], (pn / R[1] + C[1] * dpdt) / (pn / R[0] + C[0] * dpdt))
-        pm, qp = pn, qin[n]
+        pm = pn
     check(worst < 0.03, f"from t = 0.05 s each outlet's flow is the parallel RC model's within {100 * worst:.2f}% of Q (bound 3%)")
     check(early[0] > 1.5 and early[1] > 1.5, f"at t = 0.02 s the compliant outlet_2 takes more flow despite its double R: Q2/Q1 = {early[0]:.2f} (model {early[1]:.2f})")
     split = q[0][-1] / q[1][-1]
@@ -139,7 +150,7 @@ def bifurcation():
                "-launch_fluid_ranks", "2")
     ok(c, "10 more from its fluid-state.h5 on 2 ranks")
     rc = c.csv("fluid.csv")
-    dev = max(abs(float(y[f"outlet_{i}_{k}"]) / float(x[f"outlet_{i}_{k}"]) - 1) for x, y in zip(rows[10:], rc) for i in (1, 2) for k in ("flow", "pressure"))
+    dev = rel_dev(rows[10:], rc, [f"outlet_{i}_{k}" for i in (1, 2) for k in ("flow", "pressure")])
     check(len(rc) == 10 and all(abs(float(y["time"]) - float(x["time"])) < 1e-12 for x, y in zip(rows[10:], rc)) and dev < 1e-7,
           f"the continued run's steps are the whole run's 11-20, both outlets' flow and pressure to {dev:.1e} (its inflow is not ramped again)")
     check("step 1/10 t = 0.11 s" in c.out, "its progress line gives the physical time (step 1/10 t = 0.11 s: the state file's clock)")
@@ -153,7 +164,7 @@ def bifurcation():
     c = fsirun(yaml, *tight, *ramp, "-time_steps", "3", "-fluid_initial", "file", "-fluid_initial_file", os.path.join(b.outdir, "fluid-state.h5"))
     ok(c, "3 more from the state at 0.03 s")
     ra, rc = a.csv("fluid.csv"), c.csv("fluid.csv")
-    dev = max(abs(float(y[k]) / float(x[k]) - 1) for x, y in zip(ra[3:], rc) for k in ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
+    dev = rel_dev(ra[3:], rc, ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
     check(len(rc) == 3 and dev < 1e-7 and float(ra[3]["inlet_flow"]) < 0.95 * Q,
           f"mid-ramp (inflow {float(ra[3]['inlet_flow']) / Q:.3f} Q at 0.04 s): the continued run's inflow and outlets are the uninterrupted run's to {dev:.1e}")
     # the same state on another clock (fluid_start_time 10.03 s): the ramp moves with it (this steady inflow
@@ -162,7 +173,7 @@ def bifurcation():
                "-fluid_start_time", "10.03")
     ok(c, "3 more from the same state, its clock at 10.03 s")
     rc = c.csv("fluid.csv")
-    dev = max(abs(float(y[k]) / float(x[k]) - 1) for x, y in zip(ra[3:], rc) for k in ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
+    dev = rel_dev(ra[3:], rc, ("inlet_flow", "outlet_1_flow", "outlet_2_pressure"))
     check(len(rc) == 3 and abs(float(rc[0]["time"]) - 10.04) < 1e-9 and dev < 1e-7,
           f"on a clock started at 10.03 s the ramp goes on as it was (steps at {rc[0]['time']} s ...; to {dev:.1e})")
 
