@@ -34,8 +34,9 @@ typedef struct {
   PetscReal         centre[3], normal[3]; /* area centroid, unit outward normal */
   PetscReal         flux_scale;           /* nodal profile factor that makes the discrete inflow Q */
   PetscInt          nmodes;
-  PetscBool         have_waveform, scale_flux;
+  PetscBool         have_waveform, scale_flux, have_fit;
   FsiWaveform       wave;
+  FsiWaveformFit    fit;  /* the waveform's fit to the samples of waveform_samples (have_fit) */
   FsiWomersley      wom;
   PetscComplex     *uhat; /* Womersley radial profile per local vertex (nmodes + 1 each) */
   Vec               c;    /* outward flux weights: Q_out = c . U (level t_{n+1}) */

@@ -324,9 +324,9 @@ PetscErrorCode FluidSolverCreate(MPI_Comm comm, FluidSolver *fs)
 
 PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
 {
-  char        mesh[PETSC_MAX_PATH_LEN] = "", wave[PETSC_MAX_PATH_LEN] = "", *outlets[FLUID_MAX_OUTLETS];
+  char        mesh[PETSC_MAX_PATH_LEN] = "", wave[PETSC_MAX_PATH_LEN] = "", samples[PETSC_MAX_PATH_LEN] = "", *outlets[FLUID_MAX_OUTLETS];
   PetscInt    noutlets = FLUID_MAX_OUTLETS;
-  PetscBool   set, wave_set;
+  PetscBool   set, wave_set, samples_set, flow_set = PETSC_FALSE;
   const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
   FluidInlet *in = &fs->inlet;
 
@@ -387,10 +387,14 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCheck(set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = traction in %s needs fluid: {inlet: {pressure: P}} (Pa)", cf);
     PetscCall(PetscOptionsReal("-inlet_pressure_duration", "traction inlet: the pressure acts for physical times below this (s); <= 0: always", NULL, in->pressure_duration, &in->pressure_duration, NULL));
   } else {
-    PetscCall(PetscOptionsReal("-inlet_flow", "mean flow rate Q_mean (m^3/s)", NULL, in->q_mean, &in->q_mean, &set));
-    PetscCheck(set, fs->comm, PETSC_ERR_USER_INPUT, "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s", cf);
+    PetscCall(PetscOptionsReal("-inlet_flow", "mean flow rate Q_mean (m^3/s)", NULL, in->q_mean, &in->q_mean, &flow_set));
   }
   PetscCall(PetscOptionsString("-inlet_waveform_file", "normalised Fourier waveform q(t)", NULL, wave, wave, sizeof wave, &wave_set));
+  PetscCall(PetscOptionsString("-inlet_waveform_samples", "flow samples 't Q' of one cycle, fitted by a Fourier series", NULL, samples, samples, sizeof samples, &samples_set));
+  PetscCheck(in->profile == FLUID_INLET_TRACTION || flow_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT,
+             "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s (or the flow's samples: {inlet: {waveform_samples: FILE}})", cf);
+  PetscCheck(!wave_set || !samples_set, fs->comm, PETSC_ERR_USER_INPUT,
+             "fluid: {inlet: {waveform_file, waveform_samples}} in %s: give one of them (a Fourier series or the samples of one cycle)", cf);
   PetscCall(PetscOptionsInt("-inlet_modes", "Fourier modes of the waveform to keep (default all)", NULL, in->nmodes, &in->nmodes, NULL));
   PetscCall(PetscOptionsReal("-inlet_period", "period T (s), overrides the file's", NULL, in->period, &in->period, NULL));
   PetscCall(PetscOptionsReal("-inlet_radius", "radius R of the inlet (m; default from the mesh)", NULL, in->radius, &in->radius, NULL));
@@ -423,7 +427,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCheck(fs->mu > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_viscosity = %g in %s: must be positive (dynamic viscosity, Pa s)", (double)fs->mu, cf);
   PetscCheck(in->q_mean == in->q_mean, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_flow in %s is not a number", cf);
   PetscCheck(in->radius >= 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_radius = %g in %s: must be positive", (double)in->radius, cf);
-  PetscCheck(in->profile != FLUID_INLET_WOMERSLEY || wave_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = womersley in %s needs fluid: {inlet: {waveform_file: FILE}}", cf);
+  PetscCheck(in->profile != FLUID_INLET_WOMERSLEY || wave_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = womersley in %s needs fluid: {inlet: {waveform_file: FILE}} (or waveform_samples: FILE)", cf);
+  PetscCheck(in->profile != FLUID_INLET_TRACTION || !samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = traction in %s: waveform_samples is a flow's, the traction inlet takes pressure and pressure_duration", cf);
   PetscCheck(noutlets <= FLUID_MAX_OUTLETS, fs->comm, PETSC_ERR_USER_INPUT, "fluid_outlets in %s: at most %d outlets", cf, FLUID_MAX_OUTLETS);
   PetscCall(FsiResolvePath(mesh, fs->mesh_file, sizeof fs->mesh_file));
   if (wave_set) {
@@ -431,6 +436,17 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCall(FsiResolvePath(wave, path, sizeof path));
     PetscCall(FsiWaveformLoad(fs->comm, path, in->nmodes, in->period, &in->wave));
     in->have_waveform = PETSC_TRUE;
+  }
+  if (samples_set) {
+    char path[PETSC_MAX_PATH_LEN];
+    FsiWaveformFit *fit = &in->fit;
+    PetscCall(FsiResolvePath(samples, path, sizeof path));
+    PetscCall(FsiWaveformLoadSamples(fs->comm, path, in->nmodes, in->period, &in->wave, fit));
+    in->have_waveform = in->have_fit = PETSC_TRUE;
+    if (!flow_set) in->q_mean = fit->q_mean;
+    PetscCall(PetscPrintf(fs->comm, "fsi-fluid: inflow from %" PetscInt_FMT " samples of %s: %" PetscInt_FMT " Fourier modes (at most %" PetscInt_FMT "), period %g s, mean %.4e m^3/s%s; the samples lie within %.2g%% of the mean flow from the series (RMS %.2g%%, the largest at t = %g s)\n",
+                          fit->nsamples, samples, in->wave.nmodes, fit->max_modes, (double)in->wave.period, (double)in->q_mean,
+                          flow_set ? " (the case's flow: the samples give the shape)" : "", (double)(100 * fit->max_dev), (double)(100 * fit->rms_dev), (double)fit->t_max_dev));
   }
   fs->noutlets = noutlets;
   for (PetscInt i = 0; i < noutlets; i++) {

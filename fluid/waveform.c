@@ -3,6 +3,7 @@
 #include <petscviewer.h>
 #include <ctype.h>
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -270,6 +271,338 @@ PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes
   PetscCallMPI(MPI_Bcast(w, (PetscMPIInt)sizeof(*w), MPI_BYTE, 0, comm));
   PetscCall(PetscInfo(NULL, "Waveform %s: %" PetscInt_FMT " modes, period %g s%s\n", path, w->nmodes, (double)w->period,
                       period_override > 0 ? " (given, not from the file)" : ""));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ------------------------------------------------------------------ sampled flows */
+#define WAVEFORM_MAX_SAMPLES 20000
+
+/* A flow-unit declaration inside a comment: "unit[s] (=|:) <unit>". A comment that merely mentions
+ * the word is not one: *found stays false. */
+static int WaveformParseUnit(const char *comment, const char *path, int lineno, PetscBool *found, PetscReal *unit,
+                             WaveformStatus *st)
+{
+  static const struct {
+    const char *name;
+    double factor;
+  } units[] = {{"m^3/s", 1.0},      {"m3/s", 1.0},      {"l/s", 1e-3},          {"ml/s", 1e-6},          {"cm^3/s", 1e-6},
+               {"cm3/s", 1e-6},     {"cc/s", 1e-6},     {"l/min", 1e-3 / 60.0}, {"ml/min", 1e-6 / 60.0}};
+  const char *p = WaveformFindWord(comment, "unit");
+  char tok[32];
+  size_t n = 0;
+
+  *found = PETSC_FALSE;
+  if (!p) return 0;
+  p += strlen("unit");
+  if (*p == 's' || *p == 'S') p++;
+  while (*p == ' ' || *p == '\t') p++;
+  if (*p != '=' && *p != ':') return 0;
+  p++;
+  while (*p == ' ' || *p == '\t') p++;
+  while (p[n] && !isspace((unsigned char)p[n]) && n < sizeof(tok) - 1) {
+    tok[n] = (char)tolower((unsigned char)p[n]);
+    n++;
+  }
+  tok[n] = 0;
+  for (size_t i = 0; i < sizeof(units) / sizeof(units[0]); i++)
+    if (!strcmp(tok, units[i].name)) {
+      *found = PETSC_TRUE;
+      *unit  = (PetscReal)units[i].factor;
+      return 0;
+    }
+  return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                      "waveform samples %s, line %d: unknown flow unit '%s' (use m^3/s, L/s, mL/s, cm^3/s, L/min or "
+                      "mL/min)",
+                      path, lineno, tok);
+}
+
+/* The least-squares fit of K modes to n samples (t_i, q_i) by Householder QR of the n x (2K + 1)
+ * matrix [1, cos(k theta_i), sin(k theta_i)]. x[0] = Q_0, x[2k - 1] = A_k, x[2k] = B_k. */
+static int WaveformLeastSquares(const char *path, PetscInt n, const double *t, const double *q, PetscInt K, double T,
+                                double *x, WaveformStatus *st)
+{
+  const PetscInt m = 2 * K + 1;
+  double *A = (double *)malloc(sizeof(double) * (size_t)n * (size_t)m), *b = (double *)malloc(sizeof(double) * (size_t)n),
+         *v = (double *)malloc(sizeof(double) * (size_t)n);
+  int fail = 0;
+
+  if (!A || !b || !v) {
+    free(A), free(b), free(v);
+    return WaveformFail(st, PETSC_ERR_MEM, "waveform samples %s: out of memory for the fit", path);
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    double s = fmod(t[i], T) / T, th;
+    if (s < 0) s += 1.0;
+    th    = 2.0 * PETSC_PI * s;
+    A[i]  = 1.0;
+    b[i]  = q[i];
+    for (PetscInt k = 1; k <= K; k++) {
+      A[(2 * k - 1) * n + i] = cos(k * th);
+      A[2 * k * n + i]       = sin(k * th);
+    }
+  }
+  for (PetscInt j = 0; j < m && !fail; j++) {
+    double *col = A + j * n, norm = 0, alpha, vv = 0;
+    for (PetscInt i = j; i < n; i++) norm += col[i] * col[i];
+    norm = sqrt(norm);
+    /* the columns have norm ~ sqrt(n / 2); a diagonal this small means a mode the samples do not fix */
+    if (!(norm > 1e-9 * sqrt((double)n))) {
+      fail = WaveformFail(st, PETSC_ERR_USER_INPUT,
+                          "waveform samples %s: the samples do not determine Fourier mode %" PetscInt_FMT
+                          " (use fewer modes)",
+                          path, (j + 1) / 2);
+      break;
+    }
+    alpha = col[j] > 0 ? -norm : norm;
+    for (PetscInt i = j; i < n; i++) v[i] = col[i];
+    v[j] -= alpha;
+    for (PetscInt i = j; i < n; i++) vv += v[i] * v[i];
+    for (PetscInt c = j; c <= m; c++) { /* c == m: the right-hand side */
+      double *y = (c < m) ? A + c * n : b, f = 0;
+      for (PetscInt i = j; i < n; i++) f += v[i] * y[i];
+      f *= 2.0 / vv;
+      for (PetscInt i = j; i < n; i++) y[i] -= f * v[i];
+    }
+  }
+  for (PetscInt j = m - 1; j >= 0 && !fail; j--) {
+    double r = b[j];
+    for (PetscInt c = j + 1; c < m; c++) r -= A[c * n + j] * x[c];
+    x[j] = r / A[j * n + j];
+  }
+  free(A), free(b), free(v);
+  return fail;
+}
+
+/* Parse a samples file and fit it (rank 0 only). Returns nonzero with st filled on failure. */
+static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w,
+                                FsiWaveformFit *fit, WaveformStatus *st)
+{
+  FILE *fp;
+  char line[WAVEFORM_LINE_LEN], quoted[64];
+  int lineno = 0, period_line = 0, unit_line = 0, first_line = 0;
+  PetscInt n = 0, cap = 0, nd, K, kmax;
+  PetscBool have_period = PETSC_FALSE, have_unit = PETSC_FALSE, header_done = PETSC_FALSE;
+  PetscReal file_period = 0, unit = 1.0, T;
+  double *t = NULL, *q = NULL, *x = NULL, gap = 0, tgap = 0, qabs = 0, dev2 = 0;
+
+  memset(w, 0, sizeof(*w));
+  memset(fit, 0, sizeof(*fit));
+  w->a[0] = 1.0;
+  fp      = fopen(path, "r");
+  if (!fp) return WaveformFail(st, PETSC_ERR_FILE_OPEN, "waveform samples %s: cannot open it (%s)", path, strerror(errno));
+#define SAMPLES_FAIL(...) \
+  do { \
+    (void)WaveformFail(st, __VA_ARGS__); \
+    fclose(fp); \
+    free(t), free(q); \
+    return 1; \
+  } while (0)
+  while (fgets(line, sizeof(line), fp)) {
+    size_t len = strlen(line);
+    char *hash, *p, *end;
+    double v[2];
+    int nv = 0;
+
+    lineno++;
+    if (len == sizeof(line) - 1 && line[len - 1] != '\n' && !feof(fp))
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: line longer than %d characters", path,
+                   lineno, WAVEFORM_LINE_LEN - 2);
+    while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
+    hash = strchr(line, '#');
+    if (hash) {
+      PetscBool found;
+      PetscReal value = 0;
+      if (WaveformParsePeriod(hash + 1, path, lineno, &found, &value, st)) {
+        fclose(fp);
+        free(t), free(q);
+        return 1;
+      }
+      if (found) {
+        if (have_period && PetscAbsReal(value - file_period) > 1e-12 * file_period)
+          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
+                       "waveform samples %s, line %d: period %g contradicts the period %g declared on line %d", path,
+                       lineno, (double)value, (double)file_period, period_line);
+        have_period = PETSC_TRUE;
+        file_period = value;
+        period_line = lineno;
+      }
+      if (WaveformParseUnit(hash + 1, path, lineno, &found, &value, st)) {
+        fclose(fp);
+        free(t), free(q);
+        return 1;
+      }
+      if (found) {
+        if (have_unit && value != unit)
+          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
+                       "waveform samples %s, line %d: this flow unit contradicts the one declared on line %d", path,
+                       lineno, unit_line);
+        have_unit = PETSC_TRUE;
+        unit      = value;
+        unit_line = lineno;
+      }
+      *hash = 0;
+    }
+    for (p = line; *p; p++)
+      if (*p == ',' || *p == '\t' || *p == ';') *p = ' ';
+    p = line;
+    while (*p == ' ') p++;
+    if (!*p) continue;
+    WaveformQuote(p, quoted);
+    for (;;) {
+      double val;
+      while (*p == ' ') p++;
+      if (!*p) break;
+      if (nv == 2)
+        SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
+                     "waveform samples %s, line %d: more than 2 columns (expected 't Q'), got '%s'", path, lineno, quoted);
+      errno = 0;
+      val   = strtod(p, &end);
+      if (end == p || (*end && *end != ' ') || errno == ERANGE || !isfinite(val)) {
+        nv = -1;
+        break;
+      }
+      v[nv++] = val;
+      p       = end;
+    }
+    if (nv < 0 && !n && !header_done) { /* a header line such as "time,flow" */
+      header_done = PETSC_TRUE;
+      continue;
+    }
+    if (nv < 0)
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: expected two numbers 't Q', got '%s'",
+                   path, lineno, quoted);
+    if (nv != 2)
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: expected 2 columns 't Q', got %d in '%s'",
+                   path, lineno, nv, quoted);
+    header_done = PETSC_TRUE;
+    if (n && !(v[0] > t[n - 1]))
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
+                   "waveform samples %s, line %d: time %g is not after the time before it (%g): the samples must be "
+                   "in increasing time",
+                   path, lineno, v[0], t[n - 1]);
+    if (n == WAVEFORM_MAX_SAMPLES)
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: more than %d samples (resample the curve)",
+                   path, lineno, WAVEFORM_MAX_SAMPLES);
+    if (n == cap) {
+      double *nt, *nq;
+      cap = cap ? 2 * cap : 256;
+      nt  = (double *)realloc(t, sizeof(double) * (size_t)cap);
+      if (nt) t = nt;
+      nq = (double *)realloc(q, sizeof(double) * (size_t)cap);
+      if (nq) q = nq;
+      if (!nt || !nq) SAMPLES_FAIL(PETSC_ERR_MEM, "waveform samples %s: out of memory at line %d", path, lineno);
+    }
+    if (!n) first_line = lineno;
+    t[n]   = v[0];
+    q[n++] = v[1];
+  }
+  if (ferror(fp)) SAMPLES_FAIL(PETSC_ERR_FILE_READ, "waveform samples %s: read error after line %d", path, lineno);
+  fclose(fp);
+#undef SAMPLES_FAIL
+#define SAMPLES_FAIL(...) \
+  do { \
+    (void)WaveformFail(st, __VA_ARGS__); \
+    free(t), free(q), free(x); \
+    return 1; \
+  } while (0)
+  if (n < 2)
+    SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s: %s 't Q', at least 2 needed", path,
+                 n ? "only one sample" : "no samples");
+  if (period_override < 0 || PetscIsInfOrNanReal(period_override))
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
+                 "waveform samples %s: the period given, %g, must be positive (or 0 to read it from the file)", path,
+                 (double)period_override);
+  if (period_override > 0) T = period_override;
+  else if (have_period) T = file_period;
+  else
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
+                 "waveform samples %s: no period in the file (add a comment '# Period T = <seconds> s') and none given",
+                 path);
+  if (t[n - 1] - t[0] > T * (1 + 1e-9))
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
+                 "waveform samples %s: the samples span %g s (t = %g to %g, lines %d to %d), more than one period T = %g s",
+                 path, t[n - 1] - t[0], t[0], t[n - 1], first_line, lineno, (double)T);
+  /* a last sample one period after the first closes the cycle: it is the first one again */
+  nd = (t[n - 1] - t[0] >= T * (1 - 1e-9)) ? n - 1 : n;
+  for (PetscInt i = 0; i < nd; i++) {
+    double g = (i + 1 < nd) ? t[i + 1] - t[i] : t[0] + T - t[nd - 1];
+    if (g > gap) gap = g, tgap = t[i];
+  }
+  kmax = (PetscInt)ceil(T / (2.0 * gap) - 1e-6) - 1;
+  kmax = PetscMin(PetscMax(kmax, 0), FSI_WAVEFORM_MAX_MODES);
+  if (nmodes_requested == PETSC_DETERMINE || nmodes_requested == PETSC_DEFAULT) nmodes_requested = kmax;
+  if (nmodes_requested < 0)
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: number of modes %" PetscInt_FMT " must be >= 0", path,
+                 nmodes_requested);
+  if (nmodes_requested > kmax)
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
+                 "waveform samples %s: %" PetscInt_FMT " modes requested, the %" PetscInt_FMT
+                 " samples determine at most %" PetscInt_FMT " (K modes need every gap between samples under T / (2 K): "
+                 "the largest is %g s, after t = %g s; at most %d modes are supported)",
+                 path, nmodes_requested, n, kmax, gap, tgap, FSI_WAVEFORM_MAX_MODES);
+  K = nmodes_requested;
+  x = (double *)malloc(sizeof(double) * (size_t)(2 * K + 1));
+  if (!x) SAMPLES_FAIL(PETSC_ERR_MEM, "waveform samples %s: out of memory for the fit", path);
+  if (WaveformLeastSquares(path, n, t, q, K, T, x, st)) {
+    free(t), free(q), free(x);
+    return 1;
+  }
+  for (PetscInt i = 0; i < n; i++) qabs = PetscMax(qabs, fabs(q[i]));
+  if (!(fabs(x[0]) > 1e-9 * qabs))
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
+                 "waveform samples %s: the samples' mean flow is %g, zero: the inflow is Q_mean q(t) with q normalised "
+                 "by the mean",
+                 path, x[0]);
+  w->nmodes = K;
+  w->period = T;
+  for (PetscInt k = 1; k <= K; k++) {
+    w->a[k] = (PetscReal)(x[2 * k - 1] / x[0]);
+    w->b[k] = (PetscReal)(x[2 * k] / x[0]);
+  }
+  fit->nsamples  = n;
+  fit->max_modes = kmax;
+  fit->unit      = unit;
+  fit->q_mean    = (PetscReal)(x[0] * unit);
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal qf;
+    double d;
+    (void)FsiWaveformEval(w, (PetscReal)t[i], &qf);
+    d = fabs(q[i] - x[0] * qf) / fabs(x[0]);
+    dev2 += d * d;
+    if (d > fit->max_dev || i == 0) fit->max_dev = (PetscReal)d, fit->t_max_dev = (PetscReal)t[i];
+  }
+  fit->rms_dev = (PetscReal)sqrt(dev2 / n);
+#undef SAMPLES_FAIL
+  free(t), free(q), free(x);
+  st->code = 0;
+  return 0;
+}
+
+PetscErrorCode FsiWaveformLoadSamples(MPI_Comm comm, const char path[], PetscInt nmodes_requested,
+                                      PetscReal period_override, FsiWaveform *w, FsiWaveformFit *fit)
+{
+  PetscMPIInt rank;
+  WaveformStatus *st;
+
+  PetscFunctionBeginUser;
+  PetscCheck(path, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "null file name");
+  PetscCheck(w && fit, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "null pointer w or fit");
+  PetscCall(PetscNew(&st));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) (void)WaveformParseSamples(path, nmodes_requested, period_override, w, fit, st);
+  PetscCallMPI(MPI_Bcast(st, (PetscMPIInt)sizeof(*st), MPI_BYTE, 0, comm));
+  if (st->code) {
+    char msg[WAVEFORM_MSG_LEN];
+    PetscCall(PetscStrncpy(msg, st->msg, sizeof(msg)));
+    PetscErrorCode code = st->code;
+    PetscCall(PetscFree(st));
+    SETERRQ(comm, code, "%s", msg);
+  }
+  PetscCall(PetscFree(st));
+  PetscCallMPI(MPI_Bcast(w, (PetscMPIInt)sizeof(*w), MPI_BYTE, 0, comm));
+  PetscCallMPI(MPI_Bcast(fit, (PetscMPIInt)sizeof(*fit), MPI_BYTE, 0, comm));
+  PetscCall(PetscInfo(NULL, "Waveform samples %s: %" PetscInt_FMT " samples, %" PetscInt_FMT " modes, period %g s, max deviation %g\n",
+                      path, fit->nsamples, w->nmodes, (double)w->period, (double)fit->max_dev));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

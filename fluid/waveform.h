@@ -43,6 +43,39 @@ typedef struct {
 PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override,
                                FsiWaveform *w);
 
+/* What a fit to sampled flows found (FsiWaveformLoadSamples). */
+typedef struct {
+  PetscInt nsamples;   /* data lines read */
+  PetscInt max_modes;  /* the most modes the samples determine: the largest K with max gap < T / (2 K) */
+  PetscReal unit;      /* the file's flow unit in m^3/s (1 unless a comment declares another) */
+  PetscReal q_mean;    /* the fitted mean flow, m^3/s */
+  PetscReal max_dev;   /* max over the samples of |Q_i - Q_fit(t_i)| / |mean| */
+  PetscReal rms_dev;   /* the same, root mean square */
+  PetscReal t_max_dev; /* the time of the sample where max_dev occurs (s) */
+} FsiWaveformFit;
+
+/* FsiWaveformLoadSamples - a waveform fitted to flow samples "t Q" of one cycle (a measured curve,
+ * PC-MRI or Doppler, or one digitised from a paper). Collective on comm, like FsiWaveformLoad.
+ *
+ * The file: lines starting with '#' are comments; one may declare the period ("# Period T = 0.951 s",
+ * as in the Fourier format) and one the flow's unit ("# unit: mL/s"; m^3/s, m3/s, L/s, mL/s, ml/s,
+ * cm^3/s, cm3/s, cc/s, L/min, mL/min; default m^3/s). Every other non-blank line holds two numbers
+ * "t Q" (time in s; spaces, tabs, commas or semicolons between), with t strictly increasing over at
+ * most one period (a last sample at t_first + T closes the cycle: it is the first one again); one
+ * header line before the data ("time,flow") is skipped.
+ *
+ * The series Q_0 + sum_k [A_k cos(2 pi k t / T) + B_k sin(2 pi k t / T)], k = 1..K, is the least-squares
+ * fit to the samples (Householder QR): on uniform samples the discrete Fourier transform truncated
+ * to K modes, exact for a series of K modes or fewer; w holds a_k = A_k / Q_0, b_k = B_k / Q_0 and
+ * fit->q_mean = Q_0 in m^3/s. K is nmodes_requested, or with PETSC_DETERMINE the most the samples
+ * determine: K with the largest gap between samples (around the cycle) below T / (2 K) (for n uniform
+ * samples K < n / 2), a condition under which the samples fix a series of K modes stably (the
+ * nonuniform sampling theorem of Groechenig, 1992). More modes than that is an error, and so is a
+ * zero mean.
+ */
+PetscErrorCode FsiWaveformLoadSamples(MPI_Comm comm, const char path[], PetscInt nmodes_requested,
+                                      PetscReal period_override, FsiWaveform *w, FsiWaveformFit *fit);
+
 /* FsiWaveformSetCoefficients - a waveform from arrays a[0..nmodes-1], b[0..nmodes-1] holding modes
  * k = 1..nmodes (note the shift: a[k-1] is a_k). Not collective. */
 PetscErrorCode FsiWaveformSetCoefficients(PetscInt nmodes, const PetscReal a[], const PetscReal b[], PetscReal period,

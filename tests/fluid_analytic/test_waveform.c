@@ -1,5 +1,5 @@
 /* The Fourier waveform reader and evaluator (fluid/waveform.c) on the shipped ICA waveform and on
- * deliberately broken files. Options: -data <ica-flow-fourier.txt> -tmpdir <dir for scratch files>. */
+ * deliberately broken files, and the least-squares fit to sampled flows (FsiWaveformLoadSamples). Options: -data <ica-flow-fourier.txt> -tmpdir <dir for scratch files>. */
 #include "testutil.h"
 #include "waveform.h"
 #include <petscviewer.h>
@@ -35,6 +35,43 @@ static PetscErrorCode Extrema(const FsiWaveform *w, PetscInt n, PetscReal *qmax,
     if (q < *qmin) *qmin = q, *tmin = t;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Write n samples (t_i, scale q(t_i)) of w to a file: t_i = (i + jitter sin(i)) T / n for i = 0..n-1
+ * (plus t = T when close is true), a header for the period and the unit, and a column header. */
+static PetscErrorCode WriteSamples(const char dir[], const char name[], const FsiWaveform *w, PetscInt n, PetscReal jitter,
+                                   PetscBool close, PetscReal scale, const char unit[], char path[], size_t len)
+{
+  PetscMPIInt rank;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(path, len, "%s/%s", dir, name));
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+  if (rank == 0) {
+    FILE *fp = fopen(path, "w");
+    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+    fprintf(fp, "# sampled flow\n# Period T = %.17g s\n# flow unit: %s\ntime,flow\n", (double)w->period, unit);
+    for (PetscInt i = 0; i < n + (close ? 1 : 0); i++) {
+      PetscReal t = (i == n) ? w->period : (i + jitter * PetscSinReal((PetscReal)i)) * w->period / n, q;
+      PetscCall(FsiWaveformEval(w, t, &q));
+      fprintf(fp, "%.17g, %.17g\n", (double)t, (double)(scale * q));
+    }
+    fclose(fp);
+  }
+  PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* max_k max(|a_k - a'_k|, |b_k - b'_k|) over k = 1..max(N, N'), a missing mode counting as 0. */
+static PetscReal CoefficientDistance(const FsiWaveform *u, const FsiWaveform *v)
+{
+  PetscReal d = 0;
+  for (PetscInt k = 1; k <= PetscMax(u->nmodes, v->nmodes); k++) {
+    PetscReal ua = k <= u->nmodes ? u->a[k] : 0, ub = k <= u->nmodes ? u->b[k] : 0;
+    PetscReal va = k <= v->nmodes ? v->a[k] : 0, vb = k <= v->nmodes ? v->b[k] : 0;
+    d = PetscMax(d, PetscMax(PetscAbsReal(ua - va), PetscAbsReal(ub - vb)));
+  }
+  return d;
 }
 
 int main(int argc, char **argv)
@@ -165,6 +202,110 @@ int main(int argc, char **argv)
   ierr = FsiWaveformLoad(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &w5);
   TestExpectError(&tally, &cap, ierr, "mode 0 not normalised", path, "line 2");
   PetscCall(PetscPopErrorHandler());
+
+  /* 4. Sampled flows (FsiWaveformLoadSamples): a least-squares Fourier fit. The samples are written
+   * with 17 digits, so every recovery below is exact to round-off: on uniform samples the fit is the
+   * truncated discrete Fourier transform, exact for a series of the modes fitted or fewer as long as no
+   * mode aliases onto another (k +- j != 0 mod n); on jittered samples it is exact for such a series
+   * whenever the samples determine it (the gap condition, waveform.h). 1e-11 allows the QR's
+   * round-off, ~1e-15 times the condition number (near 1 for uniform, below 1e3 for the jitter). */
+  {
+    FsiWaveform ws, wx;
+    FsiWaveformFit fit;
+
+    /* 48 uniform frames of the ICA waveform at 4 mL/s (a PC-MRI-like cycle), in mL/s */
+    PetscCall(WriteSamples(dir, "wf-samples48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", path, sizeof(path)));
+    PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 20, 0, &ws, &fit));
+    TestCheckLE(&tally, "48 uniform samples, 20 modes: the ICA coefficients", CoefficientDistance(&ws, &w), 1e-11);
+    TestCheckLE(&tally, "  ... mean 4 mL/s read as 4e-6 m^3/s (relative)", PetscAbsReal(fit.q_mean / 4e-6 - 1), 1e-13);
+    TestCheckLE(&tally, "  ... period from the file, 0.951 s", PetscAbsReal(ws.period - 0.951), 1e-15);
+    TestCheckLE(&tally, "  ... the series through every sample (max deviation / mean)", fit.max_dev, 1e-12);
+    TestCheckLE(&tally, "  ... 48 samples, at most 23 modes (every gap under T / (2 K))",
+                (PetscReal)(PetscAbsInt(fit.nsamples - 48) + PetscAbsInt(fit.max_modes - 23)), 0);
+    PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit));
+    TestCheckLE(&tally, "  ... by default those 23 modes, 21-23 zero: the same series", (PetscReal)PetscAbsInt(ws.nmodes - 23) + CoefficientDistance(&ws, &w), 1e-11);
+    /* the same frames closed by a last sample at t = T, in L/min: the same fit */
+    PetscCall(WriteSamples(dir, "wf-samples49.csv", &w, 48, 0, PETSC_TRUE, 4.0 * 60e-3, "L/min", path, sizeof(path)));
+    PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit));
+    TestCheckLE(&tally, "closed cycle (a 49th sample at t = T), in L/min: the same 23 modes", (PetscReal)PetscAbsInt(ws.nmodes - 23) + CoefficientDistance(&ws, &w), 1e-11);
+    TestCheckLE(&tally, "  ... mean 0.24 L/min = 4e-6 m^3/s (relative)", PetscAbsReal(fit.q_mean / 4e-6 - 1), 1e-13);
+    /* jittered times, t_i = (i + 0.3 sin i) T / 97: the gaps are (1 + 0.6 sin(1/2) cos(i + 1/2)) T / 97,
+     * the largest 1.2873 T / 97 (i = 56), so K < 97 / (2 1.2873) = 37.68: up to 37 modes */
+    PetscCall(WriteSamples(dir, "wf-jitter.csv", &w, 97, 0.3, PETSC_FALSE, 5e-6, "m^3/s", path, sizeof(path)));
+    PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 20, 0, &ws, &fit));
+    TestCheckLE(&tally, "97 jittered samples, 20 modes: the ICA coefficients", CoefficientDistance(&ws, &w), 1e-11);
+    TestCheckLE(&tally, "  ... mean 5e-6 m^3/s (relative)", PetscAbsReal(fit.q_mean / 5e-6 - 1), 1e-13);
+    TestCheckLE(&tally, "  ... at most 37 modes (the gap condition on 97 jittered samples)",
+                (PetscReal)PetscAbsInt(fit.max_modes - 37), 0);
+    /* truncation: a 40-mode series (the ICA's 20 and 20 more of amplitude 0.02 / (k - 20)) on 128
+     * uniform samples, fitted by 20 modes: exactly the first 20 (no aliasing: 40 + 20 < 128), and the
+     * reported deviation is that of the 20 modes left out, evaluated here at the samples */
+    {
+      PetscReal a[40], b[40], dmax = 0;
+      for (PetscInt k = 1; k <= 40; k++) {
+        a[k - 1] = k <= 20 ? w.a[k] : 0.02 / (k - 20);
+        b[k - 1] = k <= 20 ? w.b[k] : -0.01 / (k - 20);
+      }
+      PetscCall(FsiWaveformSetCoefficients(40, a, b, w.period, &wx));
+      PetscCall(WriteSamples(dir, "wf-trunc.csv", &wx, 128, 0, PETSC_FALSE, 1.0, "mL/s", path, sizeof(path)));
+      PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 20, 0, &ws, &fit));
+      TestCheckLE(&tally, "40-mode series on 128 samples fitted by 20: its first 20 modes", CoefficientDistance(&ws, &w), 1e-12);
+      for (PetscInt i = 0; i < 128; i++) {
+        PetscReal t = i * w.period / 128, q40, q20;
+        PetscCall(FsiWaveformEval(&wx, t, &q40));
+        PetscCall(FsiWaveformEval(&w, t, &q20));
+        dmax = PetscMax(dmax, PetscAbsReal(q40 - q20));
+      }
+      TestCheckLE(&tally, "  ... max deviation reported = modes 21-40 at the samples", PetscAbsReal(fit.max_dev - dmax), 1e-12);
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     (that deviation: %.4f of the mean, RMS %.4f)\n", (double)fit.max_dev, (double)fit.rms_dev));
+      TestCheckLE(&tally, "  ... and it is not trivial (> 0.05 of the mean)", fit.max_dev > 0.05 ? 0 : 1, 0);
+    }
+    /* the period given takes precedence over the file's: 0.96 s leaves a gap of 0.96 - 47 (0.951 / 48)
+     * = 0.0288 s from the last sample to the next cycle's first, so K < 0.96 / (2 0.0288) = 16.7 */
+    PetscCall(WriteSamples(dir, "wf-samples48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", path, sizeof(path)));
+    PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0.96, &ws, &fit));
+    TestCheckLE(&tally, "period given (0.96 s) over the file's: T = 0.96, at most 16 modes (the closing gap)",
+                PetscAbsReal(ws.period - 0.96) + PetscAbsInt(fit.max_modes - 16) + PetscAbsInt(ws.nmodes - 16), 0);
+
+    /* bad input: one line naming the file and what is wrong */
+    PetscCall(PetscPushErrorHandler(TestCaptureErrorHandler, &cap));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 24, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: 24 modes from 48 samples", path, "at most 23");
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, "/nonexistent/flow.csv", 5, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: missing file", "/nonexistent/flow.csv", "cannot open");
+    PetscCall(WriteFile(dir, "ws-order.csv", "# Period T = 1 s\n0 1\n0.5 2\n0.4 1\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: time going back", path, "line 4");
+    PetscCall(WriteFile(dir, "ws-span.csv", "# Period T = 1 s\n0 1\n0.5 2\n1.2 1\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: more than one period", path, "more than one period");
+    PetscCall(WriteFile(dir, "ws-cols.csv", "# Period T = 1 s\n0 1 3\n0.5 2 3\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: three columns", path, "line 2");
+    PetscCall(WriteFile(dir, "ws-onecol.csv", "# Period T = 1 s\n0\n0.5\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: one column", path, "line 2");
+    PetscCall(WriteFile(dir, "ws-text.csv", "# Period T = 1 s\ntime,flow\n0 1\n0.5 x\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: a word among the numbers (after the header)", path, "line 4");
+    PetscCall(WriteFile(dir, "ws-unit.csv", "# Period T = 1 s\n# unit: gallons/s\n0 1\n0.5 2\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: unknown unit", path, "gallons/s");
+    PetscCall(WriteFile(dir, "ws-noperiod.csv", "0 1\n0.5 2\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: no period", path, "no period");
+    PetscCall(WriteFile(dir, "ws-one.csv", "# Period T = 1 s\n0 1\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: a single sample", path, "at least 2");
+    PetscCall(WriteFile(dir, "ws-sine.csv", "# Period T = 1 s\n0 0\n0.25 1\n0.5 0\n0.75 -1\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 1, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: zero mean (a pure sine)", path, "zero");
+    /* samples in the first half of the cycle only: the gap of T / 2 leaves no mode determined */
+    PetscCall(WriteFile(dir, "ws-half.csv", "# Period T = 1 s\n0 1\n0.1 2\n0.2 3\n0.3 2\n0.4 1.5\n0.5 1\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 2, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: half a cycle, 2 modes", path, "the largest is 0.5 s");
+    PetscCall(PetscPopErrorHandler());
+  }
 
   PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%d passed, %d failed\n", tally.npass, tally.nfail));
   PetscCall(PetscFinalize());
