@@ -36,7 +36,7 @@ typedef struct {
   PetscInt          nmodes;
   PetscBool         have_waveform, scale_flux, have_fit;
   FsiWaveform       wave;
-  FsiWaveformFit    fit;  /* the waveform's fit to the samples of waveform_samples (have_fit) */
+  FsiWaveformFit    fit;  /* the waveform's fit to the samples of samples_file (have_fit) */
   FsiWomersley      wom;
   PetscComplex     *uhat; /* Womersley radial profile per local vertex (nmodes + 1 each) */
   Vec               c;    /* outward flux weights: Q_out = c . U (level t_{n+1}) */

@@ -432,7 +432,7 @@ PetscErrorCode FluidRun(void)
     if (fs->block_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_jacobians_kept", (PetscReal)fs->jacobians_kept));
     if (fs->slab_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_slab_jacobians_kept", (PetscReal)fs->slab_jacobians_kept));
     PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_flow", rep.inlet_flow));
-    if (fs->inlet.have_fit) { /* the inflow's series fitted to waveform_samples */
+    if (fs->inlet.have_fit) { /* the inflow's series fitted to samples_file */
       PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_waveform_modes", (PetscReal)fs->inlet.wave.nmodes));
       PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_flow_mean", fs->inlet.q_mean));
       PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_waveform_fit_max_deviation_rel", fs->inlet.fit.max_dev));

@@ -390,11 +390,11 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCall(PetscOptionsReal("-inlet_flow", "mean flow rate Q_mean (m^3/s)", NULL, in->q_mean, &in->q_mean, &flow_set));
   }
   PetscCall(PetscOptionsString("-inlet_waveform_file", "normalised Fourier waveform q(t)", NULL, wave, wave, sizeof wave, &wave_set));
-  PetscCall(PetscOptionsString("-inlet_waveform_samples", "flow samples 't Q' of one cycle, fitted by a Fourier series", NULL, samples, samples, sizeof samples, &samples_set));
+  PetscCall(PetscOptionsString("-inlet_samples_file", "flow samples 't Q' of one cycle, fitted by a Fourier series", NULL, samples, samples, sizeof samples, &samples_set));
   PetscCheck(in->profile == FLUID_INLET_TRACTION || flow_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT,
-             "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s (or the flow's samples: {inlet: {waveform_samples: FILE}})", cf);
+             "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s (or the flow's samples: {inlet: {samples_file: FILE}})", cf);
   PetscCheck(!wave_set || !samples_set, fs->comm, PETSC_ERR_USER_INPUT,
-             "fluid: {inlet: {waveform_file, waveform_samples}} in %s: give one of them (a Fourier series or the samples of one cycle)", cf);
+             "fluid: {inlet: {waveform_file, samples_file}} in %s: give one of them (a Fourier series or the samples of one cycle)", cf);
   PetscCall(PetscOptionsInt("-inlet_modes", "Fourier modes of the waveform to keep (default all)", NULL, in->nmodes, &in->nmodes, NULL));
   PetscCall(PetscOptionsReal("-inlet_period", "period T (s), overrides the file's", NULL, in->period, &in->period, NULL));
   PetscCall(PetscOptionsReal("-inlet_radius", "radius R of the inlet (m; default from the mesh)", NULL, in->radius, &in->radius, NULL));
@@ -427,8 +427,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCheck(fs->mu > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_viscosity = %g in %s: must be positive (dynamic viscosity, Pa s)", (double)fs->mu, cf);
   PetscCheck(in->q_mean == in->q_mean, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_flow in %s is not a number", cf);
   PetscCheck(in->radius >= 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_radius = %g in %s: must be positive", (double)in->radius, cf);
-  PetscCheck(in->profile != FLUID_INLET_WOMERSLEY || wave_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = womersley in %s needs fluid: {inlet: {waveform_file: FILE}} (or waveform_samples: FILE)", cf);
-  PetscCheck(in->profile != FLUID_INLET_TRACTION || !samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = traction in %s: waveform_samples is a flow's, the traction inlet takes pressure and pressure_duration", cf);
+  PetscCheck(in->profile != FLUID_INLET_WOMERSLEY || wave_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = womersley in %s needs fluid: {inlet: {waveform_file: FILE}} (or samples_file: FILE)", cf);
+  PetscCheck(in->profile != FLUID_INLET_TRACTION || !samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = traction in %s: samples_file is a flow's, the traction inlet takes pressure and pressure_duration", cf);
   PetscCheck(noutlets <= FLUID_MAX_OUTLETS, fs->comm, PETSC_ERR_USER_INPUT, "fluid_outlets in %s: at most %d outlets", cf, FLUID_MAX_OUTLETS);
   PetscCall(FsiResolvePath(mesh, fs->mesh_file, sizeof fs->mesh_file));
   if (wave_set) {

@@ -229,6 +229,9 @@ def bad_input():
         (("-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", bad_wave), "broken.txt"),
         (("-fluid_inlet_type", "womersley", "-fluid_inlet_waveform_file", case("womersley", "ica-flow-fourier.txt"), "-fluid_inlet_modes", "25"), "modes"),
         (("-fluid_inlet_type", "womersley"), "waveform_file"),
+        (("-fluid_inlet_waveform_file", case("womersley", "ica-flow-fourier.txt"), "-fluid_inlet_samples_file", case("womersley", "ica-flow-samples.csv")), "give one of them"),
+        (("-fluid_inlet_samples_file", case("womersley", "ica-flow-samples.csv"), "-fluid_inlet_modes", "30"), "at most 23"),
+        (("-fluid_inlet_samples_file", case("womersley", "nothere.csv")), "nothere.csv"),
         (("-fluid_inlet_typo", "1"), "fluid_inlet_typo"),
         (("-fluid_outlet_model", "rcr"), "outlet"),
     ]
@@ -271,6 +274,7 @@ def womersley():
             s = r.summary
             check(s["velocity_error_rel"] < 0.03, f"{kind}, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
             check(s["wss_error_rel"] < 0.05, f"{kind}, {name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes, {100 * s['wss_error_rms_rel']:.2f}% RMS)")
+    inflow_samples(wom, meshes[0][1])
     # unstructured tetrahedra: the velocity is within the issue's 3%, the WSS is not within 5% at this
     # size (measured 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the error is
     # the P1 solution's on irregular near-wall elements (the recovery fed the analytic field at these
@@ -283,6 +287,57 @@ def womersley():
     check(s["velocity_error_rel"] < 0.03, f"unstructured tetrahedra, peak systole: velocity within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
     check(s["wss_error_rel"] < 0.16, f"unstructured tetrahedra, peak systole: WSS max error {100 * s['wss_error_rel']:.2f}% < 16% (regression guard; 5% is met on layered tetrahedra)")
     check(s["wss_error_rms_rel"] < 0.07, f"unstructured tetrahedra, peak systole: WSS RMS error {100 * s['wss_error_rms_rel']:.2f}% < 7%")
+
+
+def ica_samples(path, n, mean_ml_s):
+    """Writes n uniform samples of one cycle of the ICA waveform at mean_ml_s mL/s, as a measured
+    curve would come (a header, mL/s, commas)."""
+    import math
+    w = 2 * math.pi / ICA_PERIOD
+    with open(path, "w") as f:
+        f.write(f"# {n} uniform samples of one cycle of ica-flow-fourier.txt at a mean of {mean_ml_s} mL/s, as a measured\n"
+                "# curve would come (written by ica_samples in tests/fluid/test_fluid.py; the format of\n"
+                "# fluid: {inlet: {samples_file: FILE}}, fluid/README.md)\n"
+                f"# Period T = {ICA_PERIOD} s\n# flow unit: mL/s\ntime_s,flow_ml_s\n")
+        for i in range(n):
+            t = i * ICA_PERIOD / n
+            q = 1 + sum(a * math.cos(k * w * t) + b * math.sin(k * w * t) for k, a, b in ica_waveform())
+            f.write(f"{t:.12f},{mean_ml_s * q:.12f}\n")
+
+
+def inflow_samples(wom, mesh):
+    """cases/womersley/womersley-samples.yaml: the Womersley case with its inflow given as 48 samples
+    of the cycle in mL/s (inlet: {samples_file: ica-flow-samples.csv}, no flow key) instead of the
+    Fourier series and Q_mean. The fit (20 modes, exact for a 20-mode series on 48 uniform samples,
+    fluid/waveform.h) and its mean give the same inflow, so the run equals the Fourier run to the
+    summary's digits. The committed samples are what ica_samples writes."""
+    d = tempfile.mkdtemp(prefix="fsisamples-")
+    samples = os.path.join(d, "flow.csv")
+    ica_samples(samples, 48, 4.0)
+    check(open(samples).read() == open(case("womersley", "ica-flow-samples.csv")).read(),
+          "cases/womersley/ica-flow-samples.csv is the ICA waveform's 48 samples at 4 mL/s")
+    text = open(case("womersley", "womersley-samples.yaml")).read()
+    check("samples_file: ica-flow-samples.csv" in text and "flow:" not in text, "the samples case has the samples and no flow key")
+    ref = fsirun(wom, "-fluid_mesh", mesh)
+    r = fsirun(case("womersley", "womersley-samples.yaml"), "-fluid_mesh", mesh)
+    ok(ref, "Womersley from the Fourier series")
+    ok(r, "Womersley from 48 samples in mL/s")
+    line = [l for l in r.out.splitlines() if "inflow from 48 samples" in l]
+    check(len(line) == 1 and "20 Fourier modes (at most 23)" in line[0], f"the set-up says how the samples were fitted: {line[:1]}")
+    s, s0 = r.summary, ref.summary
+    check(abs(s["inlet_flow_mean"] / 4e-6 - 1) < 1e-11, f"the samples' mean, 4 mL/s, is the inflow's Q_mean ({s['inlet_flow_mean']:.12e} m^3/s)")
+    check(s["inlet_waveform_modes"] == 20 and s["inlet_waveform_fit_max_deviation_rel"] < 1e-10,
+          f"20 modes through every sample ({s['inlet_waveform_fit_max_deviation_rel']:.1e} of the mean)")
+    keys = ("inlet_flow", "outlet_flow", "velocity_error_rel", "wss_error_rel", "max_wss_pa")
+    dev = rel_dev([s0], [s], keys)
+    check(dev < 1e-9, f"the run from the samples equals the run from the series: {', '.join(keys)} within {dev:.1e}")
+    dp = abs(s["outlet_pressure"] - s0["outlet_pressure"]) / abs(s0["outlet_pressure"])
+    check(dp < 1e-7, f"  ... and the outlet pressure ({dp:.1e})")
+    # 8 modes of the same samples: a smoother inflow, and the fit says how far it is from them
+    r = fsirun(case("womersley", "womersley-samples.yaml"), "-fluid_mesh", mesh, "-fluid_inlet_modes", "8", "-time_steps", "1")
+    ok(r, "8 modes of the samples")
+    check(0.05 < r.summary["inlet_waveform_fit_max_deviation_rel"] < 0.1,
+          f"8 modes miss the samples by {100 * r.summary['inlet_waveform_fit_max_deviation_rel']:.1f}% of the mean (the waveform file's truncation errors: 0.25 with 5 modes, 0.033 with 10)")
 
 
 def moving():
