@@ -444,8 +444,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCall(FsiWaveformLoadSamples(fs->comm, path, in->nmodes, in->period, &in->wave, fit));
     in->have_waveform = in->have_fit = PETSC_TRUE;
     if (!flow_set) in->q_mean = fit->q_mean;
-    PetscCall(PetscPrintf(fs->comm, "fsi-fluid: inflow from %" PetscInt_FMT " samples of %s: %" PetscInt_FMT " Fourier modes (at most %" PetscInt_FMT "), period %g s, mean %.4e m^3/s%s; the samples lie within %.2g%% of the mean flow from the series (RMS %.2g%%, the largest at t = %g s)\n",
-                          fit->nsamples, samples, in->wave.nmodes, fit->max_modes, (double)in->wave.period, (double)in->q_mean,
+    PetscCall(PetscPrintf(fs->comm, "%s: inflow from %" PetscInt_FMT " samples of %s: %" PetscInt_FMT " Fourier modes (at most %" PetscInt_FMT "), period %g s, mean %.4e m^3/s%s; the samples lie within %.2g%% of the mean flow from the series (RMS %.2g%%, the largest at t = %g s)\n",
+                          FsiGetName(), fit->nsamples, samples, in->wave.nmodes, fit->max_modes, (double)in->wave.period, (double)in->q_mean,
                           flow_set ? " (the case's flow: the samples give the shape)" : "", (double)(100 * fit->max_dev), (double)(100 * fit->rms_dev), (double)fit->t_max_dev));
   }
   fs->noutlets = noutlets;

@@ -1,6 +1,6 @@
 # fsi-fluid verification cases (cases/poiseuille, womersley, windkessel, fluid-moving) through fsirun.
 find_program(PYTHON3 python3 REQUIRED)
-foreach(t poiseuille windkessel ranks bad_input womersley moving uniform windkessel_ica predictor slab_jacobian_keep bifurcation)
+foreach(t poiseuille windkessel ranks bad_input womersley moving uniform windkessel_ica predictor slab_jacobian_keep bifurcation windkessel_tune)
   add_test(NAME fluid-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fluid.py ${t})
   set_tests_properties(fluid-${t} PROPERTIES
     ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}"

@@ -11,7 +11,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import ICA_PERIOD, case, check, check_outflow_volume, fail, fsirun, ica_waveform, write_case  # noqa: E402
+from fsitest import BIN, ICA_PERIOD, case, check, check_outflow_volume, fail, fsirun, ica_waveform, write_case  # noqa: E402
 
 PIPE_GEO = case("poiseuille", "pipe.geo")
 
@@ -450,6 +450,98 @@ def windkessel_ica():
     print(f"{r.seconds:.1f} s for the cycle, {r.summary['fluid_newton_iterations_mean']:.2f} Newton iterations per slab")
 
 
+def windkessel_tool(case_file, *options, expect_ok=True):
+    """Runs build/bin/fsi-windkessel CASE [options] -json FILE; returns (exit code, stdout, stderr, the JSON or None)."""
+    out = os.path.join(tempfile.mkdtemp(prefix="fsiwk-"), "wk.json")
+    cmd = [os.path.join(BIN, "fsi-windkessel"), case_file, *options, "-json", out]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    print("$ " + " ".join(cmd) + f"  -> exit {p.returncode}", flush=True)
+    if expect_ok and p.returncode != 0:
+        fail(f"fsi-windkessel failed: {p.stderr[-1500:]}")
+    return p.returncode, p.stdout, p.stderr, (json.load(open(out)) if p.returncode == 0 else None)
+
+
+def windkessel_tune():
+    """tools/windkessel/fsi-windkessel (fluid/wknetwork.c): the outlets' periodic pressure under a case's
+    inflow, and R and C for a target range.
+    1. The ICA case (one RC outlet): the range and the start value equal the RC formula evaluated here
+       independently (rc_periodic_pressure, 20000 samples: its own extremes within ~1e-8), and the
+       case's initial_pressure 11525 Pa is that start value (to its 5 digits).
+    2. The bifurcation (two RC outlets, R 5.1e9 and 10.2e9, C 1.3333e-10 and 0.6667e-10): in parallel
+       one RC of R1 R2 / (R1 + R2) = 3.4e9 and C1 + C2 = 2e-10, the ICA's, so the same range; the
+       shares 2/3 and 1/3.
+    3. Tuned to 80-120 mmHg and the printed values pasted back (7 digits): the range is 80-120 to
+       0.01 mmHg, for RC and for RCR with a tenth of R proximal.
+    4. A run with the tuned RC (the ICA waveform into a short pipe, one cycle from the tuned
+       initial_pressure, cases/windkessel/ica-pipe.yaml): within 3% of the tool's p(t) at every step
+       (the bound fluid-windkessel_ica holds the run to the RC formula), so inside 80-120 mmHg with
+       that margin; and periodic: p(T) within 1% of p(0).
+    5. Bad input: one error line each."""
+    import math
+    ica = case("ica", "rigid.yaml")
+    rc, out, err, j = windkessel_tool(ica)
+    print(out)
+    ts = [ICA_PERIOD * i / 20000 for i in range(20000)]
+    ps = [rc_periodic_pressure(t) for t in ts]
+    lo, hi = min(ps), max(ps)
+    c = j["case"]
+    check(abs(c["p_min_pa"] / lo - 1) < 1e-7 and abs(c["p_max_pa"] / hi - 1) < 1e-7,
+          f"ICA: {c['p_min_pa'] / MMHG:.3f} to {c['p_max_pa'] / MMHG:.3f} mmHg, the RC formula's {lo / MMHG:.3f} to {hi / MMHG:.3f}")
+    check(abs(c["p_start_pa"] / rc_periodic_pressure(0.0) - 1) < 1e-12, f"ICA: p(0) = {c['p_start_pa']:.3f} Pa is the formula's")
+    check(abs(c["p_start_pa"] - 11525) < 0.5, f"  ... and the case's initial_pressure 11525 Pa ({c['p_start_pa']:.2f})")
+    check(abs(c["p_mean_pa"] / (4e-6 * 3.4e9) - 1) < 1e-12, f"ICA: the mean is Q_mean R ({c['p_mean_pa']:.2f} Pa)")
+    check("85.06 to 114.85 mmHg" in out, "the ICA case's comment figures (85.1-114.8 mmHg) are printed")
+    rc, out, err, jb = windkessel_tool(case("bifurcation", "rigid.yaml"))
+    print(out)
+    dev = max(abs(jb["case"][k] / c[k] - 1) for k in ("p_min_pa", "p_max_pa", "p_mean_pa", "p_start_pa"))
+    check(dev < 1e-4, f"bifurcation: its two RC outlets in parallel give the ICA's range ({dev:.1e}; C1 + C2 = 2.0000e-10 to the case's 5 digits)")
+    check("mean flow share 66.67%" in out and "mean flow share 33.33%" in out, "bifurcation: shares 2/3 and 1/3")
+    # 3. tuning, and the printed values pasted back
+    for label, extra in (("RC", ()), ("RCR, proximal fraction 0.1", ("-proximal_fraction", "0.1"))):
+        rc, out, err, jt = windkessel_tool(ica, "-target", "80,120", *extra)
+        t = jt["tuned_outlet"]
+        check(abs(jt["tuned"]["p_min_pa"] / MMHG - 80) < 1e-6 and abs(jt["tuned"]["p_max_pa"] / MMHG - 120) < 1e-6, f"{label}: tuned to 80-120 mmHg")
+        keys = [l.strip() for l in out.splitlines() if l.startswith("    ") and ":" in l and "R_d C" not in l]
+        opts = []
+        for l in keys:
+            k, v = (x.strip() for x in l.split(":", 1))
+            opts += ["-fluid_outlet_" + k, v]
+        check(len(opts) >= 8, f"{label}: the printed YAML has the outlet's keys ({' '.join(opts)})")
+        if label != "RC":  # pasted over the case's RC block: its resistance key goes
+            opts += ["-fluid_outlet_resistance", "0"]
+        rc, out2, err, jp = windkessel_tool(ica, *opts)
+        lo2, hi2 = jp["case"]["p_min_pa"] / MMHG, jp["case"]["p_max_pa"] / MMHG
+        check(abs(lo2 - 80) < 0.01 and abs(hi2 - 120) < 0.01, f"{label}: pasted back, {lo2:.4f} to {hi2:.4f} mmHg")
+        if label == "RC":
+            tuned_rc = opts
+    # 4. a run with the tuned RC
+    r = fsirun(case("windkessel", "ica-pipe.yaml"), "-fluid_mesh", coarse_pipe(), *tuned_rc)
+    ok(r, "the ICA waveform into the tuned RC outlet")
+    rows = r.csv("fluid.csv")
+    R, C = float(tuned_rc[tuned_rc.index("-fluid_outlet_resistance") + 1]), float(tuned_rc[tuned_rc.index("-fluid_outlet_capacitance") + 1])
+    worst = max(abs(float(x["outlet_pressure"]) / rc_periodic_pressure(float(x["time"]), R=R, C=C) - 1) for x in rows)
+    p = [float(x["outlet_pressure"]) / MMHG for x in rows]
+    print(f"the run: {min(p):.2f} to {max(p):.2f} mmHg")
+    check(worst < 0.03, f"the run is within 3% of the tuned RC's p(t) at every step ({100 * worst:.2f}%)")
+    check(80 * 0.97 < min(p) and max(p) < 120 * 1.03, f"  ... {min(p):.2f} to {max(p):.2f} mmHg: 80-120 within that margin")
+    p0 = float(tuned_rc[tuned_rc.index("-fluid_outlet_initial_pressure") + 1])
+    check(abs(float(rows[-1]["outlet_pressure"]) / p0 - 1) < 0.01, f"periodic from the tuned initial pressure: p(T) / p(0) - 1 = {float(rows[-1]['outlet_pressure']) / p0 - 1:+.2%}")
+    # 5. bad input
+    bad = [((ica, "-target", "80"), "two pressures"),
+           ((ica, "-target", "120,80"), "0 < LO < HI"),
+           ((ica, "-target", "50,500"), "wider than this inflow"),
+           ((ica, "-target", "100,101", "-proximal_fraction", "0.3"), "narrower than the proximal resistance"),
+           ((ica, "-split", "1"), "give -target"),
+           ((case("bifurcation", "rigid.yaml"), "-target", "80,120", "-split", "1,2,3"), "3 shares for 2 outlets"),
+           ((ica, "-taget", "80,120"), "-taget"),
+           ((case("poiseuille", "poiseuille.yaml"),), "no Windkessel outlet"),
+           ((case("pulse-tube", "pulse-tube.yaml"),), "traction")]
+    for args, word in bad:
+        rc, out, err, _ = windkessel_tool(*args, expect_ok=False)
+        errs = [l for l in err.splitlines() if l.startswith("error:")]
+        check(rc != 0 and len(errs) == 1 and word in errs[0], f"{' '.join(args[1:]) or os.path.basename(args[0])}: one error line naming {word!r}: {errs[:1]}")
+
+
 def log_count(path, event):
     """The call count of a -log_view event (its first column)."""
     for line in open(path):
@@ -490,7 +582,7 @@ def slab_jacobian_keep():
     check(nb <= na + kept, f"at most one Newton step more per kept slab ({nb} <= {na} + {kept:g})")
 
 
-TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor, slab_jacobian_keep, bifurcation)}
+TESTS = {f.__name__: f for f in (poiseuille, windkessel, ranks, bad_input, womersley, moving, uniform, windkessel_ica, predictor, slab_jacobian_keep, bifurcation, windkessel_tune)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
