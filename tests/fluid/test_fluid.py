@@ -476,7 +476,8 @@ def windkessel_tune():
        initial_pressure, cases/windkessel/ica-pipe.yaml): within 3% of the tool's p(t) at every step
        (the bound fluid-windkessel_ica holds the run to the RC formula), so inside 80-120 mmHg with
        that margin; and periodic: p(T) within 1% of p(0).
-    5. Bad input: one error line each."""
+    5. Bad input: one error line each.
+    6. Flow shares by the outlets' areas from the mesh (-split area|murray)."""
     import math
     ica = case("ica", "rigid.yaml")
     rc, out, err, j = windkessel_tool(ica)
@@ -526,6 +527,22 @@ def windkessel_tune():
     check(80 * 0.97 < min(p) and max(p) < 120 * 1.03, f"  ... {min(p):.2f} to {max(p):.2f} mmHg: 80-120 within that margin")
     p0 = float(tuned_rc[tuned_rc.index("-fluid_outlet_initial_pressure") + 1])
     check(abs(float(rows[-1]["outlet_pressure"]) / p0 - 1) < 0.01, f"periodic from the tuned initial pressure: p(T) / p(0) - 1 = {float(rows[-1]['outlet_pressure']) / p0 - 1:+.2%}")
+    # 6. shares by the outlets' areas: a Y with daughters of 1.5 and 1.2 mm radius (bifurcation.geo
+    # rd2); the mesh's areas are those of inscribed polygons (measured 0.955 and 0.935 of pi r^2), and
+    # Murray's law (Q ~ r^3 ~ A^(3/2)) gives 0.661 / 0.339 on circles
+    mesh = gmsh(case("bifurcation", "bifurcation.geo"), lc=0.8e-3, rd2=1.2e-3)
+    for rule, e in (("murray", 1.5), ("area", 1.0)):
+        rc, out, err, ja = windkessel_tool(case("bifurcation", "rigid.yaml"), "-fluid_mesh", mesh, "-target", "80,120", "-split", rule)
+        a1, a2 = ja["area_outlet_1"], ja["area_outlet_2"]
+        c1, c2 = math.pi * 1.5e-3 ** 2, math.pi * 1.2e-3 ** 2
+        check(0.9 < a1 / c1 < 1 and 0.9 < a2 / c2 < 1, f"{rule}: outlet areas {a1:.4e}, {a2:.4e} m^2, {a1 / c1:.3f} and {a2 / c2:.3f} of pi r^2 (polygons)")
+        s1 = ja["tuned_outlet_1"]["share"]
+        check(abs(s1 - a1 ** e / (a1 ** e + a2 ** e)) < 1e-12, f"{rule}: outlet_1's share {s1:.4f} is A1^{e:g} / (A1^{e:g} + A2^{e:g})")
+        exact = 1.5 ** (2 * e) / (1.5 ** (2 * e) + 1.2 ** (2 * e))
+        check(abs(s1 / exact - 1) < 0.02, f"{rule}: ... {s1:.4f} against {exact:.4f} on circles (the polygons' 2%)")
+        check(abs(ja["tuned"]["p_min_pa"] / MMHG - 80) < 1e-6 and abs(ja["tuned"]["p_max_pa"] / MMHG - 120) < 1e-6, f"{rule}: still 80-120 mmHg")
+        r1, r2 = ja["tuned_outlet_1"]["distal_resistance"], ja["tuned_outlet_2"]["distal_resistance"]
+        check(abs(r2 / r1 - s1 / (1 - s1)) < 1e-9 * r2 / r1, f"{rule}: R2 / R1 = share1 / share2 ({r2 / r1:.4f})")
     # 5. bad input
     bad = [((ica, "-target", "80"), "two pressures"),
            ((ica, "-target", "120,80"), "0 < LO < HI"),
@@ -533,6 +550,8 @@ def windkessel_tune():
            ((ica, "-target", "100,101", "-proximal_fraction", "0.3"), "narrower than the proximal resistance"),
            ((ica, "-split", "1"), "give -target"),
            ((case("bifurcation", "rigid.yaml"), "-target", "80,120", "-split", "1,2,3"), "3 shares for 2 outlets"),
+           ((case("bifurcation", "rigid.yaml"), "-target", "80,120", "-split", "1,x"), "area or murray"),
+           ((case("bifurcation", "rigid.yaml"), "-target", "80,120", "-split", "1,-1"), "must be positive"),
            ((ica, "-taget", "80,120"), "-taget"),
            ((case("poiseuille", "poiseuille.yaml"),), "no Windkessel outlet"),
            ((case("pulse-tube", "pulse-tube.yaml"),), "traction")]

@@ -1,12 +1,15 @@
 static const char help[] =
   "fsi-windkessel: the periodic outlet pressure that a case's inflow gives with its Windkessel outlets,\n"
   "and the R and C that put it in a target range (fluid/wknetwork.h). Reads the case's fluid: keys.\n"
-  "Usage: fsi-windkessel CASE.yaml [-target LO,HI (mmHg)] [-split S1,S2,... (flow shares of the outlets)]\n"
+  "Usage: fsi-windkessel CASE.yaml [-target LO,HI (mmHg)] [-split S1,S2,...|area|murray (the outlets' flow shares:\n"
+  "       given, or by the outlets' areas A, or by A^(3/2), Murray's law, from the case's fluid mesh)]\n"
   "       [-proximal_fraction B (R_p / (R_p + R_d) of the tuned outlets; default 0, RC)] [-json FILE]\n"
   "       [any -fluid_... option, as for fsi-fluid]\n";
 
 #include "fluidimpl.h"
+#include "fsimesh.h"
 #include "wknetwork.h"
+#include <stdlib.h>
 
 #define MMHG 133.322387415
 
@@ -64,6 +67,74 @@ static PetscErrorCode PrintRange(FluidSolver fs, const Network *net, PetscReal t
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The area of each outlet of the network: the sum of its faces' areas in the case's fluid mesh. */
+static PetscErrorCode OutletAreas(FluidSolver fs, const Network *net, PetscReal area[])
+{
+  const char *groups[FLUID_MAX_OUTLETS];
+  DM dm;
+
+  PetscFunctionBeginUser;
+  for (PetscInt o = 0; o < net->n; o++) groups[o] = fs->outlet[net->index[o]].name;
+  PetscCall(FsiMeshLoad(PETSC_COMM_WORLD, fs->mesh_file, net->n, groups, &dm));
+  for (PetscInt o = 0; o < net->n; o++) {
+    PetscInt nf, *faces, nv, verts[FSI_MESH_MAX_CELL_VERTICES];
+    PetscReal x[3 * FSI_MESH_MAX_CELL_VERTICES], a = 0;
+    PetscCall(FsiMeshGetGroupFaces(dm, groups[o], &nf, &faces));
+    for (PetscInt f = 0; f < nf; f++) {
+      PetscReal u[3], v[3], c[3];
+      PetscCall(FsiMeshGetPointVertices(dm, faces[f], &nv, verts, x));
+      PetscCheck(nv == 3 || nv == 4, PETSC_COMM_SELF, PETSC_ERR_SUP, "outlet %s of %s: a face with %" PetscInt_FMT " vertices", groups[o], fs->mesh_file, nv);
+      for (int d = 0; d < 3; d++) { /* a triangle: (x1 - x0) x (x2 - x0) / 2; a quadrilateral: its diagonals' */
+        u[d] = nv == 3 ? x[3 + d] - x[d] : x[6 + d] - x[d];
+        v[d] = nv == 3 ? x[6 + d] - x[d] : x[9 + d] - x[3 + d];
+      }
+      c[0] = u[1] * v[2] - u[2] * v[1], c[1] = u[2] * v[0] - u[0] * v[2], c[2] = u[0] * v[1] - u[1] * v[0];
+      a += 0.5 * PetscSqrtReal(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    }
+    PetscCall(PetscFree(faces));
+    PetscCallMPI(MPI_Allreduce(&a, &area[o], 1, MPIU_REAL, MPIU_SUM, PETSC_COMM_WORLD));
+  }
+  PetscCall(DMDestroy(&dm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* -split: the shares of the outlets (normalised), given as numbers or by a rule on their areas. */
+static PetscErrorCode SplitShares(FluidSolver fs, const Network *net, const char text[], PetscReal split[], FILE *json)
+{
+  PetscReal s = 0;
+
+  PetscFunctionBeginUser;
+  if (!strcmp(text, "area") || !strcmp(text, "murray")) {
+    PetscReal area[FLUID_MAX_OUTLETS], e = strcmp(text, "area") ? 1.5 : 1.0;
+    PetscCall(OutletAreas(fs, net, area));
+    for (PetscInt o = 0; o < net->n; o++) {
+      split[o] = PetscPowReal(area[o], e);
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "  %-12s area %.6e m^2 (radius of that circle %.4e m)\n", fs->outlet[net->index[o]].name, (double)area[o],
+                            (double)PetscSqrtReal(area[o] / PETSC_PI)));
+      if (json) fprintf(json, "  \"area_%s\": %.17g,\n", fs->outlet[net->index[o]].name, (double)area[o]);
+    }
+  } else {
+    const char *p = text;
+    PetscInt    n = 0;
+    while (*p) {
+      char  *end;
+      double v = strtod(p, &end);
+      PetscCheck(end != p && (*end == ',' || !*end), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+                 "-split %s: shares S1,S2,... (numbers, in the order of fluid: {outlets}), area or murray", text);
+      PetscCheck(n < FLUID_MAX_OUTLETS, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split %s: more than %d shares", text, FLUID_MAX_OUTLETS);
+      split[n++] = (PetscReal)v;
+      p          = *end ? end + 1 : end;
+    }
+    PetscCheck(n == net->n, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split: %" PetscInt_FMT " shares for %" PetscInt_FMT " outlets", n, net->n);
+  }
+  for (PetscInt o = 0; o < net->n; o++) {
+    PetscCheck(split[o] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split: share %.4f of outlet %s must be positive", (double)split[o], fs->outlet[net->index[o]].name);
+    s += split[o];
+  }
+  for (PetscInt o = 0; o < net->n; o++) split[o] /= s;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* A command-line option that nothing read (a typo of -target, say) is an error; the framework's keys
  * (a run's command line pasted here: -time_steps, the solver options) are not. */
 static PetscErrorCode CheckCommandLineLeft(void)
@@ -90,7 +161,8 @@ static PetscErrorCode Run(void)
   FluidSolver fs;
   Network net;
   PetscReal target[2], split[FLUID_MAX_OUTLETS], beta = 0, t0 = 0, qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL;
-  PetscInt ntarget = 2, nsplit = FLUID_MAX_OUTLETS;
+  PetscInt ntarget = 2;
+  char splittext[1024] = "";
   PetscBool tune, have_split, have_beta, set;
   char jsonpath[PETSC_MAX_PATH_LEN] = "";
   FILE *json = NULL;
@@ -102,7 +174,7 @@ static PetscErrorCode Run(void)
   PetscCheck(!tune || ntarget == 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-target LO,HI: two pressures in mmHg, got %" PetscInt_FMT, ntarget);
   PetscCheck(!tune || (target[0] > 0 && target[1] > target[0]), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "-target %.4f,%.4f: LO and HI in mmHg with 0 < LO < HI", (double)target[0], (double)target[1]);
-  PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-split", split, &nsplit, &have_split));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-split", splittext, sizeof splittext, &have_split));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-proximal_fraction", &beta, &have_beta));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-json", jsonpath, sizeof jsonpath, &set));
   PetscCheck(!have_split || tune, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split is for tuning: give -target LO,HI too");
@@ -144,7 +216,7 @@ static PetscErrorCode Run(void)
   }
   PetscCall(PrintRange(fs, &net, t0, PETSC_TRUE, json, "case"));
   if (tune) {
-    PetscReal r_eq, tau, s = 0, p_lo = target[0] * MMHG, p_hi = target[1] * MMHG, p_d = net.wk[0].p_distal;
+    PetscReal r_eq, tau, p_lo = target[0] * MMHG, p_hi = target[1] * MMHG, p_d = net.wk[0].p_distal;
     Network tuned = net;
 
     if (!have_beta) { /* the case's own fraction when every outlet has one and the same */
@@ -157,12 +229,7 @@ static PetscErrorCode Run(void)
       beta = b0;
     }
     if (have_split) {
-      PetscCheck(nsplit == net.n, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split: %" PetscInt_FMT " shares for %" PetscInt_FMT " outlets", nsplit, net.n);
-      for (PetscInt o = 0; o < net.n; o++) {
-        PetscCheck(split[o] > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split: share %g of outlet %s must be positive", (double)split[o], fs->outlet[net.index[o]].name);
-        s += split[o];
-      }
-      for (PetscInt o = 0; o < net.n; o++) split[o] /= s;
+      PetscCall(SplitShares(fs, &net, splittext, split, json));
     } else
       for (PetscInt o = 0; o < net.n; o++) split[o] = net.share[o];
     PetscCall(FsiWindkesselTune(&fs->inlet.wave, fs->inlet.q_mean, beta, p_d, p_lo, p_hi, &r_eq, &tau));
