@@ -438,14 +438,30 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     in->have_waveform = PETSC_TRUE;
   }
   if (samples_set) {
-    char path[PETSC_MAX_PATH_LEN];
+    char path[PETSC_MAX_PATH_LEN], note[256] = "";
     FsiWaveformFit *fit = &in->fit;
     PetscCall(FsiResolvePath(samples, path, sizeof path));
     PetscCall(FsiWaveformLoadSamples(fs->comm, path, in->nmodes, in->period, &in->wave, fit));
+    if (in->nmodes == PETSC_DETERMINE) { /* the default, the most the spacing supports, also within what the time steps resolve */
+      PetscReal dt;
+      PetscBool dt_set;
+      PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &dt_set));
+      if (dt_set && dt > 0 && in->wave.nmodes > (PetscInt)(in->wave.period / (2 * dt))) {
+        PetscCall(FsiWaveformLoadSamples(fs->comm, path, (PetscInt)(in->wave.period / (2 * dt)), in->period, &in->wave, fit));
+        PetscCall(PetscSNPrintf(note, sizeof note, "; capped at T / (2 dt), the shortest period the time steps resolve"));
+      } else if (in->wave.nmodes == fit->max_modes)
+        PetscCall(PetscSNPrintf(note, sizeof note, "; as many as the samples allow, so the series passes through them: give fewer modes to smooth a noisy curve"));
+    }
+    PetscCheck(flow_set || fit->have_unit, fs->comm, PETSC_ERR_USER_INPUT,
+               "samples file %s declares no flow unit: add a comment '# flow unit: mL/s' (or m^3/s, L/s, cm^3/s, L/min, mL/min), or give the mean as fluid: {inlet: {flow: Q_MEAN}} in %s",
+               samples, cf);
+    PetscCheck(flow_set || fit->q_mean > 0, fs->comm, PETSC_ERR_USER_INPUT,
+               "samples file %s: the mean flow is negative (%g m^3/s), out of the inlet: flip the samples' sign (through-plane MRI flow takes the sign of the slice's normal) or give the mean as fluid: {inlet: {flow: Q_MEAN}} in %s",
+               samples, (double)fit->q_mean, cf);
     in->have_waveform = in->have_fit = PETSC_TRUE;
     if (!flow_set) in->q_mean = fit->q_mean;
-    PetscCall(PetscPrintf(fs->comm, "%s: inflow from %" PetscInt_FMT " samples of %s: %" PetscInt_FMT " Fourier modes (at most %" PetscInt_FMT "), period %g s, mean %.4e m^3/s%s; the samples lie within %.2g%% of the mean flow from the series (RMS %.2g%%, the largest at t = %g s)\n",
-                          FsiGetName(), fit->nsamples, samples, in->wave.nmodes, fit->max_modes, (double)in->wave.period, (double)in->q_mean,
+    PetscCall(PetscPrintf(fs->comm, "%s: inflow from %" PetscInt_FMT " samples of %s: %" PetscInt_FMT " Fourier modes (the spacing supports %" PetscInt_FMT "%s), period %g s, mean %.4e m^3/s%s; the samples lie within %.2g%% of the mean flow from the series (RMS %.2g%%, the largest at t = %.4f s)\n",
+                          FsiGetName(), fit->nsamples, samples, in->wave.nmodes, fit->max_modes, note, (double)in->wave.period, (double)in->q_mean,
                           flow_set ? " (the case's flow: the samples give the shape)" : "", (double)(100 * fit->max_dev), (double)(100 * fit->rms_dev), (double)fit->t_max_dev));
   }
   fs->noutlets = noutlets;

@@ -52,43 +52,58 @@ static const char *WaveformFindWord(const char *hay, const char *needle)
   return NULL;
 }
 
-/* A period declaration inside a comment: "period [T] (=|:) <number> [s|ms]". A comment that
- * merely mentions the word (no '=' or ':' after it) is not a declaration: *found stays false. */
-static int WaveformParsePeriod(const char *comment, const char *path, int lineno, PetscBool *found, PetscReal *period,
-                               WaveformStatus *st)
+/* The next occurrence of a lower-case word in hay as a word of its own (no letter just before it;
+ * after it no letter, or an optional plural 's' and then no letter), case-insensitive; *len its length. */
+static const char *WaveformFindWholeWord(const char *start, const char *hay, const char *word, size_t *len)
 {
-  const char *p = WaveformFindWord(comment, "period"), *unit;
+  for (const char *p = hay; (p = WaveformFindWord(p, word)); p++) {
+    size_t n = strlen(word);
+    if (p > start && isalpha((unsigned char)p[-1])) continue;
+    if (tolower((unsigned char)p[n]) == 's' && !isalpha((unsigned char)p[n + 1])) n++;
+    if (isalpha((unsigned char)p[n])) continue;
+    *len = n;
+    return p;
+  }
+  return NULL;
+}
+
+/* A period declaration inside a comment: "period [T] (=|:) <number> [s|ms]", anywhere in it. A
+ * comment that merely mentions the word (no '=' or ':' after it) is not a declaration: *found stays
+ * false. what: "waveform file" or "waveform samples", for messages. */
+static int WaveformParsePeriod(const char *comment, const char *what, const char *path, int lineno, PetscBool *found,
+                               PetscReal *period, WaveformStatus *st)
+{
+  const char *p = comment, *unit;
   char *end;
   double value;
+  size_t len;
 
   *found = PETSC_FALSE;
-  if (!p) return 0;
-  p += strlen("period");
-  while (*p == ' ' || *p == '\t') p++;
-  if ((*p == 'T' || *p == 't') && (p[1] == ' ' || p[1] == '\t' || p[1] == '=' || p[1] == ':')) p++;
-  while (*p == ' ' || *p == '\t') p++;
-  if (*p != '=' && *p != ':') return 0;
-  p++;
-  errno = 0;
-  value = strtod(p, &end);
-  if (end == p || errno == ERANGE || !isfinite(value))
-    return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
-                        "waveform file %s, line %d: the period declaration has no valid number after '%c'", path,
-                        lineno, p[-1]);
-  unit = end;
-  while (*unit == ' ' || *unit == '\t') unit++;
-  if (tolower((unsigned char)unit[0]) == 'm' && tolower((unsigned char)unit[1]) == 's' &&
-      !isalpha((unsigned char)unit[2]))
-    value *= 1e-3; /* ms */
-  else if (isalpha((unsigned char)unit[0]) &&
-           tolower((unsigned char)unit[0]) != 's') /* s, sec, seconds, or no unit: seconds */
-    return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
-                        "waveform file %s, line %d: unknown unit of the period (use s or ms)", path, lineno);
-  if (!(value > 0))
-    return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s, line %d: period T = %g must be positive", path,
-                        lineno, value);
-  *found  = PETSC_TRUE;
-  *period = (PetscReal)value;
+  for (; (p = WaveformFindWholeWord(comment, p, "period", &len)); p++) {
+    const char *q = p + len;
+    while (*q == ' ' || *q == '\t') q++;
+    if ((*q == 'T' || *q == 't') && (q[1] == ' ' || q[1] == '\t' || q[1] == '=' || q[1] == ':')) q++;
+    while (*q == ' ' || *q == '\t') q++;
+    if (*q != '=' && *q != ':') continue;
+    q++;
+    errno = 0;
+    value = strtod(q, &end);
+    if (end == q || errno == ERANGE || !isfinite(value))
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "%s %s, line %d: the period declaration has no valid number after '%c'",
+                          what, path, lineno, q[-1]);
+    unit = end;
+    while (*unit == ' ' || *unit == '\t') unit++;
+    if (tolower((unsigned char)unit[0]) == 'm' && tolower((unsigned char)unit[1]) == 's' && !isalpha((unsigned char)unit[2]))
+      value *= 1e-3; /* ms */
+    else if (isalpha((unsigned char)unit[0]) && tolower((unsigned char)unit[0]) != 's') /* s, sec, seconds, or no unit: seconds */
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "%s %s, line %d: unknown unit of the period (use s or ms)", what, path,
+                          lineno);
+    if (!(value > 0))
+      return WaveformFail(st, PETSC_ERR_USER_INPUT, "%s %s, line %d: period T = %g must be positive", what, path, lineno, value);
+    *found  = PETSC_TRUE;
+    *period = (PetscReal)value;
+    return 0;
+  }
   return 0;
 }
 
@@ -125,7 +140,7 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
     if (hash) {
       PetscBool found;
       PetscReal value = 0;
-      if (WaveformParsePeriod(hash + 1, path, lineno, &found, &value, st)) {
+      if (WaveformParsePeriod(hash + 1, "waveform file", path, lineno, &found, &value, st)) {
         fclose(fp);
         return 1;
       }
@@ -277,47 +292,86 @@ PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes
 /* ------------------------------------------------------------------ sampled flows */
 #define WAVEFORM_MAX_SAMPLES 20000
 
-/* A flow-unit declaration inside a comment: "unit[s] (=|:) <unit>". A comment that merely mentions
- * the word is not one: *found stays false. */
+static const struct {
+  const char *name;
+  double factor;
+} WaveformUnits[] = {{"m^3/s", 1.0},  {"m3/s", 1.0},  {"l/s", 1e-3},          {"ml/s", 1e-6},         {"cm^3/s", 1e-6},
+                     {"cm3/s", 1e-6}, {"cc/s", 1e-6}, {"l/min", 1e-3 / 60.0}, {"ml/min", 1e-6 / 60.0}};
+
+/* A token as a flow unit: lower-cased, brackets and trailing punctuation stripped; 0 if not one. */
+static double WaveformUnitFactor(const char *text, size_t len, char tok[32])
+{
+  size_t n = 0;
+  while (len && (*text == '(' || *text == '[')) text++, len--;
+  while (len && strchr(")].,;:", text[len - 1])) len--;
+  for (; n < len && n < 31; n++) tok[n] = (char)tolower((unsigned char)text[n]);
+  tok[n] = 0;
+  for (size_t i = 0; i < sizeof(WaveformUnits) / sizeof(WaveformUnits[0]); i++)
+    if (!strcmp(tok, WaveformUnits[i].name)) return WaveformUnits[i].factor;
+  return 0;
+}
+
+/* A flow-unit declaration inside a comment: the word "unit" (or "units") followed by ':', '=', "is",
+ * "are", "in" or nothing, and then a unit ("# flow unit: mL/s", "# units are mL/s", "# unit mL/s").
+ * With ':' or '=' an unknown unit is an error; without, the comment is prose (not a declaration). */
 static int WaveformParseUnit(const char *comment, const char *path, int lineno, PetscBool *found, PetscReal *unit,
                              WaveformStatus *st)
 {
-  static const struct {
-    const char *name;
-    double factor;
-  } units[] = {{"m^3/s", 1.0},      {"m3/s", 1.0},      {"l/s", 1e-3},          {"ml/s", 1e-6},          {"cm^3/s", 1e-6},
-               {"cm3/s", 1e-6},     {"cc/s", 1e-6},     {"l/min", 1e-3 / 60.0}, {"ml/min", 1e-6 / 60.0}};
-  const char *p = WaveformFindWord(comment, "unit");
-  char tok[32];
-  size_t n = 0;
+  const char *p = comment;
+  size_t len;
 
   *found = PETSC_FALSE;
-  if (!p) return 0;
-  p += strlen("unit");
-  if (*p == 's' || *p == 'S') p++;
-  while (*p == ' ' || *p == '\t') p++;
-  if (*p != '=' && *p != ':') return 0;
-  p++;
-  while (*p == ' ' || *p == '\t') p++;
-  while (p[n] && !isspace((unsigned char)p[n]) && n < sizeof(tok) - 1) {
-    tok[n] = (char)tolower((unsigned char)p[n]);
-    n++;
-  }
-  tok[n] = 0;
-  for (size_t i = 0; i < sizeof(units) / sizeof(units[0]); i++)
-    if (!strcmp(tok, units[i].name)) {
+  for (; (p = WaveformFindWholeWord(comment, p, "unit", &len)); p++) {
+    const char *q = p + len;
+    PetscBool sep = PETSC_FALSE;
+    char tok[32];
+    size_t n = 0;
+    double f;
+    while (*q == ' ' || *q == '\t') q++;
+    if (*q == ':' || *q == '=') sep = PETSC_TRUE, q++;
+    else {
+      static const char *const fill[] = {"is ", "are ", "in ", NULL};
+      for (int i = 0; fill[i]; i++)
+        if (!strncmp(q, fill[i], strlen(fill[i]))) q += strlen(fill[i]);
+    }
+    while (*q == ' ' || *q == '\t') q++;
+    while (q[n] && !isspace((unsigned char)q[n])) n++;
+    f = WaveformUnitFactor(q, n, tok);
+    if (f > 0) {
       *found = PETSC_TRUE;
-      *unit  = (PetscReal)units[i].factor;
+      *unit  = (PetscReal)f;
       return 0;
     }
-  return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
-                      "waveform samples %s, line %d: unknown flow unit '%s' (use m^3/s, L/s, mL/s, cm^3/s, L/min or "
-                      "mL/min)",
-                      path, lineno, tok);
+    if (sep)
+      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
+                          "waveform samples %s, line %d: unknown flow unit '%s' (use m^3/s, L/s, mL/s, cm^3/s, L/min or mL/min)", path,
+                          lineno, tok);
+  }
+  return 0;
 }
 
-/* The least-squares fit of K modes to n samples (t_i, q_i) by Householder QR of the n x (2K + 1)
- * matrix [1, cos(k theta_i), sin(k theta_i)]. x[0] = Q_0, x[2k - 1] = A_k, x[2k] = B_k. */
+/* The flow unit named in a header line ("Time (s), Flow (mL/s)"): one token that is a flow unit. */
+static PetscReal WaveformHeaderUnit(const char *header)
+{
+  const char *p = header;
+  char tok[32];
+  while (*p) {
+    size_t n = 0;
+    double f;
+    while (*p == ' ') p++;
+    while (p[n] && p[n] != ' ') n++;
+    if (n && (f = WaveformUnitFactor(p, n, tok)) > 0) return (PetscReal)f;
+    p += n;
+  }
+  return 0;
+}
+
+/* The weighted least-squares fit of K modes to n samples (t_i, q_i) by Householder QR of the
+ * n x (2K + 1) matrix [1, cos(k theta_i), sin(k theta_i)], each row scaled by sqrt(w_i): w_i is the
+ * sample's share of the cycle, half the time from its neighbour before to its neighbour after (around
+ * the cycle), so that the fit approximates the L2 projection of the curve; on uniform samples all w_i
+ * are equal and the fit is the truncated discrete Fourier transform. x[0] = Q_0, x[2k - 1] = A_k,
+ * x[2k] = B_k. */
 static int WaveformLeastSquares(const char *path, PetscInt n, const double *t, const double *q, PetscInt K, double T,
                                 double *x, WaveformStatus *st)
 {
@@ -331,26 +385,26 @@ static int WaveformLeastSquares(const char *path, PetscInt n, const double *t, c
     return WaveformFail(st, PETSC_ERR_MEM, "waveform samples %s: out of memory for the fit", path);
   }
   for (PetscInt i = 0; i < n; i++) {
-    double s = fmod(t[i], T) / T, th;
+    double s = fmod(t[i], T) / T, th, before = i ? t[i - 1] : t[n - 1] - T, after = i + 1 < n ? t[i + 1] : t[0] + T;
+    double sw = n > 1 ? sqrt(0.5 * (after - before) / T) : 1.0;
     if (s < 0) s += 1.0;
-    th    = 2.0 * PETSC_PI * s;
-    A[i]  = 1.0;
-    b[i]  = q[i];
+    th   = 2.0 * PETSC_PI * s;
+    A[i] = sw;
+    b[i] = sw * q[i];
     for (PetscInt k = 1; k <= K; k++) {
-      A[(2 * k - 1) * n + i] = cos(k * th);
-      A[2 * k * n + i]       = sin(k * th);
+      A[(2 * k - 1) * n + i] = sw * cos(k * th);
+      A[2 * k * n + i]       = sw * sin(k * th);
     }
   }
   for (PetscInt j = 0; j < m && !fail; j++) {
     double *col = A + j * n, norm = 0, alpha, vv = 0;
     for (PetscInt i = j; i < n; i++) norm += col[i] * col[i];
     norm = sqrt(norm);
-    /* the columns have norm ~ sqrt(n / 2); a diagonal this small means a mode the samples do not fix */
-    if (!(norm > 1e-9 * sqrt((double)n))) {
+    /* the weighted columns have norm ~ sqrt(1 / 2); a diagonal this small means a mode the samples do not fix */
+    if (!(norm > 1e-9)) {
       fail = WaveformFail(st, PETSC_ERR_USER_INPUT,
-                          "waveform samples %s: the samples do not determine Fourier mode %" PetscInt_FMT
-                          " (use fewer modes)",
-                          path, (j + 1) / 2);
+                          "waveform samples %s: the samples do not determine Fourier mode %" PetscInt_FMT " (use fewer modes)", path,
+                          (j + 1) / 2);
       break;
     }
     alpha = col[j] > 0 ? -norm : norm;
@@ -379,11 +433,11 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
 {
   FILE *fp;
   char line[WAVEFORM_LINE_LEN], quoted[64];
-  int lineno = 0, period_line = 0, unit_line = 0, first_line = 0;
+  int lineno = 0, period_line = 0, unit_line = 0, first_line = 0, last_line = 0;
   PetscInt n = 0, cap = 0, nd, K, kmax;
   PetscBool have_period = PETSC_FALSE, have_unit = PETSC_FALSE, header_done = PETSC_FALSE;
   PetscReal file_period = 0, unit = 1.0, T;
-  double *t = NULL, *q = NULL, *x = NULL, gap = 0, tgap = 0, qabs = 0, dev2 = 0;
+  double *t = NULL, *q = NULL, *x = NULL, gap = 0, tgap = 0, mingap = PETSC_MAX_REAL, slack, qabs = 0, dev2 = 0;
 
   memset(w, 0, sizeof(*w));
   memset(fit, 0, sizeof(*fit));
@@ -399,29 +453,29 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
   } while (0)
   while (fgets(line, sizeof(line), fp)) {
     size_t len = strlen(line);
-    char *hash, *p, *end;
+    char *hash, *p, *end, *text = line;
     double v[2];
-    int nv = 0;
+    int nv = 0, numbers = 0;
 
     lineno++;
     if (len == sizeof(line) - 1 && line[len - 1] != '\n' && !feof(fp))
-      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: line longer than %d characters", path,
-                   lineno, WAVEFORM_LINE_LEN - 2);
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: line longer than %d characters", path, lineno,
+                   WAVEFORM_LINE_LEN - 2);
     while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
-    hash = strchr(line, '#');
+    if (lineno == 1 && !strncmp(text, "\xEF\xBB\xBF", 3)) text += 3; /* a UTF-8 byte-order mark (spreadsheet exports) */
+    hash = strchr(text, '#');
     if (hash) {
       PetscBool found;
       PetscReal value = 0;
-      if (WaveformParsePeriod(hash + 1, path, lineno, &found, &value, st)) {
+      if (WaveformParsePeriod(hash + 1, "waveform samples", path, lineno, &found, &value, st)) {
         fclose(fp);
         free(t), free(q);
         return 1;
       }
       if (found) {
         if (have_period && PetscAbsReal(value - file_period) > 1e-12 * file_period)
-          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
-                       "waveform samples %s, line %d: period %g contradicts the period %g declared on line %d", path,
-                       lineno, (double)value, (double)file_period, period_line);
+          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: period %.10g contradicts the period %.10g declared on line %d",
+                       path, lineno, (double)value, (double)file_period, period_line);
         have_period = PETSC_TRUE;
         file_period = value;
         period_line = lineno;
@@ -433,56 +487,68 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
       }
       if (found) {
         if (have_unit && value != unit)
-          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
-                       "waveform samples %s, line %d: this flow unit contradicts the one declared on line %d", path,
-                       lineno, unit_line);
+          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: this flow unit contradicts the one declared on line %d",
+                       path, lineno, unit_line);
         have_unit = PETSC_TRUE;
         unit      = value;
         unit_line = lineno;
       }
       *hash = 0;
     }
-    for (p = line; *p; p++)
-      if (*p == ',' || *p == '\t' || *p == ';') *p = ' ';
-    p = line;
-    while (*p == ' ') p++;
+    p = text;
+    while (*p == ' ' || *p == '\t') p++;
     if (!*p) continue;
     WaveformQuote(p, quoted);
+    for (char *c = p; *c; c++)
+      if (*c == ',' || *c == '\t' || *c == ';') *c = ' ';
+    /* the numbers on the line: a line without any is a header, allowed once before the data */
+    for (char *c = p; *c;) {
+      double val;
+      while (*c == ' ') c++;
+      if (!*c) break;
+      val = strtod(c, &end);
+      if (end != c && (!*end || *end == ' ') && isfinite(val)) numbers++;
+      while (*c && *c != ' ') c++;
+    }
+    if (!numbers && !n && !header_done) {
+      PetscReal hu = WaveformHeaderUnit(p);
+      header_done  = PETSC_TRUE;
+      fit->header_line = lineno;
+      if (hu > 0) {
+        if (have_unit && hu != unit)
+          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: the header's flow unit contradicts the one declared on line %d",
+                       path, lineno, unit_line);
+        have_unit = PETSC_TRUE;
+        unit      = hu;
+        unit_line = lineno;
+      }
+      continue;
+    }
     for (;;) {
       double val;
       while (*p == ' ') p++;
       if (!*p) break;
       if (nv == 2)
-        SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
-                     "waveform samples %s, line %d: more than 2 columns (expected 't Q'), got '%s'", path, lineno, quoted);
+        SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: more than 2 columns (expected 't Q'), got '%s'", path, lineno,
+                     quoted);
       errno = 0;
       val   = strtod(p, &end);
-      if (end == p || (*end && *end != ' ') || errno == ERANGE || !isfinite(val)) {
-        nv = -1;
-        break;
-      }
+      if (end == p || (*end && *end != ' ') || errno == ERANGE || !isfinite(val))
+        SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: expected two numbers 't Q', got '%s'", path, lineno, quoted);
       v[nv++] = val;
       p       = end;
     }
-    if (nv < 0 && !n && !header_done) { /* a header line such as "time,flow" */
-      header_done = PETSC_TRUE;
-      continue;
-    }
-    if (nv < 0)
-      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: expected two numbers 't Q', got '%s'",
-                   path, lineno, quoted);
     if (nv != 2)
-      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: expected 2 columns 't Q', got %d in '%s'",
-                   path, lineno, nv, quoted);
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: expected 2 columns 't Q', got %d in '%s'", path, lineno, nv,
+                   quoted);
     header_done = PETSC_TRUE;
     if (n && !(v[0] > t[n - 1]))
       SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED,
-                   "waveform samples %s, line %d: time %g is not after the time before it (%g): the samples must be "
-                   "in increasing time",
+                   "waveform samples %s, line %d: time %.10g is not after the time before it (%.10g): the samples must be in increasing time",
                    path, lineno, v[0], t[n - 1]);
     if (n == WAVEFORM_MAX_SAMPLES)
-      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: more than %d samples (resample the curve)",
-                   path, lineno, WAVEFORM_MAX_SAMPLES);
+      SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: more than %d samples (resample the curve)", path, lineno,
+                   WAVEFORM_MAX_SAMPLES);
     if (n == cap) {
       double *nt, *nq;
       cap = cap ? 2 * cap : 256;
@@ -493,8 +559,9 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
       if (!nt || !nq) SAMPLES_FAIL(PETSC_ERR_MEM, "waveform samples %s: out of memory at line %d", path, lineno);
     }
     if (!n) first_line = lineno;
-    t[n]   = v[0];
-    q[n++] = v[1];
+    last_line = lineno;
+    t[n]      = v[0];
+    q[n++]    = v[1];
   }
   if (ferror(fp)) SAMPLES_FAIL(PETSC_ERR_FILE_READ, "waveform samples %s: read error after line %d", path, lineno);
   fclose(fp);
@@ -505,25 +572,27 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
     free(t), free(q), free(x); \
     return 1; \
   } while (0)
-  if (n < 2)
-    SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s: %s 't Q', at least 2 needed", path,
-                 n ? "only one sample" : "no samples");
+  if (n < 2) SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s: %s 't Q', at least 2 needed", path, n ? "only one sample" : "no samples");
   if (period_override < 0 || PetscIsInfOrNanReal(period_override))
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
-                 "waveform samples %s: the period given, %g, must be positive (or 0 to read it from the file)", path,
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: the period given, %g, must be positive (or 0 to read it from the file)", path,
                  (double)period_override);
+  /* samples carry their own times: a period given where the file declares another would cut or pad the cycle */
+  if (period_override > 0 && have_period && PetscAbsReal(period_override - file_period) > 1e-9 * file_period)
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
+                 "waveform samples %s: the period given, %.10g s, contradicts the one the file declares on line %d (%.10g s): the samples' times "
+                 "belong to that cycle",
+                 path, (double)period_override, period_line, (double)file_period);
   if (period_override > 0) T = period_override;
   else if (have_period) T = file_period;
-  else
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
-                 "waveform samples %s: no period in the file (add a comment '# Period T = <seconds> s') and none given",
-                 path);
-  if (t[n - 1] - t[0] > T * (1 + 1e-9))
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
-                 "waveform samples %s: the samples span %g s (t = %g to %g, lines %d to %d), more than one period T = %g s",
-                 path, t[n - 1] - t[0], t[0], t[n - 1], first_line, lineno, (double)T);
-  /* a last sample one period after the first closes the cycle: it is the first one again */
-  nd = (t[n - 1] - t[0] >= T * (1 - 1e-9)) ? n - 1 : n;
+  else SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: no period in the file (add a comment '# Period T = <seconds> s') and none given", path);
+  /* times printed with a few digits: a slack of a thousandth of the smallest gap */
+  for (PetscInt i = 0; i + 1 < n; i++) mingap = PetscMin(mingap, t[i + 1] - t[i]);
+  slack = 1e-3 * mingap;
+  if (t[n - 1] - t[0] > T + slack)
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: the samples span %.10g s (t = %.10g to %.10g, lines %d to %d), more than one period T = %.10g s",
+                 path, t[n - 1] - t[0], t[0], t[n - 1], first_line, last_line, (double)T);
+  /* a last sample one period after the first closes the cycle: the first one again, left out of the fit */
+  nd = (t[n - 1] - t[0] >= T - slack) ? n - 1 : n;
   for (PetscInt i = 0; i < nd; i++) {
     double g = (i + 1 < nd) ? t[i + 1] - t[i] : t[0] + T - t[nd - 1];
     if (g > gap) gap = g, tgap = t[i];
@@ -532,26 +601,22 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
   kmax = PetscMin(PetscMax(kmax, 0), FSI_WAVEFORM_MAX_MODES);
   if (nmodes_requested == PETSC_DETERMINE || nmodes_requested == PETSC_DEFAULT) nmodes_requested = kmax;
   if (nmodes_requested < 0)
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: number of modes %" PetscInt_FMT " must be >= 0", path,
-                 nmodes_requested);
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: number of modes %" PetscInt_FMT " must be >= 0", path, nmodes_requested);
   if (nmodes_requested > kmax)
     SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
-                 "waveform samples %s: %" PetscInt_FMT " modes requested, the %" PetscInt_FMT
-                 " samples determine at most %" PetscInt_FMT " (K modes need every gap between samples under T / (2 K): "
-                 "the largest is %g s, after t = %g s; at most %d modes are supported)",
-                 path, nmodes_requested, n, kmax, gap, tgap, FSI_WAVEFORM_MAX_MODES);
+                 "waveform samples %s: %" PetscInt_FMT " modes requested, the spacing of the %" PetscInt_FMT " samples supports at most %" PetscInt_FMT
+                 " (K modes need every gap between samples under T / (2 K): the largest is %.6g s, after t = %.6g s; at most %d modes are supported)",
+                 path, nmodes_requested, nd, kmax, gap, tgap, FSI_WAVEFORM_MAX_MODES);
   K = nmodes_requested;
   x = (double *)malloc(sizeof(double) * (size_t)(2 * K + 1));
   if (!x) SAMPLES_FAIL(PETSC_ERR_MEM, "waveform samples %s: out of memory for the fit", path);
-  if (WaveformLeastSquares(path, n, t, q, K, T, x, st)) {
+  if (WaveformLeastSquares(path, nd, t, q, K, T, x, st)) {
     free(t), free(q), free(x);
     return 1;
   }
   for (PetscInt i = 0; i < n; i++) qabs = PetscMax(qabs, fabs(q[i]));
   if (!(fabs(x[0]) > 1e-9 * qabs))
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
-                 "waveform samples %s: the samples' mean flow is %g, zero: the inflow is Q_mean q(t) with q normalised "
-                 "by the mean",
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: the samples' mean flow is %g, zero: the inflow is Q_mean q(t) with q normalised by the mean",
                  path, x[0]);
   w->nmodes = K;
   w->period = T;
@@ -559,11 +624,12 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
     w->a[k] = (PetscReal)(x[2 * k - 1] / x[0]);
     w->b[k] = (PetscReal)(x[2 * k] / x[0]);
   }
-  fit->nsamples  = n;
+  fit->nsamples  = nd;
   fit->max_modes = kmax;
   fit->unit      = unit;
+  fit->have_unit = have_unit;
   fit->q_mean    = (PetscReal)(x[0] * unit);
-  for (PetscInt i = 0; i < n; i++) {
+  for (PetscInt i = 0; i < n; i++) { /* the closing sample too: how far it is from the first shows here */
     PetscReal qf;
     double d;
     (void)FsiWaveformEval(w, (PetscReal)t[i], &qf);

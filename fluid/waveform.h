@@ -45,9 +45,11 @@ PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes
 
 /* What a fit to sampled flows found (FsiWaveformLoadSamples). */
 typedef struct {
-  PetscInt nsamples;   /* data lines read */
-  PetscInt max_modes;  /* the most modes the samples determine: the largest K with max gap < T / (2 K) */
-  PetscReal unit;      /* the file's flow unit in m^3/s (1 unless a comment declares another) */
+  PetscInt nsamples;    /* samples fitted (a closing sample at t_first + T, the first again, not counted) */
+  PetscInt max_modes;   /* the most modes the samples' spacing supports: the largest K with max gap < T / (2 K) */
+  PetscInt header_line; /* the header line skipped (0: none) */
+  PetscBool have_unit;  /* the file declares its flow unit (a comment, or the header) */
+  PetscReal unit;       /* the file's flow unit in m^3/s (1 unless declared) */
   PetscReal q_mean;    /* the fitted mean flow, m^3/s */
   PetscReal max_dev;   /* max over the samples of |Q_i - Q_fit(t_i)| / |mean| */
   PetscReal rms_dev;   /* the same, root mean square */
@@ -58,20 +60,26 @@ typedef struct {
  * PC-MRI or Doppler, or one digitised from a paper). Collective on comm, like FsiWaveformLoad.
  *
  * The file: lines starting with '#' are comments; one may declare the period ("# Period T = 0.951 s",
- * as in the Fourier format) and one the flow's unit ("# unit: mL/s"; m^3/s, m3/s, L/s, mL/s, ml/s,
- * cm^3/s, cm3/s, cc/s, L/min, mL/min; default m^3/s). Every other non-blank line holds two numbers
- * "t Q" (time in s; spaces, tabs, commas or semicolons between), with t strictly increasing over at
- * most one period (a last sample at t_first + T closes the cycle: it is the first one again); one
- * header line before the data ("time,flow") is skipped.
+ * as in the Fourier format) and one the flow's unit ("# flow unit: mL/s", "# units are mL/s"; m^3/s,
+ * m3/s, L/s, mL/s, ml/s, cm^3/s, cm3/s, cc/s, L/min, mL/min). Every other non-blank line holds two
+ * numbers "t Q" (time in s; spaces, tabs, commas or semicolons between), with t strictly increasing
+ * over at most one period; a last sample at t_first + T (to a thousandth of the smallest gap) closes
+ * the cycle: it is the first one again, left out of the fit (its deviation from the series is still
+ * reported). One header line without any number may come before the data ("Time (s), Flow (mL/s)"):
+ * a unit in it counts as declared. A UTF-8 byte-order mark is skipped. fit->have_unit says whether
+ * the unit was declared; without, Q is taken in m^3/s (the fluid requires a declaration when the mean
+ * comes from the samples). A period given (period_override > 0) must agree with one the file declares:
+ * the samples' times belong to that cycle.
  *
- * The series Q_0 + sum_k [A_k cos(2 pi k t / T) + B_k sin(2 pi k t / T)], k = 1..K, is the least-squares
- * fit to the samples (Householder QR): on uniform samples the discrete Fourier transform truncated
- * to K modes, exact for a series of K modes or fewer; w holds a_k = A_k / Q_0, b_k = B_k / Q_0 and
- * fit->q_mean = Q_0 in m^3/s. K is nmodes_requested, or with PETSC_DETERMINE the most the samples
- * determine: K with the largest gap between samples (around the cycle) below T / (2 K) (for n uniform
- * samples K < n / 2), a condition under which the samples fix a series of K modes stably (the
- * nonuniform sampling theorem of Groechenig, 1992). More modes than that is an error, and so is a
- * zero mean.
+ * The series Q_0 + sum_k [A_k cos(2 pi k t / T) + B_k sin(2 pi k t / T)], k = 1..K, is the weighted
+ * least-squares fit to the samples (Householder QR), each sample weighted by its share of the cycle
+ * (half the time between its neighbours), which approximates the curve's L2 projection; on uniform
+ * samples it is the discrete Fourier transform truncated to K modes, exact for a series of K modes or
+ * fewer. w holds a_k = A_k / Q_0, b_k = B_k / Q_0 and fit->q_mean = Q_0 in m^3/s. K is
+ * nmodes_requested, or with PETSC_DETERMINE the most the samples' spacing supports: K with the largest
+ * gap between samples (around the cycle) below T / (2 K) (for n uniform samples K < n / 2), under which
+ * the samples fix a series of K modes stably (the nonuniform sampling theorem of Groechenig, 1992).
+ * More modes than that is an error, and so is a zero mean.
  */
 PetscErrorCode FsiWaveformLoadSamples(MPI_Comm comm, const char path[], PetscInt nmodes_requested,
                                       PetscReal period_override, FsiWaveform *w, FsiWaveformFit *fit);

@@ -49,6 +49,26 @@ PetscErrorCode FsiWindkesselNetworkPressure(PetscInt n, const FsiWindkessel wk[]
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FsiWindkesselNetworkOutletFlow(PetscInt n, const FsiWindkessel wk[], PetscInt o, const FsiWaveform *w, PetscReal q_mean,
+                                              PetscReal t, PetscReal *q, PetscReal *initial_pressure)
+{
+  PetscComplex zk[FSI_WAVEFORM_MAX_MODES + 1];
+  PetscReal    qo, p;
+
+  PetscFunctionBeginUser;
+  PetscCall(NetworkCheck(n, wk, w));
+  PetscCheck(o >= 0 && o < n, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "outlet %" PetscInt_FMT " of a network of %" PetscInt_FMT, o, n);
+  for (PetscInt k = 0; k <= w->nmodes; k++) {
+    const PetscReal omega = 2.0 * PETSC_PI * k / w->period;
+    zk[k] = NetworkImpedance(n, wk, omega) / NetworkImpedance(1, &wk[o], omega); /* the outlet's share of harmonic k */
+  }
+  qo = PressureAbove(w, q_mean, zk, t);
+  PetscCall(FsiWindkesselNetworkPressure(n, wk, w, q_mean, t, &p));
+  if (q) *q = qo;
+  if (initial_pressure) *initial_pressure = p - wk[o].r_proximal * qo;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* Min and max of p - p_d over a period for the impedances zk, refined by a parabola through the
  * extreme sample and its neighbours. */
 static void RangeAbove(const FsiWaveform *w, PetscReal q_mean, const PetscComplex zk[], PetscReal *pmin, PetscReal *tmin,

@@ -28,8 +28,16 @@
 PetscErrorCode FsiWindkesselNetworkPressure(PetscInt n, const FsiWindkessel wk[], const FsiWaveform *w, PetscReal q_mean,
                                             PetscReal t, PetscReal *p);
 
+/* FsiWindkesselNetworkOutletFlow - the flow Q_o(t) through outlet o of the network (its share of
+ * each harmonic, Z_eq / Z_o), and the initial_pressure that starts that outlet in the periodic state
+ * at t: the fluid starts a Windkessel's state at zero flow (its capacitor pressure is the value
+ * given), so that is p(t) - R_p Q_o(t); p(t) for an RC outlet. Either output may be NULL. */
+PetscErrorCode FsiWindkesselNetworkOutletFlow(PetscInt n, const FsiWindkessel wk[], PetscInt o, const FsiWaveform *w, PetscReal q_mean,
+                                              PetscReal t, PetscReal *q, PetscReal *initial_pressure);
+
 /* FsiWindkesselNetworkRange - the minimum and maximum of p(t) over a period and their times (sampled
- * at 4000 points, each extreme refined by the parabola through its neighbours: ~1e-10 relative), and
+ * at 4000 points, each extreme refined by the parabola through its neighbours: ~1e-9 relative, far
+ * below what a run resolves), and
  * the mean (p_d + Q_mean R_eq). Any output may be NULL. */
 PetscErrorCode FsiWindkesselNetworkRange(PetscInt n, const FsiWindkessel wk[], const FsiWaveform *w, PetscReal q_mean,
                                          PetscReal *pmin, PetscReal *tmin, PetscReal *pmax, PetscReal *tmax,

@@ -323,7 +323,7 @@ def inflow_samples(wom, mesh):
     ok(ref, "Womersley from the Fourier series")
     ok(r, "Womersley from 48 samples in mL/s")
     line = [l for l in r.out.splitlines() if "inflow from 48 samples" in l]
-    check(len(line) == 1 and "20 Fourier modes (at most 23)" in line[0], f"the set-up says how the samples were fitted: {line[:1]}")
+    check(len(line) == 1 and "20 Fourier modes (the spacing supports 23)" in line[0], f"the set-up says how the samples were fitted: {line[:1]}")
     s, s0 = r.summary, ref.summary
     check(abs(s["inlet_flow_mean"] / 4e-6 - 1) < 1e-11, f"the samples' mean, 4 mL/s, is the inflow's Q_mean ({s['inlet_flow_mean']:.12e} m^3/s)")
     check(s["inlet_waveform_modes"] == 20 and s["inlet_waveform_fit_max_deviation_rel"] < 1e-10,
@@ -333,6 +333,16 @@ def inflow_samples(wom, mesh):
     check(dev < 1e-9, f"the run from the samples equals the run from the series: {', '.join(keys)} within {dev:.1e}")
     dp = abs(s["outlet_pressure"] - s0["outlet_pressure"]) / abs(s0["outlet_pressure"])
     check(dp < 1e-7, f"  ... and the outlet pressure ({dp:.1e})")
+    # the mean from the samples needs their unit, and a positive sign (one line each, naming the file)
+    src = open(case("womersley", "ica-flow-samples.csv")).read().splitlines()
+    data = [l for l in src if l and not l.startswith("#") and not l.startswith("time")]
+    for name, text, word in (("nounit.csv", f"# Period T = {ICA_PERIOD} s\n" + "\n".join(data), "declares no flow unit"),
+                             ("negative.csv", f"# Period T = {ICA_PERIOD} s\n# flow unit: mL/s\n" + "\n".join(f"{l.split(',')[0]},-{l.split(',')[1]}" for l in data), "negative")):
+        bad = os.path.join(d, name)
+        open(bad, "w").write(text + "\n")
+        r = fsirun(case("womersley", "womersley-samples.yaml"), "-fluid_mesh", mesh, "-fluid_inlet_samples_file", bad, "-time_steps", "1", timeout=60)
+        errs = r.error_lines()
+        check(r.rc != 0 and len(errs) == 1 and word in errs[0] and name in errs[0], f"{name}: one error line naming {word!r}: {errs[:1]}")
     # 8 modes of the same samples: a smoother inflow, and the fit says how far it is from them
     r = fsirun(case("womersley", "womersley-samples.yaml"), "-fluid_mesh", mesh, "-fluid_inlet_modes", "8", "-time_steps", "1")
     ok(r, "8 modes of the samples")
@@ -380,15 +390,16 @@ def uniform():
 MMHG = 133.322387415
 
 
-def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=2.0e-10):
+def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=2.0e-10, Rp=0.0):
     """The RC Windkessel's periodic pressure under the ICA waveform's 20 harmonics (the formula of
-    cases/windkessel/ica-pipe.yaml): p = Q R + sum_k Re(Q (a_k - i b_k) R / (1 + i k w R C) e^{i k w t})."""
+    cases/windkessel/ica-pipe.yaml): p = Q R + sum_k Re(Q (a_k - i b_k) R / (1 + i k w R C) e^{i k w t});
+    with Rp the RCR's, Z = Rp + R / (1 + i w R C) (R then the distal resistance)."""
     import cmath
     import math
     w = 2 * math.pi / ICA_PERIOD
-    p = q_mean * R
+    p = q_mean * (Rp + R)
     for k, a, b in ica_waveform():
-        p += (q_mean * (a - 1j * b) * R / (1 + 1j * k * w * R * C) * cmath.exp(1j * k * w * t)).real
+        p += (q_mean * (a - 1j * b) * (Rp + R / (1 + 1j * k * w * R * C)) * cmath.exp(1j * k * w * t)).real
     return p
 
 
@@ -472,10 +483,13 @@ def windkessel_tune():
        shares 2/3 and 1/3.
     3. Tuned to 80-120 mmHg and the printed values pasted back (7 digits): the range is 80-120 to
        0.01 mmHg, for RC and for RCR with a tenth of R proximal.
-    4. A run with the tuned RC (the ICA waveform into a short pipe, one cycle from the tuned
-       initial_pressure, cases/windkessel/ica-pipe.yaml): within 3% of the tool's p(t) at every step
-       (the bound fluid-windkessel_ica holds the run to the RC formula), so inside 80-120 mmHg with
-       that margin; and periodic: p(T) within 1% of p(0).
+    4. Runs with the tuned RC and RCR (the ICA waveform into a short pipe, one cycle from the tuned
+       initial_pressure, cases/windkessel/ica-pipe.yaml): within 3% of the tuned outlet's periodic
+       p(t) (the formula evaluated here) at every step (the bound fluid-windkessel_ica holds the run
+       to the RC formula; measured 1.8% RC, 1.6% RCR), the first step within 2% of it (measured -1.2%
+       and -1.1%: the RCR's initial_pressure is its capacitor's, p - R_p Q; the outlet's pressure
+       given there instead starts it at +4.0%), spanning 80-120 mmHg within 2 mmHg, and periodic:
+       p(T) within 1% of p(0).
     5. Bad input: one error line each.
     6. Flow shares by the outlets' areas from the mesh (-split area|murray)."""
     import math
@@ -498,6 +512,7 @@ def windkessel_tune():
     check(dev < 1e-4, f"bifurcation: its two RC outlets in parallel give the ICA's range ({dev:.1e}; C1 + C2 = 2.0000e-10 to the case's 5 digits)")
     check("mean flow share 66.67%" in out and "mean flow share 33.33%" in out, "bifurcation: shares 2/3 and 1/3")
     # 3. tuning, and the printed values pasted back
+    tuned = {}
     for label, extra in (("RC", ()), ("RCR, proximal fraction 0.1", ("-proximal_fraction", "0.1"))):
         rc, out, err, jt = windkessel_tool(ica, "-target", "80,120", *extra)
         t = jt["tuned_outlet"]
@@ -513,20 +528,23 @@ def windkessel_tune():
         rc, out2, err, jp = windkessel_tool(ica, *opts)
         lo2, hi2 = jp["case"]["p_min_pa"] / MMHG, jp["case"]["p_max_pa"] / MMHG
         check(abs(lo2 - 80) < 0.01 and abs(hi2 - 120) < 0.01, f"{label}: pasted back, {lo2:.4f} to {hi2:.4f} mmHg")
-        if label == "RC":
-            tuned_rc = opts
-    # 4. a run with the tuned RC
-    r = fsirun(case("windkessel", "ica-pipe.yaml"), "-fluid_mesh", coarse_pipe(), *tuned_rc)
-    ok(r, "the ICA waveform into the tuned RC outlet")
-    rows = r.csv("fluid.csv")
-    R, C = float(tuned_rc[tuned_rc.index("-fluid_outlet_resistance") + 1]), float(tuned_rc[tuned_rc.index("-fluid_outlet_capacitance") + 1])
-    worst = max(abs(float(x["outlet_pressure"]) / rc_periodic_pressure(float(x["time"]), R=R, C=C) - 1) for x in rows)
-    p = [float(x["outlet_pressure"]) / MMHG for x in rows]
-    print(f"the run: {min(p):.2f} to {max(p):.2f} mmHg")
-    check(worst < 0.03, f"the run is within 3% of the tuned RC's p(t) at every step ({100 * worst:.2f}%)")
-    check(80 * 0.97 < min(p) and max(p) < 120 * 1.03, f"  ... {min(p):.2f} to {max(p):.2f} mmHg: 80-120 within that margin")
-    p0 = float(tuned_rc[tuned_rc.index("-fluid_outlet_initial_pressure") + 1])
-    check(abs(float(rows[-1]["outlet_pressure"]) / p0 - 1) < 0.01, f"periodic from the tuned initial pressure: p(T) / p(0) - 1 = {float(rows[-1]['outlet_pressure']) / p0 - 1:+.2%}")
+        tuned[label] = (opts, jt)
+    # 4. runs with the tuned outlets: the ICA waveform into a short pipe for one cycle, against the
+    # tool's p(t) (RC: the formula here; RCR: the tool's own, through its JSON at the run's times)
+    mesh = coarse_pipe()
+    for label, (opts, jt) in tuned.items():
+        r = fsirun(case("windkessel", "ica-pipe.yaml"), "-fluid_mesh", mesh, *opts)
+        ok(r, f"the ICA waveform into the tuned {label} outlet")
+        rows = r.csv("fluid.csv")
+        p = [float(x["outlet_pressure"]) for x in rows]
+        t = jt["tuned_outlet"]
+        ref = [rc_periodic_pressure(float(x["time"]), R=t["distal_resistance"], C=t["capacitance"], Rp=t["proximal_resistance"]) for x in rows]
+        worst = max(abs(a / b - 1) for a, b in zip(p, ref))
+        print(f"{label}: the run spans {min(p) / MMHG:.2f} to {max(p) / MMHG:.2f} mmHg; first step {p[0]:.1f} Pa against {ref[0]:.1f}")
+        check(worst < 0.03, f"{label}: the run is within 3% of the tuned outlet's p(t) at every step ({100 * worst:.2f}%)")
+        check(abs(p[0] / ref[0] - 1) < 0.02, f"{label}: from the tuned initial_pressure the first step is in the periodic state ({100 * (p[0] / ref[0] - 1):+.2f}%)")
+        check(abs(min(p) / MMHG - 80) < 2 and abs(max(p) / MMHG - 120) < 2, f"{label}: the run spans the target within 2 mmHg ({min(p) / MMHG:.2f} to {max(p) / MMHG:.2f})")
+        check(abs(p[-1] / jt["tuned"]["p_start_pa"] - 1) < 0.01, f"{label}: periodic, p(T) / p(0) - 1 = {p[-1] / jt['tuned']['p_start_pa'] - 1:+.2%}")
     # 6. shares by the outlets' areas: a Y with daughters of 1.5 and 1.2 mm radius (bifurcation.geo
     # rd2); the mesh's areas are those of inscribed polygons (measured 0.955 and 0.935 of pi r^2), and
     # Murray's law (Q ~ r^3 ~ A^(3/2)) gives 0.661 / 0.339 on circles
@@ -545,6 +563,7 @@ def windkessel_tune():
         check(abs(r2 / r1 - s1 / (1 - s1)) < 1e-9 * r2 / r1, f"{rule}: R2 / R1 = share1 / share2 ({r2 / r1:.4f})")
     # 5. bad input
     bad = [((ica, "-target", "80"), "two pressures"),
+           ((ica, "-target", "80,100,120"), "got 3"),
            ((ica, "-target", "120,80"), "0 < LO < HI"),
            ((ica, "-target", "50,500"), "wider than this inflow"),
            ((ica, "-target", "100,101", "-proximal_fraction", "0.3"), "narrower than the proximal resistance"),

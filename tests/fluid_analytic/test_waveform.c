@@ -38,9 +38,10 @@ static PetscErrorCode Extrema(const FsiWaveform *w, PetscInt n, PetscReal *qmax,
 }
 
 /* Write n samples (t_i, scale q(t_i)) of w to a file: t_i = (i + jitter sin(i)) T / n for i = 0..n-1
- * (plus t = T when close is true), a header for the period and the unit, and a column header. */
+ * (plus t = T when close is true), comments declaring the period (if declare_period) and the unit, and a
+ * column header. */
 static PetscErrorCode WriteSamples(const char dir[], const char name[], const FsiWaveform *w, PetscInt n, PetscReal jitter,
-                                   PetscBool close, PetscReal scale, const char unit[], char path[], size_t len)
+                                   PetscBool close, PetscReal scale, const char unit[], PetscBool declare_period, char path[], size_t len)
 {
   PetscMPIInt rank;
 
@@ -50,7 +51,9 @@ static PetscErrorCode WriteSamples(const char dir[], const char name[], const Fs
   if (rank == 0) {
     FILE *fp = fopen(path, "w");
     PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-    fprintf(fp, "# sampled flow\n# Period T = %.17g s\n# flow unit: %s\ntime,flow\n", (double)w->period, unit);
+    fprintf(fp, "# sampled flow\n");
+    if (declare_period) fprintf(fp, "# Period T = %.17g s\n", (double)w->period);
+    fprintf(fp, "# flow unit: %s\ntime,flow\n", unit);
     for (PetscInt i = 0; i < n + (close ? 1 : 0); i++) {
       PetscReal t = (i == n) ? w->period : (i + jitter * PetscSinReal((PetscReal)i)) * w->period / n, q;
       PetscCall(FsiWaveformEval(w, t, &q));
@@ -214,7 +217,7 @@ int main(int argc, char **argv)
     FsiWaveformFit fit;
 
     /* 48 uniform frames of the ICA waveform at 4 mL/s (a PC-MRI-like cycle), in mL/s */
-    PetscCall(WriteSamples(dir, "wf-samples48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", path, sizeof(path)));
+    PetscCall(WriteSamples(dir, "wf-samples48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", PETSC_TRUE, path, sizeof(path)));
     PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 20, 0, &ws, &fit));
     TestCheckLE(&tally, "48 uniform samples, 20 modes: the ICA coefficients", CoefficientDistance(&ws, &w), 1e-11);
     TestCheckLE(&tally, "  ... mean 4 mL/s read as 4e-6 m^3/s (relative)", PetscAbsReal(fit.q_mean / 4e-6 - 1), 1e-13);
@@ -225,13 +228,13 @@ int main(int argc, char **argv)
     PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit));
     TestCheckLE(&tally, "  ... by default those 23 modes, 21-23 zero: the same series", (PetscReal)PetscAbsInt(ws.nmodes - 23) + CoefficientDistance(&ws, &w), 1e-11);
     /* the same frames closed by a last sample at t = T, in L/min: the same fit */
-    PetscCall(WriteSamples(dir, "wf-samples49.csv", &w, 48, 0, PETSC_TRUE, 4.0 * 60e-3, "L/min", path, sizeof(path)));
+    PetscCall(WriteSamples(dir, "wf-samples49.csv", &w, 48, 0, PETSC_TRUE, 4.0 * 60e-3, "L/min", PETSC_TRUE, path, sizeof(path)));
     PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit));
     TestCheckLE(&tally, "closed cycle (a 49th sample at t = T), in L/min: the same 23 modes", (PetscReal)PetscAbsInt(ws.nmodes - 23) + CoefficientDistance(&ws, &w), 1e-11);
     TestCheckLE(&tally, "  ... mean 0.24 L/min = 4e-6 m^3/s (relative)", PetscAbsReal(fit.q_mean / 4e-6 - 1), 1e-13);
     /* jittered times, t_i = (i + 0.3 sin i) T / 97: the gaps are (1 + 0.6 sin(1/2) cos(i + 1/2)) T / 97,
      * the largest 1.2873 T / 97 (i = 56), so K < 97 / (2 1.2873) = 37.68: up to 37 modes */
-    PetscCall(WriteSamples(dir, "wf-jitter.csv", &w, 97, 0.3, PETSC_FALSE, 5e-6, "m^3/s", path, sizeof(path)));
+    PetscCall(WriteSamples(dir, "wf-jitter.csv", &w, 97, 0.3, PETSC_FALSE, 5e-6, "m^3/s", PETSC_TRUE, path, sizeof(path)));
     PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 20, 0, &ws, &fit));
     TestCheckLE(&tally, "97 jittered samples, 20 modes: the ICA coefficients", CoefficientDistance(&ws, &w), 1e-11);
     TestCheckLE(&tally, "  ... mean 5e-6 m^3/s (relative)", PetscAbsReal(fit.q_mean / 5e-6 - 1), 1e-13);
@@ -247,7 +250,7 @@ int main(int argc, char **argv)
         b[k - 1] = k <= 20 ? w.b[k] : -0.01 / (k - 20);
       }
       PetscCall(FsiWaveformSetCoefficients(40, a, b, w.period, &wx));
-      PetscCall(WriteSamples(dir, "wf-trunc.csv", &wx, 128, 0, PETSC_FALSE, 1.0, "mL/s", path, sizeof(path)));
+      PetscCall(WriteSamples(dir, "wf-trunc.csv", &wx, 128, 0, PETSC_FALSE, 1.0, "mL/s", PETSC_TRUE, path, sizeof(path)));
       PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 20, 0, &ws, &fit));
       TestCheckLE(&tally, "40-mode series on 128 samples fitted by 20: its first 20 modes", CoefficientDistance(&ws, &w), 1e-12);
       for (PetscInt i = 0; i < 128; i++) {
@@ -260,15 +263,90 @@ int main(int argc, char **argv)
       PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     (that deviation: %.4f of the mean, RMS %.4f)\n", (double)fit.max_dev, (double)fit.rms_dev));
       TestCheckLE(&tally, "  ... and it is not trivial (> 0.05 of the mean)", fit.max_dev > 0.05 ? 0 : 1, 0);
     }
-    /* the period given takes precedence over the file's: 0.96 s leaves a gap of 0.96 - 47 (0.951 / 48)
+    /* a period given to a file without one: 0.96 s leaves a gap of 0.96 - 47 (0.951 / 48)
      * = 0.0288 s from the last sample to the next cycle's first, so K < 0.96 / (2 0.0288) = 16.7 */
-    PetscCall(WriteSamples(dir, "wf-samples48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", path, sizeof(path)));
+    PetscCall(WriteSamples(dir, "wf-samples48-noperiod.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", PETSC_FALSE, path, sizeof(path)));
     PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0.96, &ws, &fit));
-    TestCheckLE(&tally, "period given (0.96 s) over the file's: T = 0.96, at most 16 modes (the closing gap)",
+    TestCheckLE(&tally, "period given (0.96 s), none in the file: T = 0.96, at most 16 modes (the closing gap)",
                 PetscAbsReal(ws.period - 0.96) + PetscAbsInt(fit.max_modes - 16) + PetscAbsInt(ws.nmodes - 16), 0);
+
+    /* a closing sample (t = T) is the first again and left out of the fit: on samples that a 3-mode
+     * series does not pass through (the ICA's 20 modes), the fit with it equals the fit without */
+    {
+      FsiWaveform w3, w3c;
+      PetscCall(WriteSamples(dir, "wf-open48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", PETSC_TRUE, path, sizeof(path)));
+      PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 3, 0, &w3, &fit));
+      PetscCall(WriteSamples(dir, "wf-closed48.csv", &w, 48, 0, PETSC_TRUE, 4.0, "mL/s", PETSC_TRUE, path, sizeof(path)));
+      PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 3, 0, &w3c, &fit));
+      TestCheckLE(&tally, "closing sample left out: 3 modes of 48 + 1 samples = of the 48", CoefficientDistance(&w3, &w3c), 1e-14);
+      {
+        PetscReal d3 = 0;
+        for (PetscInt k = 1; k <= 3; k++) d3 = PetscMax(d3, PetscMax(PetscAbsReal(w3c.a[k] - w.a[k]), PetscAbsReal(w3c.b[k] - w.b[k])));
+        TestCheckLE(&tally, "  ... 48 samples counted, the 3 modes the ICA's first 3 (uniform: the truncated DFT)", PetscAbsInt(fit.nsamples - 48) + d3, 1e-13);
+      }
+    }
+    /* samples crowded into systole (every T/400 up to 0.3 s, T/40 after): each sample weighted by its
+     * share of the cycle, the 5-mode fit's mean approximates the curve's, 1 (the L2 projection keeps
+     * the mean exactly), as a quadrature of the curve would: measured 2.0e-4 */
+    {
+      PetscMPIInt rank;
+      FsiWaveform w5c;
+      PetscCall(PetscSNPrintf(path, sizeof(path), "%s/wf-crowded.csv", dir));
+      PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
+      if (rank == 0) {
+        FILE *fp = fopen(path, "w");
+        PetscReal tt = 0;
+        PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
+        fprintf(fp, "# Period T = %.17g s\n# flow unit: m^3/s\n", (double)w.period);
+        while (tt < w.period * (1 - 1e-9)) {
+          PetscReal qq;
+          PetscCall(FsiWaveformEval(&w, tt, &qq));
+          fprintf(fp, "%.17g %.17g\n", (double)tt, (double)qq);
+          tt += (tt < 0.3) ? w.period / 400 : w.period / 40;
+        }
+        fclose(fp);
+      }
+      PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
+      PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 5, 0, &w5c, &fit));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "     (crowded samples: %" PetscInt_FMT ", fitted mean %.6f)\n", fit.nsamples, (double)fit.q_mean));
+      TestCheckLE(&tally, "crowded samples, weighted 5-mode fit: the mean within 0.5% of the curve's", PetscAbsReal(fit.q_mean - 1), 5e-3);
+    }
+    /* what a spreadsheet writes: a byte-order mark, CRLF, a header naming the unit; units and periods
+     * declared in prose around other words */
+    {
+      const char *const files[][2] = {
+        {"\xEF\xBB\xBFTime (s),Flow (mL/s)\r\n# Period T = 1 s\r\n0,1\r\n0.5,2\r\n", "BOM, CRLF, header 'Flow (mL/s)'"},
+        {"# Community hospital data; unit: mL/s\n# Period T = 1 s\n0 1\n0.5 2\n", "'# Community ...; unit: mL/s'"},
+        {"# flow units are mL/s\n# one periodic cycle, Period T = 1 s\n0 1\n0.5 2\n", "'# flow units are mL/s', 'one periodic cycle, Period T = 1 s'"},
+        {"# unit mL/s.\n# Period T = 1 s\n0 1\n0.5 2\n", "'# unit mL/s.'"},
+      };
+      for (int i = 0; i < 4; i++) {
+        char what[160];
+        PetscCall(WriteFile(dir, "ws-spreadsheet.csv", files[i][0], path, sizeof(path)));
+        PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 0, 0, &ws, &fit));
+        PetscCall(PetscSNPrintf(what, sizeof(what), "%s: mean 1.5 mL/s, period 1 s", files[i][1]));
+        TestCheckLE(&tally, what, PetscAbsReal(fit.q_mean / 1.5e-6 - 1) + PetscAbsReal(ws.period - 1) + (fit.have_unit ? 0 : 1) + (fit.nsamples == 2 ? 0 : 1), 1e-14);
+      }
+      PetscCall(WriteFile(dir, "ws-nounit.csv", "# Period T = 1 s\nt,Q\n0 1\n0.5 2\n", path, sizeof(path)));
+      PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 0, 0, &ws, &fit));
+      TestCheckLE(&tally, "no unit declared: have_unit false (the fluid then needs flow), header line 2 skipped",
+                  (fit.have_unit ? 1 : 0) + PetscAbsInt(fit.header_line - 2), 0);
+      /* times printed with 6 digits: the last at T rounded is the closing sample */
+      {
+        char text[4096];
+        size_t l = 0;
+        const double Tp = 0.9510417;
+        l += (size_t)snprintf(text + l, sizeof(text) - l, "# Period T = %.7f s\n# unit: mL/s\n", Tp);
+        for (int i = 0; i <= 48; i++) l += (size_t)snprintf(text + l, sizeof(text) - l, "%.6f %.6f\n", i * Tp / 48, 4.0 + (i % 48 == 0 ? 0 : PetscSinReal(i)));
+        PetscCall(WriteFile(dir, "ws-rounded.csv", text, path, sizeof(path)));
+        PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, PETSC_DETERMINE, 0, &ws, &fit));
+        TestCheckLE(&tally, "times to 6 digits, the last at T (0.951042 > T = 0.9510417): the closing sample, 48 fitted", PetscAbsInt(fit.nsamples - 48), 0);
+      }
+    }
 
     /* bad input: one line naming the file and what is wrong */
     PetscCall(PetscPushErrorHandler(TestCaptureErrorHandler, &cap));
+    PetscCall(WriteSamples(dir, "wf-samples48.csv", &w, 48, 0, PETSC_FALSE, 4.0, "mL/s", PETSC_TRUE, path, sizeof(path)));
     ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 24, 0, &ws, &fit);
     TestExpectError(&tally, &cap, ierr, "samples: 24 modes from 48 samples", path, "at most 23");
     ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, "/nonexistent/flow.csv", 5, 0, &ws, &fit);
@@ -304,6 +382,15 @@ int main(int argc, char **argv)
     PetscCall(WriteFile(dir, "ws-half.csv", "# Period T = 1 s\n0 1\n0.1 2\n0.2 3\n0.3 2\n0.4 1.5\n0.5 1\n", path, sizeof(path)));
     ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 2, 0, &ws, &fit);
     TestExpectError(&tally, &cap, ierr, "samples: half a cycle, 2 modes", path, "the largest is 0.5 s");
+    PetscCall(WriteFile(dir, "ws-typo.csv", "# Period T = 1 s\nO.000,1.71\n0.5 2\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 0, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: a typo in the first line ('O.000') is no header", path, "line 2");
+    PetscCall(WriteFile(dir, "ws-period.csv", "# Period T = 1 s\n0 1\n0.5 2\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 0, 1.2, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: a period given against the file's", path, "contradicts");
+    PetscCall(WriteFile(dir, "ws-badunit.csv", "# flow unit: gallons\n# Period T = 1 s\n0 1\n0.5 2\n", path, sizeof(path)));
+    ierr = FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 0, 0, &ws, &fit);
+    TestExpectError(&tally, &cap, ierr, "samples: 'flow unit: gallons'", path, "unknown flow unit");
     PetscCall(PetscPopErrorHandler());
   }
 

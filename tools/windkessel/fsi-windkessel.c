@@ -52,9 +52,14 @@ static PetscErrorCode PrintRange(FluidSolver fs, const Network *net, PetscReal t
   PetscCall(FsiWindkesselNetworkPressure(net->n, net->wk, &fs->inlet.wave, fs->inlet.q_mean, t0, &p0));
   PetscCall(PetscPrintf(PETSC_COMM_WORLD,
                         "  periodic pressure %.2f to %.2f mmHg (%.1f to %.1f Pa; lowest at t = %.4f s, highest at %.4f s), mean %.2f mmHg\n"
-                        "  at the start, t = %.4f s: %.1f Pa (initial_pressure)",
+                        "  at the start, t = %.4f s: p = %.1f Pa; initial_pressure (the state at zero flow, p - R_p Q):",
                         (double)(pmin / MMHG), (double)(pmax / MMHG), (double)pmin, (double)pmax, (double)tmin, (double)tmax,
                         (double)(pmean / MMHG), (double)t0, (double)p0));
+  for (PetscInt o = 0; o < net->n; o++) {
+    PetscReal pi;
+    PetscCall(FsiWindkesselNetworkOutletFlow(net->n, net->wk, o, &fs->inlet.wave, fs->inlet.q_mean, t0, NULL, &pi));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, " %.1f Pa (%s)", (double)pi, fs->outlet[net->index[o]].name));
+  }
   if (own && fs->initial == FLUID_INITIAL_FILE) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "; the case starts from a state file, which holds its outlets' pressures"));
   else if (own) { /* the case's own initial pressures, for comparison */
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "; the case's:"));
@@ -160,8 +165,8 @@ static PetscErrorCode Run(void)
 {
   FluidSolver fs;
   Network net;
-  PetscReal target[2], split[FLUID_MAX_OUTLETS], beta = 0, t0 = 0, qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL;
-  PetscInt ntarget = 2;
+  PetscReal target[3], split[FLUID_MAX_OUTLETS], beta = 0, t0 = 0, qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL;
+  PetscInt ntarget = 3; /* room for a third value, so that one is an error */
   char splittext[1024] = "";
   PetscBool tune, have_split, have_beta, set;
   char jsonpath[PETSC_MAX_PATH_LEN] = "";
@@ -241,10 +246,10 @@ static PetscErrorCode Run(void)
       tuned.share[o] = split[o];
     }
     {
-      PetscReal p0;
-      PetscCall(FsiWindkesselNetworkPressure(tuned.n, tuned.wk, &fs->inlet.wave, fs->inlet.q_mean, t0, &p0));
       for (PetscInt o = 0; o < net.n; o++) {
         const FsiWindkessel *wk = &tuned.wk[o];
+        PetscReal p0; /* the capacitor's pressure at t0: the fluid starts the outlet's state at zero flow */
+        PetscCall(FsiWindkesselNetworkOutletFlow(tuned.n, tuned.wk, o, &fs->inlet.wave, fs->inlet.q_mean, t0, NULL, &p0));
         if (beta > 0)
           PetscCall(PetscPrintf(PETSC_COMM_WORLD, "  %s:\n    model: rcr\n    proximal_resistance: %.6e\n    distal_resistance: %.6e\n    capacitance: %.6e\n    initial_pressure: %.1f\n",
                                 fs->outlet[net.index[o]].name, (double)wk->r_proximal, (double)wk->r_distal, (double)wk->capacitance, (double)p0));
