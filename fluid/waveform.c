@@ -262,6 +262,22 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
   return 0;
 }
 
+/* Rank 0's status to every rank, freed; an error on every rank with rank 0's message if it failed. */
+static PetscErrorCode WaveformBroadcastStatus(MPI_Comm comm, WaveformStatus **pst)
+{
+  WaveformStatus *st = *pst;
+  PetscErrorCode  code;
+  char            msg[WAVEFORM_MSG_LEN];
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Bcast(st, (PetscMPIInt)sizeof(*st), MPI_BYTE, 0, comm));
+  code = st->code;
+  PetscCall(PetscStrncpy(msg, st->msg, sizeof(msg)));
+  PetscCall(PetscFree(*pst));
+  PetscCheck(!code, comm, code, "%s", msg);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes_requested, PetscReal period_override,
                                FsiWaveform *w)
 {
@@ -274,15 +290,7 @@ PetscErrorCode FsiWaveformLoad(MPI_Comm comm, const char path[], PetscInt nmodes
   PetscCall(PetscNew(&st));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) (void)WaveformParseFile(path, nmodes_requested, period_override, w, st);
-  PetscCallMPI(MPI_Bcast(st, (PetscMPIInt)sizeof(*st), MPI_BYTE, 0, comm));
-  if (st->code) {
-    char msg[WAVEFORM_MSG_LEN];
-    PetscCall(PetscStrncpy(msg, st->msg, sizeof(msg)));
-    PetscErrorCode code = st->code;
-    PetscCall(PetscFree(st));
-    SETERRQ(comm, code, "%s", msg);
-  }
-  PetscCall(PetscFree(st));
+  PetscCall(WaveformBroadcastStatus(comm, &st));
   PetscCallMPI(MPI_Bcast(w, (PetscMPIInt)sizeof(*w), MPI_BYTE, 0, comm));
   PetscCall(PetscInfo(NULL, "Waveform %s: %" PetscInt_FMT " modes, period %g s%s\n", path, w->nmodes, (double)w->period,
                       period_override > 0 ? " (given, not from the file)" : ""));
@@ -656,15 +664,7 @@ PetscErrorCode FsiWaveformLoadSamples(MPI_Comm comm, const char path[], PetscInt
   PetscCall(PetscNew(&st));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) (void)WaveformParseSamples(path, nmodes_requested, period_override, w, fit, st);
-  PetscCallMPI(MPI_Bcast(st, (PetscMPIInt)sizeof(*st), MPI_BYTE, 0, comm));
-  if (st->code) {
-    char msg[WAVEFORM_MSG_LEN];
-    PetscCall(PetscStrncpy(msg, st->msg, sizeof(msg)));
-    PetscErrorCode code = st->code;
-    PetscCall(PetscFree(st));
-    SETERRQ(comm, code, "%s", msg);
-  }
-  PetscCall(PetscFree(st));
+  PetscCall(WaveformBroadcastStatus(comm, &st));
   PetscCallMPI(MPI_Bcast(w, (PetscMPIInt)sizeof(*w), MPI_BYTE, 0, comm));
   PetscCallMPI(MPI_Bcast(fit, (PetscMPIInt)sizeof(*fit), MPI_BYTE, 0, comm));
   PetscCall(PetscInfo(NULL, "Waveform samples %s: %" PetscInt_FMT " samples, %" PetscInt_FMT " modes, period %g s, max deviation %g\n",
