@@ -197,15 +197,49 @@ def report(out):
           "report.md's Checks: every step ran and the outlet pressure stayed in 80-120 mmHg for both walls, the summary.json figures are there")
 
 
-def checks_fail(out):
-    """The study's checks say no when a figure is out of bounds: the same report with the elastic
-    wall's outlet pressure raised to 125 mmHg."""
+def load_study():
+    """cases/ica/study as a module (a script without .py: its loader by hand)."""
     import importlib.util
     from importlib.machinery import SourceFileLoader
     sys.dont_write_bytecode = True  # no __pycache__ in cases/ica
-    loader = SourceFileLoader("study", case("ica", "study"))  # a script without .py: its loader by hand
+    loader = SourceFileLoader("study", case("ica", "study"))
     study = importlib.util.module_from_spec(importlib.util.spec_from_loader("study", loader))
     loader.exec_module(study)
+    return study
+
+
+def inflow_period(out):
+    """Without --period the study compares a cycle of the case's own inflow (fsi-windkessel
+    -inflow_only): the ICA waveform file's 0.951 s for cases/bifurcation, and 0.8 s for a copy of its
+    rigid.yaml whose inflow is 40 samples of a 0.8-s cycle; a case whose inflow has no period to read
+    (the pulse tube's traction inlet) is one error line asking for --period."""
+    study = load_study()
+    fsirun = os.path.join(os.environ["FSI_BIN"], "fsirun")
+    T0 = study.inflow_period(fsirun, case("bifurcation", "rigid.yaml"), [])
+    check(abs(T0 - 0.951) < 1e-15, f"cases/bifurcation: the inflow's period {T0} s, the waveform file's")
+    d = os.path.join(out, "period-case")
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "flow.csv"), "w") as f:
+        f.write("# Period T = 0.8 s\n# flow unit: mL/s\n")
+        for i in range(40):
+            t = i * 0.8 / 40
+            f.write(f"{t:.6f},{4 + 3 * math.sin(2 * math.pi * t / 0.8):.6f}\n")
+    text = open(case("bifurcation", "rigid.yaml")).read().replace("waveform_file: ../womersley/ica-flow-fourier.txt", "samples_file: flow.csv")
+    text = text.replace("    flow: 4.0e-6\n", "").replace("    modes: 20\n", "").replace("mesh: lumen-fluid.msh", "mesh: " + case("bifurcation", "lumen-fluid.msh"))
+    open(os.path.join(d, "rigid.yaml"), "w").write(text)
+    T1 = study.inflow_period(fsirun, os.path.join(d, "rigid.yaml"), [])
+    check(abs(T1 - 0.8) < 1e-15, f"a case with 40 samples of a 0.8-s cycle: the inflow's period {T1} s")
+    try:
+        study.inflow_period(fsirun, case("pulse-tube", "pulse-tube.yaml"), [])
+        check(False, "a traction inlet has no period to read")
+    except SystemExit as e:
+        check(e.code == 1, "a traction inlet: the study stops (exit 1) and asks for --period (the error line above)")
+
+
+def checks_fail(out):
+    """The study's checks say no when a figure is out of bounds: the same report with the elastic
+    wall's outlet pressure raised to 125 mmHg."""
+    study = load_study()
     bad = os.path.join(out, "report-bad")
     shutil.copytree(os.path.join(out, "report"), bad)
     r = json.load(open(os.path.join(bad, "report.json")))
@@ -225,6 +259,7 @@ def other_case(out):
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
     print(p.stdout[-1500:])
     check(p.returncode == 0, f"the study on cases/bifurcation ends with exit 0 ({p.stderr.strip()[-300:]})")
+    check("period 0.951 s (the inflow's)" in p.stdout, "without --period it compares the inflow's own cycle, 0.951 s")
     r = json.load(open(os.path.join(other, "report", "report.json")))
     rows = {}
     for wall in ("rigid", "elastic"):
@@ -265,6 +300,7 @@ def main():
         clocks(os.path.join(out, scene), scene)
     report(out)
     checks_fail(out)
+    inflow_period(out)
     other_case(out)
     clock_mismatch(out)
 

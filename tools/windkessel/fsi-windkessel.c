@@ -4,6 +4,7 @@ static const char help[] =
   "Usage: fsi-windkessel CASE.yaml [-target LO,HI (mmHg)] [-split S1,S2,...|area|murray (the outlets' flow shares:\n"
   "       given, or by the outlets' areas A, or by A^(3/2), Murray's law, from the case's fluid mesh)]\n"
   "       [-proximal_fraction B (R_p / (R_p + R_d) of the tuned outlets; default 0, RC)] [-json FILE]\n"
+  "       [-inflow_only (the inflow's mean, period and modes, for scripts: cases/ica/study)]\n"
   "       [any -fluid_... option, as for fsi-fluid]\n";
 
 #include "fluidimpl.h"
@@ -157,7 +158,7 @@ static PetscErrorCode CheckCommandLineLeft(void)
     if (!known && !strcmp(FsiOptionOrigin(names[i]), "on the command line")) PetscCall(PetscStrncpy(bad, names[i], sizeof bad));
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-  PetscCheck(!bad[0], PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown option -%s on the command line (fsi-windkessel takes -target, -split, -proximal_fraction, -json and the case's keys)", bad);
+  PetscCheck(!bad[0], PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown option -%s on the command line (fsi-windkessel takes -target, -split, -proximal_fraction, -json, -inflow_only and the case's keys)", bad);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -168,7 +169,7 @@ static PetscErrorCode Run(void)
   PetscReal target[3], split[FLUID_MAX_OUTLETS], beta = 0, t0 = 0, qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL;
   PetscInt ntarget = 3; /* room for a third value, so that one is an error */
   char splittext[1024] = "";
-  PetscBool tune, have_split, have_beta, set;
+  PetscBool tune, have_split, have_beta, set, inflow_only = PETSC_FALSE;
   char jsonpath[PETSC_MAX_PATH_LEN] = "";
   FILE *json = NULL;
   const char *cf = FsiCaseFile();
@@ -182,6 +183,7 @@ static PetscErrorCode Run(void)
   PetscCall(PetscOptionsGetString(NULL, NULL, "-split", splittext, sizeof splittext, &have_split));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-proximal_fraction", &beta, &have_beta));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-json", jsonpath, sizeof jsonpath, &set));
+  PetscCall(PetscOptionsGetBool(NULL, NULL, "-inflow_only", &inflow_only, NULL));
   PetscCheck(!have_split || tune, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-split is for tuning: give -target LO,HI too");
   PetscCheck(!have_beta || tune, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-proximal_fraction is for tuning: give -target LO,HI too");
 
@@ -192,6 +194,19 @@ static PetscErrorCode Run(void)
              "the inlet of %s is a traction (a pressure): there is no inflow to predict the outlets' pressure from", cf);
   if (!fs->inlet.have_waveform) { /* a steady inflow: the waveform q = 1 */
     PetscCall(FsiWaveformSetCoefficients(0, NULL, NULL, 1.0, &fs->inlet.wave));
+  }
+  if (inflow_only) {
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: %s: inflow mean %.6e m^3/s, period %.10g s, %" PetscInt_FMT " Fourier modes%s\n", FsiGetName(), cf,
+                          (double)fs->inlet.q_mean, (double)fs->inlet.wave.period, fs->inlet.wave.nmodes, fs->inlet.have_waveform ? "" : " (steady)"));
+    if (jsonpath[0]) {
+      json = fopen(jsonpath, "w");
+      PetscCheck(json, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-json %s: cannot write it", jsonpath);
+      fprintf(json, "{\n  \"inflow\": {\"q_mean_m3_s\": %.17g, \"period_s\": %.17g, \"modes\": %" PetscInt_FMT ", \"steady\": %s}\n}\n", (double)fs->inlet.q_mean,
+              (double)fs->inlet.wave.period, fs->inlet.wave.nmodes, fs->inlet.have_waveform ? "false" : "true");
+      fclose(json);
+    }
+    PetscCall(FluidSolverDestroy(&fs));
+    PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscCall(NetworkFromFluid(fs, &net));
   if (fs->start_time_set) t0 = fs->start_time;
