@@ -28,6 +28,9 @@ if(FSI_REPORT_PYTHON)
   # inflow's peak, and its report (test_ica_study.py): about 60 s on 2 idle cores, 4 processes.
   add_test(NAME report-ica_study COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_ica_study.py)
   set_tests_properties(report-ica_study PROPERTIES ENVIRONMENT "${env}" PROCESSORS 2 TIMEOUT 900)
+  # A user's own case from meshes and a measured inflow (tools/newcase), and the study on it: about 30 s.
+  add_test(NAME report-newcase COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_newcase.py)
+  set_tests_properties(report-newcase PROPERTIES ENVIRONMENT "${env}" PROCESSORS 2 TIMEOUT 600)
   if(GMSH_REPORT)
     add_test(NAME report-pulse_tube COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py pulse_tube)
     set_tests_properties(report-pulse_tube PROPERTIES ENVIRONMENT "${env};GMSH=${GMSH_REPORT}" PROCESSORS 2 TIMEOUT 300)

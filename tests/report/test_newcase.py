@@ -1,0 +1,111 @@
+"""tools/newcase/newcase: a user's own case from meshes and a measured inflow, then the study on it.
+
+The meshes are cases/bifurcation's lumen-fluid.msh / lumen-solid.msh (made from an STL by
+tools/geometry/stl2meshes, ctest geometry-stl-bifurcation); the inflow is 40 samples of a 0.8-s cycle in
+mL/s, not the ICA's. Asserted:
+  1. newcase writes rigid.yaml and elastic.yaml; they differ from the template's (cases/bifurcation)
+     only in the keys newcase sets (output, meshes, inflow, outlets, the mesh motion's slip);
+  2. their outlets are tuned: fsi-windkessel on the written rigid.yaml gives 85.00-115.00 mmHg (the
+     target) to 0.01 mmHg, with the flow split by Murray's law on the outlets' areas (A^(3/2));
+  3. cases/ica/study --case on it runs 3 steps of each wall on the samples' own 0.8-s cycle and its
+     checks are met;
+  4. bad input (no inflow, two inflows, a missing mesh, a case folder already written, a target
+     fsi-windkessel refuses): one error line each."""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+from fsitest import BIN, SOURCE, case, check  # noqa: E402
+
+NEWCASE = os.path.join(SOURCE, "tools", "newcase", "newcase")
+MMHG = 133.322387415
+
+
+def newcase(*args):
+    p = subprocess.run([sys.executable, NEWCASE, *args, "--bin", BIN], capture_output=True, text=True, timeout=120)
+    print("$ newcase " + " ".join(args) + f"  -> exit {p.returncode}", flush=True)
+    return p
+
+
+def keys(path):
+    """(section, key) -> value of a case file's lines, comments left out."""
+    out, sec, sub = {}, None, None
+    for l in open(path):
+        if l.lstrip().startswith("#") or not l.strip():
+            continue
+        ind = len(l) - len(l.lstrip())
+        k, _, v = l.strip().partition(":")
+        if ind == 0:
+            sec, sub = k, None
+            out[(sec,)] = v.strip()
+        elif ind == 2:
+            sub = k
+            out[(sec, k)] = v.strip()
+        else:
+            out[(sec, sub, k)] = v.strip()
+    return out
+
+
+def main():
+    work = tempfile.mkdtemp(prefix="fsi-newcase-")
+    flow = os.path.join(work, "flow.csv")
+    with open(flow, "w") as f:
+        f.write("# a 0.8-s cycle\n# Period T = 0.8 s\n# flow unit: mL/s\nTime (s),Flow (mL/s)\n")
+        for i in range(40):
+            t = i * 0.8 / 40
+            f.write(f"{t:.4f},{4 + 3 * math.sin(2 * math.pi * t / 0.8) + math.cos(4 * math.pi * t / 0.8):.5f}\n")
+    mine = os.path.join(work, "mycase")
+    p = newcase(mine, "--meshes", case("bifurcation", "lumen"), "--samples", flow)
+    print(p.stdout[-800:], p.stderr[-800:])
+    check(p.returncode == 0 and os.path.exists(os.path.join(mine, "rigid.yaml")) and os.path.exists(os.path.join(mine, "elastic.yaml")),
+          "newcase writes rigid.yaml and elastic.yaml")
+    # 1. only the keys newcase sets differ from the template's
+    allowed = re.compile(r"^\('output',\)$|^\('fluid', 'mesh'\)$|^\('solid', 'mesh'\)$|^\('fluid', 'inlet', |^\('fluid', 'outlet|^\('meshmotion', 'slip'\)$")
+    for scene in ("rigid", "elastic"):
+        a, b = keys(os.path.join(mine, scene + ".yaml")), keys(case("bifurcation", scene + ".yaml"))
+        diff = sorted(str(k) for k in set(a) | set(b) if a.get(k) != b.get(k))
+        other = [k for k in diff if not allowed.match(k)]
+        check(not other, f"{scene}.yaml: the template's keys but those newcase sets ({len(diff)} differ: {', '.join(diff)})")
+        check(a[("fluid", "outlets")] == "outlet_1,outlet_2" and a[("fluid", "inlet", "samples_file")].endswith("flow.csv"),
+              f"{scene}.yaml: the mesh's two outlets and the samples")
+    # 2. the outlets are tuned
+    out = os.path.join(work, "wk.json")
+    r = subprocess.run([os.path.join(BIN, "fsi-windkessel"), os.path.join(mine, "rigid.yaml"), "-json", out, "-target", "85,115", "-split", "murray"],
+                       capture_output=True, text=True, timeout=60)
+    j = json.load(open(out))
+    lo, hi = j["case"]["p_min_pa"] / MMHG, j["case"]["p_max_pa"] / MMHG
+    check(abs(lo - 85) < 0.01 and abs(hi - 115) < 0.01, f"the written outlets give {lo:.3f} to {hi:.3f} mmHg (target 85-115)")
+    a1, a2 = j["area_outlet_1"] ** 1.5, j["area_outlet_2"] ** 1.5
+    k = keys(os.path.join(mine, "rigid.yaml"))
+    r1, r2 = float(k[("fluid", "outlet_1", "resistance")]), float(k[("fluid", "outlet_2", "resistance")])
+    check(abs((r2 / r1) / (a1 / a2) - 1) < 1e-5, f"the split is Murray's law: R2 / R1 = {r2 / r1:.6f} = (A1 / A2)^(3/2) = {a1 / a2:.6f}")
+    # 3. the study on it, on the samples' own cycle
+    env = dict(os.environ, FSIRUN=os.path.join(BIN, "fsirun"))
+    p = subprocess.run([sys.executable, case("ica", "study"), "--case", mine, "--startup-cycles", "0", "--cycles", "0.0375",
+                        "--out", os.path.join(work, "study")], capture_output=True, text=True, env=env, timeout=600)
+    print(p.stdout[-1200:], p.stderr[-600:])
+    check(p.returncode == 0 and "period 0.8 s (the inflow's)" in p.stdout and "then 3 steps rigid and elastic" in p.stdout,
+          "the study runs 3 steps of each wall on the samples' 0.8-s cycle")
+    md = open(os.path.join(work, "study", "report", "report.md")).read()
+    met = re.findall(r"^\| (.*) \| (yes|\*\*no\*\*) \|$", md.split("## Checks", 1)[-1], re.M)
+    check(len(met) == 5 and all(m == "yes" for _, m in met), f"its checks are met ({len(met)} rows)")
+    # 4. bad input
+    wave = case("womersley", "ica-flow-fourier.txt")
+    bad = [((os.path.join(work, "b1"), "--meshes", case("bifurcation", "lumen")), "give the inflow"),
+           ((os.path.join(work, "b2"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--waveform", wave), "give the inflow"),
+           ((os.path.join(work, "b3"), "--meshes", case("bifurcation", "nothere"), "--samples", flow), "nothere-fluid.msh"),
+           ((mine, "--meshes", case("bifurcation", "lumen"), "--samples", flow), "--force"),
+           ((os.path.join(work, "b4"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--target", "100,90"), "could not tune")]
+    for args, word in bad:
+        p = newcase(*args)
+        errs = [l for l in p.stderr.splitlines() if l.startswith("error:")]
+        check(p.returncode != 0 and len(errs) == 1 and word in errs[0] and "Traceback" not in p.stderr, f"one error line naming {word!r}: {errs[:1]}")
+
+
+if __name__ == "__main__":
+    main()
