@@ -391,6 +391,9 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   }
   PetscCall(PetscOptionsString("-inlet_waveform_file", "normalised Fourier waveform q(t)", NULL, wave, wave, sizeof wave, &wave_set));
   PetscCall(PetscOptionsString("-inlet_samples_file", "flow samples 't Q' of one cycle, fitted by a Fourier series", NULL, samples, samples, sizeof samples, &samples_set));
+  /* an empty value unsets the key: -fluid_inlet_waveform_file '' -fluid_inlet_samples_file FLOW.csv swaps a case's inflow */
+  if (wave_set && !wave[0]) wave_set = PETSC_FALSE;
+  if (samples_set && !samples[0]) samples_set = PETSC_FALSE;
   PetscCheck(in->profile == FLUID_INLET_TRACTION || flow_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT,
              "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s (or the flow's samples: {inlet: {samples_file: FILE}})", cf);
   PetscCheck(!wave_set || !samples_set, fs->comm, PETSC_ERR_USER_INPUT,

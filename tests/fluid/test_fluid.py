@@ -333,6 +333,11 @@ def inflow_samples(wom, mesh):
     check(dev < 1e-9, f"the run from the samples equals the run from the series: {', '.join(keys)} within {dev:.1e}")
     dp = abs(s["outlet_pressure"] - s0["outlet_pressure"]) / abs(s0["outlet_pressure"])
     check(dp < 1e-7, f"  ... and the outlet pressure ({dp:.1e})")
+    # the Fourier case with its inflow swapped on the command line (an empty value unsets a key)
+    r = fsirun(wom, "-fluid_mesh", mesh, "-fluid_inlet_waveform_file", "", "-fluid_inlet_samples_file", case("womersley", "ica-flow-samples.csv"))
+    ok(r, "womersley.yaml with -fluid_inlet_waveform_file '' -fluid_inlet_samples_file ica-flow-samples.csv")
+    dev = rel_dev([s0], [r.summary], keys)
+    check(dev < 1e-9 and "inflow from 48 samples" in r.out, f"  ... runs from the samples (with the case's flow as the mean): the same run ({dev:.1e})")
     # the mean from the samples needs their unit, and a positive sign (one line each, naming the file)
     src = open(case("womersley", "ica-flow-samples.csv")).read().splitlines()
     data = [l for l in src if l and not l.startswith("#") and not l.startswith("time")]
