@@ -453,7 +453,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
         PetscCall(FsiWaveformLoadSamples(fs->comm, path, (PetscInt)(in->wave.period / (2 * dt)), in->period, &in->wave, fit));
         PetscCall(PetscSNPrintf(note, sizeof note, "; capped at T / (2 dt), the shortest period the time steps resolve"));
       } else if (in->wave.nmodes == fit->max_modes)
-        PetscCall(PetscSNPrintf(note, sizeof note, "; as many as the samples allow, so the series passes through them: give fewer modes to smooth a noisy curve"));
+        PetscCall(PetscSNPrintf(note, sizeof note, "; as many as the spacing supports, so the series follows the samples' noise too: give fewer modes to smooth a noisy curve"));
     }
     PetscCheck(flow_set || fit->have_unit, fs->comm, PETSC_ERR_USER_INPUT,
                "samples file %s declares no flow unit: add a comment '# flow unit: mL/s' (or m^3/s, L/s, cm^3/s, L/min, mL/min), or give the mean as fluid: {inlet: {flow: Q_MEAN}} in %s",

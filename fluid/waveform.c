@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #define WAVEFORM_LINE_LEN 4096
 #define WAVEFORM_MSG_LEN 1024
@@ -80,7 +81,11 @@ static int WaveformParsePeriod(const char *comment, const char *what, const char
 
   *found = PETSC_FALSE;
   for (; (p = WaveformFindWholeWord(comment, p, "period", &len)); p++) {
-    const char *q = p + len;
+    const char *q = p + len, *b = p;
+    PetscReal scale = 1;
+    /* "sampling period: 20 ms", "frame period = ...": the samples' spacing, not the cycle */
+    while (b > comment && (b[-1] == ' ' || b[-1] == '\t')) b--;
+    if ((b - comment >= 8 && !strncasecmp(b - 8, "sampling", 8)) || (b - comment >= 5 && !strncasecmp(b - 5, "frame", 5))) continue;
     while (*q == ' ' || *q == '\t') q++;
     if ((*q == 'T' || *q == 't') && (q[1] == ' ' || q[1] == '\t' || q[1] == '=' || q[1] == ':')) q++;
     while (*q == ' ' || *q == '\t') q++;
@@ -88,22 +93,20 @@ static int WaveformParsePeriod(const char *comment, const char *what, const char
     q++;
     errno = 0;
     value = strtod(q, &end);
-    if (end == q || errno == ERANGE || !isfinite(value))
-      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "%s %s, line %d: the period declaration has no valid number after '%c'",
-                          what, path, lineno, q[-1]);
+    if (end == q || errno == ERANGE || !isfinite(value)) continue; /* prose: "period: the heart's" */
     unit = end;
     while (*unit == ' ' || *unit == '\t') unit++;
-    if (tolower((unsigned char)unit[0]) == 'm' && tolower((unsigned char)unit[1]) == 's' && !isalpha((unsigned char)unit[2]))
-      value *= 1e-3; /* ms */
-    else if (isalpha((unsigned char)unit[0]) && tolower((unsigned char)unit[0]) != 's') /* s, sec, seconds, or no unit: seconds */
-      return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "%s %s, line %d: unknown unit of the period (use s or ms)", what, path,
-                          lineno);
+    if (!strncasecmp(unit, "ms", 2) || !strncasecmp(unit, "millisecond", 11)) {
+      if (isalpha((unsigned char)unit[2]) && strncasecmp(unit, "msec", 4) && strncasecmp(unit, "millisecond", 11)) continue;
+      scale = 1e-3;
+    } else if (isalpha((unsigned char)unit[0]) && tolower((unsigned char)unit[0]) != 's') continue; /* "period: 40 frames" */
     if (!(value > 0))
       return WaveformFail(st, PETSC_ERR_USER_INPUT, "%s %s, line %d: period T = %g must be positive", what, path, lineno, value);
     *found  = PETSC_TRUE;
-    *period = (PetscReal)value;
+    *period = (PetscReal)(value * scale);
     return 0;
   }
+  (void)what;
   return 0;
 }
 
@@ -319,38 +322,50 @@ static double WaveformUnitFactor(const char *text, size_t len, char tok[32])
   return 0;
 }
 
-/* A flow-unit declaration inside a comment: the word "unit" (or "units") followed by ':', '=', "is",
- * "are", "in" or nothing, and then a unit ("# flow unit: mL/s", "# units are mL/s", "# unit mL/s").
- * With ':' or '=' an unknown unit is an error; without, the comment is prose (not a declaration). */
+/* A flow-unit declaration inside a comment: a comment with the word "unit" (or "units") in it, and
+ * after it a flow unit ("# flow unit: mL/s", "# units are mL/s", "# Units: t in s, Q in mL/s",
+ * "# time unit: s; flow unit: mL/s"). An unknown unit is an error where the comment says "flow unit"
+ * or puts something unit-like (with a '/') right after "unit:"; otherwise the comment is prose. */
 static int WaveformParseUnit(const char *comment, const char *path, int lineno, PetscBool *found, PetscReal *unit,
                              WaveformStatus *st)
 {
-  const char *p = comment;
+  const char *p, *q;
   size_t len;
+  double f0 = 0;
+  char tok[32];
 
   *found = PETSC_FALSE;
-  for (; (p = WaveformFindWholeWord(comment, p, "unit", &len)); p++) {
-    const char *q = p + len;
-    PetscBool sep = PETSC_FALSE;
-    char tok[32];
+  if (!(p = WaveformFindWholeWord(comment, comment, "unit", &len))) return 0;
+  for (q = p + len; *q;) {
     size_t n = 0;
     double f;
-    while (*q == ' ' || *q == '\t') q++;
-    if (*q == ':' || *q == '=') sep = PETSC_TRUE, q++;
-    else {
-      static const char *const fill[] = {"is ", "are ", "in ", NULL};
-      for (int i = 0; fill[i]; i++)
-        if (!strncmp(q, fill[i], strlen(fill[i]))) q += strlen(fill[i]);
+    while (*q && strchr(" \t:=,;", *q)) q++;
+    while (q[n] && !strchr(" \t,;", q[n])) n++;
+    if (n && (f = WaveformUnitFactor(q, n, tok)) > 0) {
+      if (f0 > 0 && f != f0)
+        return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: two different flow units in one comment", path, lineno);
+      f0 = f;
     }
-    while (*q == ' ' || *q == '\t') q++;
-    while (q[n] && !isspace((unsigned char)q[n])) n++;
-    f = WaveformUnitFactor(q, n, tok);
-    if (f > 0) {
-      *found = PETSC_TRUE;
-      *unit  = (PetscReal)f;
-      return 0;
-    }
-    if (sep)
+    q += n;
+  }
+  if (f0 > 0) {
+    *found = PETSC_TRUE;
+    *unit  = (PetscReal)f0;
+    return 0;
+  }
+  for (p = comment; (p = WaveformFindWholeWord(comment, p, "unit", &len)); p++) {
+    const char *b = p, *v = p + len;
+    size_t n = 0;
+    PetscBool flow = PETSC_FALSE;
+    while (b > comment && (b[-1] == ' ' || b[-1] == '\t')) b--;
+    if (b - comment >= 4 && !strncasecmp(b - 4, "flow", 4)) flow = PETSC_TRUE;
+    while (*v == ' ' || *v == '\t') v++;
+    if (*v != ':' && *v != '=') continue;
+    v++;
+    while (*v == ' ' || *v == '\t') v++;
+    while (v[n] && !isspace((unsigned char)v[n])) n++;
+    (void)WaveformUnitFactor(v, n, tok);
+    if (flow || strchr(tok, '/'))
       return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
                           "waveform samples %s, line %d: unknown flow unit '%s' (use m^3/s, L/s, mL/s, cm^3/s, L/min or mL/min)", path,
                           lineno, tok);
@@ -366,8 +381,8 @@ static PetscReal WaveformHeaderUnit(const char *header)
   while (*p) {
     size_t n = 0;
     double f;
-    while (*p == ' ') p++;
-    while (p[n] && p[n] != ' ') n++;
+    while (*p && strchr(" ([", *p)) p++; /* "Flow(mL/s)", "Flow [mL/s]" */
+    while (p[n] && !strchr(" ([", p[n])) n++;
     if (n && (f = WaveformUnitFactor(p, n, tok)) > 0) return (PetscReal)f;
     p += n;
   }

@@ -319,8 +319,11 @@ int main(int argc, char **argv)
         {"# Community hospital data; unit: mL/s\n# Period T = 1 s\n0 1\n0.5 2\n", "'# Community ...; unit: mL/s'"},
         {"# flow units are mL/s\n# one periodic cycle, Period T = 1 s\n0 1\n0.5 2\n", "'# flow units are mL/s', 'one periodic cycle, Period T = 1 s'"},
         {"# unit mL/s.\n# Period T = 1 s\n0 1\n0.5 2\n", "'# unit mL/s.'"},
+        {"# time unit: s; flow unit: mL/s\n# sampling period: 20 ms\n# Period T = 1 s\n0 1\n0.5 2\n", "'time unit: s; flow unit: mL/s', 'sampling period: 20 ms'"},
+        {"# Units: t in s, Q in mL/s\n# one cardiac period: 40 frames\n# Period = 1000 ms\n0 1\n0.5 2\n", "'Units: t in s, Q in mL/s', 'period: 40 frames', 'Period = 1000 ms'"},
+        {"# Period T = 1 s\nTime(s),Flow(mL/s)\n0 1\n0.5 2\n", "header 'Time(s),Flow(mL/s)'"},
       };
-      for (int i = 0; i < 4; i++) {
+      for (int i = 0; i < 7; i++) {
         char what[160];
         PetscCall(WriteFile(dir, "ws-spreadsheet.csv", files[i][0], path, sizeof(path)));
         PetscCall(FsiWaveformLoadSamples(PETSC_COMM_WORLD, path, 0, 0, &ws, &fit));

@@ -211,8 +211,9 @@ def load_study():
 def inflow_period(out):
     """Without --period the study compares a cycle of the case's own inflow (fsi-windkessel
     -inflow_only): the ICA waveform file's 0.951 s for cases/bifurcation, and 0.8 s for a copy of its
-    rigid.yaml whose inflow is 40 samples of a 0.8-s cycle; a case whose inflow has no period to read
-    (the pulse tube's traction inlet) is one error line asking for --period."""
+    rigid.yaml whose inflow is 40 samples of a 0.8-s cycle, and 0.8 s when an option after -- sets it;
+    a case whose inflow has no period to read (the pulse tube's traction inlet, a steady inflow) is one
+    error line asking for --period."""
     study = load_study()
     fsirun = os.path.join(os.environ["FSI_BIN"], "fsirun")
     T0 = study.inflow_period(fsirun, case("bifurcation", "rigid.yaml"), [])
@@ -229,11 +230,21 @@ def inflow_period(out):
     open(os.path.join(d, "rigid.yaml"), "w").write(text)
     T1 = study.inflow_period(fsirun, os.path.join(d, "rigid.yaml"), [])
     check(abs(T1 - 0.8) < 1e-15, f"a case with 40 samples of a 0.8-s cycle: the inflow's period {T1} s")
-    try:
-        study.inflow_period(fsirun, case("pulse-tube", "pulse-tube.yaml"), [])
-        check(False, "a traction inlet has no period to read")
-    except SystemExit as e:
-        check(e.code == 1, "a traction inlet: the study stops (exit 1) and asks for --period (the error line above)")
+    T2 = study.inflow_period(fsirun, case("bifurcation", "rigid.yaml"), ["-cpl_rtol", "1e-3", "-fluid_inlet_period", "0.8", "-time_steps", "3"])
+    check(abs(T2 - 0.8) < 1e-15, f"an option after -- that sets the inflow's period (-fluid_inlet_period 0.8) counts: {T2} s")
+    import contextlib
+    import io
+    for path, words in ((case("pulse-tube", "pulse-tube.yaml"), ("traction", "--period")), (case("windkessel", "windkessel.yaml"), ("steady", "--period"))):
+        err = io.StringIO()
+        try:
+            with contextlib.redirect_stderr(err):
+                study.inflow_period(fsirun, path, [])
+            code = 0
+        except SystemExit as e:
+            code = e.code
+        lines = [l for l in err.getvalue().splitlines() if l.startswith("error:")]
+        check(code == 1 and len(lines) == 1 and all(w in lines[0] for w in words),
+              f"{os.path.basename(path)}: no period to read, one error line naming {', '.join(words)}: {lines}")
 
 
 def checks_fail(out):

@@ -9,12 +9,16 @@ mL/s, not the ICA's. Asserted:
      target) to 0.01 mmHg, with the flow split by Murray's law on the outlets' areas (A^(3/2));
   3. cases/ica/study --case on it runs 3 steps of each wall on the samples' own 0.8-s cycle and its
      checks are met;
-  4. bad input (no inflow, two inflows, a missing mesh, a case folder already written, a target
-     fsi-windkessel refuses): one error line each."""
+  4. --split with shares and --force (written again, tuned to a new target), and cases/ica as the
+     template (one outlet, inline comments, no slip line: newcase adds it);
+  5. bad input (no inflow, two inflows, a missing mesh, a case folder already written, a target
+     fsi-windkessel refuses, no template, the template itself as the output, a flow in mL/s): one
+     error line each, no draft and no empty case folder left behind."""
 import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -84,6 +88,22 @@ def main():
     k = keys(os.path.join(mine, "rigid.yaml"))
     r1, r2 = float(k[("fluid", "outlet_1", "resistance")]), float(k[("fluid", "outlet_2", "resistance")])
     check(abs((r2 / r1) / (a1 / a2) - 1) < 1e-5, f"the split is Murray's law: R2 / R1 = {r2 / r1:.6f} = (A1 / A2)^(3/2) = {a1 / a2:.6f}")
+    # the split as given, and --force writing the case again
+    p = newcase(mine, "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--split", "0.7,0.3", "--target", "90,110", "--force")
+    k = keys(os.path.join(mine, "rigid.yaml"))
+    r1, r2 = float(k[("fluid", "outlet_1", "resistance")]), float(k[("fluid", "outlet_2", "resistance")])
+    check(p.returncode == 0 and abs(r2 / r1 - 7 / 3) < 1e-5, f"--split 0.7,0.3 --force: written again with R2 / R1 = {r2 / r1:.6f} = 7/3")
+    r = subprocess.run([os.path.join(BIN, "fsi-windkessel"), os.path.join(mine, "rigid.yaml"), "-json", out], capture_output=True, text=True, timeout=60)
+    j = json.load(open(out))
+    check(abs(j["case"]["p_min_pa"] / MMHG - 90) < 0.01 and abs(j["case"]["p_max_pa"] / MMHG - 110) < 0.01, "  ... and tuned to the new target, 90-110 mmHg")
+    p = newcase(mine, "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--force")
+    check(p.returncode == 0, "and back to the Murray split at 85-115 for the study")
+    # a template with one outlet, inline comments and no slip line (cases/ica on its own coarse meshes)
+    ica = os.path.join(work, "ica-copy")
+    p = newcase(ica, "--template", case("ica"), "--meshes", case("ica", "hex-coarse"), "--waveform", case("womersley", "ica-flow-fourier.txt"), "--flow", "4e-6")
+    k = keys(os.path.join(ica, "elastic.yaml"))
+    check(p.returncode == 0 and k.get(("fluid", "outlets")) == "outlet" and k.get(("meshmotion", "slip")) == "inlet,outlet"
+          and ("fluid", "outlet", "resistance") in k, "cases/ica as the template: one outlet, and the slip line added to its mesh motion")
     # 3. the study on it, on the samples' own cycle
     env = dict(os.environ, FSIRUN=os.path.join(BIN, "fsirun"))
     p = subprocess.run([sys.executable, case("ica", "study"), "--case", mine, "--startup-cycles", "0", "--cycles", "0.0375",
@@ -101,10 +121,16 @@ def main():
            ((os.path.join(work, "b3"), "--meshes", case("bifurcation", "nothere"), "--samples", flow), "nothere-fluid.msh"),
            ((mine, "--meshes", case("bifurcation", "lumen"), "--samples", flow), "--force"),
            ((os.path.join(work, "b4"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--target", "100,90"), "could not tune")]
+    bad += [((os.path.join(work, "b5"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--template", os.path.join(work, "b5")), "no rigid.yaml"),
+            ((case("bifurcation"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--force"), "template folder"),
+            ((os.path.join(work, "b6"), "--meshes", case("bifurcation", "lumen"), "--waveform", wave, "--flow", "4"), "below 1e-3")]
     for args, word in bad:
         p = newcase(*args)
         errs = [l for l in p.stderr.splitlines() if l.startswith("error:")]
         check(p.returncode != 0 and len(errs) == 1 and word in errs[0] and "Traceback" not in p.stderr, f"one error line naming {word!r}: {errs[:1]}")
+    check(not os.path.exists(os.path.join(work, "b4", ".newcase-draft.yaml")), "no draft left behind by the failed tuning")
+    check(not any(os.path.exists(os.path.join(work, b)) for b in ("b1", "b2", "b3", "b4", "b6")), "no case folder made for bad input")
+    shutil.rmtree(work)
 
 
 if __name__ == "__main__":
