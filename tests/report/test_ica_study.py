@@ -282,6 +282,8 @@ def other_case(out):
     md = open(os.path.join(other, "report", "report.md")).read()
     met = re.findall(r"^\| (.*) \| (yes|\*\*no\*\*) \|$", md.split("## Checks", 1)[-1], re.M)
     check(len(met) == 5 and all(m == "yes" for _, m in met), f"its checks are all met ({len(met)} rows)")
+    check("Windkessels in their periodic state under this inflow predict 85.06 to 114.85 mmHg" in md,
+          "the report gives the outlets' predicted periodic range (fsi-windkessel: 85.06-114.85 mmHg, the ICA's in parallel)")
     p = subprocess.run([sys.executable, case("ica", "study"), "--case", case("bifurcation"), "--mesh", "seed", "--out", other],
                        capture_output=True, text=True, env=env, timeout=60)
     lines = [l for l in p.stderr.splitlines() if l.startswith("error:")]
