@@ -466,6 +466,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCall(PetscPrintf(fs->comm, "%s: inflow from %" PetscInt_FMT " samples of %s: %" PetscInt_FMT " Fourier modes (the spacing supports %" PetscInt_FMT "%s), period %g s, mean %.4e m^3/s%s; the samples lie within %.2g%% of the mean flow from the series (RMS %.2g%%, the largest at t = %.4f s)\n",
                           FsiGetName(), fit->nsamples, samples, in->wave.nmodes, fit->max_modes, note, (double)in->wave.period, (double)in->q_mean,
                           flow_set ? " (the case's flow: the samples give the shape)" : "", (double)(100 * fit->max_dev), (double)(100 * fit->rms_dev), (double)fit->t_max_dev));
+    if (fit->header_line) PetscCall(PetscInfo(NULL, "samples file %s: line %" PetscInt_FMT " read as a header (no numbers in it)\n", samples, fit->header_line));
   }
   fs->noutlets = noutlets;
   for (PetscInt i = 0; i < noutlets; i++) {

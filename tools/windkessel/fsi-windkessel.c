@@ -173,8 +173,10 @@ static PetscErrorCode Run(void)
   char jsonpath[PETSC_MAX_PATH_LEN] = "";
   FILE *json = NULL;
   const char *cf = FsiCaseFile();
+  PetscMPIInt rank;
 
   PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
   PetscCheck(cf, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "no case file: usage fsi-windkessel CASE.yaml [-target LO,HI] [-split S1,S2,...]");
   PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-target", target, &ntarget, &tune));
   PetscCheck(!tune || ntarget == 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "-target LO,HI: two pressures in mmHg, got %" PetscInt_FMT, ntarget);
@@ -198,7 +200,7 @@ static PetscErrorCode Run(void)
   if (inflow_only) {
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: %s: inflow mean %.6e m^3/s, period %.10g s, %" PetscInt_FMT " Fourier modes%s\n", FsiGetName(), cf,
                           (double)fs->inlet.q_mean, (double)fs->inlet.wave.period, fs->inlet.wave.nmodes, fs->inlet.have_waveform ? "" : " (steady)"));
-    if (jsonpath[0]) {
+    if (jsonpath[0] && rank == 0) {
       json = fopen(jsonpath, "w");
       PetscCheck(json, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-json %s: cannot write it", jsonpath);
       fprintf(json, "{\n  \"inflow\": {\"q_mean_m3_s\": %.17g, \"period_s\": %.17g, \"modes\": %" PetscInt_FMT ", \"steady\": %s}\n}\n", (double)fs->inlet.q_mean,
@@ -216,7 +218,7 @@ static PetscErrorCode Run(void)
     PetscCall(FsiWaveformEval(&fs->inlet.wave, fs->inlet.wave.period * i / 4000, &q));
     qmin = PetscMin(qmin, q), qmax = PetscMax(qmax, q);
   }
-  if (jsonpath[0]) {
+  if (jsonpath[0] && rank == 0) { /* the figures are the same on every rank: rank 0 writes them */
     json = fopen(jsonpath, "w");
     PetscCheck(json, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-json %s: cannot write it", jsonpath);
     fprintf(json, "{\n");
