@@ -110,6 +110,25 @@ static int WaveformParsePeriod(const char *comment, const char *what, const char
   return 0;
 }
 
+/* A period declared in a comment, against the one declared before it (*have, *period on line *line):
+ * the first is kept, another value is an error naming both lines. */
+static int WaveformNotePeriod(const char *comment, const char *what, const char *path, int lineno, PetscBool *have,
+                              PetscReal *period, int *line, WaveformStatus *st)
+{
+  PetscBool found;
+  PetscReal value = 0;
+
+  if (WaveformParsePeriod(comment, what, path, lineno, &found, &value, st)) return 1;
+  if (!found) return 0;
+  if (*have && PetscAbsReal(value - *period) > 1e-12 * *period)
+    return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED, "%s %s, line %d: period %.10g contradicts the period %.10g declared on line %d", what,
+                        path, lineno, (double)value, (double)*period, *line);
+  *have   = PETSC_TRUE;
+  *period = value;
+  *line   = lineno;
+  return 0;
+}
+
 /* Parse the whole file (rank 0 only). Returns nonzero with st filled on failure. */
 static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscReal period_override, FsiWaveform *w,
                              WaveformStatus *st)
@@ -141,22 +160,9 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
     while (len && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
     hash = strchr(line, '#');
     if (hash) {
-      PetscBool found;
-      PetscReal value = 0;
-      if (WaveformParsePeriod(hash + 1, "waveform file", path, lineno, &found, &value, st)) {
+      if (WaveformNotePeriod(hash + 1, "waveform file", path, lineno, &have_period, &file_period, &period_line, st)) {
         fclose(fp);
         return 1;
-      }
-      if (found) {
-        if (have_period && PetscAbsReal(value - file_period) > 1e-12 * file_period) {
-          fclose(fp);
-          return WaveformFail(st, PETSC_ERR_FILE_UNEXPECTED,
-                              "waveform file %s, line %d: period %g contradicts the period %g declared on line %d",
-                              path, lineno, (double)value, (double)file_period, period_line);
-        }
-        have_period = PETSC_TRUE;
-        file_period = value;
-        period_line = lineno;
       }
       *hash = 0;
     }
@@ -490,18 +496,10 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
     if (hash) {
       PetscBool found;
       PetscReal value = 0;
-      if (WaveformParsePeriod(hash + 1, "waveform samples", path, lineno, &found, &value, st)) {
+      if (WaveformNotePeriod(hash + 1, "waveform samples", path, lineno, &have_period, &file_period, &period_line, st)) {
         fclose(fp);
         free(t), free(q);
         return 1;
-      }
-      if (found) {
-        if (have_period && PetscAbsReal(value - file_period) > 1e-12 * file_period)
-          SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s, line %d: period %.10g contradicts the period %.10g declared on line %d",
-                       path, lineno, (double)value, (double)file_period, period_line);
-        have_period = PETSC_TRUE;
-        file_period = value;
-        period_line = lineno;
       }
       if (WaveformParseUnit(hash + 1, path, lineno, &found, &value, st)) {
         fclose(fp);
@@ -741,19 +739,32 @@ PetscErrorCode FsiWaveformEvalDerivative(const FsiWaveform *w, PetscReal t, Pets
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer)
+PetscErrorCode FsiWaveformRange(const FsiWaveform *w, PetscReal *qmin, PetscReal *tmin, PetscReal *qmax, PetscReal *tmax)
 {
   const PetscInt nsample = 2000;
-  PetscReal qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL, tmin = 0, tmax = 0;
+  PetscReal      lo = PETSC_MAX_REAL, hi = PETSC_MIN_REAL, tlo = 0, thi = 0;
 
   PetscFunctionBeginUser;
-  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PETSC_COMM_SELF, &viewer));
   for (PetscInt i = 0; i < nsample; i++) {
     PetscReal t = w->period * i / nsample, q;
     PetscCall(FsiWaveformEval(w, t, &q));
-    if (q < qmin) qmin = q, tmin = t;
-    if (q > qmax) qmax = q, tmax = t;
+    if (q < lo) lo = q, tlo = t;
+    if (q > hi) hi = q, thi = t;
   }
+  if (qmin) *qmin = lo;
+  if (tmin) *tmin = tlo;
+  if (qmax) *qmax = hi;
+  if (tmax) *tmax = thi;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer)
+{
+  PetscReal qmin, qmax, tmin, tmax;
+
+  PetscFunctionBeginUser;
+  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PETSC_COMM_SELF, &viewer));
+  PetscCall(FsiWaveformRange(w, &qmin, &tmin, &qmax, &tmax));
   PetscCall(PetscViewerASCIIPrintf(
       viewer, "Waveform: %" PetscInt_FMT " modes, period %g s, q in [%.4f (t = %.4f s), %.4f (t = %.4f s)]\n",
       w->nmodes, (double)w->period, (double)qmin, (double)tmin, (double)qmax, (double)tmax));

@@ -96,6 +96,10 @@ PetscErrorCode FsiWaveformEval(const FsiWaveform *w, PetscReal t, PetscReal *q);
 /* FsiWaveformEvalDerivative - dq/dt at time t, in 1/s. Not collective. */
 PetscErrorCode FsiWaveformEvalDerivative(const FsiWaveform *w, PetscReal t, PetscReal *dqdt);
 
+/* FsiWaveformRange - the minimum and maximum of q over a period, sampled at 2000 points, and their
+ * times; any output may be NULL. Not collective. */
+PetscErrorCode FsiWaveformRange(const FsiWaveform *w, PetscReal *qmin, PetscReal *tmin, PetscReal *qmax, PetscReal *tmax);
+
 /* FsiWaveformView - one line: modes, period, minimum and maximum of q over a period (sampled).
  * viewer NULL means PETSC_VIEWER_STDOUT_SELF. */
 PetscErrorCode FsiWaveformView(const FsiWaveform *w, PetscViewer viewer);

@@ -3,17 +3,6 @@
 
 #define WK_RANGE_SAMPLES 4000
 
-/* Z_eq(omega) of the network; for omega = 0 the sum of conductances. */
-static PetscComplex NetworkImpedance(PetscInt n, const FsiWindkessel wk[], PetscReal omega)
-{
-  PetscComplex y = 0;
-  for (PetscInt o = 0; o < n; o++) {
-    PetscComplex z = wk[o].r_proximal + wk[o].r_distal / PetscCMPLX(1.0, omega * wk[o].r_distal * wk[o].capacitance);
-    y += 1.0 / z;
-  }
-  return 1.0 / y;
-}
-
 /* p(t) - p_d at the times t for a network given by its impedances zk[k], k = 0..nmodes. */
 static PetscReal PressureAbove(const FsiWaveform *w, PetscReal q_mean, const PetscComplex zk[], PetscReal t)
 {
@@ -26,7 +15,10 @@ static PetscReal PressureAbove(const FsiWaveform *w, PetscReal q_mean, const Pet
   return q_mean * sum;
 }
 
-static PetscErrorCode NetworkCheck(PetscInt n, const FsiWindkessel wk[], const FsiWaveform *w)
+/* The network's impedance Z_eq at the waveform's harmonics, zk[k] = Z_eq(k w), k = 0..nmodes
+   (1/Z_eq = sum of the outlets' 1/Z, windkessel.h's FsiWindkesselImpedance), after checking that the
+   outlets share one distal pressure. */
+static PetscErrorCode NetworkHarmonics(PetscInt n, const FsiWindkessel wk[], const FsiWaveform *w, PetscComplex zk[])
 {
   PetscFunctionBeginUser;
   PetscCheck(n > 0 && wk && w, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "a Windkessel network needs at least one outlet and a waveform");
@@ -34,6 +26,14 @@ static PetscErrorCode NetworkCheck(PetscInt n, const FsiWindkessel wk[], const F
     PetscCheck(wk[o].p_distal == wk[0].p_distal, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "Windkessel outlets %s and %s have different distal pressures (%g, %g Pa): the parallel network needs one",
                wk[0].name, wk[o].name, (double)wk[0].p_distal, (double)wk[o].p_distal);
+  for (PetscInt k = 0; k <= w->nmodes; k++) {
+    PetscComplex y = 0, z;
+    for (PetscInt o = 0; o < n; o++) {
+      PetscCall(FsiWindkesselImpedance(&wk[o], 2.0 * PETSC_PI * k / w->period, &z));
+      y += 1.0 / z;
+    }
+    zk[k] = 1.0 / y;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -43,8 +43,7 @@ PetscErrorCode FsiWindkesselNetworkPressure(PetscInt n, const FsiWindkessel wk[]
   PetscComplex zk[FSI_WAVEFORM_MAX_MODES + 1];
 
   PetscFunctionBeginUser;
-  PetscCall(NetworkCheck(n, wk, w));
-  for (PetscInt k = 0; k <= w->nmodes; k++) zk[k] = NetworkImpedance(n, wk, 2.0 * PETSC_PI * k / w->period);
+  PetscCall(NetworkHarmonics(n, wk, w, zk));
   *p = wk[0].p_distal + PressureAbove(w, q_mean, zk, t);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -52,20 +51,19 @@ PetscErrorCode FsiWindkesselNetworkPressure(PetscInt n, const FsiWindkessel wk[]
 PetscErrorCode FsiWindkesselNetworkOutletFlow(PetscInt n, const FsiWindkessel wk[], PetscInt o, const FsiWaveform *w, PetscReal q_mean,
                                               PetscReal t, PetscReal *q, PetscReal *initial_pressure)
 {
-  PetscComplex zk[FSI_WAVEFORM_MAX_MODES + 1];
-  PetscReal    qo, p;
+  PetscComplex zk[FSI_WAVEFORM_MAX_MODES + 1], share[FSI_WAVEFORM_MAX_MODES + 1], zo;
+  PetscReal    qo;
 
   PetscFunctionBeginUser;
-  PetscCall(NetworkCheck(n, wk, w));
   PetscCheck(o >= 0 && o < n, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "outlet %" PetscInt_FMT " of a network of %" PetscInt_FMT, o, n);
-  for (PetscInt k = 0; k <= w->nmodes; k++) {
-    const PetscReal omega = 2.0 * PETSC_PI * k / w->period;
-    zk[k] = NetworkImpedance(n, wk, omega) / NetworkImpedance(1, &wk[o], omega); /* the outlet's share of harmonic k */
+  PetscCall(NetworkHarmonics(n, wk, w, zk));
+  for (PetscInt k = 0; k <= w->nmodes; k++) { /* the outlet's share of harmonic k, Z_eq / Z_o */
+    PetscCall(FsiWindkesselImpedance(&wk[o], 2.0 * PETSC_PI * k / w->period, &zo));
+    share[k] = zk[k] / zo;
   }
-  qo = PressureAbove(w, q_mean, zk, t);
-  PetscCall(FsiWindkesselNetworkPressure(n, wk, w, q_mean, t, &p));
+  qo = PressureAbove(w, q_mean, share, t);
   if (q) *q = qo;
-  if (initial_pressure) *initial_pressure = p - wk[o].r_proximal * qo;
+  if (initial_pressure) *initial_pressure = wk[0].p_distal + PressureAbove(w, q_mean, zk, t) - wk[o].r_proximal * qo;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -106,8 +104,7 @@ PetscErrorCode FsiWindkesselNetworkRange(PetscInt n, const FsiWindkessel wk[], c
   PetscReal lo, hi, tlo, thi;
 
   PetscFunctionBeginUser;
-  PetscCall(NetworkCheck(n, wk, w));
-  for (PetscInt k = 0; k <= w->nmodes; k++) zk[k] = NetworkImpedance(n, wk, 2.0 * PETSC_PI * k / w->period);
+  PetscCall(NetworkHarmonics(n, wk, w, zk));
   RangeAbove(w, q_mean, zk, &lo, &tlo, &hi, &thi);
   if (pmin) *pmin = wk[0].p_distal + lo;
   if (tmin) *tmin = tlo;

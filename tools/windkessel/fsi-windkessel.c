@@ -162,11 +162,22 @@ static PetscErrorCode CheckCommandLineLeft(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The -json file, on rank 0 only (the figures are the same on every rank); NULL elsewhere or without -json. */
+static PetscErrorCode OpenJson(const char path[], PetscMPIInt rank, FILE **json)
+{
+  PetscFunctionBeginUser;
+  *json = NULL;
+  if (!path[0] || rank) PetscFunctionReturn(PETSC_SUCCESS);
+  *json = fopen(path, "w");
+  PetscCheck(*json, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-json %s: cannot write it", path);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode Run(void)
 {
   FluidSolver fs;
   Network net;
-  PetscReal target[3], split[FLUID_MAX_OUTLETS], beta = 0, t0 = 0, qmin = PETSC_MAX_REAL, qmax = PETSC_MIN_REAL;
+  PetscReal target[3], split[FLUID_MAX_OUTLETS], beta = 0, t0 = 0, qmin, qmax;
   PetscInt ntarget = 3; /* room for a third value, so that one is an error */
   char splittext[1024] = "";
   PetscBool tune, have_split, have_beta, set, inflow_only = PETSC_FALSE;
@@ -200,9 +211,8 @@ static PetscErrorCode Run(void)
   if (inflow_only) {
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: %s: inflow mean %.6e m^3/s, period %.10g s, %" PetscInt_FMT " Fourier modes%s\n", FsiGetName(), cf,
                           (double)fs->inlet.q_mean, (double)fs->inlet.wave.period, fs->inlet.wave.nmodes, fs->inlet.have_waveform ? "" : " (steady)"));
-    if (jsonpath[0] && rank == 0) {
-      json = fopen(jsonpath, "w");
-      PetscCheck(json, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-json %s: cannot write it", jsonpath);
+    PetscCall(OpenJson(jsonpath, rank, &json));
+    if (json) {
       fprintf(json, "{\n  \"inflow\": {\"q_mean_m3_s\": %.17g, \"period_s\": %.17g, \"modes\": %" PetscInt_FMT ", \"steady\": %s}\n}\n", (double)fs->inlet.q_mean,
               (double)fs->inlet.wave.period, fs->inlet.wave.nmodes, fs->inlet.have_waveform ? "false" : "true");
       fclose(json);
@@ -213,16 +223,9 @@ static PetscErrorCode Run(void)
   PetscCall(NetworkFromFluid(fs, &net));
   if (fs->start_time_set) t0 = fs->start_time;
   else PetscCall(FsiGetStartTime(&t0, &set));
-  for (PetscInt i = 0; i < 4000; i++) {
-    PetscReal q;
-    PetscCall(FsiWaveformEval(&fs->inlet.wave, fs->inlet.wave.period * i / 4000, &q));
-    qmin = PetscMin(qmin, q), qmax = PetscMax(qmax, q);
-  }
-  if (jsonpath[0] && rank == 0) { /* the figures are the same on every rank: rank 0 writes them */
-    json = fopen(jsonpath, "w");
-    PetscCheck(json, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "-json %s: cannot write it", jsonpath);
-    fprintf(json, "{\n");
-  }
+  PetscCall(FsiWaveformRange(&fs->inlet.wave, &qmin, NULL, &qmax, NULL));
+  PetscCall(OpenJson(jsonpath, rank, &json));
+  if (json) fprintf(json, "{\n");
   if (fs->inlet.wave.nmodes)
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: %s\n  inflow: mean %.4e m^3/s, %" PetscInt_FMT " Fourier modes, period %.4f s, Q from %.3f to %.3f of the mean\n",
                           FsiGetName(), cf, (double)fs->inlet.q_mean, fs->inlet.wave.nmodes, (double)fs->inlet.wave.period, (double)qmin, (double)qmax));
