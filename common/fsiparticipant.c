@@ -1,6 +1,7 @@
 /* The participant side of the coupling protocol (fsiprotocol.h), and the standalone time loop of a
  * component that runs without a coupler. */
 #include "fsiprotocol.h"
+#include "fsistate.h"
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -151,6 +152,18 @@ PetscErrorCode FsiGetStartTime(PetscReal *t0, PetscBool *set)
   PetscCheck(PetscIsNormalReal(t) || t == 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "time_start = %g in %s: the start time must be a finite number of seconds", (double)t,
              FsiCaseFile() ? FsiCaseFile() : "the options");
+  { /* a continued run is on its state files' clock */
+    char path[PETSC_MAX_PATH_LEN];
+    PetscBool cont;
+    PetscCall(FsiGetContinueState(FsiGetRole(), path, sizeof path, &cont));
+    if (cont) {
+      PetscCheck(!given, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "time_start is given %s together with continue_from: a continued run starts at the time of its state files; drop time_start",
+                 FsiOptionOrigin("time_start"));
+      PetscCall(FsiStateFileTime(path, &t));
+      given = PETSC_TRUE;
+    }
+  }
   *t0 = t;
   if (set) *set = given;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -413,6 +426,18 @@ PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, Fsi
       break;
     default:
       PetscCall(FsiParticipantAborted(p, &cmd));
+    }
+    if (*action == FSI_ACTION_BEGIN_STEP && cmd.step == 0) { /* a continued run: its files of one step */
+      char path[PETSC_MAX_PATH_LEN];
+      PetscBool cont;
+      PetscReal ts;
+      PetscCall(FsiGetContinueState(p->role, path, sizeof path, &cont));
+      if (cont) {
+        PetscCall(FsiStateFileTime(path, &ts));
+        PetscCheck(PetscAbsReal(ts - cmd.time) <= 1e-9 * PetscMax(1, PetscAbsReal(ts)), p->comm, PETSC_ERR_FILE_UNEXPECTED,
+                   "continue_from: %s is at t = %.10g s, the coupler's state at t = %.10g s: the state files in that folder come from different steps (a run stopped between two of its components' checkpoints?)",
+                   path, (double)ts, (double)cmd.time);
+      }
     }
     if (*action != FSI_ACTION_FINISH) {
       p->info.step      = cmd.step;

@@ -6,6 +6,7 @@
  * coupling data: vectors x_k (what went into the iteration) and x~_k (what came out). */
 #pragma once
 #include "fsiprotocol.h"
+#include "fsistate.h"
 
 /* ---- acceleration ---------------------------------------------------------------------------- */
 typedef struct _p_CplAccel *CplAccel;
@@ -19,6 +20,10 @@ struct _p_CplAccel {
   PetscErrorCode (*apply)(CplAccel, PetscInt k, PetscReal x[], const PetscReal xt[]);
   PetscErrorCode (*end_step)(CplAccel); /* the step converged */
   PetscErrorCode (*destroy)(CplAccel);
+  /* optional: what the next steps reuse, into and out of a state file (continue_from); vperm[i] is
+     the index in the file's vectors of entry i of this run's (the canonical order may differ) */
+  PetscErrorCode (*write_state)(CplAccel, FsiState);
+  PetscErrorCode (*read_state)(CplAccel, FsiState, const PetscInt vperm[]);
 };
 
 PetscErrorCode CplAccelRegisterAll(void);
@@ -28,6 +33,8 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc);
 PetscErrorCode CplAccelApply(CplAccel acc, PetscInt k, PetscReal x[], const PetscReal xt[]);
 PetscErrorCode CplAccelEndStep(CplAccel acc);
 PetscErrorCode CplAccelDestroy(CplAccel *acc);
+PetscErrorCode CplAccelWriteState(CplAccel acc, FsiState st);
+PetscErrorCode CplAccelReadState(CplAccel acc, FsiState st, const PetscInt vperm[]);
 
 PetscErrorCode CplAccelCreate_Constant(CplAccel);
 PetscErrorCode CplAccelCreate_Aitken(CplAccel);

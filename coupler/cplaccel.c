@@ -80,6 +80,20 @@ PetscErrorCode CplAccelEndStep(CplAccel acc)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode CplAccelWriteState(CplAccel acc, FsiState st)
+{
+  PetscFunctionBeginUser;
+  if (acc->write_state) PetscCall(acc->write_state(acc, st));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode CplAccelReadState(CplAccel acc, FsiState st, const PetscInt vperm[])
+{
+  PetscFunctionBeginUser;
+  if (acc->read_state) PetscCall(acc->read_state(acc, st, vperm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode CplAccelDestroy(CplAccel *acc)
 {
   PetscFunctionBeginUser;
@@ -144,6 +158,25 @@ static PetscErrorCode CplAccelDestroy_Aitken(CplAccel a)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* the last step's factor: the next step's first iteration starts from it (capped) */
+static PetscErrorCode CplAccelWriteState_Aitken(CplAccel a, FsiState st)
+{
+  PetscFunctionBeginUser;
+  PetscCall(FsiStateWriteArray(st, "aitken_omega", 1, &((CplAitken *)a->data)->omega));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode CplAccelReadState_Aitken(CplAccel a, FsiState st, const PetscInt vperm[])
+{
+  PetscInt n;
+
+  PetscFunctionBeginUser;
+  (void)vperm;
+  PetscCall(FsiStateGetArrayLength(st, "aitken_omega", &n));
+  if (n == 1) PetscCall(FsiStateReadArray(st, "aitken_omega", 1, &((CplAitken *)a->data)->omega));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode CplAccelCreate_Aitken(CplAccel a)
 {
   CplAitken *ai;
@@ -153,6 +186,8 @@ PetscErrorCode CplAccelCreate_Aitken(CplAccel a)
   PetscCall(PetscCalloc1(a->n, &ai->r_prev));
   ai->omega  = a->relaxation;
   a->data    = ai;
+  a->write_state = CplAccelWriteState_Aitken;
+  a->read_state  = CplAccelReadState_Aitken;
   a->apply   = CplAccelApply_Aitken;
   a->destroy = CplAccelDestroy_Aitken;
   PetscFunctionReturn(PETSC_SUCCESS);

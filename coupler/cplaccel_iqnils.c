@@ -141,6 +141,58 @@ static PetscErrorCode CplAccelDestroy_IQNILS(CplAccel a)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The reused columns and their steps (continue_from): the continued run's first step has the model
+   the uninterrupted run's would have. */
+static PetscErrorCode CplAccelWriteState_IQNILS(CplAccel a, FsiState st)
+{
+  CplIQNILS *q = (CplIQNILS *)a->data;
+  PetscReal info[3] = {(PetscReal)q->ncols, (PetscReal)q->step, (PetscReal)a->n}, *cs;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiStateWriteArray(st, "iqnils_info", 3, info));
+  PetscCall(FsiStateWriteArray(st, "iqnils_V", q->ncols * a->n, q->V));
+  PetscCall(FsiStateWriteArray(st, "iqnils_W", q->ncols * a->n, q->W));
+  PetscCall(PetscMalloc1(q->ncols + 1, &cs));
+  for (PetscInt j = 0; j < q->ncols; j++) cs[j] = (PetscReal)q->col_step[j];
+  PetscCall(FsiStateWriteArray(st, "iqnils_column_steps", q->ncols, cs));
+  PetscCall(PetscFree(cs));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode CplAccelReadState_IQNILS(CplAccel a, FsiState st, const PetscInt vperm[])
+{
+  CplIQNILS *q = (CplIQNILS *)a->data;
+  PetscReal info[3], *V, *W, *cs;
+  PetscInt len, nc, n = a->n;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiStateGetArrayLength(st, "iqnils_info", &len));
+  if (len != 3) PetscFunctionReturn(PETSC_SUCCESS); /* written with another acceleration: start afresh */
+  PetscCall(FsiStateReadArray(st, "iqnils_info", 3, info));
+  nc = (PetscInt)info[0];
+  PetscCheck((PetscInt)info[2] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "the coupler's state file has IQN-ILS columns of %" PetscInt_FMT " values, this run's interface needs %" PetscInt_FMT,
+             (PetscInt)info[2], n);
+  PetscCall(PetscMalloc3(nc * n + 1, &V, nc * n + 1, &W, nc + 1, &cs));
+  PetscCall(FsiStateReadArray(st, "iqnils_V", nc * n, V));
+  PetscCall(FsiStateReadArray(st, "iqnils_W", nc * n, W));
+  PetscCall(FsiStateReadArray(st, "iqnils_column_steps", nc, cs));
+  q->ncols = PetscMin(nc, q->max_cols);
+  for (PetscInt j = 0; j < q->ncols; j++) {
+    for (PetscInt i = 0; i < n; i++) {
+      q->V[j * n + i] = V[j * n + vperm[i]];
+      q->W[j * n + i] = W[j * n + vperm[i]];
+    }
+    q->col_step[j] = (PetscInt)cs[j];
+  }
+  q->step = (PetscInt)info[1];
+  /* a smaller -cpl_accel_reuse than the run before's: drop what this run would no longer keep */
+  for (PetscInt j = q->ncols - 1; j >= 0; j--)
+    if (q->col_step[j] < q->step - q->reuse) PetscCall(CplIQNILSDeleteColumn(a, q, j));
+  PetscCall(PetscFree3(V, W, cs));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode CplAccelCreate_IQNILS(CplAccel a)
 {
   CplIQNILS *q;
@@ -167,5 +219,7 @@ PetscErrorCode CplAccelCreate_IQNILS(CplAccel a)
   a->apply    = CplAccelApply_IQNILS;
   a->end_step = CplAccelEndStep_IQNILS;
   a->destroy  = CplAccelDestroy_IQNILS;
+  a->write_state = CplAccelWriteState_IQNILS;
+  a->read_state  = CplAccelReadState_IQNILS;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

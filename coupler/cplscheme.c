@@ -12,6 +12,7 @@
 #include "coupler.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef enum { CPL_PREDICTOR_CONSTANT, CPL_PREDICTOR_LINEAR, CPL_PREDICTOR_QUADRATIC } CplPredictor;
@@ -110,6 +111,86 @@ static PetscErrorCode CplIterate(PetscInt step, PetscReal t, PetscReal dt, Petsc
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The coupler's state file (common/fsistate.h): the canonical nodes' ids, the predictor's history
+   (the converged interface data of the last three steps, newest first) and the acceleration's. */
+static PetscErrorCode CplWriteState(const char path[], PetscReal t, PetscInt steps, CplAccel acc, PetscInt n,
+                                    PetscReal *hist[3], PetscInt nhist)
+{
+  CplExchange *ex = &cpl.ex;
+  FsiState st;
+  PetscReal *buf, levels = (PetscReal)nhist;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiStateCreate(PETSC_COMM_SELF, path, t, steps, &st));
+  PetscCall(PetscMalloc1(3 * n + ex->N + 1, &buf));
+  for (PetscInt i = 0; i < ex->N; i++) buf[i] = (PetscReal)ex->gids[i];
+  PetscCall(FsiStateWriteArray(st, "interface_gids", ex->N, buf));
+  for (PetscInt l = 0; l < 3; l++) PetscCall(PetscArraycpy(buf + l * n, hist[l], n));
+  PetscCall(FsiStateWriteArray(st, "predictor", 3 * n, buf));
+  PetscCall(FsiStateWriteArray(st, "predictor_levels", 1, &levels));
+  PetscCall(CplAccelWriteState(acc, st));
+  PetscCall(FsiStateCommit(&st));
+  PetscCall(PetscFree(buf));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+typedef struct {
+  long long gid;
+  PetscInt index;
+} CplGidIndex;
+
+static int CplCompareGid(const void *a, const void *b)
+{
+  long long x = ((const CplGidIndex *)a)->gid, y = ((const CplGidIndex *)b)->gid;
+  return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+/* hist[0] stays the solid's initial values (its state file's interface displacement); the older
+   levels and the acceleration's columns come from the file, mapped to this run's node order. */
+static PetscErrorCode CplReadState(const char path[], CplAccel acc, PetscInt n, PetscReal *hist[3], PetscInt *nhist)
+{
+  CplExchange *ex = &cpl.ex;
+  FsiState st;
+  PetscInt len, *nodeperm, *vperm, o = 0;
+  PetscReal *buf, levels;
+  CplGidIndex *file;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiStateOpen(PETSC_COMM_SELF, path, &st));
+  PetscCall(FsiStateGetArrayLength(st, "interface_gids", &len));
+  PetscCheck(len == ex->N, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "state file %s: its interface has %" PetscInt_FMT " nodes, this run's %" PetscInt_FMT " (a state of another case?)", path, len,
+             ex->N);
+  PetscCall(PetscMalloc4(3 * n + ex->N + 1, &buf, ex->N + 1, &file, ex->N + 1, &nodeperm, n + 1, &vperm));
+  PetscCall(FsiStateReadArray(st, "interface_gids", ex->N, buf));
+  for (PetscInt i = 0; i < ex->N; i++) {
+    file[i].gid   = (long long)buf[i];
+    file[i].index = i;
+  }
+  qsort(file, (size_t)ex->N, sizeof *file, CplCompareGid);
+  for (PetscInt i = 0; i < ex->N; i++) {
+    CplGidIndex key = {ex->gids[i], 0}, *hit = bsearch(&key, file, (size_t)ex->N, sizeof *file, CplCompareGid);
+    PetscCheck(hit, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "state file %s: interface node %lld of this run is not in it (a state of another mesh?)", path, ex->gids[i]);
+    nodeperm[i] = hit->index;
+  }
+  for (int g = 0; g < ex->nfields; g++) {
+    CplField *f = &ex->fields[g];
+    if (!f->accelerated) continue;
+    for (PetscInt i = 0; i < ex->N; i++)
+      for (PetscInt d = 0; d < f->ncomp; d++) vperm[o + f->ncomp * i + d] = o + f->ncomp * nodeperm[i] + d;
+    o += ex->N * f->ncomp;
+  }
+  PetscCall(FsiStateReadArray(st, "predictor_levels", 1, &levels));
+  PetscCall(FsiStateReadArray(st, "predictor", 3 * n, buf));
+  for (PetscInt l = 1; l < 3; l++)
+    for (PetscInt i = 0; i < n; i++) hist[l][i] = buf[l * n + vperm[i]];
+  *nhist = PetscMax(1, PetscMin(3, (PetscInt)levels));
+  PetscCall(CplAccelReadState(acc, st, vperm));
+  PetscCall(FsiStateClose(&st));
+  PetscCall(PetscFree4(buf, file, nodeperm, vperm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode CplRun(void)
 {
   CplExchange *ex = &cpl.ex;
@@ -120,7 +201,9 @@ PetscErrorCode CplRun(void)
   CplPredictor predictor = CPL_PREDICTOR_LINEAR;
   CplFirstIteration first = CPL_FIRST_ALL;
   PetscReal *x, *xt, *hist[3];
-  PetscInt nhist = 0;
+  PetscInt nhist = 0, checkpoint;
+  PetscBool cont;
+  char state_path[PETSC_MAX_PATH_LEN + 32];
   FILE *csv;
   char path[PETSC_MAX_PATH_LEN + 32], *components_json, extra[1024], *all_json;
   const char *cf = FsiCaseFile() ? FsiCaseFile() : "the case";
@@ -203,6 +286,11 @@ PetscErrorCode CplRun(void)
       }
     nhist = 1;
   }
+
+  PetscCall(FsiGetCheckpointInterval(&checkpoint));
+  snprintf(state_path, sizeof state_path, "%s/coupler-state.h5", ex->outdir);
+  PetscCall(FsiGetContinueState(FSI_ROLE_COUPLER, path, sizeof path, &cont));
+  if (cont) PetscCall(CplReadState(path, acc, n, hist, &nhist));
 
   cpl.loop_wall0 = MPI_Wtime();
   cpl.loop_cpu0  = FsiCPUSeconds();
@@ -296,6 +384,7 @@ PetscErrorCode CplRun(void)
       nhist = PetscMin(nhist + 1, 3);
     }
     cpl.steps_done = step + 1;
+    if (checkpoint > 0 && (step + 1) % checkpoint == 0) PetscCall(CplWriteState(state_path, t + dt, step + 1, acc, n, hist, nhist));
     cpl.its_total += k;
     cpl.its_max = PetscMax(cpl.its_max, k);
     {
@@ -323,6 +412,7 @@ PetscErrorCode CplRun(void)
     }
   }
   fclose(csv);
+  if (nsteps > 0 && (checkpoint <= 0 || nsteps % checkpoint)) PetscCall(CplWriteState(state_path, t0 + nsteps * dt, nsteps, acc, n, hist, nhist));
   ex->timing     = PETSC_FALSE;
   cpl.loop_wall1 = MPI_Wtime();
   cpl.loop_cpu1  = FsiCPUSeconds();

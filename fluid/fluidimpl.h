@@ -107,6 +107,7 @@ struct _p_FluidSolver {
   PetscInt    step;
   FluidInitial initial;
   char         initial_file[PETSC_MAX_PATH_LEN]; /* initial: file, a state file of fluidrestart.c */
+  PetscReal   *state_mesh_disp; /* the state file's mesh displacement at t_n (3 per local vertex), or NULL */
   PetscBool    start_time_set;
   FluidMotion  motion;
   PetscReal    motion_amplitude, motion_period;
@@ -141,3 +142,5 @@ PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs);
    start_time. Collective. */
 PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[]);
 PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time);
+/* The state file's mesh displacement becomes the mesh at t_n (a continued run whose mesh moves). */
+PetscErrorCode FluidSolverSetMeshPosition(FluidSolver fs, const PetscReal disp[]);

@@ -30,6 +30,7 @@
 #include "fluidimpl.h"
 #include "fsimesh.h"
 #include "fsioutput.h"
+#include "fsistate.h"
 
 /* The owned vertices' (file id, u, p) of one time level of v (slot 4: t^-, 0: t^+) gathered on rank 0
    into file order: buf[4 * gid + c]. */
@@ -135,8 +136,27 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
   PetscReal *hist[3]  = {NULL, NULL, NULL}; /* the predictor's levels: Uprev's t^+, Uhist[0..1]'s t^- */
   PetscInt   nhist    = fs->nsolved > 0 ? 3 : 0;
 
+  PetscReal *mesh_disp = NULL; /* rank 0: Xn - X0 in file order, when the mesh has moved */
+  PetscReal  moved     = 0;
+
   PetscFunctionBeginUser;
   PetscCall(FluidGatherState(fs, fs->Uprev, 4, &ng, &state));
+  for (PetscInt i = 0; i < 3 * fs->nv; i++) moved = PetscMax(moved, PetscAbsReal(fs->Xn[i] - fs->X0[i]));
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPIU_REAL, MPIU_MAX, fs->comm));
+  if (moved > 0) {
+    const PetscInt *vgid;
+    PetscInt       *ogid, nown = 0;
+    PetscReal      *d;
+    PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &vgid));
+    PetscCall(PetscMalloc2(fs->nv + 1, &ogid, 3 * fs->nv + 1, &d));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      if (!fs->owned[v]) continue;
+      for (PetscInt k = 0; k < 3; k++) d[3 * nown + k] = fs->Xn[3 * v + k] - fs->X0[3 * v + k];
+      ogid[nown++] = vgid[v];
+    }
+    PetscCall(FsiGatherNodal(fs->comm, ng, nown, ogid, 3, d, &mesh_disp));
+    PetscCall(PetscFree2(ogid, d));
+  }
   for (PetscInt h = 0; h < nhist; h++) PetscCall(FluidGatherState(fs, h ? fs->Uhist[h - 1] : fs->Uprev, h ? 4 : 0, &ng, &hist[h]));
   PetscCall(PetscSNPrintf(tmp, sizeof tmp, "%s.tmp", path));
   if (fs->rank == 0) {
@@ -177,6 +197,13 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         if (group >= 0 && H5Gclose(group) < 0) ok = 0;
         PetscCall(PetscFree2(hv, hp));
       }
+      if (ok && mesh_disp) { /* the mesh at t_n of a moving-mesh run, for a run that continues it */
+        double *md;
+        PetscCall(PetscMalloc1(3 * ng, &md));
+        for (PetscInt i = 0; i < 3 * ng; i++) md[i] = (double)mesh_disp[i];
+        ok = FluidH5WriteDouble(file, "mesh_displacement", 2, dims, md) >= 0;
+        PetscCall(PetscFree(md));
+      }
       ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
       if (origin > -PETSC_MAX_REAL) ok = ok && FluidH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0; /* none: a developed flow, as the file it came from */
       ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
@@ -190,6 +217,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     PetscCall(PetscFree2(vel, p));
     PetscCall(PetscFree(state));
     for (PetscInt h = 0; h < nhist; h++) PetscCall(PetscFree(hist[h]));
+    PetscCall(PetscFree(mesh_disp));
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, fs->comm));
   PetscCheck(ok, fs->comm, PETSC_ERR_FILE_WRITE, "cannot write the fluid state file %s (HDF5 error above)", tmp);
@@ -367,6 +395,18 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     out->state_n.p_c = buf[4 * ng + 2 * o];
     out->state_n.q   = buf[4 * ng + 2 * o + 1];
     PetscCall(FsiWindkesselPressure(&out->wk, &out->state_n, &out->p_n));
+  }
+  { /* the mesh at t_n, when the run that wrote the file moved it (applied by fluidrun.c if this one does) */
+    FsiState  st;
+    PetscBool has;
+    PetscCall(FsiStateOpen(fs->comm, path, &st));
+    PetscCall(FsiStateHas(st, "mesh_displacement", &has));
+    PetscCall(PetscFree(fs->state_mesh_disp));
+    if (has) {
+      PetscCall(PetscMalloc1(3 * fs->nv + 1, &fs->state_mesh_disp));
+      PetscCall(FsiStateReadNodal(st, "mesh_displacement", ng, fs->nv, gids, 3, fs->state_mesh_disp));
+    }
+    PetscCall(FsiStateClose(&st));
   }
   if (set_time) fs->start_time = buf[nbuf - 1];
   /* the ramp goes on where it was: as far past its origin as the file's time is, on this run's clock

@@ -4,6 +4,7 @@
 #include "fsimesh.h"
 #include "fsioutput.h"
 #include "fsimeshlink.h"
+#include "fsistate.h"
 
 /* The mesh motion from fsi-meshmotion arrives over the direct intercommunicator with the message of
  * common/fsimeshlink.h: once the global ids of the local vertices (checked against this rank's mesh),
@@ -237,7 +238,7 @@ PetscErrorCode FluidRun(void)
   FsiOutput       out = NULL;
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
-  PetscInt        state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
+  PetscInt        checkpoint = 0, state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
   PetscReal      *tau_int, *tau_abs, volume0 = 0, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
   PetscBool       t0_set;
@@ -279,6 +280,12 @@ PetscErrorCode FluidRun(void)
   PetscCall(FsiParticipantSetUp(link.p));
   PetscCall(FsiParticipantIsCoupled(link.p, &coupled));
   PetscCall(FluidMotionLinkSetUp(fs, &link));
+  if (fs->state_mesh_disp) { /* a state file of a moving-mesh run */
+    if (link.motion != MPI_COMM_NULL) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
+    else
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; this scene does not move the mesh, so the flow continues on the mesh file's\n", fs->initial_file));
+  }
+  PetscCall(FsiGetCheckpointInterval(&checkpoint));
   PetscCheck((!coupled && link.motion == MPI_COMM_NULL) || PetscAbsReal(fs->start_time - t0) <= 1e-9 * PetscMax(1, PetscAbsReal(t0)),
              PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "the fluid starts at t = %g s (%s), the other components at time_start = %g s: give time: {start: %g} in %s (or -time_start %g)",
@@ -395,9 +402,13 @@ PetscErrorCode FluidRun(void)
       }
       if (out && (info.step + 1) % interval == 0) {
         PetscCall(FluidWriteFields(fs, out, info.step + 1, rep.time, NULL, NULL));
-        PetscCall(FluidSolverWriteState(fs, state_path)); /* a run stopped later can be continued */
-        state_steps = steps;
         nout++;
+      }
+      /* a run stopped later can be continued: alone, from every output step; with other components,
+         at the checkpoints they write theirs at too (common/fsistate.h) */
+      if ((checkpoint > 0 && steps % checkpoint == 0) || (!coupled && link.motion == MPI_COMM_NULL && out && (info.step + 1) % interval == 0)) {
+        PetscCall(FluidSolverWriteState(fs, state_path));
+        state_steps = steps;
       }
     }
   }

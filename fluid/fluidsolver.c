@@ -3,6 +3,7 @@
  * the assembled residual (interface force, WSS). See fluid.h for the design. */
 #include "fluidimpl.h"
 #include "fsimesh.h"
+#include "fsistate.h"
 #include <petscsf.h>
 #include <string.h>
 
@@ -409,6 +410,17 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     char given[PETSC_MAX_PATH_LEN];
     PetscCall(PetscStrncpy(given, fs->initial_file, sizeof given));
     PetscCall(FsiResolvePath(given, fs->initial_file, sizeof fs->initial_file));
+  }
+  {
+    char      state[PETSC_MAX_PATH_LEN];
+    PetscBool cont;
+    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
+    if (cont) { /* continue_from DIR: the flow of DIR's fluid-state.h5, on its clock */
+      if (fs->initial == FLUID_INITIAL_FILE && fs->initial_file[0]) /* the command line the run before was started with */
+        PetscCall(PetscPrintf(fs->comm, "fsi-fluid: continue_from: the flow of %s, not fluid_initial_file %s\n", state, fs->initial_file));
+      fs->initial = FLUID_INITIAL_FILE;
+      PetscCall(PetscStrncpy(fs->initial_file, state, sizeof fs->initial_file));
+    }
   }
   PetscCall(PetscOptionsReal("-start_time", "physical time of step 0 (s; initial: file: default the file's time)", NULL, fs->start_time, &fs->start_time, &fs->start_time_set));
   PetscCall(PetscOptionsEnum("-verify", "compare with an analytic solution", NULL, FluidVerifyModes, (PetscEnum)fs->verify, (PetscEnum *)&fs->verify, NULL));
@@ -1348,6 +1360,13 @@ PetscErrorCode FluidSolverBeginStep(FluidSolver fs, PetscReal t, PetscReal dt)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FluidSolverSetMeshPosition(FluidSolver fs, const PetscReal disp[])
+{
+  PetscFunctionBeginUser;
+  for (PetscInt i = 0; i < 3 * fs->nv; i++) fs->Xn[i] = fs->Xn1[i] = fs->X0[i] + disp[i];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidSolverSetMeshDisplacement(FluidSolver fs, const PetscReal disp[])
 {
   PetscFunctionBeginUser;
@@ -1567,6 +1586,7 @@ PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
   PetscCall(PetscFree(fs->inlet.uhat));
   PetscCall(PetscFree(fs->conn));
   PetscCall(PetscFree4(fs->X0, fs->Xn, fs->Xn1, fs->owned));
+  PetscCall(PetscFree(fs->state_mesh_disp));
   PetscCall(PetscFree3(fs->bc, fs->on_outlet, fs->on_inlet));
   PetscCall(PetscFree(fs->row));
   PetscCall(PetscFree3(fs->dir_local, fs->dir_row, fs->dir_global));

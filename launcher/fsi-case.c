@@ -17,6 +17,7 @@
  * path) or its number of ranks; exe: none leaves the role out (e.g. a 1D fluid that needs no mesh
  * motion). */
 #include <fsiprotocol.h>
+#include <fsistate.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -144,10 +145,11 @@ static PetscErrorCode CheckFiles(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The keys the launcher owns: scene, output, time_dt, time_steps, time_start, launch_<role>_exe|ranks. */
+/* The keys the launcher owns: scene, output, time_dt, time_steps, time_start, launch_<role>_exe|ranks,
+   and the keys every component reads: continue_from, checkpoint_interval (common/fsistate.h). */
 static PetscBool IsLauncherKey(const char *key)
 {
-  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", "time_start", NULL};
+  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", "time_start", "continue_from", "checkpoint_interval", NULL};
   for (int i = 0; keys[i]; i++)
     if (!strcmp(key, keys[i])) return PETSC_TRUE;
   for (int r = 0; r < FSI_NUM_ROLES; r++) {
@@ -173,7 +175,7 @@ static PetscErrorCode CheckTopLevelKeys(void)
       ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
     PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "unknown key %s %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
-               "steps, start}, launch: {<role>: {exe, ranks}}; component keys go under fluid:, solid:, meshmotion:, cpl:)",
+               "steps, start}, launch: {<role>: {exe, ranks}}, continue_from, checkpoint_interval; component keys go under fluid:, solid:, meshmotion:, cpl:)",
                names[i], FsiOptionOrigin(names[i]));
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
@@ -255,6 +257,11 @@ static PetscErrorCode Run(int argc, char **argv)
     PetscCheck(r != FSI_ROLE_COUPLER || ranks[r] == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "launch_coupler_ranks = %" PetscInt_FMT " %s: the coupler runs on one process", ranks[r], FsiOptionOrigin("launch_coupler_ranks"));
     if (!need[r]) continue;
+    { /* continue_from: every started component's state file is there (one line before any process starts) */
+      char state[PETSC_MAX_PATH_LEN + 32];
+      PetscBool cont;
+      PetscCall(FsiGetContinueState(r, state, sizeof state, &cont));
+    }
     PetscCall(FindExecutable(bindir, FsiRoleNames[r], name, exe[r], sizeof exe[r]));
     total += ranks[r];
   }

@@ -1,6 +1,7 @@
 /* The MeshMotion object: set-up, assembly, solve and evaluation; see meshmotion.h. */
 #include "mmimpl.h"
 #include <fsiparticipant.h>
+#include <fsistate.h>
 #include <petscblaslapack.h>
 #include <petscsf.h>
 #include <string.h>
@@ -820,5 +821,49 @@ PetscErrorCode MeshMotionDestroy(MeshMotion *pmm)
   PetscCall(DMDestroy(&mm->dm));
   PetscCall(PetscFree(mm));
   *pmm = NULL;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MeshMotionWriteState(MeshMotion mm, const char path[], PetscReal time, PetscInt step)
+{
+  const PetscInt *vgid;
+  PetscInt n = 0, *gid, ng;
+  PetscReal *val;
+  FsiState st;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(mm->dm, &vgid));
+  PetscCall(FsiMeshGetGlobalVertexCount(mm->dm, &ng));
+  PetscCall(PetscMalloc2(mm->nv + 1, &gid, 3 * mm->nv + 1, &val));
+  for (PetscInt v = 0; v < mm->nv; v++) {
+    PetscBool owned;
+    PetscCall(FsiMeshIsVertexOwned(mm->dm, v + mm->vStart, &owned));
+    if (!owned) continue;
+    gid[n] = vgid[v];
+    for (PetscInt d = 0; d < 3; d++) val[3 * n + d] = mm->u[3 * v + d];
+    n++;
+  }
+  PetscCall(FsiStateCreate(mm->comm, path, time, step, &st));
+  PetscCall(FsiStateWriteNodal(st, "mesh_displacement", ng, n, gid, 3, val));
+  PetscCall(FsiStateCommit(&st));
+  PetscCall(PetscFree2(gid, val));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MeshMotionReadState(MeshMotion mm, const char path[])
+{
+  const PetscInt *vgid;
+  PetscInt ng;
+  FsiState st;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(mm->dm, &vgid));
+  PetscCall(FsiMeshGetGlobalVertexCount(mm->dm, &ng));
+  PetscCall(FsiStateOpen(mm->comm, path, &st));
+  PetscCall(FsiStateReadNodal(st, "mesh_displacement", ng, mm->nv, vgid, 3, mm->u));
+  PetscCall(FsiStateClose(&st));
+  PetscCall(PetscArraycpy(mm->u_new, mm->u, 3 * mm->nv));
+  PetscCall(Evaluate(mm, mm->u, &mm->last)); /* the continued mesh's quality, and an error if it is inverted */
+  PetscCall(MeshMotionCheckValid(mm));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -95,3 +95,8 @@ PetscErrorCode MeshMotionPrescribedWall(MeshMotion mm, PetscReal t, PetscReal d[
 /* Writes `path` (rank 0): gid,x,y,z,ux,uy,uz for every vertex of the mesh, sorted by global id, with
    the accepted displacement: a rank-independent dump for comparisons. */
 PetscErrorCode MeshMotionWriteDisplacementCSV(MeshMotion mm, const char path[]);
+/* The state file (common/fsistate.h): the accepted mesh displacement u_n of every vertex, in
+   mesh-file order. MeshMotionReadState (after MeshMotionSetUp) makes it the state at t_n, so that
+   the next step moves the mesh on from where the run that wrote it left it. */
+PetscErrorCode MeshMotionWriteState(MeshMotion mm, const char path[], PetscReal time, PetscInt step);
+PetscErrorCode MeshMotionReadState(MeshMotion mm, const char path[]);

@@ -12,6 +12,7 @@
  * meshmotion_output_interval steps, 0: never; default 1), summary.json figures (below), and with
  * meshmotion_final_displacement: true the file meshmotion-final.csv (MeshMotionWriteDisplacementCSV). */
 #include "meshmotion.h"
+#include <fsistate.h>
 #include "mmdriver.h"
 #include <fsimeshlink.h>
 #include <fsioutput.h>
@@ -59,7 +60,10 @@ PetscErrorCode MeshMotionRun(void)
 {
   MeshMotion mm;
   FsiParticipant p;
-  PetscBool coupled, prescribed, final_dump = PETSC_FALSE;
+  PetscBool coupled, prescribed, final_dump = PETSC_FALSE, cont;
+  PetscInt checkpoint;
+  PetscReal last_time = 0;
+  char state[PETSC_MAX_PATH_LEN + 64];
   MPI_Comm fluid;
   DM dm;
   PetscInt nwall, output_interval = 1, step_iterations = 0;
@@ -84,6 +88,9 @@ PetscErrorCode MeshMotionRun(void)
              FsiCaseFile() ? FsiCaseFile() : "the command line");
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-meshmotion_final_displacement", &final_dump, NULL));
   PetscCall(MeshMotionSetUp(mm));
+  PetscCall(FsiGetContinueState(FSI_ROLE_MESHMOTION, path, sizeof path, &cont));
+  if (cont) PetscCall(MeshMotionReadState(mm, path)); /* continue_from: the mesh where the run before left it */
+  PetscCall(FsiGetCheckpointInterval(&checkpoint));
   PetscCall(MeshMotionGetDM(mm, &dm));
   PetscCall(MeshMotionGetWallNodes(mm, &nwall, &gids, &xyz));
   PetscCall(MeshMotionHasPrescribedMotion(mm, &prescribed));
@@ -106,6 +113,7 @@ PetscErrorCode MeshMotionRun(void)
   PetscCall(FsiGetOutputDir(outdir, sizeof outdir));
   snprintf(path, sizeof path, "%s/meshmotion.csv", outdir);
   PetscCall(FsiCsvCreate(PETSC_COMM_WORLD, path, 10, MMColumns, &csv));
+  snprintf(state, sizeof state, "%s/meshmotion-state.h5", outdir);
   if (output_interval > 0) {
     PetscMPIInt rank;
     snprintf(path, sizeof path, "%s/meshmotion", outdir);
@@ -146,6 +154,8 @@ PetscErrorCode MeshMotionRun(void)
       PetscCall(MeshMotionGetStats(mm, &st, NULL));
       PetscCall(MMWriteRow(csv, &s, &st, step_iterations));
       tot.steps++;
+      if (checkpoint > 0 && tot.steps % checkpoint == 0) PetscCall(MeshMotionWriteState(mm, state, s.time + s.dt, tot.steps));
+      last_time = s.time + s.dt;
       if (out && (s.step + 1) % output_interval == 0) {
         PetscCall(MeshMotionGetDisplacement(mm, &u));
         PetscCall(FsiOutputBeginStep(out, s.step + 1, s.time + s.dt));
@@ -154,6 +164,7 @@ PetscErrorCode MeshMotionRun(void)
       }
     }
   }
+  if (tot.steps > 0 && (checkpoint <= 0 || tot.steps % checkpoint)) PetscCall(MeshMotionWriteState(mm, state, last_time, tot.steps));
   if (final_dump) {
     snprintf(path, sizeof path, "%s/meshmotion-final.csv", outdir);
     PetscCall(MeshMotionWriteDisplacementCSV(mm, path));

@@ -6,6 +6,7 @@
 #include "solid.h"
 #include <stdlib.h>
 #include "solidverify.h"
+#include <fsistate.h>
 
 static const char help[] = "fsi-solid: Total-Lagrangian St.Venant-Kirchhoff wall, Newmark-beta\n";
 
@@ -32,7 +33,9 @@ static PetscErrorCode SolidRun(void)
   FsiAction action;
   FsiStepInfo info = {0, 0, 0, 0}, last = {0, 0, 0, 0};
   PetscBool coupled;
-  PetscInt n, every, newton_total = 0, nsolves = 0, nfig;
+  PetscInt n, every, newton_total = 0, nsolves = 0, nfig, checkpoint, accepted = 0;
+  PetscBool cont;
+  char state[PETSC_MAX_PATH_LEN + 32];
   const PetscInt *gids;
   const PetscReal *xyz;
   const char *const *keys;
@@ -47,6 +50,8 @@ static PetscErrorCode SolidRun(void)
   PetscCall(FsiSolidSetFromOptions(s));
   PetscCall(SolidResolveMesh(s));
   PetscCall(FsiSolidSetUp(s));
+  PetscCall(FsiGetContinueState(FSI_ROLE_SOLID, state, sizeof state, &cont));
+  if (cont) PetscCall(FsiSolidReadState(s, state)); /* continue_from: the wall as the run before left it */
   PetscCall(FsiSolidVerifyCreate(s, &v));
   PetscCall(FsiSolidGetInterface(s, &n, &gids, &xyz));
   PetscCall(PetscMalloc2(3 * n + 1, &force, 3 * n + 1, &disp));
@@ -60,6 +65,8 @@ static PetscErrorCode SolidRun(void)
   PetscCall(FsiGetOutputDir(dir, sizeof dir));
   PetscCall(FsiSolidOutputOpen(s, dir));
   PetscCall(FsiSolidGetOutputEvery(s, &every));
+  PetscCall(FsiGetCheckpointInterval(&checkpoint));
+  PetscCall(PetscSNPrintf(state, sizeof state, "%s/solid-state.h5", dir));
   PetscCall(FsiSolidGetInterfaceDisplacement(s, disp));
   PetscCall(FsiParticipantWriteField(p, "displacement", disp));
   PetscCall(FsiParticipantInitialize(p));
@@ -89,9 +96,12 @@ static PetscErrorCode SolidRun(void)
       PetscCall(FsiSolidAcceptStep(s));
       PetscCall(FsiSolidVerifyStep(v, last.step, last.time + last.dt));
       PetscCall(FsiSolidWriteOutput(s, last.step + 1, last.time + last.dt, MPI_Wtime() - t0));
+      accepted++;
+      if (checkpoint > 0 && accepted % checkpoint == 0) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt));
     }
   }
   if (every <= 0) PetscCall(FsiSolidWriteOutput(s, -1, last.time + last.dt, 0));
+  if (accepted > 0 && (checkpoint <= 0 || accepted % checkpoint)) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt));
   PetscCall(FsiSolidVerifyGetFigures(v, &nfig, &keys, &values));
   for (PetscInt k = 0; k < nfig; k++) PetscCall(FsiParticipantSummaryAdd(p, keys[k], values[k]));
   PetscCall(

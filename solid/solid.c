@@ -2,6 +2,7 @@
 #include "solid.h"
 #include "fsimesh.h"
 #include "fsioutput.h"
+#include "fsistate.h"
 #include <petscsf.h>
 #include <petsctime.h>
 #include <limits.h>
@@ -1328,5 +1329,99 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(DMDestroy(&s->dm));
   PetscCall(PetscFree(s));
   *sp = NULL;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* ---- state file (solid.h, common/fsistate.h) ---- */
+static const char *const SolidStateNames[] = {"displacement", "velocity", "acceleration"};
+
+PetscErrorCode FsiSolidWriteState(FsiSolid s, const char path[], PetscReal time)
+{
+  Vec st[3] = {s->Yn, s->Vn, s->An};
+  const PetscInt *gid;
+  PetscInt nv = s->vEnd - s->vStart, ng, nown = 0;
+  PetscInt *ogid;
+  PetscReal *val;
+  FsiState f;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
+  PetscCall(FsiMeshGetGlobalVertexCount(s->dm, &ng));
+  PetscCall(PetscMalloc2(nv + 1, &ogid, s->ndof * nv + 1, &val));
+  PetscCall(FsiStateCreate(s->comm, path, time, s->step, &f));
+  for (PetscInt k = 0; k < 3; k++) {
+    const PetscScalar *y;
+    PetscCall(VecZeroEntries(s->Gloc));
+    PetscCall(DMGlobalToLocal(s->dm, st[k], INSERT_VALUES, s->Gloc));
+    PetscCall(VecGetArrayRead(s->Gloc, &y));
+    nown = 0;
+    for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+      PetscInt off;
+      PetscBool owned;
+      PetscCall(FsiMeshIsVertexOwned(s->dm, v, &owned));
+      if (!owned) continue;
+      PetscCall(PetscSectionGetOffset(s->section, v, &off));
+      for (PetscInt d = 0; d < s->ndof; d++) val[s->ndof * nown + d] = PetscRealPart(y[off + d]);
+      ogid[nown++] = gid[v - s->vStart];
+    }
+    PetscCall(VecRestoreArrayRead(s->Gloc, &y));
+    PetscCall(FsiStateWriteNodal(f, SolidStateNames[k], ng, nown, ogid, s->ndof, val));
+  }
+  if (s->have_f0) PetscCall(FsiStateWriteNodal(f, "interface_prestress_force", ng, s->niface, s->iface_gid, 3, s->f0));
+  PetscCall(FsiStateCommit(&f));
+  PetscCall(PetscFree2(ogid, val));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidReadState(FsiSolid s, const char path[])
+{
+  Vec st[3] = {s->Yn, s->Vn, s->An};
+  const PetscInt *gid;
+  PetscInt nv = s->vEnd - s->vStart, ng, steps;
+  PetscReal *val;
+  PetscBool has_f0;
+  FsiState f;
+
+  PetscFunctionBeginUser;
+  PetscCheck(s->setup, s->comm, PETSC_ERR_ORDER, "FsiSolidReadState() before FsiSolidSetUp()");
+  PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
+  PetscCall(FsiMeshGetGlobalVertexCount(s->dm, &ng));
+  PetscCall(PetscMalloc1(s->ndof * nv + 1, &val));
+  PetscCall(FsiStateOpen(s->comm, path, &f));
+  PetscCall(FsiStateGetTime(f, NULL, &steps));
+  for (PetscInt k = 0; k < 3; k++) {
+    PetscScalar *y;
+    PetscCall(FsiStateReadNodal(f, SolidStateNames[k], ng, nv, gid, s->ndof, val));
+    PetscCall(VecZeroEntries(s->Gloc));
+    PetscCall(VecGetArray(s->Gloc, &y));
+    for (PetscInt v = s->vStart; v < s->vEnd; v++) {
+      PetscInt off;
+      PetscCall(PetscSectionGetOffset(s->section, v, &off));
+      for (PetscInt d = 0; d < s->ndof; d++) y[off + d] = val[s->ndof * (v - s->vStart) + d];
+    }
+    PetscCall(VecRestoreArray(s->Gloc, &y));
+    PetscCall(VecZeroEntries(st[k]));
+    PetscCall(DMLocalToGlobal(s->dm, s->Gloc, INSERT_VALUES, st[k]));
+  }
+  PetscCall(VecCopy(s->Yn, s->Y));
+  PetscCall(VecCopy(s->Vn, s->V));
+  PetscCall(VecCopy(s->An, s->A));
+  s->have_a0 = PETSC_TRUE; /* the file's acceleration, not the initial-acceleration solve */
+  PetscCall(FsiStateHas(f, "interface_prestress_force", &has_f0));
+  PetscCheck(!s->iface_prestress || has_f0, s->comm, PETSC_ERR_FILE_UNEXPECTED,
+             "state file %s holds no interface prestress, but solid_interface_prestress is set: continue a run with the same setting",
+             path);
+  if (has_f0 && s->iface_prestress) {
+    PetscReal *all;
+    PetscCall(PetscMalloc1(3 * s->niface + 1, &all));
+    PetscCall(FsiStateReadNodal(f, "interface_prestress_force", ng, s->niface, s->iface_gid, 3, all));
+    if (!s->have_f0) PetscCall(PetscMalloc1(3 * s->niface + 1, &s->f0));
+    PetscCall(PetscArraycpy(s->f0, all, 3 * s->niface));
+    PetscCall(PetscFree(all));
+    s->have_f0 = PETSC_TRUE;
+  }
+  s->step = PetscMax(steps, 1); /* not the first step: the prestress is not taken again */
+  PetscCall(FsiStateClose(&f));
+  PetscCall(PetscFree(val));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

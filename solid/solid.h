@@ -55,6 +55,12 @@ PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt);
 /* The last solution becomes the state at t_{n+1}. */
 PetscErrorCode FsiSolidAcceptStep(FsiSolid s);
 PetscErrorCode FsiSolidGetStats(FsiSolid s, FsiSolidStats *st);
+/* The state file (common/fsistate.h): the accepted u, v, a at every vertex (ndof per vertex, in
+   mesh-file order), the interface prestress's nodal force if there is one, time = the accepted
+   state's physical time. FsiSolidReadState (after FsiSolidSetUp, before the first solve) makes the
+   file's state the state at t_n, so that the next step continues the run that wrote it. */
+PetscErrorCode FsiSolidWriteState(FsiSolid s, const char path[], PetscReal time);
+PetscErrorCode FsiSolidReadState(FsiSolid s, const char path[]);
 /* Total energy terms of the current iterate: 1/2 V^T M V and the stored energy. */
 PetscErrorCode FsiSolidComputeEnergy(FsiSolid s, PetscReal *kinetic, PetscReal *strain);
 /* Displacement component `comp` at the vertex nearest to X (reference), the same on all ranks. */

@@ -1,0 +1,67 @@
+/* State files: what a component needs to continue a run from where an earlier one stopped.
+ *
+ * A run continued from a folder (`continue_from: DIR`, top-level key, or -continue_from DIR) starts
+ * every component it runs from that component's `<role>-state.h5` in DIR, at the time stored there:
+ *   fluid-state.h5       the flow (fluid/fluidrestart.c), and the mesh's displacement when it moved
+ *   solid-state.h5       the wall's Newmark state u, v, a and its interface prestress (solid/)
+ *   meshmotion-state.h5  the mesh displacement (meshmotion/)
+ *   coupler-state.h5     the predictor's history and the acceleration's columns (coupler/)
+ * Every component writes its file at the end of a run and every `checkpoint_interval` steps
+ * (top-level key, default 0: at the end only), so that the files of one folder come from one step
+ * (each carries its time and step; a continued component whose file's time is not the coupler's
+ * stops with one line that says so).
+ *
+ * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
+ * attributes `time` (physical, s: t_{n+1} of the last accepted step) and `step` (steps done in the
+ * run that wrote it); nodal datasets [nglobal, ncomp] in global-id order (mesh-file vertex order,
+ * so that any number of ranks reads them); plain arrays [n] of rank 0.
+ *
+ *   FsiState st;
+ *   FsiStateCreate(comm, path, time, step, &st);          // collective
+ *   FsiStateWriteNodal(st, "velocity", ng, nown, owned_gids, 3, values);
+ *   FsiStateCommit(&st);                                   // closes and renames
+ *
+ *   FsiStateOpen(comm, path, &st);                          // one line if missing or unreadable
+ *   FsiStateGetTime(st, &time, &step);
+ *   FsiStateReadNodal(st, "velocity", ng, nlocal, local_gids, 3, values);  // any local nodes
+ *   FsiStateClose(&st);
+ */
+#pragma once
+#include "fsiparticipant.h"
+
+typedef struct _p_FsiState *FsiState;
+
+PetscErrorCode FsiStateCreate(MPI_Comm comm, const char path[], PetscReal time, PetscInt step, FsiState *st);
+/* n nodes of this rank by global id in [0, nglobal) (a node on at most one rank; rows no rank gives
+   are zero), ncomp values each. */
+PetscErrorCode FsiStateWriteNodal(FsiState st, const char name[], PetscInt nglobal, PetscInt n, const PetscInt gids[],
+                                  PetscInt ncomp, const PetscReal values[]);
+/* n values of rank 0 (the other ranks' are not used). */
+PetscErrorCode FsiStateWriteArray(FsiState st, const char name[], PetscInt n, const PetscReal values[]);
+PetscErrorCode FsiStateCommit(FsiState *st);
+
+PetscErrorCode FsiStateOpen(MPI_Comm comm, const char path[], FsiState *st);
+PetscErrorCode FsiStateGetTime(FsiState st, PetscReal *time, PetscInt *step);
+/* Whether the file holds dataset `name` (collective). */
+PetscErrorCode FsiStateHas(FsiState st, const char name[], PetscBool *has);
+/* Any n nodes of this rank (owned and ghost) by global id; an error naming the file if the dataset is
+   missing, of another size (a state of another mesh) or not finite. */
+PetscErrorCode FsiStateReadNodal(FsiState st, const char name[], PetscInt nglobal, PetscInt n, const PetscInt gids[],
+                                 PetscInt ncomp, PetscReal values[]);
+/* n values on every rank; an error if missing or of another length. */
+PetscErrorCode FsiStateReadArray(FsiState st, const char name[], PetscInt n, PetscReal values[]);
+/* The length of array `name` (-1 if missing). */
+PetscErrorCode FsiStateGetArrayLength(FsiState st, const char name[], PetscInt *n);
+PetscErrorCode FsiStateClose(FsiState *st);
+
+/* The continued run: whether continue_from is given, and the state file of `role` in it (an error
+   naming the folder if the file is missing). */
+PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscBool *set);
+/* checkpoint_interval: a state file every that many steps (0: at the end only). */
+PetscErrorCode FsiGetCheckpointInterval(PetscInt *every);
+/* The time stored in a state file (not collective). */
+PetscErrorCode FsiStateFileTime(const char path[], PetscReal *time);
+/* The n nodes' values of every rank gathered on rank 0 into global-id order: *all = [nglobal, ncomp]
+   (rows no rank gives are zero) on rank 0, NULL elsewhere; free with PetscFree. */
+PetscErrorCode FsiGatherNodal(MPI_Comm comm, PetscInt nglobal, PetscInt n, const PetscInt gids[], PetscInt ncomp,
+                              const PetscReal values[], PetscReal **all);
