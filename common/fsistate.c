@@ -1,6 +1,7 @@
 /* State files of a continued run (fsistate.h). Rank 0 does the HDF5 work; nodal data are gathered to
  * it in global-id order on writing and broadcast from it on reading. */
 #include "fsistate.h"
+#include "fsiprotocol.h"
 #include "fsioutput.h"
 #include <hdf5.h>
 #include <stdio.h>
@@ -159,7 +160,7 @@ PetscErrorCode FsiStateCommit(FsiState *pst)
   ok = st->ok;
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, st->comm));
   PetscCheck(ok, st->comm, PETSC_ERR_FILE_WRITE, "cannot write the state file %s (HDF5 error above)", st->tmp);
-  PetscCall(FsiOutputCommitFile(st->comm, st->tmp, st->path));
+  PetscCall(FsiStateCommitFile(st->comm, st->tmp, st->path));
   PetscCall(PetscFree(*pst));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -338,19 +339,115 @@ PetscErrorCode FsiStateClose(FsiState *pst)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* DIR/<role>-state.h5 (which = 0) or DIR/<role>-state-previous.h5 (which = 1) */
+static void FsiStatePath(const char dir[], FsiRole role, int which, char path[], size_t len)
+{
+  snprintf(path, len, "%s/%s-state%s.h5", dir, FsiRoleNames[role], which ? "-previous" : "");
+}
+
+PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char path[])
+{
+  PetscMPIInt rank;
+  int err = 0;
+
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Barrier(comm));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0 && !access(path, F_OK)) { /* the generation before stays, as <role>-state-previous.h5 */
+    char prev[PETSC_MAX_PATH_LEN + 16];
+    size_t l = strlen(path);
+    if (l > 3 && !strcmp(path + l - 3, ".h5")) snprintf(prev, sizeof prev, "%.*s-previous.h5", (int)(l - 3), path);
+    else snprintf(prev, sizeof prev, "%s-previous", path);
+    err = rename(path, prev);
+  }
+  if (rank == 0 && !err) err = rename(tmp, path);
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(err == 0, comm, PETSC_ERR_FILE_WRITE, "cannot rename %s to %s", tmp, path);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* the time of a state file, or NAN when it is missing or unreadable (not collective) */
+static double FsiStateTryTime(const char path[])
+{
+  double t = NAN;
+  if (access(path, R_OK)) return t;
+  H5E_BEGIN_TRY
+  {
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+      hid_t a = H5Aexists(f, "time") > 0 ? H5Aopen(f, "time", H5P_DEFAULT) : -1;
+      if (a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &t) < 0) t = NAN;
+      if (a >= 0) H5Aclose(a);
+      H5Fclose(f);
+    }
+  }
+  H5E_END_TRY;
+  return t;
+}
+
+static PetscBool FsiSameTime(double a, double b)
+{
+  return fabs(a - b) <= 1e-9 * PetscMax(1.0, fabs(a)) ? PETSC_TRUE : PETSC_FALSE;
+}
+
+PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len)
+{
+  double t[FSI_NUM_ROLES][2];
+  char p[PETSC_MAX_PATH_LEN + 32], found[512] = "";
+  int first = -1;
+
+  PetscFunctionBeginUser;
+  for (int r = 0; r < FSI_NUM_ROLES; r++) {
+    if (!present[r]) continue;
+    for (int w = 0; w < 2; w++) {
+      FsiStatePath(dir, (FsiRole)r, w, p, sizeof p);
+      t[r][w] = FsiStateTryTime(p);
+    }
+    FsiStatePath(dir, (FsiRole)r, 0, p, sizeof p);
+    PetscCheck(!isnan(t[r][0]) || !isnan(t[r][1]), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
+               "continue_from %s %s: there is no readable %s-state.h5 in that folder (a run writes its components' state "
+               "files at its end and every checkpoint_interval steps; was it written by a run with a %s?)",
+               dir, FsiOptionOrigin("continue_from"), FsiRoleNames[r], FsiRoleNames[r]);
+    if (first < 0) first = r;
+    snprintf(found + strlen(found), sizeof found - strlen(found), "%s%s at t = %.10g", found[0] ? "; " : "", FsiRoleNames[r], isnan(t[r][0]) ? t[r][1] : t[r][0]);
+    if (!isnan(t[r][0]) && !isnan(t[r][1])) snprintf(found + strlen(found), sizeof found - strlen(found), " and %.10g", t[r][1]);
+  }
+  PetscCheck(first >= 0 && present[role], PETSC_COMM_SELF, PETSC_ERR_PLIB, "FsiContinueChoose: role %s is not in the run", FsiRoleNames[role]);
+  /* the latest time at which every component has a state: the current files, or after a run stopped
+     between its components' checkpoints of one step, the generation before for some of them */
+  {
+    double best = NAN;
+    for (int w = 0; w < 2; w++) {
+      double T = t[first][w];
+      PetscBool all = !isnan(T) ? PETSC_TRUE : PETSC_FALSE;
+      for (int r = 0; all && r < FSI_NUM_ROLES; r++)
+        if (present[r]) all = (FsiSameTime(t[r][0], T) || FsiSameTime(t[r][1], T)) ? PETSC_TRUE : PETSC_FALSE;
+      if (all && (isnan(best) || T > best)) best = T;
+    }
+    PetscCheck(!isnan(best), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+               "continue_from %s: its state files come from different steps and no step is common to all (%s): continue from a folder whose run ended or was stopped between checkpoints",
+               dir, found);
+    FsiStatePath(dir, role, FsiSameTime(t[role][0], best) ? 0 : 1, path, len);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscBool *set)
 {
   char dir[PETSC_MAX_PATH_LEN];
+  PetscBool present[FSI_NUM_ROLES] = {PETSC_FALSE};
+  const FsiProcInfo *table;
+  int size;
 
   PetscFunctionBeginUser;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", dir, sizeof dir, set));
   if (*set && !dir[0]) *set = PETSC_FALSE; /* an empty value unsets it */
   if (!*set) PetscFunctionReturn(PETSC_SUCCESS);
-  snprintf(path, len, "%s/%s-state.h5", dir, FsiRoleNames[role]);
-  PetscCheck(!access(path, R_OK), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
-             "continue_from %s %s: there is no %s-state.h5 in that folder (a run writes its components' state "
-             "files at its end and every checkpoint_interval steps; was %s written by a run with a %s?)",
-             dir, FsiOptionOrigin("continue_from"), FsiRoleNames[role], dir, FsiRoleNames[role]);
+  PetscCall(FsiGetProcTable(&table, &size)); /* the components of this job */
+  for (int i = 0; i < size; i++)
+    if (table[i].role >= 0 && table[i].role < FSI_NUM_ROLES) present[table[i].role] = PETSC_TRUE;
+  present[role] = PETSC_TRUE;
+  PetscCall(FsiContinueChoose(dir, present, role, path, len));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

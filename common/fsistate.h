@@ -7,9 +7,11 @@
  *   meshmotion-state.h5  the mesh displacement (meshmotion/)
  *   coupler-state.h5     the predictor's history and the acceleration's columns (coupler/)
  * Every component writes its file at the end of a run and every `checkpoint_interval` steps
- * (top-level key, default 0: at the end only), so that the files of one folder come from one step
- * (each carries its time and step; a continued component whose file's time is not the coupler's
- * stops with one line that says so).
+ * (top-level key, default 0: at the end only); the file it replaces stays as
+ * `<role>-state-previous.h5`. A run killed while its components write one step's files leaves some
+ * at that step and some at the one before: the continued run takes the latest step every component
+ * has (FsiGetContinueState), and a component whose file's time is not the coupler's stops with one
+ * line that says so.
  *
  * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
  * attributes `time` (physical, s: t_{n+1} of the last accepted step) and `step` (steps done in the
@@ -54,9 +56,14 @@ PetscErrorCode FsiStateReadArray(FsiState st, const char name[], PetscInt n, Pet
 PetscErrorCode FsiStateGetArrayLength(FsiState st, const char name[], PetscInt *n);
 PetscErrorCode FsiStateClose(FsiState *st);
 
-/* The continued run: whether continue_from is given, and the state file of `role` in it (an error
-   naming the folder if the file is missing). */
+/* The continued run: whether continue_from is given, and the state file of `role` in it: of the
+   latest step for which every component of this job (the roles in the process table) has one, the
+   current file or the generation before (an error naming the folder and the files' times if none). */
 PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscBool *set);
+/* The same choice for the components `present` (the launcher's, before they start). */
+PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len);
+/* Renames a finished tmp file to path, keeping the file it replaces as <path>-previous.h5. */
+PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char path[]);
 /* checkpoint_interval: a state file every that many steps (0: at the end only). */
 PetscErrorCode FsiGetCheckpointInterval(PetscInt *every);
 /* The time stored in a state file (not collective). */

@@ -221,7 +221,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, fs->comm));
   PetscCheck(ok, fs->comm, PETSC_ERR_FILE_WRITE, "cannot write the fluid state file %s (HDF5 error above)", tmp);
-  PetscCall(FsiOutputCommitFile(fs->comm, tmp, path));
+  PetscCall(FsiStateCommitFile(fs->comm, tmp, path)); /* the one before stays as fluid-state-previous.h5 */
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -257,13 +257,14 @@ static PetscErrorCode Run(int argc, char **argv)
     PetscCheck(r != FSI_ROLE_COUPLER || ranks[r] == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "launch_coupler_ranks = %" PetscInt_FMT " %s: the coupler runs on one process", ranks[r], FsiOptionOrigin("launch_coupler_ranks"));
     if (!need[r]) continue;
-    { /* continue_from: every started component's state file is there (one line before any process starts) */
-      char state[PETSC_MAX_PATH_LEN + 32];
-      PetscBool cont;
-      PetscCall(FsiGetContinueState(r, state, sizeof state, &cont));
-    }
     PetscCall(FindExecutable(bindir, FsiRoleNames[r], name, exe[r], sizeof exe[r]));
     total += ranks[r];
+  }
+  { /* continue_from: the started components' state files are there and share a step (one line before any process starts) */
+    char dir[PETSC_MAX_PATH_LEN], state[PETSC_MAX_PATH_LEN + 32];
+    PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", dir, sizeof dir, &set));
+    for (int r = 0; set && dir[0] && r < FSI_NUM_ROLES; r++)
+      if (need[r]) PetscCall(FsiContinueChoose(dir, need, (FsiRole)r, state, sizeof state));
   }
   PetscCall(CheckFiles());
 

@@ -3,7 +3,7 @@
 find_program(PYTHON3 python3 REQUIRED)
 find_program(GMSH gmsh)
 if(GMSH)
-  foreach(t pulse_tube ranks jacobian_keep traction_inlet mismatch no_leaks pulse_speed)
+  foreach(t pulse_tube ranks jacobian_keep traction_inlet mismatch no_leaks pulse_speed continued)
     add_test(NAME fsi-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsi.py ${t})
     set_tests_properties(fsi-${t} PROPERTIES
       ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"

@@ -16,6 +16,10 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
   traction_inlet the fluid alone (rigid scene) with the traction inlet: the flow accelerates as
                  A p / (rho L) at the start; a traction inlet without a pressure is one error line
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
+  continued      continue_from: 3 + 3 steps from the first run's state files (on 2 ranks) are the 6
+                 uninterrupted steps to the solvers' tolerances, with the same block iterations; a
+                 run stopped between its components' checkpoints goes on from the latest step all
+                 of them have; three bad continuations are one error line each
   pulse_speed    the case file pulse-tube.yaml itself on this pair at dt = 2e-4 s to 11 ms (55 coupled
                  steps): every step converges with IQN-ILS; the pulse's front travels at the thick wall's
                  long-wave speed within the issue's 10 % (pulse_speed.py), at one speed along the tube,
@@ -259,7 +263,66 @@ def no_leaks():
     check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
 
 
-TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, bifurcation, no_leaks, pulse_speed)}
+def same_steps(full, part, offset, name, tol=1e-6):
+    """part's steps are full's from step `offset` on: the same block iterations per step, and fluid.csv
+    and solid.csv within tol (relative to each column's largest value in full: the solvers' own
+    tolerances, Newton 1e-9 and GMRES, are what a continued run may differ by; a step of the wrong
+    state, or a lost predictor or IQN-ILS history, differs by 1e-2 or changes the iterations)."""
+    fc, pc = full.csv("coupling.csv"), part.csv("coupling.csv")
+    check([int(x["iterations"]) for x in fc[offset:offset + len(pc)]] == [int(x["iterations"]) for x in pc],
+          f"{name}: the block iterations per step are the uninterrupted run's: {[int(x['iterations']) for x in pc]}")
+    check(all(abs(float(a["time"]) - float(b["time"])) < 1e-12 for a, b in zip(fc[offset:], pc)),
+          f"{name}: on the uninterrupted run's clock (t = {pc[0]['time']} to {pc[-1]['time']} s)")
+    for file, keys in (("fluid.csv", ("inlet_flow", "max_wall_displacement_m", "probe_0_radial_m", "probe_1_radial_m", "volume_m3")),
+                       ("solid.csv", ("max_displacement_m", "kinetic_energy_j", "strain_energy_j"))):
+        f, q = full.csv(file), part.csv(file)
+        worst = 0
+        for key in keys:
+            scale = max(abs(float(x[key])) for x in f)
+            worst = max([worst] + [abs(float(a[key]) - float(b[key])) / scale for a, b in zip(f[offset:], q)])
+        check(len(q) == len(pc) and worst < tol, f"{name}: {file} ({', '.join(keys)}) within {worst:.1e} of the uninterrupted run's (tolerance {tol:g})")
+
+
+def continued():
+    """continue_from (common/fsistate.h): a coupled run continued from the state files of a shorter
+    one is the uninterrupted run, on other rank counts too; a run stopped between its components'
+    checkpoints continues from the latest step they all have; bad continuations are one line each."""
+    opts = meshes()
+    full = fsirun(COARSE, *opts, "-time_steps", "6", timeout=240)
+    converged(full, 6)
+    first = fsirun(COARSE, *opts, "-time_steps", "3", "-checkpoint_interval", "2", timeout=240)
+    converged(first, 3)
+    names = sorted(f for f in os.listdir(first.outdir) if f.endswith(".h5") and "state" in f)
+    want = sorted(f"{r}-state{g}.h5" for r in ("coupler", "fluid", "solid", "meshmotion") for g in ("", "-previous"))
+    check(names == want, f"every component wrote its state at step 2 (checkpoint_interval) and 3 (the end): {names}")
+    more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir,
+                  "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
+    converged(more, 3)
+    same_steps(full, more, 3, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
+    # the wall killed while it wrote step 3's file: its step-2 file is its newest, the others have 3 and 2
+    import shutil
+    cut = tempfile.mkdtemp(prefix="fsitest-cut-")
+    for f in names:
+        shutil.copy(os.path.join(first.outdir, f), cut)
+    os.replace(os.path.join(cut, "solid-state-previous.h5"), os.path.join(cut, "solid-state.h5"))
+    late = fsirun(COARSE, *opts, "-time_steps", "4", "-continue_from", cut, timeout=240)
+    converged(late, 4)
+    same_steps(full, late, 2, "stopped between the checkpoints of step 3: from step 2")
+    # no step common to all: the coupler's files are both of step 3 now
+    shutil.copy(os.path.join(cut, "coupler-state.h5"), os.path.join(cut, "coupler-state-previous.h5"))
+    os.remove(os.path.join(cut, "solid-state-previous.h5")) if os.path.exists(os.path.join(cut, "solid-state-previous.h5")) else None
+    for o in ("coupler-state.h5", "coupler-state-previous.h5"):
+        shutil.copy(os.path.join(first.outdir, "coupler-state.h5"), os.path.join(cut, o))
+    bad = [("no step common to all", [cut], "different steps"),
+           ("a folder without state files", [tempfile.mkdtemp(prefix="fsitest-empty-")], "no readable coupler-state.h5"),
+           ("time_start with continue_from", [first.outdir, "-time_start", "0.5"], "drop time_start")]
+    for what, args, text in bad:
+        r = fsirun(COARSE, *opts, "-time_steps", "1", "-continue_from", *args, timeout=120)
+        lines = r.error_lines()
+        check(r.rc != 0 and lines and text in lines[0], f"{what}: one error line ({lines[0] if lines else r.err[-300:]})")
+
+
+TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, bifurcation, no_leaks, pulse_speed, continued)}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
