@@ -14,8 +14,8 @@
  * line that says so.
  *
  * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
- * attributes `time` (physical, s: t_{n+1} of the last accepted step) and `step` (steps done in the
- * run that wrote it); nodal datasets [nglobal, ncomp] in global-id order (mesh-file vertex order,
+ * attributes `time` (physical, s: t_{n+1} of the last accepted step) and `step` (steps done: in the
+ * run that wrote it; the solid's since its run from rest, which it restores); nodal datasets [nglobal, ncomp] in global-id order (mesh-file vertex order,
  * so that any number of ranks reads them); plain arrays [n] of rank 0.
  *
  *   FsiState st;

@@ -128,6 +128,12 @@ static PetscErrorCode CplWriteState(const char path[], PetscReal t, PetscInt ste
   for (PetscInt l = 0; l < 3; l++) PetscCall(PetscArraycpy(buf + l * n, hist[l], n));
   PetscCall(FsiStateWriteArray(st, "predictor", 3 * n, buf));
   PetscCall(FsiStateWriteArray(st, "predictor_levels", 1, &levels));
+  for (int g = 0; g < ex->nfields; g++) { /* the last accepted force: the continued first iteration's reference */
+    char name[FSI_NAME_LEN + 8];
+    if (ex->fields[g].accelerated) continue;
+    snprintf(name, sizeof name, "field_%s", ex->fields[g].name);
+    PetscCall(FsiStateWriteArray(st, name, ex->N * ex->fields[g].ncomp, ex->fields[g].values));
+  }
   PetscCall(CplAccelWriteState(acc, st));
   PetscCall(FsiStateCommit(&st));
   PetscCall(PetscFree(buf));
@@ -185,6 +191,20 @@ static PetscErrorCode CplReadState(const char path[], CplAccel acc, PetscInt n, 
   for (PetscInt l = 1; l < 3; l++)
     for (PetscInt i = 0; i < n; i++) hist[l][i] = buf[l * n + vperm[i]];
   *nhist = PetscMax(1, PetscMin(3, (PetscInt)levels));
+  for (int g = 0; g < ex->nfields; g++) {
+    CplField *f = &ex->fields[g];
+    char name[FSI_NAME_LEN + 8];
+    PetscReal *v;
+    if (f->accelerated) continue;
+    snprintf(name, sizeof name, "field_%s", f->name);
+    PetscCall(FsiStateGetArrayLength(st, name, &len));
+    if (len != ex->N * f->ncomp) continue;
+    PetscCall(PetscMalloc1(len + 1, &v));
+    PetscCall(FsiStateReadArray(st, name, len, v));
+    for (PetscInt i = 0; i < ex->N; i++)
+      for (PetscInt d = 0; d < f->ncomp; d++) f->values[f->ncomp * i + d] = v[f->ncomp * nodeperm[i] + d];
+    PetscCall(PetscFree(v));
+  }
   PetscCall(CplAccelReadState(acc, st, vperm));
   PetscCall(FsiStateClose(&st));
   PetscCall(PetscFree4(buf, file, nodeperm, vperm));
@@ -261,7 +281,7 @@ PetscErrorCode CplRun(void)
   PetscCall(CplAccelCreate(n, &acc));
   PetscCall(PetscStrncpy(cpl.accel, acc->type, sizeof cpl.accel));
   PetscCall(FsiCheckOptionsLeft("cpl_"));
-  PetscCall(PetscMalloc5(n, &x, n, &xt, n, &hist[0], n, &hist[1], n, &hist[2]));
+  PetscCall(PetscCalloc5(n, &x, n, &xt, n, &hist[0], n, &hist[1], n, &hist[2])); /* zero: the state file holds all three levels */
 
   snprintf(path, sizeof path, "%s/coupling.csv", ex->outdir);
   csv = fopen(path, "w");

@@ -280,10 +280,15 @@ PetscErrorCode FluidRun(void)
   PetscCall(FsiParticipantSetUp(link.p));
   PetscCall(FsiParticipantIsCoupled(link.p, &coupled));
   PetscCall(FluidMotionLinkSetUp(fs, &link));
-  if (fs->state_mesh_disp) { /* a state file of a moving-mesh run */
-    if (link.motion != MPI_COMM_NULL) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
+  if (fs->state_mesh_disp) { /* a state file of a moving-mesh run: its mesh is the one to go on from when this run continues it */
+    char      state[PETSC_MAX_PATH_LEN];
+    PetscBool cont;
+    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
+    if (cont && (link.motion != MPI_COMM_NULL || fs->motion != FLUID_MOTION_NONE)) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
     else
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; this scene does not move the mesh, so the flow continues on the mesh file's\n", fs->initial_file));
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; %s, so the flow starts on the mesh file's\n", fs->initial_file,
+                            cont ? "this scene does not move the mesh" : "this run does not continue that one (continue_from)"));
+    PetscCall(PetscFree(fs->state_mesh_disp));
   }
   PetscCall(FsiGetCheckpointInterval(&checkpoint));
   PetscCheck((!coupled && link.motion == MPI_COMM_NULL) || PetscAbsReal(fs->start_time - t0) <= 1e-9 * PetscMax(1, PetscAbsReal(t0)),

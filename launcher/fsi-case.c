@@ -265,6 +265,13 @@ static PetscErrorCode Run(int argc, char **argv)
     PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", dir, sizeof dir, &set));
     for (int r = 0; set && dir[0] && r < FSI_NUM_ROLES; r++)
       if (need[r]) PetscCall(FsiContinueChoose(dir, need, (FsiRole)r, state, sizeof state));
+    if (set && dir[0]) {
+      PetscBool given;
+      PetscCall(PetscOptionsHasName(NULL, NULL, "-time_start", &given));
+      PetscCheck(!given, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "time_start is given %s together with continue_from: a continued run starts at the time of its state files; drop time_start",
+                 FsiOptionOrigin("time_start"));
+    }
   }
   PetscCall(CheckFiles());
 
