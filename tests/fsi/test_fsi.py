@@ -17,7 +17,8 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
                  A p / (rho L) at the start; a traction inlet without a pressure is one error line
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
   continued      continue_from: 3 + 3 steps from the first run's state files (on 2 ranks) are the 6
-                 uninterrupted steps to the solvers' tolerances, with the same block iterations; a
+                 uninterrupted steps to the solvers' tolerances, with the same block iterations (and
+                 the fluid alone, the rigid scene, its 6 steps); a
                  run stopped between its components' checkpoints goes on from the latest step all
                  of them have; three bad continuations are one error line each
   pulse_speed    the case file pulse-tube.yaml itself on this pair at dt = 2e-4 s to 11 ms (55 coupled
@@ -299,6 +300,15 @@ def continued():
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
     converged(more, 3)
     same_steps(full, more, 3, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
+    # the fluid alone (the rigid scene): its state file alone, on its own clock
+    rigid = ["-scene", "rigid", "-fluid_output_interval", "0"]
+    ra = fsirun(COARSE, *opts, *rigid, "-time_steps", "6", timeout=120)
+    rb = fsirun(COARSE, *opts, *rigid, "-time_steps", "3", timeout=120)
+    rc = fsirun(COARSE, *opts, *rigid, "-time_steps", "3", "-continue_from", rb.outdir, timeout=120)
+    fa, fc = ra.csv("fluid.csv"), rc.csv("fluid.csv") if rc.rc == 0 else []
+    dq = max(abs(float(a["inlet_flow"]) - float(c["inlet_flow"])) / abs(float(a["inlet_flow"])) for a, c in zip(fa[3:], fc)) if len(fc) == 3 else 1
+    check(len(fc) == 3 and fc[0]["time"] == fa[3]["time"] and dq < 1e-6,
+          f"rigid scene, 3 + 3 steps: the inflow of the uninterrupted run's last 3 steps within {dq:.1e}, from t = {fc[0]['time'] if fc else '?'} s")
     # the wall killed while it wrote step 3's file: its step-2 file is its newest, the others have 3 and 2
     import shutil
     cut = tempfile.mkdtemp(prefix="fsitest-cut-")
