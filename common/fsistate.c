@@ -390,7 +390,7 @@ static PetscBool FsiSameTime(double a, double b)
   return fabs(a - b) <= 1e-9 * PetscMax(1.0, fabs(a)) ? PETSC_TRUE : PETSC_FALSE;
 }
 
-PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len)
+PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len, PetscReal *time)
 {
   double t[FSI_NUM_ROLES][2];
   char p[PETSC_MAX_PATH_LEN + 32], found[512] = "";
@@ -428,6 +428,7 @@ PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], Fs
                "continue_from %s: its state files come from different steps and no step is common to all (%s): continue from a folder whose run ended or was stopped between checkpoints",
                dir, found);
     FsiStatePath(dir, role, FsiSameTime(t[role][0], best) ? 0 : 1, path, len);
+    if (time) *time = (PetscReal)best;
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -447,7 +448,7 @@ PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscB
   for (int i = 0; i < size; i++)
     if (table[i].role >= 0 && table[i].role < FSI_NUM_ROLES) present[table[i].role] = PETSC_TRUE;
   present[role] = PETSC_TRUE;
-  PetscCall(FsiContinueChoose(dir, present, role, path, len));
+  PetscCall(FsiContinueChoose(dir, present, role, path, len, NULL));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -60,8 +60,9 @@ PetscErrorCode FsiStateClose(FsiState *st);
    latest step for which every component of this job (the roles in the process table) has one, the
    current file or the generation before (an error naming the folder and the files' times if none). */
 PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscBool *set);
-/* The same choice for the components `present` (the launcher's, before they start). */
-PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len);
+/* The same choice for the components `present` (the launcher's, before they start); *time (if not
+   NULL) is the chosen step's. */
+PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len, PetscReal *time);
 /* Renames a finished tmp file to path, keeping the file it replaces as <path>-previous.h5. */
 PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char path[]);
 /* checkpoint_interval: a state file every that many steps (0: at the end only). */

@@ -263,9 +263,12 @@ static PetscErrorCode Run(int argc, char **argv)
   { /* continue_from: the started components' state files are there and share a step (one line before any process starts) */
     char dir[PETSC_MAX_PATH_LEN], state[PETSC_MAX_PATH_LEN + 32];
     PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", dir, sizeof dir, &set));
+    PetscReal tc = 0;
     for (int r = 0; set && dir[0] && r < FSI_NUM_ROLES; r++)
-      if (need[r]) PetscCall(FsiContinueChoose(dir, need, (FsiRole)r, state, sizeof state));
+      if (need[r]) PetscCall(FsiContinueChoose(dir, need, (FsiRole)r, state, sizeof state, &tc));
     if (set && dir[0]) {
+      fprintf(stderr, "fsirun: continuing the run of %s from t = %.10g s%s\n", dir, (double)tc,
+              strstr(state, "-previous") ? " (the state files before its last checkpoint: it stopped while writing that one)" : "");
       PetscBool given;
       PetscCall(PetscOptionsHasName(NULL, NULL, "-time_start", &given));
       PetscCheck(!given, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,

@@ -18,7 +18,8 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
   continued      continue_from: 3 + 3 steps from the first run's state files (on 2 ranks) are the 6
                  uninterrupted steps to the solvers' tolerances, with the same block iterations (and
-                 the fluid alone, the rigid scene, its 6 steps); a
+                 the fluid alone, the rigid scene, its 6 steps); a run killed in its fourth step goes
+                 on from its last checkpoint to the uninterrupted run's end; a
                  run stopped between its components' checkpoints goes on from the latest step all
                  of them have; three bad continuations are one error line each
   pulse_speed    the case file pulse-tube.yaml itself on this pair at dt = 2e-4 s to 11 ms (55 coupled
@@ -40,7 +41,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import ICA_PERIOD, case, check, converged, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
+from fsitest import BIN, ICA_PERIOD, case, check, converged, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
 from pulse_speed import C_L, C_MK, K_LAME, check_speeds  # noqa: E402
 
 COARSE = case("pulse-tube", "pulse-tube-coarse.yaml")
@@ -300,6 +301,30 @@ def continued():
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
     converged(more, 3)
     same_steps(full, more, 3, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
+    # killed: a run with a checkpoint every step, stopped (SIGTERM to mpirun) in its fourth step, goes on
+    # from the last step its components all wrote, to the uninterrupted run's end
+    import signal
+    import subprocess
+    import time
+    killed = tempfile.mkdtemp(prefix="fsitest-killed-")
+    p = subprocess.Popen([os.path.join(BIN, "fsirun"), COARSE, "-output", killed, *opts, "-time_steps", "6", "-checkpoint_interval", "1"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=killed, start_new_session=True)
+    t0, log = time.time(), os.path.join(killed, "coupling.csv")
+    while time.time() - t0 < 120 and p.poll() is None and (not os.path.exists(log) or len(open(log).readlines()) < 4):
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGTERM)
+    rc = p.wait(timeout=60)
+    done = len(open(log).readlines()) - 1
+    check(rc != 0 and 3 <= done < 6, f"the run was stopped after {done} of its 6 steps (exit {rc}, no process left waiting)")
+    dry = fsirun(COARSE, *opts, "-continue_from", killed, dry_run=True)
+    m = re.search(r"continuing the run of .* from t = ([0-9.e+-]+) s", dry.err)
+    check(dry.rc == 0 and m, f"fsirun names the time it continues from: {m[0] if m else dry.err[-300:]}")
+    k = round(float(m[1]) / 1e-4)
+    rest = fsirun(COARSE, *opts, "-time_steps", str(6 - k), "-continue_from", killed, timeout=240)
+    rows = rest.csv("coupling.csv")
+    converged(rest, len(rows))
+    check(abs(float(rows[-1]["time"]) - 6e-4) < 1e-12, f"continued from step {6 - len(rows)} to the end, t = {rows[-1]['time']} s")
+    same_steps(full, rest, 6 - len(rows), "killed and continued")
     # the fluid alone (the rigid scene): its state file alone, on its own clock
     rigid = ["-scene", "rigid", "-fluid_output_interval", "0"]
     ra = fsirun(COARSE, *opts, *rigid, "-time_steps", "6", timeout=120)
