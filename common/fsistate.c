@@ -20,7 +20,7 @@ struct _p_FsiState {
   PetscInt step;
 };
 
-static herr_t FsiH5WriteDoubles(hid_t file, const char name[], int rank, const hsize_t dims[], const double *data)
+int FsiH5WriteDoubles(hid_t file, const char name[], int rank, const hsize_t dims[], const double *data)
 {
   hid_t space = H5Screate_simple(rank, dims, NULL), set;
   herr_t err  = -1;
@@ -31,12 +31,12 @@ static herr_t FsiH5WriteDoubles(hid_t file, const char name[], int rank, const h
     if (H5Dclose(set) < 0) err = -1;
   }
   H5Sclose(space);
-  return err;
+  return err < 0 ? -1 : 0;
 }
 
-static herr_t FsiH5WriteScalarAttr(hid_t file, const char name[], hid_t type, const void *value)
+int FsiH5WriteAttribute(hid_t file, const char name[], hid_t type, hsize_t n, const void *value)
 {
-  hid_t space = H5Screate(H5S_SCALAR), attr;
+  hid_t space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, NULL), attr;
   herr_t err  = -1;
   if (space < 0) return -1;
   attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
@@ -45,7 +45,7 @@ static herr_t FsiH5WriteScalarAttr(hid_t file, const char name[], hid_t type, co
     if (H5Aclose(attr) < 0) err = -1;
   }
   H5Sclose(space);
-  return err;
+  return err < 0 ? -1 : 0;
 }
 
 PetscErrorCode FsiStateCreate(MPI_Comm comm, const char path[], PetscReal time, PetscInt step, FsiState *pst)
@@ -69,8 +69,8 @@ PetscErrorCode FsiStateCreate(MPI_Comm comm, const char path[], PetscReal time, 
     long long s  = (long long)step;
     st->file     = H5Fcreate(st->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     st->ok       = st->file >= 0;
-    st->ok       = st->ok && FsiH5WriteScalarAttr(st->file, "time", H5T_NATIVE_DOUBLE, &t) >= 0;
-    st->ok       = st->ok && FsiH5WriteScalarAttr(st->file, "step", H5T_NATIVE_LLONG, &s) >= 0;
+    st->ok       = st->ok && FsiH5WriteAttribute(st->file, "time", H5T_NATIVE_DOUBLE, 1, &t) >= 0;
+    st->ok       = st->ok && FsiH5WriteAttribute(st->file, "step", H5T_NATIVE_LLONG, 1, &s) >= 0;
   }
   *pst = st;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -349,20 +349,19 @@ PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char pa
 {
   PetscMPIInt rank;
   int err = 0;
+  char prev[PETSC_MAX_PATH_LEN + 16];
 
   PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Barrier(comm));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0 && !access(path, F_OK)) { /* the generation before stays, as <role>-state-previous.h5 */
-    char prev[PETSC_MAX_PATH_LEN + 16];
     size_t l = strlen(path);
     if (l > 3 && !strcmp(path + l - 3, ".h5")) snprintf(prev, sizeof prev, "%.*s-previous.h5", (int)(l - 3), path);
     else snprintf(prev, sizeof prev, "%s-previous", path);
     err = rename(path, prev);
   }
-  if (rank == 0 && !err) err = rename(tmp, path);
   PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
-  PetscCheck(err == 0, comm, PETSC_ERR_FILE_WRITE, "cannot rename %s to %s", tmp, path);
+  PetscCheck(err == 0, comm, PETSC_ERR_FILE_WRITE, "cannot rename %s to %s", path, prev);
+  PetscCall(FsiOutputCommitFile(comm, tmp, path));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

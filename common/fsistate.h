@@ -30,6 +30,7 @@
  */
 #pragma once
 #include "fsiparticipant.h"
+#include <hdf5.h>
 
 typedef struct _p_FsiState *FsiState;
 
@@ -73,3 +74,7 @@ PetscErrorCode FsiStateFileTime(const char path[], PetscReal *time);
    (rows no rank gives are zero) on rank 0, NULL elsewhere; free with PetscFree. */
 PetscErrorCode FsiGatherNodal(MPI_Comm comm, PetscInt nglobal, PetscInt n, const PetscInt gids[], PetscInt ncomp,
                               const PetscReal values[], PetscReal **all);
+/* Serial HDF5 helpers of the state files (rank 0's): a dataset of doubles, an attribute of n values
+   of a type (n = 1: a scalar). 0 on success, -1 on an HDF5 error. */
+int FsiH5WriteDoubles(hid_t file, const char name[], int rank, const hsize_t dims[], const double *data);
+int FsiH5WriteAttribute(hid_t file, const char name[], hid_t type, hsize_t n, const void *value);

@@ -13,6 +13,9 @@
  *                                     t^- of the two slabs before it; attributes dt [2] (their steps,
  *                                     newest first) and slabs (how many of the three levels are solved
  *                                     slabs, 0-3). Written when the run solved at least one slab.
+ *   /mesh_displacement [N,3]          the mesh at that time, when it had moved (a coupled or prescribed run)
+ *   /wss_integrals [N,4], /wss_average_time [1]   int tau dt (3) and int |tau| dt per node and the time
+ *                                     they cover (TAWSS and OSI), so that a continued run's go on
  *   attributes on /: time (physical, s), step, nodes, mesh (the mesh file's path when written),
  *                    ramp_origin (s: where the inflow ramp, inlet: ramp_time, began: the start of the
  *                    run from rest that this state continues)
@@ -97,35 +100,6 @@ static void FluidJoinState(PetscInt n, const double vel[], const double p[], Pet
   }
 }
 
-static herr_t FluidH5WriteDouble(hid_t file, const char name[], int rank, const hsize_t dims[], const double *data)
-{
-  hid_t  space = H5Screate_simple(rank, dims, NULL), set;
-  herr_t err   = -1;
-  if (space < 0) return -1;
-  set = H5Dcreate2(file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (set >= 0) {
-    err = H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-    if (H5Dclose(set) < 0) err = -1;
-  }
-  H5Sclose(space);
-  return err;
-}
-
-/* An attribute of n values of type (n = 1: a scalar). */
-static herr_t FluidH5WriteAttribute(hid_t file, const char name[], hid_t type, hsize_t n, const void *value)
-{
-  hid_t  space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, NULL), attr;
-  herr_t err   = -1;
-  if (space < 0) return -1;
-  attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  if (attr >= 0) {
-    err = H5Awrite(attr, type, value);
-    if (H5Aclose(attr) < 0) err = -1;
-  }
-  H5Sclose(space);
-  return err;
-}
-
 PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
 {
   PetscInt  ng    = 0;
@@ -138,6 +112,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
 
   PetscReal *mesh_disp = NULL; /* rank 0: Xn - X0 in file order, when the mesh has moved */
   PetscReal  moved     = 0;
+  PetscReal *wss       = NULL; /* rank 0: the WSS time integrals in file order, 4 per node */
 
   PetscFunctionBeginUser;
   PetscCall(FluidGatherState(fs, fs->Uprev, 4, &ng, &state));
@@ -157,6 +132,21 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     PetscCall(FsiGatherNodal(fs->comm, ng, nown, ogid, 3, d, &mesh_disp));
     PetscCall(PetscFree2(ogid, d));
   }
+  if (fs->wss_int && fs->wss_time > 0) { /* for a run that continues this one: its TAWSS and OSI go on */
+    const PetscInt *vgid;
+    PetscInt       *ogid, nown = 0;
+    PetscReal      *d;
+    PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &vgid));
+    PetscCall(PetscMalloc2(fs->nv + 1, &ogid, 4 * fs->nv + 1, &d));
+    for (PetscInt v = 0; v < fs->nv; v++) {
+      if (!fs->owned[v]) continue;
+      for (PetscInt k = 0; k < 3; k++) d[4 * nown + k] = fs->wss_int[3 * v + k];
+      d[4 * nown + 3] = fs->wss_abs[v];
+      ogid[nown++]    = vgid[v];
+    }
+    PetscCall(FsiGatherNodal(fs->comm, ng, nown, ogid, 4, d, &wss));
+    PetscCall(PetscFree2(ogid, d));
+  }
   for (PetscInt h = 0; h < nhist; h++) PetscCall(FluidGatherState(fs, h ? fs->Uhist[h - 1] : fs->Uprev, h ? 4 : 0, &ng, &hist[h]));
   PetscCall(PetscSNPrintf(tmp, sizeof tmp, "%s.tmp", path));
   if (fs->rank == 0) {
@@ -171,8 +161,8 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) ok = 0;
     else {
-      ok = ok && FluidH5WriteDouble(file, "velocity", 2, dims, vel) >= 0;
-      ok = ok && FluidH5WriteDouble(file, "pressure", 1, dims, p) >= 0;
+      ok = ok && FsiH5WriteDoubles(file, "velocity", 2, dims, vel) >= 0;
+      ok = ok && FsiH5WriteDoubles(file, "pressure", 1, dims, p) >= 0;
       for (PetscInt o = 0; ok && o < fs->noutlets; o++) {
         const FluidOutlet *out = &fs->outlet[o];
         char               name[96];
@@ -180,7 +170,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         hsize_t            two[] = {2};
         if (out->model == FLUID_OUTLET_TRACTION) continue;
         PetscCall(PetscSNPrintf(name, sizeof name, "outlet_%s", out->name));
-        ok = FluidH5WriteDouble(file, name, 1, two, s) >= 0;
+        ok = FsiH5WriteDoubles(file, name, 1, two, s) >= 0;
       }
       if (ok && nhist) {
         hsize_t   hdims[3] = {3, (hsize_t)ng, 3};
@@ -190,10 +180,10 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         PetscCall(PetscMalloc2(9 * ng, &hv, 3 * ng, &hp));
         for (PetscInt h = 0; h < 3; h++) FluidSplitState(ng, hist[h], hv + 3 * h * ng, hp + h * ng);
         ok = group >= 0;
-        ok = ok && FluidH5WriteDouble(group, "velocity", 3, hdims, hv) >= 0;
-        ok = ok && FluidH5WriteDouble(group, "pressure", 2, hdims, hp) >= 0;
-        ok = ok && FluidH5WriteAttribute(group, "dt", H5T_NATIVE_DOUBLE, 2, hdt) >= 0;
-        ok = ok && FluidH5WriteAttribute(group, "slabs", H5T_NATIVE_LLONG, 1, &slabs) >= 0;
+        ok = ok && FsiH5WriteDoubles(group, "velocity", 3, hdims, hv) >= 0;
+        ok = ok && FsiH5WriteDoubles(group, "pressure", 2, hdims, hp) >= 0;
+        ok = ok && FsiH5WriteAttribute(group, "dt", H5T_NATIVE_DOUBLE, 2, hdt) >= 0;
+        ok = ok && FsiH5WriteAttribute(group, "slabs", H5T_NATIVE_LLONG, 1, &slabs) >= 0;
         if (group >= 0 && H5Gclose(group) < 0) ok = 0;
         PetscCall(PetscFree2(hv, hp));
       }
@@ -201,16 +191,24 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
         double *md;
         PetscCall(PetscMalloc1(3 * ng, &md));
         for (PetscInt i = 0; i < 3 * ng; i++) md[i] = (double)mesh_disp[i];
-        ok = FluidH5WriteDouble(file, "mesh_displacement", 2, dims, md) >= 0;
+        ok = FsiH5WriteDoubles(file, "mesh_displacement", 2, dims, md) >= 0;
         PetscCall(PetscFree(md));
       }
-      ok  = ok && FluidH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
-      if (origin > -PETSC_MAX_REAL) ok = ok && FluidH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0; /* none: a developed flow, as the file it came from */
-      ok  = ok && FluidH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
-      ok  = ok && FluidH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
+      if (ok && wss) {
+        hsize_t wdims[2] = {(hsize_t)ng, 4}, one = 1;
+        double *wd, wt = (double)fs->wss_time;
+        PetscCall(PetscMalloc1(4 * ng, &wd));
+        for (PetscInt i = 0; i < 4 * ng; i++) wd[i] = (double)wss[i];
+        ok = FsiH5WriteDoubles(file, "wss_integrals", 2, wdims, wd) >= 0 && FsiH5WriteDoubles(file, "wss_average_time", 1, &one, &wt) >= 0;
+        PetscCall(PetscFree(wd));
+      }
+      ok  = ok && FsiH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
+      if (origin > -PETSC_MAX_REAL) ok = ok && FsiH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0; /* none: a developed flow, as the file it came from */
+      ok  = ok && FsiH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
+      ok  = ok && FsiH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
       ok  = ok && str >= 0 && H5Tset_size(str, strlen(fs->mesh_file) + 1) >= 0;
-      ok  = ok && FluidH5WriteAttribute(file, "mesh", str, 1, fs->mesh_file) >= 0;
+      ok  = ok && FsiH5WriteAttribute(file, "mesh", str, 1, fs->mesh_file) >= 0;
       if (str >= 0) H5Tclose(str);
       if (H5Fclose(file) < 0) ok = 0;
     }
@@ -218,6 +216,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     PetscCall(PetscFree(state));
     for (PetscInt h = 0; h < nhist; h++) PetscCall(PetscFree(hist[h]));
     PetscCall(PetscFree(mesh_disp));
+    PetscCall(PetscFree(wss));
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, fs->comm));
   PetscCheck(ok, fs->comm, PETSC_ERR_FILE_WRITE, "cannot write the fluid state file %s (HDF5 error above)", tmp);
@@ -405,6 +404,13 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     if (has) {
       PetscCall(PetscMalloc1(3 * fs->nv + 1, &fs->state_mesh_disp));
       PetscCall(FsiStateReadNodal(st, "mesh_displacement", ng, fs->nv, gids, 3, fs->state_mesh_disp));
+    }
+    PetscCall(FsiStateHas(st, "wss_integrals", &has));
+    PetscCall(PetscFree(fs->state_wss));
+    if (has) {
+      PetscCall(PetscMalloc1(4 * fs->nv + 1, &fs->state_wss));
+      PetscCall(FsiStateReadNodal(st, "wss_integrals", ng, fs->nv, gids, 4, fs->state_wss));
+      PetscCall(FsiStateReadArray(st, "wss_average_time", 1, &fs->state_wss[4 * fs->nv]));
     }
     PetscCall(FsiStateClose(&st));
   }

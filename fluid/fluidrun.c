@@ -239,7 +239,7 @@ PetscErrorCode FluidRun(void)
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        checkpoint = 0, state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
-  PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, avg_time = 0;
+  PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, max_avg[2] = {0, 0};
   PetscReal      *tau_int, *tau_abs, volume0 = 0, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
   PetscBool       t0_set;
   FluidProbes     probes = {0};
@@ -272,6 +272,8 @@ PetscErrorCode FluidRun(void)
   PetscCall(FluidSolverGetWallNodes(fs, &nwall, NULL, &gids, &coords));
   PetscCall(PetscMalloc1(3 * nwall, &force));
   PetscCall(PetscCalloc2(3 * fs->nv, &tau_int, fs->nv, &tau_abs));
+  fs->wss_int = tau_int; /* the state file carries them, so that a continued run's averages go on */
+  fs->wss_abs = tau_abs;
   for (PetscInt i = 0; i < 3 * nwall; i++) force[i] = 0;
 
   PetscCall(FsiParticipantCreate(PETSC_COMM_WORLD, &link.p));
@@ -289,6 +291,19 @@ PetscErrorCode FluidRun(void)
       PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; %s, so the flow starts on the mesh file's\n", fs->initial_file,
                             cont ? "this scene does not move the mesh" : "this run does not continue that one (continue_from)"));
     PetscCall(PetscFree(fs->state_mesh_disp));
+  }
+  if (fs->state_wss) { /* the WSS averages of the run continued go on over this one's steps */
+    char      state[PETSC_MAX_PATH_LEN];
+    PetscBool cont;
+    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
+    if (cont) {
+      for (PetscInt v = 0; v < fs->nv; v++) {
+        for (PetscInt d = 0; d < 3; d++) tau_int[3 * v + d] = fs->state_wss[4 * v + d];
+        tau_abs[v] = fs->state_wss[4 * v + 3];
+      }
+      fs->wss_time = fs->state_wss[4 * fs->nv];
+    }
+    PetscCall(PetscFree(fs->state_wss));
   }
   PetscCall(FsiGetCheckpointInterval(&checkpoint));
   PetscCheck((!coupled && link.motion == MPI_COMM_NULL) || PetscAbsReal(fs->start_time - t0) <= 1e-9 * PetscMax(1, PetscAbsReal(t0)),
@@ -403,7 +418,7 @@ PetscErrorCode FluidRun(void)
           for (PetscInt d = 0; d < 3; d++) tau_int[3 * v + d] += info.dt * w[d];
           tau_abs[v] += info.dt * PetscSqrtReal(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         }
-        avg_time += info.dt;
+        fs->wss_time += info.dt;
       }
       if (out && (info.step + 1) % interval == 0) {
         PetscCall(FluidWriteFields(fs, out, info.step + 1, rep.time, NULL, NULL));
@@ -417,15 +432,18 @@ PetscErrorCode FluidRun(void)
       }
     }
   }
-  if (out && steps > 0) { /* the last step, with the time-averaged WSS and the OSI */
+  if (steps > 0) { /* the time-averaged WSS and the OSI: their largest values, and the last step's fields */
     PetscReal *tawss, *osi;
-    PetscCall(PetscMalloc2(fs->nv, &tawss, fs->nv, &osi));
+    PetscCall(PetscMalloc2(fs->nv + 1, &tawss, fs->nv + 1, &osi));
     for (PetscInt v = 0; v < fs->nv; v++) {
       PetscReal m = PetscSqrtReal(PetscSqr(tau_int[3 * v]) + PetscSqr(tau_int[3 * v + 1]) + PetscSqr(tau_int[3 * v + 2]));
-      tawss[v] = avg_time > 0 ? tau_abs[v] / avg_time : 0;
+      tawss[v] = fs->wss_time > 0 ? tau_abs[v] / fs->wss_time : 0;
       osi[v]   = tau_abs[v] > 0 ? 0.5 * (1 - m / tau_abs[v]) : 0;
+      max_avg[0] = PetscMax(max_avg[0], tawss[v]);
+      max_avg[1] = PetscMax(max_avg[1], osi[v]);
     }
-    PetscCall(FluidWriteFields(fs, out, steps + 1000000, last_time, tawss, osi));
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, max_avg, 2, MPIU_REAL, MPIU_MAX, PETSC_COMM_WORLD));
+    if (out) PetscCall(FluidWriteFields(fs, out, steps + 1000000, last_time, tawss, osi));
     PetscCall(PetscFree2(tawss, osi));
   }
   if (write_csv && steps > 0) PetscCall(FluidWriteNodalCSV(fs, dir));
@@ -441,6 +459,10 @@ PetscErrorCode FluidRun(void)
   PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_ranks", (PetscReal)fs->size));
   if (steps > 0) {
     PetscCall(FsiParticipantSummaryAdd(link.p, "max_wss_pa", max_wss));
+    /* over wss_average_seconds: from wss_average_start, and over the runs this one continues */
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_tawss_pa", max_avg[0]));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_osi", max_avg[1]));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "wss_average_seconds", fs->wss_time));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_newton_iterations_mean", (PetscReal)newton / steps));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_linear_iterations_per_newton", newton ? (PetscReal)linear / newton : 0));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_seconds_per_step", seconds / steps));
@@ -498,6 +520,7 @@ PetscErrorCode FluidRun(void)
   PetscCall(PetscFree(link.disp));
   PetscCall(PetscFree(probes.hist));
   PetscCall(PetscFree(force));
+  fs->wss_int = fs->wss_abs = NULL;
   PetscCall(PetscFree2(tau_int, tau_abs));
   PetscCall(FluidSolverDestroy(&fs));
   (void)nout;

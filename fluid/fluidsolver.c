@@ -1587,6 +1587,7 @@ PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
   PetscCall(PetscFree(fs->conn));
   PetscCall(PetscFree4(fs->X0, fs->Xn, fs->Xn1, fs->owned));
   PetscCall(PetscFree(fs->state_mesh_disp));
+  PetscCall(PetscFree(fs->state_wss));
   PetscCall(PetscFree3(fs->bc, fs->on_outlet, fs->on_inlet));
   PetscCall(PetscFree(fs->row));
   PetscCall(PetscFree3(fs->dir_local, fs->dir_row, fs->dir_global));

@@ -17,7 +17,8 @@ time (16 around, 2 + 2 radial, 2.5 mm layers: 1,197 fluid nodes (summary.json fl
                  A p / (rho L) at the start; a traction inlet without a pressure is one error line
   mismatch       a solid mesh whose interface is not the fluid's wall: the coupler refuses it
   continued      continue_from: 3 + 3 steps from the first run's state files (on 2 ranks) are the 6
-                 uninterrupted steps to the solvers' tolerances, with the same block iterations (and
+                 uninterrupted steps to the solvers' tolerances, with the same block iterations and
+                 the same TAWSS and OSI over the whole time (and
                  the fluid alone, the rigid scene, its 6 steps); a run killed in its fourth step goes
                  on from its last checkpoint to the uninterrupted run's end; a
                  run stopped between its components' checkpoints goes on from the latest step all
@@ -285,6 +286,17 @@ def same_steps(full, part, offset, name, tol=1e-6):
         check(len(q) == len(pc) and worst < tol, f"{name}: {file} ({', '.join(keys)}) within {worst:.1e} of the uninterrupted run's (tolerance {tol:g})")
 
 
+def same_averages(full, part, first, name):
+    """The time-averaged WSS and the OSI of a continued run are over the run it continues as well:
+    max_tawss_pa and max_osi as the uninterrupted run's (1e-6), over its whole time; the first part's
+    own averages differ (the test's control)."""
+    f, p, a = full.summary, part.summary, first.summary
+    d = max(abs(p[k] - f[k]) / max(abs(f[k]), 1e-30) for k in ("max_tawss_pa", "max_osi"))
+    check(abs(p["wss_average_seconds"] - f["wss_average_seconds"]) < 1e-12 and d < 1e-6 and abs(a["max_tawss_pa"] / f["max_tawss_pa"] - 1) > 1e-3,
+          f"{name}: TAWSS and OSI over all {1e3 * p['wss_average_seconds']:.2f} ms (max {p['max_tawss_pa']:.6g} Pa, OSI {p['max_osi']:.4g}; "
+          f"uninterrupted {f['max_tawss_pa']:.6g} Pa, {f['max_osi']:.4g}; the first part alone {a['max_tawss_pa']:.6g} Pa)")
+
+
 def continued():
     """continue_from (common/fsistate.h): a coupled run continued from the state files of a shorter
     one is the uninterrupted run, on other rank counts too; a run stopped between its components'
@@ -301,6 +313,7 @@ def continued():
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
     converged(more, 3)
     same_steps(full, more, 3, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
+    same_averages(full, more, first, "3 + 3 steps")
     # killed: a run with a checkpoint every step, stopped (SIGTERM to mpirun) in its fourth step, goes on
     # from the last step its components all wrote, to the uninterrupted run's end
     import signal
@@ -334,6 +347,7 @@ def continued():
     dq = max(abs(float(a["inlet_flow"]) - float(c["inlet_flow"])) / abs(float(a["inlet_flow"])) for a, c in zip(fa[3:], fc)) if len(fc) == 3 else 1
     check(len(fc) == 3 and fc[0]["time"] == fa[3]["time"] and dq < 1e-6,
           f"rigid scene, 3 + 3 steps: the inflow of the uninterrupted run's last 3 steps within {dq:.1e}, from t = {fc[0]['time'] if fc else '?'} s")
+    same_averages(ra, rc, rb, "rigid scene, 3 + 3 steps")
     # the wall killed while it wrote step 3's file: its step-2 file is its newest, the others have 3 and 2
     import shutil
     cut = tempfile.mkdtemp(prefix="fsitest-cut-")
