@@ -349,7 +349,7 @@ PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char pa
 {
   PetscMPIInt rank;
   int err = 0;
-  char prev[PETSC_MAX_PATH_LEN + 16];
+  char prev[PETSC_MAX_PATH_LEN + 16] = "";
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
