@@ -259,11 +259,16 @@ def pulse_speed():
 
 def no_leaks():
     """All four executables free what they allocate through PETSc: -malloc_dump lists every block
-    still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each."""
+    still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each; in a run from rest and
+    in one continued from its state files."""
     r = fsirun(COARSE, *meshes(), "-time_steps", "1", "-malloc_debug", "-malloc_dump", timeout=240)
     converged(r, 1)
     held = [l for l in r.err.splitlines() + r.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
     check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
+    c = fsirun(COARSE, *meshes(), "-time_steps", "1", "-continue_from", r.outdir, "-malloc_debug", "-malloc_dump", timeout=240)
+    converged(c, 1)
+    held = [l for l in c.err.splitlines() + c.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
+    check(not held, f"nor in a run continued from its state files (continue_from): {held[:6]}")
 
 
 def same_steps(full, part, offset, name, tol=1e-6):
