@@ -443,11 +443,18 @@ PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscB
   PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", dir, sizeof dir, set));
   if (*set && !dir[0]) *set = PETSC_FALSE; /* an empty value unsets it */
   if (!*set) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(FsiGetProcTable(&table, &size)); /* the components of this job */
-  for (int i = 0; i < size; i++)
-    if (table[i].role >= 0 && table[i].role < FSI_NUM_ROLES) present[table[i].role] = PETSC_TRUE;
-  present[role] = PETSC_TRUE;
-  PetscCall(FsiContinueChoose(dir, present, role, path, len, NULL));
+  { /* chosen once per process and role: the same answer every time, and the files opened once */
+    static char cached_dir[FSI_NUM_ROLES][PETSC_MAX_PATH_LEN], cached_path[FSI_NUM_ROLES][PETSC_MAX_PATH_LEN + 32];
+    if (!cached_path[role][0] || strcmp(cached_dir[role], dir)) {
+      PetscCall(FsiGetProcTable(&table, &size)); /* the components of this job */
+      for (int i = 0; i < size; i++)
+        if (table[i].role >= 0 && table[i].role < FSI_NUM_ROLES) present[table[i].role] = PETSC_TRUE;
+      present[role] = PETSC_TRUE;
+      PetscCall(FsiContinueChoose(dir, present, role, cached_path[role], sizeof cached_path[role], NULL));
+      snprintf(cached_dir[role], sizeof cached_dir[role], "%s", dir);
+    }
+    snprintf(path, len, "%s", cached_path[role]);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -395,19 +395,22 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     out->state_n.q   = buf[4 * ng + 2 * o + 1];
     PetscCall(FsiWindkesselPressure(&out->wk, &out->state_n, &out->p_n));
   }
-  { /* the mesh at t_n, when the run that wrote the file moved it (applied by fluidrun.c if this one does) */
+  { /* the mesh at t_n and the WSS integrals, for a run that continues this one (continue_from: fluidrun.c) */
     FsiState  st;
-    PetscBool has;
+    PetscBool has, cont;
+    char      cpath[PETSC_MAX_PATH_LEN];
+    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, cpath, sizeof cpath, &cont));
     PetscCall(FsiStateOpen(fs->comm, path, &st));
     PetscCall(FsiStateHas(st, "mesh_displacement", &has));
     PetscCall(PetscFree(fs->state_mesh_disp));
-    if (has) {
+    if (has && !cont) PetscCall(PetscPrintf(fs->comm, "fsi-fluid: %s holds a moved mesh; this run does not continue that one (continue_from), so the flow starts on the mesh file's\n", path));
+    if (has && cont) {
       PetscCall(PetscMalloc1(3 * fs->nv + 1, &fs->state_mesh_disp));
       PetscCall(FsiStateReadNodal(st, "mesh_displacement", ng, fs->nv, gids, 3, fs->state_mesh_disp));
     }
     PetscCall(FsiStateHas(st, "wss_integrals", &has));
     PetscCall(PetscFree(fs->state_wss));
-    if (has) {
+    if (has && cont) {
       PetscCall(PetscMalloc1(4 * fs->nv + 1, &fs->state_wss));
       PetscCall(FsiStateReadNodal(st, "wss_integrals", ng, fs->nv, gids, 4, fs->state_wss));
       PetscCall(FsiStateReadArray(st, "wss_average_time", 1, &fs->state_wss[4 * fs->nv]));

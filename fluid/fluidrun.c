@@ -287,9 +287,7 @@ PetscErrorCode FluidRun(void)
     PetscBool cont;
     PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
     if (cont && (link.motion != MPI_COMM_NULL || fs->motion != FLUID_MOTION_NONE)) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
-    else
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; %s, so the flow starts on the mesh file's\n", fs->initial_file,
-                            cont ? "this scene does not move the mesh" : "this run does not continue that one (continue_from)"));
+    else PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; this scene does not move the mesh, so the flow goes on on the mesh file's\n", fs->initial_file));
     PetscCall(PetscFree(fs->state_mesh_disp));
   }
   if (fs->state_wss) { /* the WSS averages of the run continued go on over this one's steps */
@@ -297,7 +295,8 @@ PetscErrorCode FluidRun(void)
     PetscBool cont;
     PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
     if (cont) {
-      for (PetscInt v = 0; v < fs->nv; v++) {
+      for (PetscInt v = 0; v < fs->nv; v++) { /* owned vertices: a ghost's accumulate nothing (its WSS is its owner's) */
+        if (!fs->owned[v]) continue;
         for (PetscInt d = 0; d < 3; d++) tau_int[3 * v + d] = fs->state_wss[4 * v + d];
         tau_abs[v] = fs->state_wss[4 * v + 3];
       }
@@ -439,6 +438,7 @@ PetscErrorCode FluidRun(void)
       PetscReal m = PetscSqrtReal(PetscSqr(tau_int[3 * v]) + PetscSqr(tau_int[3 * v + 1]) + PetscSqr(tau_int[3 * v + 2]));
       tawss[v] = fs->wss_time > 0 ? tau_abs[v] / fs->wss_time : 0;
       osi[v]   = tau_abs[v] > 0 ? 0.5 * (1 - m / tau_abs[v]) : 0;
+      if (!fs->owned[v] || fs->on_inlet[v] || fs->on_outlet[v]) continue; /* the rims left out, as for max_wss_pa */
       max_avg[0] = PetscMax(max_avg[0], tawss[v]);
       max_avg[1] = PetscMax(max_avg[1], osi[v]);
     }

@@ -264,11 +264,15 @@ static PetscErrorCode Run(int argc, char **argv)
     char dir[PETSC_MAX_PATH_LEN], state[PETSC_MAX_PATH_LEN + 32];
     PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", dir, sizeof dir, &set));
     PetscReal tc = 0;
+    PetscBool older = PETSC_FALSE;
     for (int r = 0; set && dir[0] && r < FSI_NUM_ROLES; r++)
-      if (need[r]) PetscCall(FsiContinueChoose(dir, need, (FsiRole)r, state, sizeof state, &tc));
+      if (need[r]) {
+        PetscCall(FsiContinueChoose(dir, need, (FsiRole)r, state, sizeof state, &tc));
+        if (strstr(state, "-previous.h5")) older = PETSC_TRUE;
+      }
     if (set && dir[0]) {
       fprintf(stderr, "fsirun: continuing the run of %s from t = %.10g s%s\n", dir, (double)tc,
-              strstr(state, "-previous") ? " (the state files before its last checkpoint: it stopped while writing that one)" : "");
+              older ? " (some components' files from before their last checkpoint: it stopped while writing that one)" : "");
       PetscBool given;
       PetscCall(PetscOptionsHasName(NULL, NULL, "-time_start", &given));
       PetscCheck(!given, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,

@@ -296,7 +296,7 @@ def same_averages(full, part, first, name):
     max_tawss_pa and max_osi as the uninterrupted run's (1e-6), over its whole time; the first part's
     own averages differ (the test's control)."""
     f, p, a = full.summary, part.summary, first.summary
-    d = max(abs(p[k] - f[k]) / max(abs(f[k]), 1e-30) for k in ("max_tawss_pa", "max_osi"))
+    d = max(abs(p["max_tawss_pa"] / f["max_tawss_pa"] - 1), abs(p["max_osi"] - f["max_osi"]))  # OSI in [0, 1/2]: absolute
     check(abs(p["wss_average_seconds"] - f["wss_average_seconds"]) < 1e-12 and d < 1e-6 and abs(a["max_tawss_pa"] / f["max_tawss_pa"] - 1) > 1e-3,
           f"{name}: TAWSS and OSI over all {1e3 * p['wss_average_seconds']:.2f} ms (max {p['max_tawss_pa']:.6g} Pa, OSI {p['max_osi']:.4g}; "
           f"uninterrupted {f['max_tawss_pa']:.6g} Pa, {f['max_osi']:.4g}; the first part alone {a['max_tawss_pa']:.6g} Pa)")
@@ -328,16 +328,30 @@ def continued():
     p = subprocess.Popen([os.path.join(BIN, "fsirun"), COARSE, "-output", killed, *opts, "-time_steps", "6", "-checkpoint_interval", "1"],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=killed, start_new_session=True)
     t0, log = time.time(), os.path.join(killed, "coupling.csv")
-    while time.time() - t0 < 120 and p.poll() is None and (not os.path.exists(log) or len(open(log).readlines()) < 4):
+    while time.time() - t0 < 240 and p.poll() is None and (not os.path.exists(log) or len(open(log).readlines()) < 4):
         time.sleep(0.05)
     os.killpg(p.pid, signal.SIGTERM)
-    rc = p.wait(timeout=60)
+    try:
+        rc = p.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        fail("the stopped run's mpirun did not end within 60 s of SIGTERM")
+    left, t1 = True, time.time()
+    while left and time.time() - t1 < 30:  # every process of the job ends: none waits for the others forever
+        try:
+            os.killpg(p.pid, 0)
+            time.sleep(0.2)
+        except ProcessLookupError:
+            left = False
+    if left:
+        os.killpg(p.pid, signal.SIGKILL)
     done = len(open(log).readlines()) - 1
-    check(rc != 0 and 3 <= done < 6, f"the run was stopped after {done} of its 6 steps (exit {rc}, no process left waiting)")
+    check(rc != 0 and 3 <= done < 6 and not left, f"the run was stopped after {done} of its 6 steps (exit {rc}), and no process of it was left")
     dry = fsirun(COARSE, *opts, "-continue_from", killed, dry_run=True)
     m = re.search(r"continuing the run of .* from t = ([0-9.e+-]+) s", dry.err)
     check(dry.rc == 0 and m, f"fsirun names the time it continues from: {m[0] if m else dry.err[-300:]}")
     k = round(float(m[1]) / 1e-4)
+    check(done - 1 <= k <= done + 1, f"the step it continues from, {k}, is the last one the stopped run finished ({done}) or next to it")
     rest = fsirun(COARSE, *opts, "-time_steps", str(6 - k), "-continue_from", killed, timeout=240)
     rows = rest.csv("coupling.csv")
     converged(rest, len(rows))
