@@ -248,7 +248,8 @@ def bad_input():
 
 def fluid():
     """The prescribed scene with the real fsi-fluid (the fluid issue's test 3): the wall expands by
-    a(t) = A sin(2 pi t / T), moved by fsi-meshmotion; with no inflow the outlet flow must be -dV/dt."""
+    a(t) = A sin(2 pi t / T), moved by fsi-meshmotion; with no inflow the outlet flow must be -dV/dt.
+    The same run in two parts (continue_from) gives the same steps."""
     import math
     geo = os.path.join(SOURCE, "cases", "poiseuille", "pipe.geo")
     msh = os.path.join(WORK, "pipe-coarse.msh")
@@ -268,6 +269,16 @@ def fluid():
     check(len(rows) == 5, "5 steps")
     check_outflow_volume(rows, volume, dt)
     check("meshmotion_min_quality" in r.summary, "summary.json (the fluid's) carries meshmotion's figures")
+    # continue_from without a coupler: 2 steps, then 3 more from their state files (the fluid's moved
+    # mesh at t_n and the mesh motion's displacement) are the 5 steps above
+    case = os.path.join(SOURCE, "cases", "meshmotion-pipe", "fluid-radial.yaml")
+    a = fsirun(case, "-fluid_mesh", msh, "-time_steps", "2", timeout=300)
+    b = fsirun(case, "-fluid_mesh", msh, "-time_steps", "3", "-continue_from", a.outdir, timeout=300)
+    check(a.rc == 0 and b.rc == 0, f"2 steps, then 3 from their state files (exit {a.rc}, {b.rc}; {b.error_lines()})")
+    rb = b.csv("fluid.csv")
+    worst = max(abs(float(x["outlet_flow"]) - float(y["outlet_flow"])) / max(abs(float(z["outlet_flow"])) for z in rows) for x, y in zip(rows[2:], rb))
+    check(len(rb) == 3 and all(abs(float(x["time"]) - float(y["time"])) < 1e-12 for x, y in zip(rows[2:], rb)) and worst < 1e-6,
+          f"the continued steps are the uninterrupted run's last three: t = {', '.join(y['time'] for y in rb)} s, outlet flow within {worst:.1e}")
 
 
 TESTS = {f.__name__: f for f in (expand, bend, ranks, matrix_lag, invert, scene, coupled, bad_input, fluid)}
