@@ -18,6 +18,7 @@
  * motion). */
 #include <fsiprotocol.h>
 #include <fsistate.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -271,6 +272,10 @@ static PetscErrorCode Run(int argc, char **argv)
         if (strstr(state, "-previous.h5")) older = PETSC_TRUE;
       }
     if (set && dir[0]) {
+      char a[PATH_MAX], b[PATH_MAX];
+      PetscCheck(!(realpath(dir, a) && realpath(output, b) && !strcmp(a, b)), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+                 "continue_from %s is the output folder too: the continued run would write its CSV and field files over the first run's; give it another output folder (-output DIR)",
+                 dir);
       fprintf(stderr, "fsirun: continuing the run of %s from t = %.10g s%s\n", dir, (double)tc,
               older ? " (some components' files from before their last checkpoint: it stopped while writing that one)" : "");
       PetscBool given;
