@@ -14,7 +14,6 @@ struct _p_FsiState {
   PetscMPIInt rank, size;
   char path[PETSC_MAX_PATH_LEN], tmp[PETSC_MAX_PATH_LEN + 8];
   hid_t file; /* rank 0 only */
-  PetscBool writing;
   int ok; /* rank 0: every HDF5 call of the writer succeeded */
   PetscReal time;
   PetscInt step;
@@ -55,7 +54,6 @@ PetscErrorCode FsiStateCreate(MPI_Comm comm, const char path[], PetscReal time, 
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&st));
   st->comm    = comm;
-  st->writing = PETSC_TRUE;
   st->time    = time;
   st->step    = step;
   st->file    = -1;
@@ -471,22 +469,10 @@ PetscErrorCode FsiGetCheckpointInterval(PetscInt *every)
 
 PetscErrorCode FsiStateFileTime(const char path[], PetscReal *time)
 {
-  double t = 0;
-  int ok   = 0;
+  double t = FsiStateTryTime(path);
 
   PetscFunctionBeginUser;
-  H5E_BEGIN_TRY
-  {
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f >= 0) {
-      hid_t a = H5Aexists(f, "time") > 0 ? H5Aopen(f, "time", H5P_DEFAULT) : -1;
-      ok      = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &t) >= 0;
-      if (a >= 0) H5Aclose(a);
-      H5Fclose(f);
-    }
-  }
-  H5E_END_TRY;
-  PetscCheck(ok && isfinite(t), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+  PetscCheck(!isnan(t) && isfinite(t), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
              "state file %s: cannot read its time (attribute time): not a state file of this framework", path);
   *time = (PetscReal)t;
   PetscFunctionReturn(PETSC_SUCCESS);

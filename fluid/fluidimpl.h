@@ -107,9 +107,10 @@ struct _p_FluidSolver {
   PetscInt    step;
   FluidInitial initial;
   char         initial_file[PETSC_MAX_PATH_LEN]; /* initial: file, a state file of fluidrestart.c */
-  PetscReal   *state_mesh_disp; /* the state file's mesh displacement at t_n (3 per local vertex), or NULL */
+  PetscBool    continued;       /* continue_from: the run goes on from its state file (fluidrestart.c) */
+  PetscReal   *state_mesh_disp; /* continued: the state file's mesh displacement at t_n (3 per local vertex), or NULL */
   /* the WSS time integrals of fluidrun.c (TAWSS and OSI: int tau dt, 3 per local vertex, int |tau| dt,
-     and the time they cover), borrowed, written to the state file; and the state file's, or NULL */
+     and the time they cover), borrowed, written to the state file; and, continued, the state file's, or NULL */
   PetscReal   *wss_int, *wss_abs, wss_time;
   PetscReal   *state_wss; /* 4 per local vertex (int tau dt, int |tau| dt), then the time */
   PetscBool    start_time_set;

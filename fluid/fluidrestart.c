@@ -100,6 +100,26 @@ static void FluidJoinState(PetscInt n, const double vel[], const double p[], Pet
   }
 }
 
+/* ncomp values per local vertex (v[ncomp * v + c]) of the owned vertices, on rank 0 in file order */
+static PetscErrorCode FluidGatherOwned(FluidSolver fs, PetscInt ng, PetscInt ncomp, const PetscReal v[], PetscReal **all)
+{
+  const PetscInt *vgid;
+  PetscInt       *ogid, nown = 0;
+  PetscReal      *d;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &vgid));
+  PetscCall(PetscMalloc2(fs->nv + 1, &ogid, ncomp * fs->nv + 1, &d));
+  for (PetscInt i = 0; i < fs->nv; i++) {
+    if (!fs->owned[i]) continue;
+    for (PetscInt c = 0; c < ncomp; c++) d[ncomp * nown + c] = v[ncomp * i + c];
+    ogid[nown++] = vgid[i];
+  }
+  PetscCall(FsiGatherNodal(fs->comm, ng, nown, ogid, ncomp, d, all));
+  PetscCall(PetscFree2(ogid, d));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
 {
   PetscInt  ng    = 0;
@@ -116,38 +136,26 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
 
   PetscFunctionBeginUser;
   PetscCall(FluidGatherState(fs, fs->Uprev, 4, &ng, &state));
+  for (PetscInt h = 0; h < nhist; h++) PetscCall(FluidGatherState(fs, h ? fs->Uhist[h - 1] : fs->Uprev, h ? 4 : 0, &ng, &hist[h]));
   for (PetscInt i = 0; i < 3 * fs->nv; i++) moved = PetscMax(moved, PetscAbsReal(fs->Xn[i] - fs->X0[i]));
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPIU_REAL, MPIU_MAX, fs->comm));
   if (moved > 0) {
-    const PetscInt *vgid;
-    PetscInt       *ogid, nown = 0;
-    PetscReal      *d;
-    PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &vgid));
-    PetscCall(PetscMalloc2(fs->nv + 1, &ogid, 3 * fs->nv + 1, &d));
-    for (PetscInt v = 0; v < fs->nv; v++) {
-      if (!fs->owned[v]) continue;
-      for (PetscInt k = 0; k < 3; k++) d[3 * nown + k] = fs->Xn[3 * v + k] - fs->X0[3 * v + k];
-      ogid[nown++] = vgid[v];
-    }
-    PetscCall(FsiGatherNodal(fs->comm, ng, nown, ogid, 3, d, &mesh_disp));
-    PetscCall(PetscFree2(ogid, d));
+    PetscReal *d;
+    PetscCall(PetscMalloc1(3 * fs->nv + 1, &d));
+    for (PetscInt i = 0; i < 3 * fs->nv; i++) d[i] = fs->Xn[i] - fs->X0[i];
+    PetscCall(FluidGatherOwned(fs, ng, 3, d, &mesh_disp));
+    PetscCall(PetscFree(d));
   }
   if (fs->wss_int && fs->wss_time > 0) { /* for a run that continues this one: its TAWSS and OSI go on */
-    const PetscInt *vgid;
-    PetscInt       *ogid, nown = 0;
-    PetscReal      *d;
-    PetscCall(FsiMeshGetVertexGlobalIds(fs->dm, &vgid));
-    PetscCall(PetscMalloc2(fs->nv + 1, &ogid, 4 * fs->nv + 1, &d));
+    PetscReal *d;
+    PetscCall(PetscMalloc1(4 * fs->nv + 1, &d));
     for (PetscInt v = 0; v < fs->nv; v++) {
-      if (!fs->owned[v]) continue;
-      for (PetscInt k = 0; k < 3; k++) d[4 * nown + k] = fs->wss_int[3 * v + k];
-      d[4 * nown + 3] = fs->wss_abs[v];
-      ogid[nown++]    = vgid[v];
+      for (PetscInt k = 0; k < 3; k++) d[4 * v + k] = fs->wss_int[3 * v + k];
+      d[4 * v + 3] = fs->wss_abs[v];
     }
-    PetscCall(FsiGatherNodal(fs->comm, ng, nown, ogid, 4, d, &wss));
-    PetscCall(PetscFree2(ogid, d));
+    PetscCall(FluidGatherOwned(fs, ng, 4, d, &wss));
+    PetscCall(PetscFree(d));
   }
-  for (PetscInt h = 0; h < nhist; h++) PetscCall(FluidGatherState(fs, h ? fs->Uhist[h - 1] : fs->Uprev, h ? 4 : 0, &ng, &hist[h]));
   PetscCall(PetscSNPrintf(tmp, sizeof tmp, "%s.tmp", path));
   if (fs->rank == 0) {
     hid_t     file;
@@ -397,9 +405,7 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
   }
   { /* the mesh at t_n and the WSS integrals, for a run that continues this one (continue_from: fluidrun.c) */
     FsiState  st;
-    PetscBool has, cont;
-    char      cpath[PETSC_MAX_PATH_LEN];
-    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, cpath, sizeof cpath, &cont));
+    PetscBool has, cont = fs->continued;
     PetscCall(FsiStateOpen(fs->comm, path, &st));
     PetscCall(FsiStateHas(st, "mesh_displacement", &has));
     PetscCall(PetscFree(fs->state_mesh_disp));

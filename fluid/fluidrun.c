@@ -282,26 +282,18 @@ PetscErrorCode FluidRun(void)
   PetscCall(FsiParticipantSetUp(link.p));
   PetscCall(FsiParticipantIsCoupled(link.p, &coupled));
   PetscCall(FluidMotionLinkSetUp(fs, &link));
-  if (fs->state_mesh_disp) { /* a state file of a moving-mesh run: its mesh is the one to go on from when this run continues it */
-    char      state[PETSC_MAX_PATH_LEN];
-    PetscBool cont;
-    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
-    if (cont && (link.motion != MPI_COMM_NULL || fs->motion != FLUID_MOTION_NONE)) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
+  if (fs->state_mesh_disp) { /* continued from a moving-mesh run: its mesh at t_n is the one to go on from */
+    if (link.motion != MPI_COMM_NULL || fs->motion != FLUID_MOTION_NONE) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
     else PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; this scene does not move the mesh, so the flow goes on on the mesh file's\n", fs->initial_file));
     PetscCall(PetscFree(fs->state_mesh_disp));
   }
-  if (fs->state_wss) { /* the WSS averages of the run continued go on over this one's steps */
-    char      state[PETSC_MAX_PATH_LEN];
-    PetscBool cont;
-    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
-    if (cont) {
-      for (PetscInt v = 0; v < fs->nv; v++) { /* owned vertices: a ghost's accumulate nothing (its WSS is its owner's) */
-        if (!fs->owned[v]) continue;
-        for (PetscInt d = 0; d < 3; d++) tau_int[3 * v + d] = fs->state_wss[4 * v + d];
-        tau_abs[v] = fs->state_wss[4 * v + 3];
-      }
-      fs->wss_time = fs->state_wss[4 * fs->nv];
+  if (fs->state_wss) { /* continued: the WSS averages of the run before go on over this one's steps */
+    for (PetscInt v = 0; v < fs->nv; v++) { /* owned vertices: a ghost's accumulate nothing (its WSS is its owner's) */
+      if (!fs->owned[v]) continue;
+      for (PetscInt d = 0; d < 3; d++) tau_int[3 * v + d] = fs->state_wss[4 * v + d];
+      tau_abs[v] = fs->state_wss[4 * v + 3];
     }
+    fs->wss_time = fs->state_wss[4 * fs->nv];
     PetscCall(PetscFree(fs->state_wss));
   }
   PetscCall(FsiGetCheckpointInterval(&checkpoint));

@@ -412,10 +412,9 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     PetscCall(FsiResolvePath(given, fs->initial_file, sizeof fs->initial_file));
   }
   {
-    char      state[PETSC_MAX_PATH_LEN];
-    PetscBool cont;
-    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
-    if (cont) { /* continue_from DIR: the flow of DIR's fluid-state.h5, on its clock */
+    char state[PETSC_MAX_PATH_LEN];
+    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &fs->continued));
+    if (fs->continued) { /* continue_from DIR: the flow of DIR's fluid-state.h5, on its clock */
       if (fs->initial == FLUID_INITIAL_FILE && fs->initial_file[0]) /* the command line the run before was started with */
         PetscCall(PetscPrintf(fs->comm, "fsi-fluid: continue_from: the flow of %s, not fluid_initial_file %s\n", state, fs->initial_file));
       fs->initial = FLUID_INITIAL_FILE;
@@ -423,14 +422,9 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     }
   }
   PetscCall(PetscOptionsReal("-start_time", "physical time of step 0 (s; initial: file: default the file's time)", NULL, fs->start_time, &fs->start_time, &fs->start_time_set));
-  {
-    char      state[PETSC_MAX_PATH_LEN];
-    PetscBool cont;
-    PetscCall(FsiGetContinueState(FSI_ROLE_FLUID, state, sizeof state, &cont));
-    PetscCheck(!cont || !fs->start_time_set, fs->comm, PETSC_ERR_USER_INPUT,
-               "fluid_start_time is given %s together with continue_from: a continued run starts at the time of its state files; drop fluid_start_time",
-               FsiOptionOrigin("fluid_start_time"));
-  }
+  PetscCheck(!fs->continued || !fs->start_time_set, fs->comm, PETSC_ERR_USER_INPUT,
+             "fluid_start_time is given %s together with continue_from: a continued run starts at the time of its state files; drop fluid_start_time",
+             FsiOptionOrigin("fluid_start_time"));
   PetscCall(PetscOptionsEnum("-verify", "compare with an analytic solution", NULL, FluidVerifyModes, (PetscEnum)fs->verify, (PetscEnum *)&fs->verify, NULL));
   PetscCall(PetscOptionsReal("-verify_margin", "verification: distance from inlet and outlet left out (m)", NULL, fs->verify_margin, &fs->verify_margin, NULL));
   PetscCall(PetscOptionsReal("-verify_start", "verification: errors counted from this physical time (s)", NULL, fs->verify_start, &fs->verify_start, NULL));
