@@ -1392,6 +1392,11 @@ PetscErrorCode FsiSolidReadState(FsiSolid s, const char path[])
   for (PetscInt k = 0; k < 3; k++) {
     PetscScalar *y;
     PetscCall(FsiStateReadNodal(f, SolidStateNames[k], ng, nv, gid, s->ndof, val));
+    if (k == 0) { /* the state's largest displacement: the continued run's first CSV row, as the uninterrupted run's */
+      PetscReal umax = 0;
+      for (PetscInt v = 0; v < nv; v++) umax = PetscMax(umax, PetscSqrtReal(PetscSqr(val[s->ndof * v]) + PetscSqr(val[s->ndof * v + 1]) + PetscSqr(val[s->ndof * v + 2])));
+      PetscCall(MPIU_Allreduce(&umax, &s->stats.max_displacement, 1, MPIU_REAL, MPI_MAX, s->comm));
+    }
     PetscCall(VecZeroEntries(s->Gloc));
     PetscCall(VecGetArray(s->Gloc, &y));
     for (PetscInt v = s->vStart; v < s->vEnd; v++) {

@@ -41,6 +41,17 @@ def bar():
     check(s["energy_ratio_per_period"] < 0.95, f"seed Newmark (gamma 0.6) damps: energy ratio {s['energy_ratio_per_period']:.4f} per period")
     xdmf = open(os.path.join(r.outdir, "solid.xdmf")).read()
     check(xdmf.count("<Time ") == 41, "41 output steps in the XDMF index (every 10 steps and the initial state)")
+    # the solid scene continued (continue_from): 10 + 10 steps, the second on 2 ranks, are the 20 steps
+    # of an uninterrupted run (the wall's u, v, a from solid-state.h5)
+    full = fsirun(BAR, "-time_steps", "20")
+    first = fsirun(BAR, "-time_steps", "10")
+    more = fsirun(BAR, "-time_steps", "10", "-continue_from", first.outdir, "-launch_solid_ranks", "2")
+    check(more.rc == 0, f"10 steps, then 10 from their state file on 2 ranks ({more.error_lines()})")
+    a, b = full.csv("solid.csv")[10:], more.csv("solid.csv")  # rows from the state at t_10 (each run's first row is its initial state)
+    keys = ("max_displacement_m", "kinetic_energy_j", "strain_energy_j")
+    worst = max(abs(float(x[k]) - float(y[k])) / max(abs(float(z[k])) for z in a) for x, y in zip(a, b) for k in keys)
+    check(len(b) == 11 and len(a) == 11 and abs(float(a[0]["time"]) - float(b[0]["time"])) < 1e-12 and worst < 1e-8,
+          f"the continued steps are the uninterrupted run's: from t = {b[0]['time'] if b else '?'} s, {', '.join(keys)} within {worst:.1e}")
 
 
 def dump(np_, *args):
