@@ -337,10 +337,21 @@ PetscErrorCode FsiStateClose(FsiState *pst)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* DIR/<role>-state.h5 (which = 0) or DIR/<role>-state-previous.h5 (which = 1) */
+/* The generation before of a state file: X.h5 -> X-previous.h5 (the one rule for the name) */
+static void FsiStatePreviousName(const char path[], char prev[], size_t len)
+{
+  size_t l = strlen(path);
+  int    n = (l > 3 && !strcmp(path + l - 3, ".h5")) ? snprintf(prev, len, "%.*s-previous.h5", (int)(l - 3), path) : snprintf(prev, len, "%s-previous", path);
+  if (n < 0 || (size_t)n >= len) prev[0] = 0; /* too long a path: no generation before (never on PETSC_MAX_PATH_LEN paths) */
+}
+
+/* DIR/<role>-state.h5 (which = 0) or its generation before, DIR/<role>-state-previous.h5 (which = 1) */
 static void FsiStatePath(const char dir[], FsiRole role, int which, char path[], size_t len)
 {
-  snprintf(path, len, "%s/%s-state%s.h5", dir, FsiRoleNames[role], which ? "-previous" : "");
+  char cur[PETSC_MAX_PATH_LEN + 32];
+  snprintf(cur, sizeof cur, "%s/%s-state.h5", dir, FsiRoleNames[role]);
+  if (which) FsiStatePreviousName(cur, path, len);
+  else snprintf(path, len, "%s", cur);
 }
 
 PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char path[])
@@ -352,10 +363,8 @@ PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char pa
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0 && !access(path, F_OK)) { /* the generation before stays, as <role>-state-previous.h5 */
-    size_t l = strlen(path);
-    if (l > 3 && !strcmp(path + l - 3, ".h5")) snprintf(prev, sizeof prev, "%.*s-previous.h5", (int)(l - 3), path);
-    else snprintf(prev, sizeof prev, "%s-previous", path);
-    err = rename(path, prev);
+    FsiStatePreviousName(path, prev, sizeof prev);
+    if (prev[0]) err = rename(path, prev);
   }
   PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
   PetscCheck(err == 0, comm, PETSC_ERR_FILE_WRITE, "cannot rename %s to %s", path, prev);

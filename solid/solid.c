@@ -1417,12 +1417,8 @@ PetscErrorCode FsiSolidReadState(FsiSolid s, const char path[])
              "state file %s holds no interface prestress, but solid_interface_prestress is set: continue a run with the same setting",
              path);
   if (has_f0 && s->iface_prestress) {
-    PetscReal *all;
-    PetscCall(PetscMalloc1(3 * s->niface + 1, &all));
-    PetscCall(FsiStateReadNodal(f, "interface_prestress_force", ng, s->niface, s->iface_gid, 3, all));
     if (!s->have_f0) PetscCall(PetscMalloc1(3 * s->niface + 1, &s->f0));
-    PetscCall(PetscArraycpy(s->f0, all, 3 * s->niface));
-    PetscCall(PetscFree(all));
+    PetscCall(FsiStateReadNodal(f, "interface_prestress_force", ng, s->niface, s->iface_gid, 3, s->f0));
     s->have_f0 = PETSC_TRUE;
   }
   s->step = PetscMax(steps, 1); /* not the first step: the prestress is not taken again */
