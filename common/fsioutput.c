@@ -1,8 +1,13 @@
 /* HDF5 + XDMF field output and CSV time series. See fsioutput.h. */
 #include "fsioutput.h"
 #include "fsimesh.h"
+#include "fsistate.h"
 #include <hdf5.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #define FSI_OUTPUT_MAX_FIELDS 16
 
@@ -11,6 +16,12 @@
   do {                                                                                                                 \
     if ((expr) < 0) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "HDF5 call %s failed (%s)", what, out->current_tmp);       \
   } while (0)
+
+/* two times of one step (as FsiSameTime of the state files; a CSV's %.10g is within it) */
+static PetscBool FsiCsvSameTime(double a, double b)
+{
+  return fabs(a - b) <= 1e-9 * PetscMax(1.0, fabs(a)) ? PETSC_TRUE : PETSC_FALSE;
+}
 
 typedef struct {
   char name[64];
@@ -37,6 +48,7 @@ struct _p_FsiOutput {
   hid_t file;           /* the step file being written, or -1 */
   FsiOutputStep *steps;
   PetscInt nsteps, maxsteps;
+  PetscInt step_offset; /* a continued run's: the steps of the history before it */
 };
 
 static PetscErrorCode FsiOutputOpen(FsiOutput out, const char path[])
@@ -112,6 +124,247 @@ PetscErrorCode FsiOutputCommitFile(MPI_Comm comm, const char tmp[], const char p
   if (rank == 0) err = rename(tmp, path);
   PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
   PetscCheck(err == 0, comm, PETSC_ERR_FILE_WRITE, "cannot rename %s to %s", tmp, path);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+
+/* ---- a continued run's output carries the history it continues (fsioutput.h) ---- */
+
+/* rank 0, serial HDF5: dataset name as n rows of c values (doubles; c = 1 for a 1-D dataset) */
+static int FsiH5ReadRows(hid_t f, const char name[], double **v, hsize_t *n, hsize_t *c)
+{
+  hid_t d, sp;
+  hsize_t dims[2] = {0, 1};
+  int nd, ok = 0;
+
+  *v = NULL;
+  if (H5Lexists(f, name, H5P_DEFAULT) <= 0) return 0;
+  d = H5Dopen2(f, name, H5P_DEFAULT);
+  if (d < 0) return 0;
+  sp = H5Dget_space(d);
+  nd = sp >= 0 ? H5Sget_simple_extent_ndims(sp) : -1;
+  if (nd == 1 || nd == 2) {
+    H5Sget_simple_extent_dims(sp, dims, NULL);
+    if (nd == 1) dims[1] = 1;
+    *v = (double *)malloc(sizeof(double) * (dims[0] * dims[1] + 1));
+    ok = *v && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, *v) >= 0;
+  }
+  if (sp >= 0) H5Sclose(sp);
+  H5Dclose(d);
+  if (!ok) {
+    free(*v);
+    *v = NULL;
+  }
+  *n = dims[0];
+  *c = dims[1];
+  return ok;
+}
+
+/* the step grids of an XDMF index written by FsiOutputWriteXdmf: *steps (malloc'd), -1 if unreadable */
+static PetscInt FsiXdmfParse(const char path[], FsiOutputStep **steps)
+{
+  FILE *f = fopen(path, "r");
+  char *text, *p;
+  long len;
+  PetscInt n = 0, cap = 16;
+
+  *steps = NULL;
+  if (!f) return -1;
+  fseek(f, 0, SEEK_END);
+  len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  text = (char *)malloc((size_t)len + 1);
+  if (!text || fread(text, 1, (size_t)len, f) != (size_t)len) {
+    fclose(f);
+    free(text);
+    return -1;
+  }
+  fclose(f);
+  text[len] = 0;
+  *steps = (FsiOutputStep *)calloc((size_t)cap, sizeof(FsiOutputStep));
+  for (p = strstr(text, "<Grid Name=\"step "); p; p = strstr(p, "<Grid Name=\"step ")) {
+    char *end = strstr(p, "</Grid>"), *a, *t;
+    FsiOutputStep *s;
+    if (!end) break;
+    *end = 0;
+    if (n == cap) {
+      cap *= 2;
+      *steps = (FsiOutputStep *)realloc(*steps, sizeof(FsiOutputStep) * (size_t)cap);
+    }
+    s = &(*steps)[n];
+    memset(s, 0, sizeof *s);
+    s->step = (PetscInt)strtoll(p + strlen("<Grid Name=\"step "), NULL, 10);
+    t       = strstr(p, "<Time Value=\"");
+    if (!t) break;
+    s->time = (PetscReal)strtod(t + strlen("<Time Value=\""), NULL);
+    for (a = strstr(p, "<Attribute Name=\""); a && s->nfields < FSI_OUTPUT_MAX_FIELDS; a = strstr(a + 1, "<Attribute Name=\"")) {
+      FsiOutputField *fld = &s->fields[s->nfields];
+      char *q = a + strlen("<Attribute Name=\""), *c = strstr(a, "Center=\""), *dm = strstr(a, "Dimensions=\"");
+      size_t l = strcspn(q, "\"");
+      if (!c || !dm || l >= sizeof fld->name) break;
+      memcpy(fld->name, q, l);
+      fld->name[l] = 0;
+      fld->cell    = !strncmp(c + strlen("Center=\""), "Cell", 4) ? PETSC_TRUE : PETSC_FALSE;
+      q            = dm + strlen("Dimensions=\"");
+      strtoll(q, &q, 10);
+      fld->ncomp = (PetscInt)strtoll(q, NULL, 10);
+      s->nfields++;
+    }
+    n++;
+    p = end + 1;
+  }
+  free(text);
+  return n;
+}
+
+/* rank 0: writes file `to` with the datasets of `from` (fields of step s), their rows put in this
+   run's order (row r of a nodal field is the old file's row vrow[r], of a cell field crow[r]) */
+static const char *FsiOutputRewrite(const char from[], const char to[], const FsiOutputStep *s, const long long vrow[], hsize_t nv,
+                                    const long long crow[], hsize_t nc)
+{
+  char tmp[2 * PETSC_MAX_PATH_LEN + 8];
+  hid_t in, outf;
+  const char *why = NULL;
+
+  snprintf(tmp, sizeof tmp, "%s.tmp", to);
+  in = H5Fopen(from, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (in < 0) return "cannot be read";
+  outf = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (outf < 0) {
+    H5Fclose(in);
+    return "cannot be written here";
+  }
+  for (PetscInt j = 0; j < s->nfields && !why; j++) {
+    const FsiOutputField *fld = &s->fields[j];
+    double *v, *w;
+    hsize_t n, c, dims[2];
+    const long long *row = fld->cell ? crow : vrow;
+    if (!FsiH5ReadRows(in, fld->name, &v, &n, &c)) {
+      why = "lacks a field its index names";
+      break;
+    }
+    if (n != (fld->cell ? nc : nv)) why = "has a field of another mesh";
+    w = (double *)malloc(sizeof(double) * (n * c + 1));
+    for (hsize_t r = 0; !why && r < n; r++)
+      for (hsize_t k = 0; k < c; k++) w[r * c + k] = v[(hsize_t)row[r] * c + k];
+    dims[0] = n, dims[1] = c;
+    if (!why && FsiH5WriteDoubles(outf, fld->name, 2, dims, w) < 0) why = "cannot be written here";
+    free(v);
+    free(w);
+  }
+  H5Fclose(in);
+  if (H5Fclose(outf) < 0 && !why) why = "cannot be written here";
+  if (!why && rename(tmp, to)) why = "cannot be renamed into place";
+  if (why) (void)remove(tmp);
+  return why;
+}
+
+/* rank 0: the rows of this run's mesh file in the old one's order: vrow[r] (crow[r]) is the row of the
+   old mesh file with the global id of this file's row r; *same when every row is where it was */
+static const char *FsiOutputRowMap(const char oldmesh[], const char newmesh[], long long **vrow, hsize_t *nv, long long **crow, hsize_t *nc, PetscBool *same)
+{
+  const char *names[2] = {"vertex_gid", "cell_gid"};
+  long long **rows[2] = {vrow, crow};
+  hsize_t *counts[2] = {nv, nc};
+  const char *why = NULL;
+  hid_t fo = H5Fopen(oldmesh, H5F_ACC_RDONLY, H5P_DEFAULT), fn = fo >= 0 ? H5Fopen(newmesh, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+
+  *same = PETSC_TRUE;
+  *vrow = *crow = NULL;
+  if (fo < 0 || fn < 0) why = "its mesh file cannot be read";
+  for (int k = 0; k < 2 && !why; k++) {
+    double *go, *gn;
+    hsize_t no, nn, c;
+    long long gmax = -1, *pos;
+    if (!FsiH5ReadRows(fo, names[k], &go, &no, &c) || !FsiH5ReadRows(fn, names[k], &gn, &nn, &c)) {
+      why = "its mesh file has no node ids";
+      break;
+    }
+    if (no != nn) why = "it is on another mesh";
+    for (hsize_t r = 0; !why && r < no; r++) gmax = PetscMax(gmax, (long long)go[r]);
+    pos = (long long *)malloc(sizeof(long long) * (size_t)(gmax + 2));
+    *rows[k] = (long long *)malloc(sizeof(long long) * (nn + 1));
+    for (long long g = 0; !why && g <= gmax; g++) pos[g] = -1;
+    for (hsize_t r = 0; !why && r < no; r++)
+      if (go[r] >= 0) pos[(long long)go[r]] = (long long)r;
+    for (hsize_t r = 0; !why && r < nn; r++) {
+      long long g = (long long)gn[r];
+      if (g < 0 || g > gmax || pos[g] < 0) why = "it is on another mesh";
+      else (*rows[k])[r] = pos[g];
+      if (!why && (*rows[k])[r] != (long long)r) *same = PETSC_FALSE;
+    }
+    *counts[k] = nn;
+    free(pos);
+    free(go);
+    free(gn);
+  }
+  if (fo >= 0) H5Fclose(fo);
+  if (fn >= 0) H5Fclose(fn);
+  return why;
+}
+
+static PetscErrorCode FsiOutputWriteXdmf(FsiOutput out);
+
+/* A continued run: the old folder's steps up to the time it continues from, their files brought into
+   this folder (hard links when the rows are in the same order, else rewritten in this run's order) */
+static PetscErrorCode FsiOutputCarry(FsiOutput out)
+{
+  char index[PETSC_MAX_PATH_LEN + 300], old[PETSC_MAX_PATH_LEN], olddir[PETSC_MAX_PATH_LEN];
+  char why[5 * PETSC_MAX_PATH_LEN] = "";
+  PetscBool cont;
+  PetscReal time;
+  PetscMPIInt rank;
+  PetscInt nkeep = 0;
+  FsiOutputStep *keep = NULL;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(index, sizeof index, "%s/%s.xdmf", out->dir, out->name));
+  PetscCall(FsiContinueCounterpart(index, old, sizeof old, &cont, &time, &out->step_offset));
+  if (!cont) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCallMPI(MPI_Comm_rank(out->comm, &rank));
+  snprintf(olddir, sizeof olddir, "%s", old);
+  if (strrchr(olddir, '/')) *strrchr(olddir, '/') = 0;
+  if (rank == 0) {
+    FsiOutputStep *steps;
+    PetscInt n = FsiXdmfParse(old, &steps);
+    long long *vrow = NULL, *crow = NULL;
+    hsize_t nv = 0, nc = 0;
+    PetscBool same = PETSC_FALSE;
+    char oldmesh[2 * PETSC_MAX_PATH_LEN], newmesh[2 * PETSC_MAX_PATH_LEN];
+    const char *w = NULL;
+    snprintf(oldmesh, sizeof oldmesh, "%s/%s-mesh.h5", olddir, out->name);
+    snprintf(newmesh, sizeof newmesh, "%s/%s-mesh.h5", out->dir, out->name);
+    if (n < 0) snprintf(why, sizeof why, "%s is missing or unreadable", old);
+    else if (n > 0 && (w = FsiOutputRowMap(oldmesh, newmesh, &vrow, &nv, &crow, &nc, &same))) snprintf(why, sizeof why, "%s: %s", old, w);
+    PetscCall(PetscCalloc1(PetscMax(n, 0) + 1, &keep));
+    for (PetscInt i = 0; i < n && !why[0]; i++) {
+      const FsiOutputStep *s = &steps[i];
+      char from[2 * PETSC_MAX_PATH_LEN], to[2 * PETSC_MAX_PATH_LEN];
+      /* the steps up to the continued one; a run's closing fields (its averages) are the continued run's to write */
+      if (s->step >= FSI_OUTPUT_FINAL_STEP || (s->time > time && !FsiCsvSameTime(s->time, time))) continue;
+      snprintf(from, sizeof from, "%s/%s-%06" PetscInt_FMT ".h5", olddir, out->name, s->step);
+      snprintf(to, sizeof to, "%s/%s-%06" PetscInt_FMT ".h5", out->dir, out->name, s->step);
+      (void)remove(to);
+      if (!(same && !link(from, to)) && (w = FsiOutputRewrite(from, to, s, vrow, nv, crow, nc))) snprintf(why, sizeof why, "%s %s", from, w);
+      else keep[nkeep++] = *s;
+    }
+    free(steps);
+    free(vrow);
+    free(crow);
+    if (why[0])
+      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s, so %s/%s.xdmf holds this run's steps only (of %" PetscInt_FMT " carried)\n", FsiGetName(), why,
+                             out->dir, out->name, nkeep));
+  }
+  PetscCallMPI(MPI_Bcast(&nkeep, 1, MPIU_INT, 0, out->comm));
+  if (why[0]) nkeep = 0;
+  if (rank) PetscCall(PetscCalloc1(nkeep + 1, &keep));
+  PetscCallMPI(MPI_Bcast(keep, (PetscMPIInt)(nkeep * (PetscInt)sizeof(FsiOutputStep)), MPI_BYTE, 0, out->comm));
+  out->maxsteps = PetscMax(16, 2 * nkeep);
+  PetscCall(PetscCalloc1(out->maxsteps, &out->steps));
+  PetscCall(PetscArraycpy(out->steps, keep, nkeep));
+  out->nsteps = nkeep;
+  PetscCall(PetscFree(keep));
+  PetscCall(FsiOutputWriteXdmf(out));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -249,6 +502,7 @@ PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOu
   PetscCall(FsiOutputWriteDataset(out, "cell_gid", FsiH5IntType(), out->ncells, out->cell_offset, nc, 1, cgid_rows));
   PetscCall(FsiOutputClose(out));
   PetscCall(PetscFree4(xyz, conn, cgid_rows, vgid_rows));
+  PetscCall(FsiOutputCarry(out));
   *outp = out;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -259,6 +513,13 @@ PetscErrorCode FsiOutputBeginStep(FsiOutput out, PetscInt step, PetscReal time)
 
   PetscFunctionBeginUser;
   PetscCheck(out->file < 0, out->comm, PETSC_ERR_ORDER, "FsiOutputBeginStep() called twice without FsiOutputEndStep()");
+  step += out->step_offset; /* a continued run's steps number on from the history's */
+  for (PetscInt i = 0; i < out->nsteps; i++) /* a step written again (a continued run's first): it replaces the old entry */
+    if (out->steps[i].step == step) {
+      PetscCall(PetscArraymove(&out->steps[i], &out->steps[i + 1], out->nsteps - i - 1));
+      out->nsteps--;
+      break;
+    }
   if (out->nsteps == out->maxsteps) {
     FsiOutputStep *s;
     out->maxsteps = PetscMax(16, 2 * out->maxsteps);
@@ -428,44 +689,167 @@ struct _p_FsiCsv {
   FILE *f;
   PetscInt ncols;
   char path[PETSC_MAX_PATH_LEN];
+  PetscInt step_col, time_col; /* -1: no such column */
+  PetscInt step_offset;        /* a continued run's: the steps of the history before it */
+  PetscBool carried;           /* the rows of the run it continues are in the file */
+  PetscReal last_time;         /* the last carried row's time */
+  PetscInt ncarried;
+  PetscReal *carried_max, *carried_sum; /* per column, over the carried rows (every rank) */
+  char **names;
 };
+
+/* The same file in the run a continued one goes on from: <continue_from>/<path below the output folder> */
+PetscErrorCode FsiContinueCounterpart(const char path[], char old[], size_t len, PetscBool *has, PetscReal *time, PetscInt *steps)
+{
+  char out[PETSC_MAX_PATH_LEN], dir[PETSC_MAX_PATH_LEN];
+  size_t n;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiGetContinueHistory(has, dir, sizeof dir, time, steps));
+  if (!*has) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FsiGetOutputDir(out, sizeof out));
+  n = strlen(out);
+  if (!strncmp(path, out, n) && path[n] == '/') snprintf(old, len, "%s%s", dir, path + n);
+  else {
+    const char *base = strrchr(path, '/');
+    snprintf(old, len, "%s/%s", dir, base ? base + 1 : path);
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+
+/* rank 0: copies the rows of the run this one continues up to its time into the new file (the same
+   columns only), with their column maxima and sums; a line on stderr when it cannot */
+static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char old[], PetscReal time)
+{
+  FILE *g = fopen(old, "r");
+  char *line;
+  size_t cap = 1 << 16;
+  const char *why = NULL;
+
+  PetscFunctionBeginUser;
+  if (!g) {
+    PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s is missing, so %s holds this run's steps only\n", FsiGetName(), old, csv->path));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscCall(PetscMalloc1(cap, &line));
+  if (!fgets(line, (int)cap, g) || strcmp(line, header)) why = "has other columns than this run's";
+  else if (csv->time_col < 0) why = "has no time column";
+  while (!why && fgets(line, (int)cap, g)) {
+    double v[256];
+    PetscInt k = 0;
+    char *p = line, *e;
+    size_t len = strlen(line);
+    if (len == 0 || line[len - 1] != '\n') break; /* a row cut off by a stop: not carried */
+    for (; k < csv->ncols && k < 256; k++) {
+      v[k] = strtod(p, &e);
+      if (e == p) v[k] = NAN; /* an empty value */
+      p = strchr(e, ',');
+      if (!p) break;
+      p++;
+    }
+    if (k + 1 < csv->ncols) break;
+    if (!FsiCsvSameTime(v[csv->time_col], time) && v[csv->time_col] > time) break; /* after the continued step */
+    fputs(line, csv->f);
+    csv->last_time = v[csv->time_col];
+    for (PetscInt c = 0; c < csv->ncols && c < 256; c++) {
+      if (isnan(v[c])) continue;
+      csv->carried_max[c] = csv->ncarried ? PetscMax(csv->carried_max[c], v[c]) : v[c];
+      csv->carried_sum[c] += v[c];
+    }
+    csv->ncarried++;
+  }
+  fclose(g);
+  PetscCall(PetscFree(line));
+  if (why) PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s %s, so %s holds this run's steps only\n", FsiGetName(), old, why, csv->path));
+  else csv->carried = PETSC_TRUE;
+  fflush(csv->f);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 PetscErrorCode FsiCsvCreate(MPI_Comm comm, const char path[], PetscInt ncols, const char *const columns[], FsiCsv *csvp)
 {
   FsiCsv csv;
   PetscMPIInt rank;
   int ok = 1;
+  char old[PETSC_MAX_PATH_LEN + 8];
+  PetscBool cont;
+  PetscReal time;
 
   PetscFunctionBeginUser;
   PetscCall(PetscNew(&csv));
-  csv->comm  = comm;
-  csv->ncols = ncols;
+  csv->comm     = comm;
+  csv->ncols    = ncols;
+  csv->step_col = csv->time_col = -1;
+  for (PetscInt i = 0; i < ncols; i++) {
+    if (!strcmp(columns[i], "step") && csv->step_col < 0) csv->step_col = i;
+    if (!strcmp(columns[i], "time") && csv->time_col < 0) csv->time_col = i;
+  }
   PetscCall(PetscStrncpy(csv->path, path, sizeof(csv->path)));
+  PetscCall(PetscCalloc2(ncols + 1, &csv->carried_max, ncols + 1, &csv->carried_sum));
+  PetscCall(PetscCalloc1(ncols + 1, &csv->names));
+  for (PetscInt i = 0; i < ncols; i++) PetscCall(PetscStrallocpy(columns[i], &csv->names[i]));
+  PetscCall(FsiContinueCounterpart(path, old, sizeof old, &cont, &time, &csv->step_offset));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
     csv->f = fopen(path, "w");
     if (!csv->f)
       ok = 0;
     else {
-      for (PetscInt i = 0; i < ncols; i++) fprintf(csv->f, "%s%s", i ? "," : "", columns[i]);
-      fprintf(csv->f, "\n");
+      char header[4096];
+      size_t len = 0;
+      for (PetscInt i = 0; i < ncols && len < sizeof(header) - 2; i++) len += (size_t)snprintf(header + len, sizeof(header) - len, "%s%s", i ? "," : "", columns[i]);
+      snprintf(header + len, sizeof(header) - len, "\n");
+      fputs(header, csv->f);
+      if (cont) PetscCall(FsiCsvCarry(csv, header, old, time));
       fflush(csv->f);
     }
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "cannot create %s", path);
+  if (cont) { /* the carried rows' figures on every rank */
+    PetscInt n[2] = {csv->carried ? 1 : 0, csv->ncarried};
+    PetscCallMPI(MPI_Bcast(n, 2, MPIU_INT, 0, comm));
+    csv->carried  = n[0] ? PETSC_TRUE : PETSC_FALSE;
+    csv->ncarried = n[1];
+    PetscCallMPI(MPI_Bcast(csv->carried_max, (PetscMPIInt)ncols, MPIU_REAL, 0, comm));
+    PetscCallMPI(MPI_Bcast(csv->carried_sum, (PetscMPIInt)ncols, MPIU_REAL, 0, comm));
+    PetscCallMPI(MPI_Bcast(&csv->last_time, 1, MPIU_REAL, 0, comm));
+  }
   *csvp = csv;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiCsvGetCarried(FsiCsv csv, const char column[], PetscInt *n, PetscReal *max, PetscReal *sum)
+{
+  PetscInt c = -1;
+
+  PetscFunctionBeginUser;
+  *n = 0;
+  if (max) *max = 0;
+  if (sum) *sum = 0;
+  for (PetscInt i = 0; i < csv->ncols; i++)
+    if (!strcmp(csv->names[i], column)) c = i;
+  PetscCheck(c >= 0, csv->comm, PETSC_ERR_ARG_WRONG, "%s has no column %s", csv->path, column);
+  if (!csv->carried || !csv->ncarried) PetscFunctionReturn(PETSC_SUCCESS);
+  *n = csv->ncarried;
+  if (max) *max = csv->carried_max[c];
+  if (sum) *sum = csv->carried_sum[c];
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode FsiCsvWriteRow(FsiCsv csv, const PetscReal values[])
 {
   PetscFunctionBeginUser;
+  /* a continued run: a row of the step it continues from is there already; its steps number on */
+  if (csv->carried && csv->ncarried && csv->time_col >= 0 &&
+      (values[csv->time_col] < csv->last_time || FsiCsvSameTime(values[csv->time_col], csv->last_time)))
+    PetscFunctionReturn(PETSC_SUCCESS);
   if (csv->f) {
     char line[4096];
     size_t len = 0;
     for (PetscInt i = 0; i < csv->ncols && len < sizeof(line) - 32; i++)
-      len += (size_t)snprintf(line + len, sizeof(line) - len, "%s%.10g", i ? "," : "", (double)values[i]);
+      len += (size_t)snprintf(line + len, sizeof(line) - len, "%s%.10g", i ? "," : "", (double)(i == csv->step_col ? values[i] + csv->step_offset : values[i]));
     fprintf(csv->f, "%s\n", line);
     fflush(csv->f);
   }
@@ -477,6 +861,9 @@ PetscErrorCode FsiCsvDestroy(FsiCsv *csvp)
   PetscFunctionBeginUser;
   if (!*csvp) PetscFunctionReturn(PETSC_SUCCESS);
   if ((*csvp)->f) fclose((*csvp)->f);
+  for (PetscInt i = 0; i < (*csvp)->ncols; i++) PetscCall(PetscFree((*csvp)->names[i]));
+  PetscCall(PetscFree((*csvp)->names));
+  PetscCall(PetscFree2((*csvp)->carried_max, (*csvp)->carried_sum));
   PetscCall(PetscFree(*csvp));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

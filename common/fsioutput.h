@@ -29,6 +29,10 @@
 
 typedef struct _p_FsiOutput *FsiOutput;
 
+/* Steps numbered from here are a run's closing fields (the fluid's time averages at its last step's
+   time), not one of its steps: a continued run does not carry them. */
+#define FSI_OUTPUT_FINAL_STEP 1000000
+
 PetscErrorCode FsiOutputCreate(DM dm, const char dir[], const char name[], FsiOutput *out);
 PetscErrorCode FsiOutputBeginStep(FsiOutput out, PetscInt step, PetscReal time);
 /* values: ncomp per local vertex (point v at (v - vStart) * ncomp); only owned vertices are written.
@@ -46,6 +50,20 @@ typedef struct _p_FsiCsv *FsiCsv;
 PetscErrorCode FsiCsvCreate(MPI_Comm comm, const char path[], PetscInt ncols, const char *const columns[], FsiCsv *csv);
 PetscErrorCode FsiCsvWriteRow(FsiCsv csv, const PetscReal values[]);
 PetscErrorCode FsiCsvDestroy(FsiCsv *csv);
+
+/* A continued run (continue_from, common/fsistate.h): its folder holds the whole history.
+   - FsiCsvCreate copies the rows of the same file in the continue_from folder up to the time the run
+     continues from (when its columns are this run's), and numbers this run's steps on from there
+     (column `step` + the history's steps; a row at a time already there is not written again).
+   - FsiOutputCreate brings the continue_from folder's output steps up to that time into this folder
+     (their files hard-linked, or rewritten when this run's mesh file orders the rows otherwise) and
+     numbers this run's steps on; a step written again replaces the old entry.
+   Either notes on stderr when the old file is missing or does not match (this run's steps only).
+   FsiCsvGetCarried: the carried rows of a column (count, maximum, sum; 0 if none), for figures over
+   the whole history. FsiContinueCounterpart: path's file in the continue_from folder (*has false
+   when the run continues nothing), with the time and history steps of FsiGetContinueHistory. */
+PetscErrorCode FsiCsvGetCarried(FsiCsv csv, const char column[], PetscInt *n, PetscReal *max, PetscReal *sum);
+PetscErrorCode FsiContinueCounterpart(const char path[], char old[], size_t len, PetscBool *has, PetscReal *time, PetscInt *steps);
 
 /* Renames `tmp` to `path` on rank 0 after all ranks reached this point. Collective. */
 PetscErrorCode FsiOutputCommitFile(MPI_Comm comm, const char tmp[], const char path[]);

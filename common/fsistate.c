@@ -47,6 +47,21 @@ int FsiH5WriteAttribute(hid_t file, const char name[], hid_t type, hsize_t n, co
   return err < 0 ? -1 : 0;
 }
 
+/* attribute history_steps: the steps of every run this one continues, and its own (rank 0) */
+static PetscErrorCode FsiStateWriteHistory(FsiState st, PetscInt step)
+{
+  PetscInt  before;
+  PetscBool cont;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &before));
+  if (st->rank == 0) {
+    long long h = (long long)(before + step);
+    st->ok      = st->ok && FsiH5WriteAttribute(st->file, "history_steps", H5T_NATIVE_LLONG, 1, &h) >= 0;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiStateCreate(MPI_Comm comm, const char path[], PetscReal time, PetscInt step, FsiState *pst)
 {
   FsiState st;
@@ -70,6 +85,7 @@ PetscErrorCode FsiStateCreate(MPI_Comm comm, const char path[], PetscReal time, 
     st->ok       = st->ok && FsiH5WriteAttribute(st->file, "time", H5T_NATIVE_DOUBLE, 1, &t) >= 0;
     st->ok       = st->ok && FsiH5WriteAttribute(st->file, "step", H5T_NATIVE_LLONG, 1, &s) >= 0;
   }
+  PetscCall(FsiStateWriteHistory(st, step));
   *pst = st;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -462,6 +478,47 @@ PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscB
     }
     snprintf(path, len, "%s", cached_path[role]);
   }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiGetContinueHistory(PetscBool *set, char dir[], size_t len, PetscReal *time, PetscInt *steps)
+{
+  static PetscBool done, cont;
+  static char      cdir[PETSC_MAX_PATH_LEN];
+  static double    ctime;
+  static long long csteps;
+
+  PetscFunctionBeginUser;
+  if (!done) {
+    char path[PETSC_MAX_PATH_LEN];
+    PetscCall(FsiGetContinueState(FsiGetRole(), path, sizeof path, &cont));
+    if (cont) {
+      int ok = 0;
+      PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", cdir, sizeof cdir, NULL));
+      H5E_BEGIN_TRY
+      {
+        hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (f >= 0) {
+          /* history_steps; a file of a version before it has step, the steps of the run that wrote it */
+          const char *key = H5Aexists(f, "history_steps") > 0 ? "history_steps" : "step";
+          hid_t       a = H5Aexists(f, "time") > 0 ? H5Aopen(f, "time", H5P_DEFAULT) : -1;
+          hid_t       b = H5Aexists(f, key) > 0 ? H5Aopen(f, key, H5P_DEFAULT) : -1;
+          ok            = a >= 0 && b >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &ctime) >= 0 && H5Aread(b, H5T_NATIVE_LLONG, &csteps) >= 0;
+          if (a >= 0) H5Aclose(a);
+          if (b >= 0) H5Aclose(b);
+          H5Fclose(f);
+        }
+      }
+      H5E_END_TRY;
+      PetscCheck(ok && csteps >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+                 "state file %s: cannot read its time and steps (attributes time, history_steps): not a state file of this framework", path);
+    }
+    done = PETSC_TRUE;
+  }
+  *set = cont;
+  if (dir) snprintf(dir, len, "%s", cont ? cdir : "");
+  if (time) *time = cont ? (PetscReal)ctime : 0;
+  if (steps) *steps = cont ? (PetscInt)csteps : 0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

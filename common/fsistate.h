@@ -14,9 +14,12 @@
  * line that says so.
  *
  * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
- * attributes `time` (physical, s: t_{n+1} of the last accepted step) and `step` (steps done: in the
- * run that wrote it; the solid's since its run from rest, which it restores); nodal datasets [nglobal, ncomp] in global-id order (mesh-file vertex order,
- * so that any number of ranks reads them); plain arrays [n] of rank 0.
+ * attributes `time` (physical, s: t_{n+1} of the last accepted step), `step` (the steps of the run
+ * that wrote it; the solid's since its run from rest, which it restores) and `history_steps` (the
+ * steps since the first run of the chain of continued runs began: every run's own output numbers its
+ * steps and files on from there, so that a continued run's folder holds the whole history); nodal
+ * datasets [nglobal, ncomp] in global-id order (mesh-file vertex order, so that any number of ranks
+ * reads them); plain arrays [n] of rank 0.
  *
  *   FsiState st;
  *   FsiStateCreate(comm, path, time, step, &st);          // collective
@@ -66,6 +69,11 @@ PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscB
 PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], FsiRole role, char path[], size_t len, PetscReal *time);
 /* Renames a finished tmp file to path, keeping the file it replaces as <path>-previous.h5. */
 PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char path[]);
+/* The history a continued run goes on from, for this process's role: whether continue_from is set,
+   its folder (dir may be NULL), the time of the step it continues from and the steps up to there
+   (attribute history_steps of its state file; 0 and 0 for a run that continues nothing). Read once
+   and cached; not collective. A step s of the continued run is step steps + s of the history. */
+PetscErrorCode FsiGetContinueHistory(PetscBool *set, char dir[], size_t len, PetscReal *time, PetscInt *steps);
 /* checkpoint_interval: a state file every that many steps (0: at the end only). */
 PetscErrorCode FsiGetCheckpointInterval(PetscInt *every);
 /* The time stored in a state file (not collective). */

@@ -10,6 +10,7 @@
  *   ACCEPT to all; CSV row and a progress line.
  * The accelerated data x are the fields the solid writes (the displacement, or the tube's area). */
 #include "coupler.h"
+#include "fsioutput.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,7 +36,8 @@ static struct {
   CplExchange ex;
   double accel_seconds, exchange_seconds;
   PetscLogEvent ev_accel, ev_iterate;
-  PetscInt steps_done, its_total, its_max;
+  PetscInt steps_done, its_total, its_max; /* its_*: over the history a continued run carries (coupling.csv) */
+  PetscInt steps_before;                  /* the steps of that history before this run */
   double t0, loop_wall0, loop_cpu0, step1_wall0; /* step1_wall0: when step 0 ended */
   double loop_wall1, loop_cpu1;                  /* when the time loop ended (0: still running) */
   char accel[64];
@@ -56,7 +58,7 @@ static void CplSummaryExtra(char buf[], size_t len)
       "\"loop_wall_seconds_coupler\": %.6g,\n  \"loop_wait_seconds_coupler\": %.6g",
       cpl.accel_seconds, cpl.exchange_seconds, FsiCPUSeconds(),
       cpl.loop_wall0 > 0 ? (c1 - cpl.loop_cpu0) / PetscMax(w1 - cpl.loop_wall0, 1e-9) : 0.0,
-      cpl.steps_done ? (double)cpl.its_total / (double)cpl.steps_done : 0.0, cpl.its_max, cpl.its_total, cpl.accel,
+      cpl.steps_before + cpl.steps_done ? (double)cpl.its_total / (double)(cpl.steps_before + cpl.steps_done) : 0.0, cpl.its_max, cpl.its_total, cpl.accel,
       cpl.loop_wall0 > 0 ? w1 - cpl.loop_wall0 : 0.0, cpl.ex.wait_seconds);
 }
 
@@ -224,7 +226,7 @@ PetscErrorCode CplRun(void)
   PetscInt nhist = 0, checkpoint;
   PetscBool cont;
   char state_path[PETSC_MAX_PATH_LEN + 32];
-  FILE *csv;
+  FsiCsv csv;
   char path[PETSC_MAX_PATH_LEN + 32], *components_json, extra[1024], *all_json;
   const char *cf = FsiCaseFile() ? FsiCaseFile() : "the case";
 
@@ -284,12 +286,27 @@ PetscErrorCode CplRun(void)
   PetscCall(PetscCalloc5(n, &x, n, &xt, n, &hist[0], n, &hist[1], n, &hist[2])); /* zero: the state file holds all three levels */
 
   snprintf(path, sizeof path, "%s/coupling.csv", ex->outdir);
-  csv = fopen(path, "w");
-  PetscCheck(csv, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s", path);
-  fprintf(csv, "step,time,iterations");
-  for (int g = 0; g < ex->nfields; g++)
-    fprintf(csv, ",%s_residual_rel,%s_residual_abs", ex->fields[g].name, ex->fields[g].name);
-  fprintf(csv, ",wall_step_s\n");
+  {
+    char names[2 * FSI_MAX_FIELDS][FSI_NAME_LEN + 16];
+    const char *cols[3 + 2 * FSI_MAX_FIELDS + 1];
+    PetscInt nc = 0, nbefore;
+    PetscReal sum, max;
+    cols[nc++] = "step";
+    cols[nc++] = "time";
+    cols[nc++] = "iterations";
+    for (int g = 0; g < ex->nfields; g++) {
+      snprintf(names[2 * g], sizeof names[0], "%s_residual_rel", ex->fields[g].name);
+      snprintf(names[2 * g + 1], sizeof names[0], "%s_residual_abs", ex->fields[g].name);
+      cols[nc++] = names[2 * g];
+      cols[nc++] = names[2 * g + 1];
+    }
+    cols[nc++] = "wall_step_s";
+    PetscCall(FsiCsvCreate(PETSC_COMM_SELF, path, nc, cols, &csv));
+    PetscCall(FsiCsvGetCarried(csv, "iterations", &nbefore, &max, &sum)); /* a continued run's figures are over the whole history */
+    cpl.steps_before = nbefore;
+    cpl.its_total    = (PetscInt)sum;
+    cpl.its_max      = (PetscInt)max;
+  }
   if (!quiet)
     PetscCall(PetscPrintf(PETSC_COMM_SELF,
                           "coupler: %" PetscInt_FMT " steps of %g s, %" PetscInt_FMT
@@ -414,14 +431,21 @@ PetscErrorCode CplRun(void)
       if (step == 0) cpl.step1_wall0 = now;
       left = (step == 0 ? wall : (now - cpl.step1_wall0) / (double)step) * (double)(nsteps - step - 1);
       char a[32], b[32], res[256] = "";
-      fprintf(csv, "%" PetscInt_FMT ",%.10g,%" PetscInt_FMT, step, (double)(t + dt), k);
-      for (int g = 0; g < ex->nfields; g++) {
-        size_t l = strlen(res);
-        fprintf(csv, ",%.6e,%.6e", (double)ex->fields[g].res_rel, (double)ex->fields[g].res_abs);
-        snprintf(res + l, sizeof res - l, " %s %.2e", ex->fields[g].name, (double)ex->fields[g].res_rel);
+      {
+        PetscReal row[3 + 2 * FSI_MAX_FIELDS + 1];
+        PetscInt  nc = 0;
+        row[nc++] = (PetscReal)step;
+        row[nc++] = t + dt;
+        row[nc++] = (PetscReal)k;
+        for (int g = 0; g < ex->nfields; g++) {
+          size_t l = strlen(res);
+          row[nc++] = ex->fields[g].res_rel;
+          row[nc++] = ex->fields[g].res_abs;
+          snprintf(res + l, sizeof res - l, " %s %.2e", ex->fields[g].name, (double)ex->fields[g].res_rel);
+        }
+        row[nc++] = wall;
+        PetscCall(FsiCsvWriteRow(csv, row));
       }
-      fprintf(csv, ",%.6g\n", wall);
-      fflush(csv);
       FsiFormatSeconds(wall, a, sizeof a);
       FsiFormatSeconds(left, b, sizeof b);
       if (!quiet)
@@ -431,7 +455,7 @@ PetscErrorCode CplRun(void)
                               step + 1, nsteps, (double)(t + dt), k, res, a, b));
     }
   }
-  fclose(csv);
+  PetscCall(FsiCsvDestroy(&csv));
   if (nsteps > 0 && (checkpoint <= 0 || nsteps % checkpoint)) PetscCall(CplWriteState(state_path, t0 + nsteps * dt, nsteps, acc, n, hist, nhist));
   ex->timing     = PETSC_FALSE;
   cpl.loop_wall1 = MPI_Wtime();
@@ -452,7 +476,7 @@ PetscErrorCode CplRun(void)
         PETSC_COMM_SELF,
         "coupler: done, %" PetscInt_FMT " steps, %.3g coupling iterations per step (at most %" PetscInt_FMT
         "), %.3g s; summary in %s/summary.json\n",
-        nsteps, nsteps ? (double)cpl.its_total / (double)nsteps : 0.0, cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
+        nsteps, cpl.steps_before + nsteps ? (double)cpl.its_total / (double)(cpl.steps_before + nsteps) : 0.0, cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
   PetscCall(PetscFree(all_json));
   PetscCall(PetscFree(components_json));
   PetscCall(PetscFree5(x, xt, hist[0], hist[1], hist[2]));

@@ -145,7 +145,7 @@ PetscErrorCode FluidSolverSetUpPreconditioner(FluidSolver fs);
 /* State files (fluidrestart.c): u, p at t^- of the last accepted slab and the Windkessel states.
    Read: into the previous-slab state, with the inflow ramp's origin; set_time: the file's time becomes
    start_time. Collective. */
-PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[]);
+PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[], PetscInt run_steps); /* run_steps: this run's accepted steps */
 PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool set_time);
 /* The state file's mesh displacement becomes the mesh at t_n (a continued run whose mesh moves). */
 PetscErrorCode FluidSolverSetMeshPosition(FluidSolver fs, const PetscReal disp[]);

@@ -16,7 +16,7 @@
  *   /mesh_displacement [N,3]          the mesh at that time, when it had moved (a coupled or prescribed run)
  *   /wss_integrals [N,4], /wss_average_time [1]   int tau dt (3) and int |tau| dt per node and the time
  *                                     they cover (TAWSS and OSI), so that a continued run's go on
- *   attributes on /: time (physical, s), step, nodes, mesh (the mesh file's path when written),
+ *   attributes on /: time (physical, s), step, history_steps (common/fsistate.h), nodes, mesh (the mesh file's path when written),
  *                    ramp_origin (s: where the inflow ramp, inlet: ramp_time, began: the start of the
  *                    run from rest that this state continues)
  * The reader checks the node count against its mesh and every Windkessel outlet's dataset; the
@@ -120,8 +120,10 @@ static PetscErrorCode FluidGatherOwned(FluidSolver fs, PetscInt ng, PetscInt nco
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
+PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[], PetscInt run_steps)
 {
+  PetscInt  before;
+  PetscBool cont;
   PetscInt  ng    = 0;
   PetscReal *state = NULL;
   char      tmp[PETSC_MAX_PATH_LEN];
@@ -135,6 +137,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
   PetscReal *wss       = NULL; /* rank 0: the WSS time integrals in file order, 4 per node */
 
   PetscFunctionBeginUser;
+  PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &before)); /* history_steps (common/fsistate.h) */
   PetscCall(FluidGatherState(fs, fs->Uprev, 4, &ng, &state));
   for (PetscInt h = 0; h < nhist; h++) PetscCall(FluidGatherState(fs, h ? fs->Uhist[h - 1] : fs->Uprev, h ? 4 : 0, &ng, &hist[h]));
   for (PetscInt i = 0; i < 3 * fs->nv; i++) moved = PetscMax(moved, PetscAbsReal(fs->Xn[i] - fs->X0[i]));
@@ -161,7 +164,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
     hid_t     file;
     hsize_t   dims[2] = {(hsize_t)ng, 3};
     double   *vel, *p, time = (double)(fs->start_time + fs->t + fs->dt), origin = (double)fs->ramp_origin; /* time: t_{n+1} of the accepted slab */
-    long long step = (long long)fs->step, nodes = (long long)ng;
+    long long step = (long long)fs->step, nodes = (long long)ng, history = (long long)(before + run_steps);
     hid_t     str;
 
     PetscCall(PetscMalloc2(3 * ng, &vel, ng, &p));
@@ -213,6 +216,7 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[])
       ok  = ok && FsiH5WriteAttribute(file, "time", H5T_NATIVE_DOUBLE, 1, &time) >= 0;
       if (origin > -PETSC_MAX_REAL) ok = ok && FsiH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0; /* none: a developed flow, as the file it came from */
       ok  = ok && FsiH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
+      ok  = ok && FsiH5WriteAttribute(file, "history_steps", H5T_NATIVE_LLONG, 1, &history) >= 0;
       ok  = ok && FsiH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
       ok  = ok && str >= 0 && H5Tset_size(str, strlen(fs->mesh_file) + 1) >= 0;

@@ -239,6 +239,7 @@ PetscErrorCode FluidRun(void)
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        checkpoint = 0, state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
+  PetscInt        before = 0; /* a continued run: the history's steps before it (common/fsistate.h) */
   PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, max_avg[2] = {0, 0};
   PetscReal      *tau_int, *tau_abs, volume0 = 0, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
   PetscBool       t0_set;
@@ -339,6 +340,16 @@ PetscErrorCode FluidRun(void)
   }
   PetscCall(PetscSNPrintf(path, sizeof path, "%s/fluid.csv", dir));
   PetscCall(FsiCsvCreate(PETSC_COMM_WORLD, path, ncols, cols, &csv));
+  { /* a continued run's maxima are over the history its fluid.csv carries */
+    PetscInt  nb;
+    PetscReal m;
+    PetscBool cont;
+    PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &before));
+    PetscCall(FsiCsvGetCarried(csv, "max_wss_pa", &nb, &m, NULL));
+    if (nb) max_wss = PetscMax(max_wss, m);
+    PetscCall(FsiCsvGetCarried(csv, "max_wall_displacement_m", &nb, &m, NULL));
+    if (nb) max_wall_disp = PetscMax(max_wall_disp, m);
+  }
   if (interval > 0) PetscCall(FsiOutputCreate(fs->dm, dir, "fluid", &out));
 
   if (coupled) PetscCall(FsiParticipantWriteField(link.p, "force", force));
@@ -411,14 +422,14 @@ PetscErrorCode FluidRun(void)
         }
         fs->wss_time += info.dt;
       }
-      if (out && (info.step + 1) % interval == 0) {
+      if (out && (before + info.step + 1) % interval == 0) { /* on the history's steps (a continued run's too) */
         PetscCall(FluidWriteFields(fs, out, info.step + 1, rep.time, NULL, NULL));
         nout++;
       }
       /* a run stopped later can be continued: alone, from every output step; with other components,
          at the checkpoints they write theirs at too (common/fsistate.h) */
-      if ((checkpoint > 0 && steps % checkpoint == 0) || (!coupled && link.motion == MPI_COMM_NULL && out && (info.step + 1) % interval == 0)) {
-        PetscCall(FluidSolverWriteState(fs, state_path));
+      if ((checkpoint > 0 && steps % checkpoint == 0) || (!coupled && link.motion == MPI_COMM_NULL && out && (before + info.step + 1) % interval == 0)) {
+        PetscCall(FluidSolverWriteState(fs, state_path, steps));
         state_steps = steps;
       }
     }
@@ -439,7 +450,7 @@ PetscErrorCode FluidRun(void)
     PetscCall(PetscFree2(tawss, osi));
   }
   if (write_csv && steps > 0) PetscCall(FluidWriteNodalCSV(fs, dir));
-  if (steps > 0 && state_steps != steps) PetscCall(FluidSolverWriteState(fs, state_path)); /* unless the last step wrote it */
+  if (steps > 0 && state_steps != steps) PetscCall(FluidSolverWriteState(fs, state_path, steps)); /* unless the last step wrote it */
   PetscCall(FsiCsvDestroy(&csv));
   PetscCall(FsiOutputDestroy(&out));
   {

@@ -73,6 +73,7 @@ PetscErrorCode MeshMotionRun(void)
   char outdir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN + 64];
   FsiCsv csv;
   FsiOutput out = NULL;
+  PetscInt before = 0; /* a continued run: the history's steps before it */
   MMTotals tot  = {PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL, PETSC_MAX_REAL, 0, 0, 0, 0, 0, 0};
   MeshMotionStats st, st0;
   FsiAction action;
@@ -113,6 +114,12 @@ PetscErrorCode MeshMotionRun(void)
   PetscCall(FsiGetOutputDir(outdir, sizeof outdir));
   snprintf(path, sizeof path, "%s/meshmotion.csv", outdir);
   PetscCall(FsiCsvCreate(PETSC_COMM_WORLD, path, 10, MMColumns, &csv));
+  { /* a continued run: the largest displacement is over the history meshmotion.csv carries */
+    PetscInt nb;
+    PetscBool cont;
+    PetscCall(FsiCsvGetCarried(csv, "max_displacement", &nb, &tot.max_displacement, NULL));
+    PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &before)); /* its output steps are the history's */
+  }
   snprintf(state, sizeof state, "%s/meshmotion-state.h5", outdir);
   if (output_interval > 0) {
     PetscMPIInt rank;
@@ -156,7 +163,7 @@ PetscErrorCode MeshMotionRun(void)
       tot.steps++;
       if (checkpoint > 0 && tot.steps % checkpoint == 0) PetscCall(MeshMotionWriteState(mm, state, s.time + s.dt, tot.steps));
       last_time = s.time + s.dt;
-      if (out && (s.step + 1) % output_interval == 0) {
+      if (out && (before + s.step + 1) % output_interval == 0) {
         PetscCall(MeshMotionGetDisplacement(mm, &u));
         PetscCall(FsiOutputBeginStep(out, s.step + 1, s.time + s.dt));
         PetscCall(FsiOutputAddNodalField(out, "mesh_displacement", 3, u));

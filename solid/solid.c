@@ -51,7 +51,8 @@ struct _p_FsiSolid {
   PetscBool follower;
   PetscReal *iface_xyz;
   FsiSolidStats stats;
-  PetscInt step;
+  PetscInt step, step0; /* steps accepted (since the run from rest), and at this run's start */
+  PetscInt history0;    /* a continued run: the history's steps before it (common/fsistate.h) */
   FsiOutput out;
   FsiCsv csv;
   PetscBool setup;
@@ -1158,9 +1159,23 @@ PetscErrorCode FsiSolidOutputOpen(FsiSolid s, const char dir[])
   char path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;
+  {
+    PetscBool cont;
+    PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &s->history0));
+  }
   PetscCall(FsiOutputCreate(s->dm, dir, "solid", &s->out));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/solid.csv", dir));
   PetscCall(FsiCsvCreate(s->comm, path, 8, cols, &s->csv));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiSolidGetHistoryMaxDisplacement(FsiSolid s, PetscReal *umax)
+{
+  PetscInt n;
+
+  PetscFunctionBeginUser;
+  *umax = 0;
+  if (s->csv) PetscCall(FsiCsvGetCarried(s->csv, "max_displacement_m", &n, umax, NULL));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -1175,7 +1190,7 @@ PetscErrorCode FsiSolidGetOutputEvery(FsiSolid s, PetscInt *every)
 PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, PetscReal wall_seconds)
 {
   PetscReal kin = 0, strain = 0;
-  PetscBool fields = (step < 0 || (s->output_every > 0 && step % s->output_every == 0)) ? PETSC_TRUE : PETSC_FALSE;
+  PetscBool fields = (step < 0 || (s->output_every > 0 && (s->history0 + step) % s->output_every == 0)) ? PETSC_TRUE : PETSC_FALSE; /* on the history's steps */
 
   PetscFunctionBeginUser;
   if (!s->out) PetscFunctionReturn(PETSC_SUCCESS);
@@ -1219,7 +1234,7 @@ PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, Pe
       mean[c - s->cStart] = (info.stress[0] + info.stress[1] + info.stress[2]) / 3.0;
     }
     PetscCall(VecRestoreArrayRead(s->Yloc, &y));
-    PetscCall(FsiOutputBeginStep(s->out, step < 0 ? s->step : step, time));
+    PetscCall(FsiOutputBeginStep(s->out, step < 0 ? s->step - s->step0 : step, time)); /* this run's numbering (FsiOutput numbers on from a continued history) */
     PetscCall(FsiOutputAddNodalField(s->out, "displacement", 3, u));
     PetscCall(FsiOutputAddNodalField(s->out, "velocity", 3, vel));
     if (p) PetscCall(FsiOutputAddNodalField(s->out, "pressure_field", 1, p));
@@ -1348,7 +1363,7 @@ PetscErrorCode FsiSolidWriteState(FsiSolid s, const char path[], PetscReal time)
   PetscCall(FsiMeshGetVertexGlobalIds(s->dm, &gid));
   PetscCall(FsiMeshGetGlobalVertexCount(s->dm, &ng));
   PetscCall(PetscMalloc2(nv + 1, &ogid, s->ndof * nv + 1, &val));
-  PetscCall(FsiStateCreate(s->comm, path, time, s->step, &f));
+  PetscCall(FsiStateCreate(s->comm, path, time, s->step - s->step0, &f));
   for (PetscInt k = 0; k < 3; k++) {
     const PetscScalar *y;
     PetscCall(VecZeroEntries(s->Gloc));
@@ -1421,7 +1436,8 @@ PetscErrorCode FsiSolidReadState(FsiSolid s, const char path[])
     PetscCall(FsiStateReadNodal(f, "interface_prestress_force", ng, s->niface, s->iface_gid, 3, s->f0));
     s->have_f0 = PETSC_TRUE;
   }
-  s->step = PetscMax(steps, 1); /* not the first step: the prestress is not taken again */
+  s->step  = PetscMax(steps, 1); /* not the first step: the prestress is not taken again */
+  s->step0 = s->step;            /* the state file's step: this run's steps (fsistate.h) */
   PetscCall(FsiStateClose(&f));
   PetscCall(PetscFree(val));
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -72,6 +72,8 @@ PetscErrorCode FsiSolidRadialDisplacement(FsiSolid s, const char group[], PetscR
 /* Output: HDF5/XDMF fields (displacement, velocity, pressure for the mixed form; Cauchy stress and
    mean stress per cell) under dir, and a CSV row per call to FsiSolidWriteCSV. */
 PetscErrorCode FsiSolidOutputOpen(FsiSolid s, const char dir[]);
+/* A continued run: the largest displacement in the rows its solid.csv carries (0 otherwise). */
+PetscErrorCode FsiSolidGetHistoryMaxDisplacement(FsiSolid s, PetscReal *umax);
 PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, PetscReal wall_seconds);
 /* -solid_output_every (0: fields only at the end; the CSV gets every step). */
 PetscErrorCode FsiSolidGetOutputEvery(FsiSolid s, PetscInt *every);

@@ -12,6 +12,7 @@ struct _p_FsiSolidVerify {
   PetscReal radii[2];
   PetscReal sine[3];
   PetscReal max_disp;
+  PetscInt steps; /* FsiSolidVerifyStep calls */
   /* bar */
   PetscReal probe_X[3], last_u, last_t, first_cross, last_cross, E0, drift, E_last, t_last;
   PetscInt ncross;
@@ -76,6 +77,11 @@ PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal tim
   PetscFunctionBeginUser;
   PetscCall(FsiSolidGetStats(v->s, &st));
   PetscCall(FsiSolidGetMaterial(v->s, &E, &nu, &rho));
+  if (!v->steps++) { /* a continued run: the largest displacement of the history it carries (solid.csv) */
+    PetscReal before;
+    PetscCall(FsiSolidGetHistoryMaxDisplacement(v->s, &before));
+    v->max_disp = PetscMax(v->max_disp, before);
+  }
   v->max_disp = PetscMax(v->max_disp, st.max_displacement);
   VerifySet(v, "max_displacement_m", v->max_disp);
   if (v->kind == VERIFY_LAME) {
