@@ -271,15 +271,16 @@ def no_leaks():
     check(not held, f"nor in a run continued from its state files (continue_from): {held[:6]}")
 
 
-def same_steps(full, part, offset, name, tol=1e-6):
-    """part's steps are full's from step `offset` on: the same block iterations per step, and fluid.csv
+def same_steps(full, part, name, tol=1e-6):
+    """part (a continued run) holds full's history (its CSV files carry the rows of the run it
+    continues): the same steps, numbered the same, the same block iterations per step, and fluid.csv
     and solid.csv within tol (relative to each column's largest value in full: the solvers' own
     tolerances, Newton 1e-9 and GMRES, are what a continued run may differ by; a step of the wrong
     state, or a lost predictor or IQN-ILS history, differs by 1e-2 or changes the iterations)."""
     fc, pc = full.csv("coupling.csv"), part.csv("coupling.csv")
-    check([int(x["iterations"]) for x in fc[offset:offset + len(pc)]] == [int(x["iterations"]) for x in pc],
-          f"{name}: the block iterations per step are the uninterrupted run's: {[int(x['iterations']) for x in pc]}")
-    check(all(abs(float(a["time"]) - float(b["time"])) < 1e-12 for a, b in zip(fc[offset:], pc)),
+    check([(x["step"], int(x["iterations"])) for x in fc] == [(x["step"], int(x["iterations"])) for x in pc],
+          f"{name}: coupling.csv holds the uninterrupted run's steps, numbered the same, with its block iterations: {[int(x['iterations']) for x in pc]}")
+    check(len(fc) == len(pc) and all(abs(float(a["time"]) - float(b["time"])) < 1e-12 for a, b in zip(fc, pc)),
           f"{name}: on the uninterrupted run's clock (t = {pc[0]['time']} to {pc[-1]['time']} s)")
     for file, keys in (("fluid.csv", ("inlet_flow", "max_wall_displacement_m", "probe_0_radial_m", "probe_1_radial_m", "volume_m3")),
                        ("solid.csv", ("max_displacement_m", "kinetic_energy_j", "strain_energy_j"))):
@@ -287,8 +288,36 @@ def same_steps(full, part, offset, name, tol=1e-6):
         worst = 0
         for key in keys:
             scale = max(abs(float(x[key])) for x in f)
-            worst = max([worst] + [abs(float(a[key]) - float(b[key])) / scale for a, b in zip(f[offset:], q)])
-        check(len(q) == len(pc) and worst < tol, f"{name}: {file} ({', '.join(keys)}) within {worst:.1e} of the uninterrupted run's (tolerance {tol:g})")
+            worst = max([worst] + [abs(float(a[key]) - float(b[key])) / scale for a, b in zip(f, q)])
+        same = len(q) == len(f) and [x["step"] for x in f] == [x["step"] for x in q]
+        check(same and worst < tol, f"{name}: {file} ({len(q)} rows; {', '.join(keys)}) within {worst:.1e} of the uninterrupted run's (tolerance {tol:g})")
+    for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_wss_pa", "max_displacement_m"):
+        a, b = full.summary[key], part.summary[key]
+        check(abs(a - b) <= 1e-6 * abs(a), f"{name}: summary.json {key} over the whole history, {b:.6g} (uninterrupted {a:.6g})")
+
+
+def same_fields(full, part, name, tol=1e-6):
+    """part's fluid.xdmf and solid.xdmf index the uninterrupted run's output steps (the ones of the run
+    it continues brought into its folder, on another partition rewritten in its row order), and every
+    field of every step is full's within tol (relative to the field's largest value; by node id)."""
+    import h5py
+    import numpy as np
+
+    def load(run, name):
+        m = h5py.File(os.path.join(run.outdir, f"{name}-mesh.h5"), "r")
+        vo, co = np.argsort(m["vertex_gid"][:].ravel()), np.argsort(m["cell_gid"][:].ravel())
+        steps = [int(x) for x in re.findall(r'Grid Name="step (\d+)"', open(os.path.join(run.outdir, f"{name}.xdmf")).read())]
+        out = {}
+        for st in steps:
+            with h5py.File(os.path.join(run.outdir, f"{name}-{st:06d}.h5"), "r") as h:
+                out[st] = {k: v[:][vo] if v.shape[0] == len(vo) else v[:][co] for k, v in h.items()}
+        return out
+    for comp in ("fluid", "solid"):
+        a, b = load(full, comp), load(part, comp)
+        worst = max([0.0] + [float(np.max(np.abs(a[s][k] - b[s][k])) / max(float(np.max(np.abs(a[s][k]))), 1e-300))
+                             for s in a if s in b for k in a[s] if k in b[s]])
+        same = sorted(a) == sorted(b) and all(sorted(a[s]) == sorted(b[s]) for s in a)
+        check(same and worst < tol, f"{name}: {comp}.xdmf holds the uninterrupted run's output steps {sorted(b)}, every field within {worst:.1e}")
 
 
 def same_averages(full, part, first, name):
@@ -307,25 +336,33 @@ def continued():
     one is the uninterrupted run, on other rank counts too; a run stopped between its components'
     checkpoints continues from the latest step they all have; bad continuations are one line each."""
     opts = meshes()
-    full = fsirun(COARSE, *opts, "-time_steps", "6", timeout=240)
+    fields = ("-fluid_output_interval", "2", "-solid_output_every", "2")
+    full = fsirun(COARSE, *opts, "-time_steps", "6", *fields, timeout=240)
     converged(full, 6)
-    first = fsirun(COARSE, *opts, "-time_steps", "3", "-checkpoint_interval", "2", timeout=240)
+    full8 = fsirun(COARSE, *opts, "-time_steps", "8", *fields, timeout=240)
+    converged(full8, 8)
+    first = fsirun(COARSE, *opts, "-time_steps", "3", "-checkpoint_interval", "2", *fields, timeout=240)
     converged(first, 3)
     names = sorted(f for f in os.listdir(first.outdir) if f.endswith(".h5") and "state" in f)
     want = sorted(f"{r}-state{g}.h5" for r in ("coupler", "fluid", "solid", "meshmotion") for g in ("", "-previous"))
     check(names == want, f"every component wrote its state at step 2 (checkpoint_interval) and 3 (the end): {names}")
-    more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir,
+    more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir, *fields,
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
-    converged(more, 3)
-    same_steps(full, more, 3, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
+    converged(more, 6)
+    same_steps(full, more, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
+    same_fields(full, more, "3 + 3 steps")
     same_averages(full, more, first, "3 + 3 steps")
+    further = fsirun(COARSE, *opts, "-time_steps", "2", "-continue_from", more.outdir, *fields, timeout=240)
+    converged(further, 8)
+    same_steps(full8, further, "3 + 3 + 2 steps (the third part on 1 rank again)")
+    same_fields(full8, further, "3 + 3 + 2 steps")
     # killed: a run with a checkpoint every step, stopped (SIGTERM to mpirun) in its fourth step, goes on
     # from the last step its components all wrote, to the uninterrupted run's end
     import signal
     import subprocess
     import time
     killed = tempfile.mkdtemp(prefix="fsitest-killed-")
-    p = subprocess.Popen([os.path.join(BIN, "fsirun"), COARSE, "-output", killed, *opts, "-time_steps", "6", "-checkpoint_interval", "1"],
+    p = subprocess.Popen([os.path.join(BIN, "fsirun"), COARSE, "-output", killed, *opts, "-time_steps", "6", "-checkpoint_interval", "1", *fields],
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=killed, start_new_session=True)
     t0, log = time.time(), os.path.join(killed, "coupling.csv")
     while time.time() - t0 < 240 and p.poll() is None and (not os.path.exists(log) or len(open(log).readlines()) < 4):
@@ -352,30 +389,28 @@ def continued():
     check(dry.rc == 0 and m, f"fsirun names the time it continues from: {m[0] if m else dry.err[-300:]}")
     k = round(float(m[1]) / 1e-4)
     check(done - 1 <= k <= done + 1, f"the step it continues from, {k}, is the last one the stopped run finished ({done}) or next to it")
-    rest = fsirun(COARSE, *opts, "-time_steps", str(6 - k), "-continue_from", killed, timeout=240)
-    rows = rest.csv("coupling.csv")
-    converged(rest, len(rows))
-    check(abs(float(rows[-1]["time"]) - 6e-4) < 1e-12, f"continued from step {6 - len(rows)} to the end, t = {rows[-1]['time']} s")
-    same_steps(full, rest, 6 - len(rows), "killed and continued")
+    rest = fsirun(COARSE, *opts, "-time_steps", str(6 - k), "-continue_from", killed, *fields, timeout=240)
+    rows = converged(rest, 6)
+    check(abs(float(rows[-1]["time"]) - 6e-4) < 1e-12, f"continued from step {k} to the end, t = {rows[-1]['time']} s")
+    same_steps(full, rest, "killed and continued")
     # the fluid alone (the rigid scene): its state file alone, on its own clock
     rigid = ["-scene", "rigid", "-fluid_output_interval", "0"]
     ra = fsirun(COARSE, *opts, *rigid, "-time_steps", "6", timeout=120)
     rb = fsirun(COARSE, *opts, *rigid, "-time_steps", "3", timeout=120)
     rc = fsirun(COARSE, *opts, *rigid, "-time_steps", "3", "-continue_from", rb.outdir, timeout=120)
     fa, fc = ra.csv("fluid.csv"), rc.csv("fluid.csv") if rc.rc == 0 else []
-    dq = max(abs(float(a["inlet_flow"]) - float(c["inlet_flow"])) / abs(float(a["inlet_flow"])) for a, c in zip(fa[3:], fc)) if len(fc) == 3 else 1
-    check(len(fc) == 3 and fc[0]["time"] == fa[3]["time"] and dq < 1e-6,
-          f"rigid scene, 3 + 3 steps: the inflow of the uninterrupted run's last 3 steps within {dq:.1e}, from t = {fc[0]['time'] if fc else '?'} s")
+    dq = max(abs(float(a["inlet_flow"]) - float(c["inlet_flow"])) / abs(float(a["inlet_flow"])) for a, c in zip(fa, fc)) if len(fc) == 6 else 1
+    check(len(fc) == 6 and [(x["step"], x["time"]) for x in fc] == [(x["step"], x["time"]) for x in fa] and dq < 1e-6,
+          f"rigid scene, 3 + 3 steps: fluid.csv holds the uninterrupted run's 6 steps, the inflow within {dq:.1e}")
     same_averages(ra, rc, rb, "rigid scene, 3 + 3 steps")
     # the wall killed while it wrote step 3's file: its step-2 file is its newest, the others have 3 and 2
     import shutil
     cut = tempfile.mkdtemp(prefix="fsitest-cut-")
-    for f in names:
-        shutil.copy(os.path.join(first.outdir, f), cut)
+    shutil.copytree(first.outdir, cut, dirs_exist_ok=True)  # the stopped run's folder, its output up to step 3 with it
     os.replace(os.path.join(cut, "solid-state-previous.h5"), os.path.join(cut, "solid-state.h5"))
-    late = fsirun(COARSE, *opts, "-time_steps", "4", "-continue_from", cut, timeout=240)
-    converged(late, 4)
-    same_steps(full, late, 2, "stopped between the checkpoints of step 3: from step 2")
+    late = fsirun(COARSE, *opts, "-time_steps", "4", "-continue_from", cut, *fields, timeout=240)
+    converged(late, 6)
+    same_steps(full, late, "stopped between the checkpoints of step 3: from step 2")
     # no step common to all: the coupler's files are both of step 3 now
     shutil.copy(os.path.join(cut, "coupler-state.h5"), os.path.join(cut, "coupler-state-previous.h5"))
     os.remove(os.path.join(cut, "solid-state-previous.h5")) if os.path.exists(os.path.join(cut, "solid-state-previous.h5")) else None

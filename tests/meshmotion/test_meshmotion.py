@@ -275,11 +275,12 @@ def fluid():
     a = fsirun(case, "-fluid_mesh", msh, "-time_steps", "2", timeout=300)
     b = fsirun(case, "-fluid_mesh", msh, "-time_steps", "3", "-continue_from", a.outdir, timeout=300)
     check(a.rc == 0 and b.rc == 0, f"2 steps, then 3 from their state files (exit {a.rc}, {b.rc}; {b.error_lines()})")
-    rb = b.csv("fluid.csv")
-    worst = max(abs(float(x["outlet_flow"]) - float(y["outlet_flow"])) / max(abs(float(z["outlet_flow"])) for z in rows) for x, y in zip(rows[2:], rb))
-    check(len(rb) == 3 and all(abs(float(x["time"]) - float(y["time"])) < 1e-12 for x, y in zip(rows[2:], rb)) and worst < 1e-6,
-          f"the continued steps are the uninterrupted run's last three: t = {', '.join(y['time'] for y in rb)} s, outlet flow within {worst:.1e}")
-
+    rb = b.csv("fluid.csv")  # the continued run's carries the first part's rows
+    worst = max(abs(float(x["outlet_flow"]) - float(y["outlet_flow"])) / max(abs(float(z["outlet_flow"])) for z in rows) for x, y in zip(rows, rb))
+    check(len(rb) == 5 and [x["step"] for x in rb] == [x["step"] for x in rows] and all(abs(float(x["time"]) - float(y["time"])) < 1e-12 for x, y in zip(rows, rb)) and worst < 1e-6,
+          f"the continued run's fluid.csv holds the uninterrupted run's 5 steps: t = {', '.join(y['time'] for y in rb)} s, outlet flow within {worst:.1e}")
+    mb = b.csv("meshmotion.csv")
+    check([x["step"] for x in mb] == [str(k) for k in range(5)], f"and its meshmotion.csv steps 0 to 4: {[x['step'] for x in mb]}")
 
 TESTS = {f.__name__: f for f in (expand, bend, ranks, matrix_lag, invert, scene, coupled, bad_input, fluid)}
 

@@ -3,6 +3,7 @@ tetrahedra, the vibrating bar, 1 against 2 ranks, and bad input. Usage: test_sol
 (FSI_BIN, FSI_SOURCE from the environment; SOLID_RUN = the library driver, SOLID_MESHES = the
 folder of the generated test meshes)."""
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -47,12 +48,16 @@ def bar():
     first = fsirun(BAR, "-time_steps", "10")
     more = fsirun(BAR, "-time_steps", "10", "-continue_from", first.outdir, "-launch_solid_ranks", "2")
     check(more.rc == 0, f"10 steps, then 10 from their state file on 2 ranks ({more.error_lines()})")
-    a, b = full.csv("solid.csv")[10:], more.csv("solid.csv")  # rows from the state at t_10 (each run's first row is its initial state)
+    a, b = full.csv("solid.csv"), more.csv("solid.csv")  # the continued run's carries the first part's rows
     keys = ("max_displacement_m", "kinetic_energy_j", "strain_energy_j")
     worst = max(abs(float(x[k]) - float(y[k])) / max(abs(float(z[k])) for z in a) for x, y in zip(a, b) for k in keys)
-    check(len(b) == 11 and len(a) == 11 and abs(float(a[0]["time"]) - float(b[0]["time"])) < 1e-12 and worst < 1e-8,
-          f"the continued steps are the uninterrupted run's: from t = {b[0]['time'] if b else '?'} s, {', '.join(keys)} within {worst:.1e}")
-
+    check(len(b) == 21 and [x["step"] for x in a] == [x["step"] for x in b] and all(abs(float(x["time"]) - float(y["time"])) < 1e-12 for x, y in zip(a, b)) and worst < 1e-8,
+          f"the continued run's solid.csv holds the uninterrupted run's 21 rows (steps 0 to 20): {', '.join(keys)} within {worst:.1e}")
+    xf, xm = (open(os.path.join(r_.outdir, "solid.xdmf")).read() for r_ in (full, more))
+    steps = lambda x: re.findall(r'Grid Name="step (\d+)"', x)
+    check(steps(xf) == steps(xm), f"and its solid.xdmf the uninterrupted run's output steps {steps(xm)}")
+    check(abs(more.summary["max_displacement_m"] - full.summary["max_displacement_m"]) <= 1e-8 * full.summary["max_displacement_m"],
+          f"summary.json max_displacement_m over both parts: {more.summary['max_displacement_m']:.6g} m (uninterrupted {full.summary['max_displacement_m']:.6g} m)")
 
 def dump(np_, *args):
     out = tempfile.mktemp(prefix="solid-dump-")
