@@ -1,6 +1,7 @@
 /* Process start-up and shutdown, case loading, and the one-line error reporting shared by every
  * executable of the framework. */
 #include "fsiprotocol.h"
+#include "fsistate.h"
 #include <errno.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -455,6 +456,14 @@ PetscErrorCode FsiWriteSummaryJSON(const char dir[], const char *status, const c
   PetscCheck(f, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "cannot write %s: %s", tmp, strerror(errno));
   fprintf(f, "{\n  \"status\": \"%s\",\n  \"steps\": %" PetscInt_FMT ",\n  \"wall_seconds\": %.6g", status, steps,
           (double)wall_seconds);
+  { /* a continued run: its folder holds the whole history (common/fsistate.h), these steps its last */
+    long long before;
+    const char *from;
+    if (FsiContinueHistoryKnown(&before, &from)) {
+      fprintf(f, ",\n  \"history_steps\": %lld,\n  \"continued_from\": ", before + (long long)steps);
+      FsiJSONString(f, from);
+    }
+  }
   if (reason && reason[0]) {
     fprintf(f, ",\n  \"reason\": ");
     FsiJSONString(f, reason);

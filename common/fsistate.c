@@ -481,44 +481,54 @@ PetscErrorCode FsiGetContinueState(FsiRole role, char path[], size_t len, PetscB
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+static struct {
+  PetscBool done, cont;
+  char      dir[PETSC_MAX_PATH_LEN];
+  double    time;
+  long long steps;
+} history;
+
+int FsiContinueHistoryKnown(long long *steps, const char **dir)
+{
+  if (!history.done || !history.cont) return 0;
+  *steps = history.steps;
+  *dir   = history.dir;
+  return 1;
+}
+
 PetscErrorCode FsiGetContinueHistory(PetscBool *set, char dir[], size_t len, PetscReal *time, PetscInt *steps)
 {
-  static PetscBool done, cont;
-  static char      cdir[PETSC_MAX_PATH_LEN];
-  static double    ctime;
-  static long long csteps;
-
   PetscFunctionBeginUser;
-  if (!done) {
+  if (!history.done) {
     char path[PETSC_MAX_PATH_LEN];
-    PetscCall(FsiGetContinueState(FsiGetRole(), path, sizeof path, &cont));
-    if (cont) {
+    PetscCall(FsiGetContinueState(FsiGetRole(), path, sizeof path, &history.cont));
+    if (history.cont) {
       int ok = 0;
-      PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", cdir, sizeof cdir, NULL));
+      PetscCall(PetscOptionsGetString(NULL, NULL, "-continue_from", history.dir, sizeof history.dir, NULL));
       H5E_BEGIN_TRY
       {
         hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
         if (f >= 0) {
           /* history_steps; a file of a version before it has step, the steps of the run that wrote it */
           const char *key = H5Aexists(f, "history_steps") > 0 ? "history_steps" : "step";
-          hid_t       a = H5Aexists(f, "time") > 0 ? H5Aopen(f, "time", H5P_DEFAULT) : -1;
-          hid_t       b = H5Aexists(f, key) > 0 ? H5Aopen(f, key, H5P_DEFAULT) : -1;
-          ok            = a >= 0 && b >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &ctime) >= 0 && H5Aread(b, H5T_NATIVE_LLONG, &csteps) >= 0;
+          hid_t       a   = H5Aexists(f, "time") > 0 ? H5Aopen(f, "time", H5P_DEFAULT) : -1;
+          hid_t       b   = H5Aexists(f, key) > 0 ? H5Aopen(f, key, H5P_DEFAULT) : -1;
+          ok = a >= 0 && b >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &history.time) >= 0 && H5Aread(b, H5T_NATIVE_LLONG, &history.steps) >= 0;
           if (a >= 0) H5Aclose(a);
           if (b >= 0) H5Aclose(b);
           H5Fclose(f);
         }
       }
       H5E_END_TRY;
-      PetscCheck(ok && csteps >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+      PetscCheck(ok && history.steps >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
                  "state file %s: cannot read its time and steps (attributes time, history_steps): not a state file of this framework", path);
     }
-    done = PETSC_TRUE;
+    history.done = PETSC_TRUE;
   }
-  *set = cont;
-  if (dir) snprintf(dir, len, "%s", cont ? cdir : "");
-  if (time) *time = cont ? (PetscReal)ctime : 0;
-  if (steps) *steps = cont ? (PetscInt)csteps : 0;
+  *set = history.cont;
+  if (dir) snprintf(dir, len, "%s", history.cont ? history.dir : "");
+  if (time) *time = history.cont ? (PetscReal)history.time : 0;
+  if (steps) *steps = history.cont ? (PetscInt)history.steps : 0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

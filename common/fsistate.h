@@ -11,7 +11,9 @@
  * `<role>-state-previous.h5`. A run killed while its components write one step's files leaves some
  * at that step and some at the one before: the continued run takes the latest step every component
  * has (FsiGetContinueState), and a component whose file's time is not the coupler's stops with one
- * line that says so.
+ * line that says so. The continued run's own folder holds the whole history: its CSV files and XDMF
+ * indexes carry the earlier run's rows and output steps up to there (common/fsioutput.h), its steps
+ * are numbered on from `history_steps`, and its summary figures are over the whole run.
  *
  * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
  * attributes `time` (physical, s: t_{n+1} of the last accepted step), `step` (the steps of the run
@@ -74,6 +76,9 @@ PetscErrorCode FsiStateCommitFile(MPI_Comm comm, const char tmp[], const char pa
    (attribute history_steps of its state file; 0 and 0 for a run that continues nothing). Read once
    and cached; not collective. A step s of the continued run is step steps + s of the history. */
 PetscErrorCode FsiGetContinueHistory(PetscBool *set, char dir[], size_t len, PetscReal *time, PetscInt *steps);
+/* The history once FsiGetContinueHistory has read it (1), else 0: no HDF5, no PETSc (summary.json's
+   writer calls it, also on an error path). */
+int FsiContinueHistoryKnown(long long *steps, const char **dir);
 /* checkpoint_interval: a state file every that many steps (0: at the end only). */
 PetscErrorCode FsiGetCheckpointInterval(PetscInt *every);
 /* The time stored in a state file (not collective). */

@@ -472,7 +472,7 @@ PetscErrorCode MeshMotionSetUp(MeshMotion mm)
     for (PetscInt a = 0; a < mm->nen; a++)
       mm->cell_vertices[c * mm->nen + a] = mm->cell_vertices[c * FSI_MESH_MAX_CELL_VERTICES + a];
 
-  PetscCall(PetscCalloc3(3 * mm->nv, &mm->X0, 3 * mm->nv, &mm->u, 3 * mm->nv, &mm->u_new));
+  PetscCall(PetscCalloc4(3 * mm->nv, &mm->X0, 3 * mm->nv, &mm->u, 3 * mm->nv, &mm->u_new, 3 * mm->nv, &mm->u_matrix));
   PetscCall(DMGetCoordinatesLocal(mm->dm, &X));
   PetscCall(DMGetCoordinateSection(mm->dm, &cs));
   PetscCall(VecGetArrayRead(X, &x));
@@ -571,11 +571,17 @@ PetscErrorCode MeshMotionBeginStep(MeshMotion mm)
   Vec dg;
 
   PetscFunctionBeginUser;
-  if (mm->assemblies && ++mm->matrix_age < mm->matrix_lag) {
+  if (mm->matrix_saved) { /* a continued run: the matrix the uninterrupted run would keep, or a new one when it would assemble */
+    mm->matrix_saved = PETSC_FALSE;
+    if (++mm->matrix_age >= mm->matrix_lag) mm->matrix_age = 0;
+    if (mm->matrix_age == 0) PetscCall(PetscArraycpy(mm->u_matrix, mm->u, 3 * mm->nv));
+  } else if (mm->assemblies && ++mm->matrix_age < mm->matrix_lag) {
     mm->step_begun = PETSC_TRUE;
     PetscFunctionReturn(PETSC_SUCCESS);
+  } else {
+    mm->matrix_age = 0;
+    PetscCall(PetscArraycpy(mm->u_matrix, mm->u, 3 * mm->nv));
   }
-  mm->matrix_age = 0;
   mm->assemblies++;
   PetscCall(PetscLogEventBegin(mm->ev_assembly, 0, 0, 0, 0));
   PetscCall(FsiMeshGetCellGlobalIds(mm->dm, &cgid));
@@ -585,7 +591,7 @@ PetscErrorCode MeshMotionBeginStep(MeshMotion mm)
     PetscInt nen;
     for (PetscInt a = 0; a < mm->nen; a++)
       for (PetscInt d = 0; d < 3; d++) {
-        x[3 * a + d]   = mm->X0[3 * cv[a] + d] + mm->u[3 * cv[a] + d];
+        x[3 * a + d]   = mm->X0[3 * cv[a] + d] + mm->u_matrix[3 * cv[a] + d];
         idx[3 * a + d] = 3 * cv[a] + d;
       }
     nen = MMElementStiffness(mm->ct, &mm->elas, x, K);
@@ -812,7 +818,7 @@ PetscErrorCode MeshMotionDestroy(MeshMotion *pmm)
   PetscCall(VecDestroy(&mm->xbc));
   PetscCall(VecDestroy(&mm->du_local));
   PetscCall(PetscFree(mm->cell_vertices));
-  PetscCall(PetscFree3(mm->X0, mm->u, mm->u_new));
+  PetscCall(PetscFree4(mm->X0, mm->u, mm->u_new, mm->u_matrix));
   PetscCall(PetscFree2(mm->J_initial, mm->q_initial));
   PetscCall(PetscFree2(mm->vtype, mm->R));
   PetscCall(PetscFree3(mm->wall_vertex, mm->wall_gid, mm->wall_coords));
@@ -845,6 +851,19 @@ PetscErrorCode MeshMotionWriteState(MeshMotion mm, const char path[], PetscReal 
   }
   PetscCall(FsiStateCreate(mm->comm, path, time, step, &st));
   PetscCall(FsiStateWriteNodal(st, "mesh_displacement", ng, n, gid, 3, val));
+  if (mm->assemblies && mm->matrix_lag > 1) { /* the kept matrix's configuration and age: a continued run keeps it as long (matrix_lag) */
+    PetscReal age = (PetscReal)mm->matrix_age;
+    n = 0;
+    for (PetscInt v = 0; v < mm->nv; v++) {
+      PetscBool owned;
+      PetscCall(FsiMeshIsVertexOwned(mm->dm, v + mm->vStart, &owned));
+      if (!owned) continue;
+      for (PetscInt d = 0; d < 3; d++) val[3 * n + d] = mm->u_matrix[3 * v + d];
+      n++;
+    }
+    PetscCall(FsiStateWriteNodal(st, "matrix_displacement", ng, n, gid, 3, val));
+    PetscCall(FsiStateWriteArray(st, "matrix_age", 1, &age));
+  }
   PetscCall(FsiStateCommit(&st));
   PetscCall(PetscFree2(gid, val));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -861,6 +880,17 @@ PetscErrorCode MeshMotionReadState(MeshMotion mm, const char path[])
   PetscCall(FsiMeshGetGlobalVertexCount(mm->dm, &ng));
   PetscCall(FsiStateOpen(mm->comm, path, &st));
   PetscCall(FsiStateReadNodal(st, "mesh_displacement", ng, mm->nv, vgid, 3, mm->u));
+  {
+    PetscBool has;
+    PetscCall(FsiStateHas(st, "matrix_displacement", &has));
+    if (has) { /* the matrix the run kept (matrix_lag > 1), assembled again at its configuration */
+      PetscReal age;
+      PetscCall(FsiStateReadNodal(st, "matrix_displacement", ng, mm->nv, vgid, 3, mm->u_matrix));
+      PetscCall(FsiStateReadArray(st, "matrix_age", 1, &age));
+      mm->matrix_age   = (PetscInt)age;
+      mm->matrix_saved = PETSC_TRUE;
+    }
+  }
   PetscCall(FsiStateClose(&st));
   PetscCall(PetscArraycpy(mm->u_new, mm->u, 3 * mm->nv));
   PetscCall(Evaluate(mm, mm->u, &mm->last)); /* the continued mesh's quality, and an error if it is inverted */

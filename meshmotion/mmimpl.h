@@ -39,6 +39,7 @@ struct _p_MeshMotion {
   PetscInt *cell_vertices; /* nen per local cell: local vertex index v - vStart */
   PetscReal *X0;           /* 3 per local vertex: the mesh file's coordinates */
   PetscReal *u, *u_new;    /* 3 per local vertex: displacement at t_n, and from the last solve */
+  PetscReal *u_matrix;     /* 3 per local vertex: the displacement the matrix was assembled at */
   PetscReal *J_initial;    /* per local cell: FsiMeshCellMinJacobian of the initial mesh */
   PetscReal      *q_initial;     /* per local cell: its quality in the initial mesh */
   PetscInt *vtype;         /* MMVertexType per local vertex */
@@ -52,6 +53,7 @@ struct _p_MeshMotion {
   KSP ksp;
   PetscReal diag;
   PetscInt matrix_lag, matrix_age; /* the matrix is assembled every matrix_lag steps; steps since (MeshMotionBeginStep) */
+  PetscBool matrix_saved;          /* a continued run: its first step assembles at u_matrix, the state's (MeshMotionReadState) */
   PetscInt assemblies;             /* how many times */
 
   MeshMotionStats last, initial;

@@ -32,7 +32,9 @@ clock this way). Checked:
   6. an elastic run from a fluid state file of another time than the case's time_start stops at the
      set-up with one line naming time_start (the components' clocks would disagree);
   7. the study on another case folder (--case cases/bifurcation, two outlets), 3 steps each: its
-     report's pressure range spans both outlets and its checks are met; --mesh with --case is refused.
+     report's pressure range spans both outlets and its checks are met; --mesh with --case is refused;
+  8. the study stopped by SIGTERM in its elastic stage and run again with --resume goes on from the
+     stage's last checkpoint, and its report is the uninterrupted study's (resumed).
 """
 import csv
 import json
@@ -302,6 +304,47 @@ def clock_mismatch(out):
           "a fluid state of another time than time_start: non-zero exit, one error line naming time_start")
 
 
+def resumed(out):
+    """The study stopped (SIGTERM) in its elastic stage after a checkpoint and run again with --resume:
+    the rigid stage is kept, the elastic one goes on from its last checkpoint, and its folder is the
+    uninterrupted study's (19 rows per CSV, steps 0 to 18; the report's figures within 1e-6: measured
+    2e-8, the solvers' tolerances; the mesh motion's kept matrix (matrix_lag 10) not restored from
+    the state gives 1.8e-5, a lost predictor or IQN-ILS history 1e-2)."""
+    import signal
+    import time
+    env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
+    again = out + "-resumed"
+    shutil.rmtree(again, ignore_errors=True)
+    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles", str(STEPS * 0.01 / T),
+           "--checkpoint", "4", "--out", again, "--", "-fluid_outlet_initial_pressure", P0, "-time_start", str(T)]
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, start_new_session=True)
+    log, t0 = os.path.join(again, "elastic", "coupling.csv"), time.time()
+    while p.poll() is None and time.time() - t0 < 600 and (not os.path.exists(log) or len(open(log).readlines()) < 7):
+        time.sleep(0.02)
+    os.killpg(p.pid, signal.SIGTERM)
+    p.wait(timeout=60)
+    rows = len(open(log).readlines()) - 1 if os.path.exists(log) else 0
+    check(p.returncode != 0 and 4 <= rows < STEPS, f"the study was stopped in its elastic stage after {rows} of {STEPS} steps (exit {p.returncode})")
+    k = cmd.index("--")
+    q = subprocess.run(cmd[:k] + ["--resume"] + cmd[k:], capture_output=True, text=True, env=env, timeout=900)
+    m = re.search(r"elastic wall: stopped at t = \S+ s, (\d+) of 19 steps done", q.stdout)
+    check(q.returncode == 0 and "rigid wall: done before" in q.stdout and m and 4 <= int(m[1]) <= rows,
+          f"--resume keeps the rigid stage and goes on with the elastic one from its last checkpoint ({m[0] if m else q.stdout[-800:] + q.stderr[-800:]})")
+    check(not os.path.exists(os.path.join(again, "elastic.stopped")), "the stopped folder is removed when the continued stage has ended")
+    for name in ("coupling.csv", "fluid.csv", "solid.csv", "meshmotion.csv"):
+        steps = [r["step"] for r in csv.DictReader(open(os.path.join(again, "elastic", name)))]
+        want = [str(k) for k in range(STEPS + (name == "solid.csv"))]  # solid.csv: row 0 is the initial state
+        check(steps == want, f"elastic/{name}: the whole stage, steps {steps[0]} to {steps[-1]} ({len(steps)} rows)")
+    a, b = (json.load(open(os.path.join(d, "report", "report.json"))) for d in (out, again))
+    worst, what = 0.0, ""
+    for lab in ("rigid", "elastic"):
+        for k, v in a[lab].items():
+            if isinstance(v, float) and "second" not in k and isinstance(b[lab].get(k), float) and v:
+                d = abs(b[lab][k] / v - 1)
+                worst, what = max((worst, what), (d, f"{lab} {k}"))
+    check(worst < 1e-6 and b["elastic"]["steps"] == STEPS, f"the report's figures are the uninterrupted study's within {worst:.1e} (largest: {what})")
+
+
 def main():
     out = work()
     run_study(out)
@@ -316,6 +359,7 @@ def main():
     inflow_period(out)
     other_case(out)
     clock_mismatch(out)
+    resumed(out)
 
 
 if __name__ == "__main__":
