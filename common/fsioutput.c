@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <limits.h>
 #include <unistd.h>
 
 #define FSI_OUTPUT_MAX_FIELDS 16
@@ -227,7 +228,8 @@ static const char *FsiOutputRewrite(const char from[], const char to[], const Fs
   const char *why = NULL;
 
   snprintf(tmp, sizeof tmp, "%s.tmp", to);
-  in = H5Fopen(from, H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5E_BEGIN_TRY { in = H5Fopen(from, H5F_ACC_RDONLY, H5P_DEFAULT); }
+  H5E_END_TRY;
   if (in < 0) return "cannot be read";
   outf = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (outf < 0) {
@@ -267,8 +269,14 @@ static const char *FsiOutputRowMap(const char oldmesh[], const char newmesh[], l
   long long **rows[2] = {vrow, crow};
   hsize_t *counts[2] = {nv, nc};
   const char *why = NULL;
-  hid_t fo = H5Fopen(oldmesh, H5F_ACC_RDONLY, H5P_DEFAULT), fn = fo >= 0 ? H5Fopen(newmesh, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+  hid_t fo = -1, fn = -1;
 
+  H5E_BEGIN_TRY
+  {
+    fo = H5Fopen(oldmesh, H5F_ACC_RDONLY, H5P_DEFAULT);
+    fn = fo >= 0 ? H5Fopen(newmesh, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+  }
+  H5E_END_TRY;
   *same = PETSC_TRUE;
   *vrow = *crow = NULL;
   if (fo < 0 || fn < 0) why = "its mesh file cannot be read";
@@ -276,7 +284,11 @@ static const char *FsiOutputRowMap(const char oldmesh[], const char newmesh[], l
     double *go, *gn;
     hsize_t no, nn, c;
     long long gmax = -1, *pos;
-    if (!FsiH5ReadRows(fo, names[k], &go, &no, &c) || !FsiH5ReadRows(fn, names[k], &gn, &nn, &c)) {
+    int have = FsiH5ReadRows(fo, names[k], &go, &no, &c);
+    have     = FsiH5ReadRows(fn, names[k], &gn, &nn, &c) && have;
+    if (!have) {
+      free(go);
+      free(gn);
       why = "its mesh file has no node ids";
       break;
     }
@@ -351,12 +363,17 @@ static PetscErrorCode FsiOutputCarry(FsiOutput out)
     free(steps);
     free(vrow);
     free(crow);
-    if (why[0])
-      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s, so %s/%s.xdmf holds this run's steps only (of %" PetscInt_FMT " carried)\n", FsiGetName(), why,
-                             out->dir, out->name, nkeep));
+    if (why[0]) { /* none carried: the files brought so far go again */
+      for (PetscInt i = 0; i < nkeep; i++) {
+        char to[2 * PETSC_MAX_PATH_LEN];
+        snprintf(to, sizeof to, "%s/%s-%06" PetscInt_FMT ".h5", out->dir, out->name, keep[i].step);
+        (void)remove(to);
+      }
+      nkeep = 0;
+      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s, so %s/%s.xdmf holds this run's steps only\n", FsiGetName(), why, out->dir, out->name));
+    }
   }
   PetscCallMPI(MPI_Bcast(&nkeep, 1, MPIU_INT, 0, out->comm));
-  if (why[0]) nkeep = 0;
   if (rank) PetscCall(PetscCalloc1(nkeep + 1, &keep));
   PetscCallMPI(MPI_Bcast(keep, (PetscMPIInt)(nkeep * (PetscInt)sizeof(FsiOutputStep)), MPI_BYTE, 0, out->comm));
   out->maxsteps = PetscMax(16, 2 * nkeep);
@@ -708,6 +725,13 @@ PetscErrorCode FsiContinueCounterpart(const char path[], char old[], size_t len,
   PetscCall(FsiGetContinueHistory(has, dir, sizeof dir, time, steps));
   if (!*has) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(FsiGetOutputDir(out, sizeof out));
+  {
+    char a[PATH_MAX], b[PATH_MAX];
+    if (realpath(dir, a) && realpath(out, b) && !strcmp(a, b)) { /* continued in place (fsirun refuses it): nothing to carry, the steps number on */
+      *has = PETSC_FALSE;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+  }
   n = strlen(out);
   if (!strncmp(path, out, n) && path[n] == '/') snprintf(old, len, "%s%s", dir, path + n);
   else {
@@ -733,6 +757,7 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscCall(PetscMalloc1(cap, &line));
+  for (PetscInt c = 0; c < csv->ncols; c++) csv->carried_max[c] = NAN; /* no value yet */
   if (!fgets(line, (int)cap, g) || strcmp(line, header)) why = "has other columns than this run's";
   else if (csv->time_col < 0) why = "has no time column";
   while (!why && fgets(line, (int)cap, g)) {
@@ -754,13 +779,15 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
     csv->last_time = v[csv->time_col];
     for (PetscInt c = 0; c < csv->ncols && c < 256; c++) {
       if (isnan(v[c])) continue;
-      csv->carried_max[c] = csv->ncarried ? PetscMax(csv->carried_max[c], v[c]) : v[c];
+      csv->carried_max[c] = isnan(csv->carried_max[c]) ? v[c] : PetscMax(csv->carried_max[c], v[c]);
       csv->carried_sum[c] += v[c];
     }
     csv->ncarried++;
   }
   fclose(g);
   PetscCall(PetscFree(line));
+  for (PetscInt c = 0; c < csv->ncols; c++)
+    if (isnan(csv->carried_max[c])) csv->carried_max[c] = 0; /* an empty column */
   if (why) PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s %s, so %s holds this run's steps only\n", FsiGetName(), old, why, csv->path));
   else csv->carried = PETSC_TRUE;
   fflush(csv->f);
@@ -798,7 +825,10 @@ PetscErrorCode FsiCsvCreate(MPI_Comm comm, const char path[], PetscInt ncols, co
     else {
       char header[4096];
       size_t len = 0;
-      for (PetscInt i = 0; i < ncols && len < sizeof(header) - 2; i++) len += (size_t)snprintf(header + len, sizeof(header) - len, "%s%s", i ? "," : "", columns[i]);
+      for (PetscInt i = 0; i < ncols && len < sizeof(header) - 2; i++) {
+        len += (size_t)snprintf(header + len, sizeof(header) - 1 - len, "%s%s", i ? "," : "", columns[i]);
+        len = PetscMin(len, sizeof(header) - 2);
+      }
       snprintf(header + len, sizeof(header) - len, "\n");
       fputs(header, csv->f);
       if (cont) PetscCall(FsiCsvCarry(csv, header, old, time));

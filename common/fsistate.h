@@ -17,7 +17,7 @@
  *
  * Layout (one serial HDF5 file, written by rank 0 under a temporary name and renamed when complete):
  * attributes `time` (physical, s: t_{n+1} of the last accepted step), `step` (the steps of the run
- * that wrote it; the solid's since its run from rest, which it restores) and `history_steps` (the
+ * that wrote it) and `history_steps` (the
  * steps since the first run of the chain of continued runs began: every run's own output numbers its
  * steps and files on from there, so that a continued run's folder holds the whole history); nodal
  * datasets [nglobal, ncomp] in global-id order (mesh-file vertex order, so that any number of ranks

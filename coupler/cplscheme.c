@@ -421,7 +421,6 @@ PetscErrorCode CplRun(void)
       nhist = PetscMin(nhist + 1, 3);
     }
     cpl.steps_done = step + 1;
-    if (checkpoint > 0 && (step + 1) % checkpoint == 0) PetscCall(CplWriteState(state_path, t + dt, step + 1, acc, n, hist, nhist));
     cpl.its_total += k;
     cpl.its_max = PetscMax(cpl.its_max, k);
     {
@@ -454,6 +453,8 @@ PetscErrorCode CplRun(void)
                               "  residual%s  %s/step, %s left\n",
                               step + 1, nsteps, (double)(t + dt), k, res, a, b));
     }
+    /* after the step's row, as every component: a state file's step has its rows in the CSV files */
+    if (checkpoint > 0 && (step + 1) % checkpoint == 0) PetscCall(CplWriteState(state_path, t + dt, step + 1, acc, n, hist, nhist));
   }
   PetscCall(FsiCsvDestroy(&csv));
   if (nsteps > 0 && (checkpoint <= 0 || nsteps % checkpoint)) PetscCall(CplWriteState(state_path, t0 + nsteps * dt, nsteps, acc, n, hist, nhist));

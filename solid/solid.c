@@ -51,7 +51,7 @@ struct _p_FsiSolid {
   PetscBool follower;
   PetscReal *iface_xyz;
   FsiSolidStats stats;
-  PetscInt step, step0; /* steps accepted (since the run from rest), and at this run's start */
+  PetscInt step, step0; /* steps accepted (a continued run: from max(1, the state's step)), and at this run's start */
   PetscInt history0;    /* a continued run: the history's steps before it (common/fsistate.h) */
   FsiOutput out;
   FsiCsv csv;

@@ -1,6 +1,21 @@
 # The four executables together (issue 6): the pressure-pulse tube, coupled, on a coarse hexahedral
 # pair made by gmsh at test time.
 find_program(PYTHON3 python3 REQUIRED)
+# fsi-continued reads the output's HDF5 fields: a python3 that imports numpy and h5py (Debian's
+# /usr/bin/python3 with python3-numpy python3-h5py, which quickstart installs) runs the fsi tests
+foreach(py /usr/bin/python3 ${PYTHON3})
+  if(NOT FSI_H5_PYTHON AND EXISTS ${py})
+    execute_process(COMMAND ${py} -c "import numpy, h5py" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(FSI_H5_PYTHON ${py})
+    endif()
+  endif()
+endforeach()
+if(FSI_H5_PYTHON)
+  set(PYTHON3 ${FSI_H5_PYTHON})
+else()
+  message(STATUS "no python3 imports numpy and h5py (Debian: python3-numpy python3-h5py): fsi-continued will fail on its field check")
+endif()
 find_program(GMSH gmsh)
 if(GMSH)
   foreach(t pulse_tube ranks jacobian_keep traction_inlet mismatch no_leaks pulse_speed continued)

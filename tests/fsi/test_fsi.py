@@ -260,13 +260,16 @@ def pulse_speed():
 def no_leaks():
     """All four executables free what they allocate through PETSc: -malloc_dump lists every block
     still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each; in a run from rest and
-    in one continued from its state files."""
-    r = fsirun(COARSE, *meshes(), "-time_steps", "1", "-malloc_debug", "-malloc_dump", timeout=240)
+    in one continued from its state files (on 2 ranks: its output carries the first run's, rewritten
+    in the new row order)."""
+    out = ("-fluid_output_interval", "1", "-solid_output_every", "1")
+    r = fsirun(COARSE, *meshes(), "-time_steps", "1", *out, "-malloc_debug", "-malloc_dump", timeout=240)
     converged(r, 1)
     held = [l for l in r.err.splitlines() + r.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
     check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
-    c = fsirun(COARSE, *meshes(), "-time_steps", "1", "-continue_from", r.outdir, "-malloc_debug", "-malloc_dump", timeout=240)
-    converged(c, 1)
+    c = fsirun(COARSE, *meshes(), "-time_steps", "1", "-continue_from", r.outdir, *out, "-launch_fluid_ranks", "2",
+               "-launch_meshmotion_ranks", "2", "-malloc_debug", "-malloc_dump", timeout=240)
+    converged(c, 2)  # its coupling.csv carries the first run's step
     held = [l for l in c.err.splitlines() + c.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
     check(not held, f"nor in a run continued from its state files (continue_from): {held[:6]}")
 

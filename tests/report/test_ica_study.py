@@ -323,6 +323,13 @@ def resumed(out):
         time.sleep(0.02)
     os.killpg(p.pid, signal.SIGTERM)
     p.wait(timeout=60)
+    t1 = time.time()
+    while time.time() - t1 < 60:  # every process of the stopped study ends (the components finish writing)
+        try:
+            os.killpg(p.pid, 0)
+            time.sleep(0.1)
+        except ProcessLookupError:
+            break
     rows = len(open(log).readlines()) - 1 if os.path.exists(log) else 0
     check(p.returncode != 0 and 4 <= rows < STEPS, f"the study was stopped in its elastic stage after {rows} of {STEPS} steps (exit {p.returncode})")
     k = cmd.index("--")

@@ -653,9 +653,10 @@ def figures(runs, a):
                     "fluid_seconds_per_step", "wave_speed_m_s", "wave_speed_half_peak_m_s", "fluid_nodes"):
             if r.get(key) is not None:
                 per[key] = r.get(key)
-        for role in ("solid", "meshmotion", "coupler"):
-            if r.get(f"cpu_seconds_{role}") is not None and len(r.t):
-                per[f"{role}_cpu_seconds_per_step"] = r.get(f"cpu_seconds_{role}") / len(r.t)
+        for role in ("solid", "meshmotion", "coupler"):  # a continued run's CPU time is its own steps' (summary.json steps)
+            n = r.get("steps") or len(r.t)
+            if r.get(f"cpu_seconds_{role}") is not None and n:
+                per[f"{role}_cpu_seconds_per_step"] = r.get(f"cpu_seconds_{role}") / n
     if len(runs) == 2:
         fig["wss_ratio_peak"] = fig["elastic"]["peak_max_wss_pa"] / fig["rigid"]["peak_max_wss_pa"]
     if len(runs) == 2 or all(r.mesh_path for r in runs):  # one run without fields: the figures from its CSV files only
