@@ -3,14 +3,7 @@
 find_program(PYTHON3 python3 REQUIRED)
 # fsi-continued reads the output's HDF5 fields: a python3 that imports numpy and h5py (Debian's
 # /usr/bin/python3 with python3-numpy python3-h5py, which quickstart installs) runs the fsi tests
-foreach(py /usr/bin/python3 ${PYTHON3})
-  if(NOT FSI_H5_PYTHON AND EXISTS ${py})
-    execute_process(COMMAND ${py} -c "import numpy, h5py" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-    if(rc EQUAL 0)
-      set(FSI_H5_PYTHON ${py})
-    endif()
-  endif()
-endforeach()
+fsi_find_python(FSI_H5_PYTHON "import numpy, h5py")
 if(FSI_H5_PYTHON)
   set(PYTHON3 ${FSI_H5_PYTHON})
 else()

@@ -3,16 +3,7 @@
 # the runs' raw files. The report needs numpy, h5py and matplotlib: the test runs the first python3 that
 # imports them (/usr/bin/python3 first: Debian's python3-numpy python3-h5py python3-matplotlib are for it).
 find_program(GMSH_REPORT gmsh)
-set(FSI_REPORT_PYTHON "")
-find_program(FSI_PATH_PYTHON3 python3)
-foreach(py /usr/bin/python3 ${FSI_PATH_PYTHON3})
-  if(NOT FSI_REPORT_PYTHON AND EXISTS ${py})
-    execute_process(COMMAND ${py} -c "import numpy, h5py, matplotlib" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-    if(rc EQUAL 0)
-      set(FSI_REPORT_PYTHON ${py})
-    endif()
-  endif()
-endforeach()
+fsi_find_python(FSI_REPORT_PYTHON "import numpy, h5py, matplotlib")
 if(NOT FSI_REPORT_PYTHON)
   message(STATUS "no python3 imports numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py python3-matplotlib): the report tests are not registered")
 elseif(NOT GMSH_REPORT)
