@@ -712,6 +712,8 @@ struct _p_FsiCsv {
   PetscReal last_time;         /* the last carried row's time */
   PetscInt ncarried;
   PetscReal *carried_max, *carried_sum; /* per column, over the carried rows (every rank) */
+  PetscReal *rows;                      /* rank 0: the carried rows' values, ncols each (NAN: empty) */
+  PetscInt rows_cap;
   char **names;
 };
 
@@ -777,6 +779,15 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
     if (!FsiCsvSameTime(v[csv->time_col], time) && v[csv->time_col] > time) break; /* after the continued step */
     fputs(line, csv->f);
     csv->last_time = v[csv->time_col];
+    if (csv->ncarried == csv->rows_cap) {
+      PetscReal *r;
+      csv->rows_cap = PetscMax(64, 2 * csv->rows_cap);
+      PetscCall(PetscMalloc1(csv->rows_cap * csv->ncols, &r));
+      if (csv->ncarried) PetscCall(PetscArraycpy(r, csv->rows, csv->ncarried * csv->ncols));
+      PetscCall(PetscFree(csv->rows));
+      csv->rows = r;
+    }
+    for (PetscInt c = 0; c < csv->ncols; c++) csv->rows[csv->ncarried * csv->ncols + c] = c < 256 ? (PetscReal)v[c] : NAN;
     for (PetscInt c = 0; c < csv->ncols && c < 256; c++) {
       if (isnan(v[c])) continue;
       csv->carried_max[c] = isnan(csv->carried_max[c]) ? v[c] : PetscMax(csv->carried_max[c], v[c]);
@@ -868,6 +879,29 @@ PetscErrorCode FsiCsvGetCarried(FsiCsv csv, const char column[], PetscInt *n, Pe
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FsiCsvGetCarriedRows(FsiCsv csv, PetscInt k, const char *const columns[], PetscInt *n, PetscReal **values)
+{
+  PetscInt col[64];
+  PetscMPIInt rank;
+
+  PetscFunctionBeginUser;
+  PetscCheck(k > 0 && k <= 64, csv->comm, PETSC_ERR_ARG_OUTOFRANGE, "FsiCsvGetCarriedRows: 1 to 64 columns, not %" PetscInt_FMT, k);
+  for (PetscInt j = 0; j < k; j++) {
+    col[j] = -1;
+    for (PetscInt i = 0; i < csv->ncols; i++)
+      if (!strcmp(csv->names[i], columns[j])) col[j] = i;
+    PetscCheck(col[j] >= 0, csv->comm, PETSC_ERR_ARG_WRONG, "%s has no column %s", csv->path, columns[j]);
+  }
+  *n = csv->carried ? csv->ncarried : 0;
+  PetscCall(PetscMalloc1(*n * k + 1, values));
+  PetscCallMPI(MPI_Comm_rank(csv->comm, &rank));
+  if (rank == 0)
+    for (PetscInt r = 0; r < *n; r++)
+      for (PetscInt j = 0; j < k; j++) (*values)[r * k + j] = csv->rows[r * csv->ncols + col[j]];
+  PetscCallMPI(MPI_Bcast(*values, (PetscMPIInt)(*n * k), MPIU_REAL, 0, csv->comm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiCsvWriteRow(FsiCsv csv, const PetscReal values[])
 {
   PetscFunctionBeginUser;
@@ -894,6 +928,7 @@ PetscErrorCode FsiCsvDestroy(FsiCsv *csvp)
   for (PetscInt i = 0; i < (*csvp)->ncols; i++) PetscCall(PetscFree((*csvp)->names[i]));
   PetscCall(PetscFree((*csvp)->names));
   PetscCall(PetscFree2((*csvp)->carried_max, (*csvp)->carried_sum));
+  PetscCall(PetscFree((*csvp)->rows));
   PetscCall(PetscFree(*csvp));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

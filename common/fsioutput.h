@@ -63,6 +63,9 @@ PetscErrorCode FsiCsvDestroy(FsiCsv *csv);
    the whole history. FsiContinueCounterpart: path's file in the continue_from folder (*has false
    when the run continues nothing), with the time and history steps of FsiGetContinueHistory. */
 PetscErrorCode FsiCsvGetCarried(FsiCsv csv, const char column[], PetscInt *n, PetscReal *max, PetscReal *sum);
+/* The carried rows' values of k named columns, *values = [n, k] on every rank (NAN where a row had
+   none); free with PetscFree. */
+PetscErrorCode FsiCsvGetCarriedRows(FsiCsv csv, PetscInt k, const char *const columns[], PetscInt *n, PetscReal **values);
 PetscErrorCode FsiContinueCounterpart(const char path[], char old[], size_t len, PetscBool *has, PetscReal *time, PetscInt *steps);
 
 /* Renames `tmp` to `path` on rank 0 after all ranks reached this point. Collective. */

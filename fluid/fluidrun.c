@@ -349,6 +349,15 @@ PetscErrorCode FluidRun(void)
     if (nb) max_wss = PetscMax(max_wss, m);
     PetscCall(FsiCsvGetCarried(csv, "max_wall_displacement_m", &nb, &m, NULL));
     if (nb) max_wall_disp = PetscMax(max_wall_disp, m);
+    if (probes.n > 0) { /* the probes' history too: the pulse's peak times and speed over the whole run */
+      const char *pc[1 + FLUID_MAX_PROBES];
+      PetscReal  *v;
+      pc[0] = "time";
+      for (PetscInt j = 0; j < probes.n; j++) pc[1 + j] = probe_names[j];
+      PetscCall(FsiCsvGetCarriedRows(csv, 1 + probes.n, pc, &nb, &v));
+      for (PetscInt r = 0; r < nb; r++) PetscCall(FluidProbesRecord(&probes, v[r * (1 + probes.n)], &v[r * (1 + probes.n) + 1]));
+      PetscCall(PetscFree(v));
+    }
   }
   if (interval > 0) PetscCall(FsiOutputCreate(fs->dm, dir, "fluid", &out));
 
