@@ -61,10 +61,11 @@ PetscErrorCode FsiCsvDestroy(FsiCsv *csv);
    Either notes on stderr when the old file is missing or does not match (this run's steps only).
    FsiCsvGetCarried: the carried rows of a column (count, maximum, sum; 0 if none), for figures over
    the whole history. FsiContinueCounterpart: path's file in the continue_from folder (*has false
-   when the run continues nothing), with the time and history steps of FsiGetContinueHistory. */
+   when the run continues nothing, or continues into that folder itself: nothing to carry, the steps
+   still number on), with the time and history steps of FsiGetContinueHistory. */
 PetscErrorCode FsiCsvGetCarried(FsiCsv csv, const char column[], PetscInt *n, PetscReal *max, PetscReal *sum);
 /* The carried rows' values of k named columns, *values = [n, k] on every rank (NAN where a row had
-   none); free with PetscFree. */
+   none); free with PetscFree. Collective on the CSV's communicator. */
 PetscErrorCode FsiCsvGetCarriedRows(FsiCsv csv, PetscInt k, const char *const columns[], PetscInt *n, PetscReal **values);
 PetscErrorCode FsiContinueCounterpart(const char path[], char old[], size_t len, PetscBool *has, PetscReal *time, PetscInt *steps);
 

@@ -237,7 +237,7 @@ def pulse_speed():
     4.857 m/s at 2e-4 s, cases/pulse-tube/README.md), so the 3 stations' peaks fall inside 55 steps.
     The same run continued from its step 30 gives the same peaks (the probes' history carried)."""
     steps = 55
-    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), "-checkpoint_interval", "30", timeout=600)
+    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), "-checkpoint_interval", "30", timeout=500)
     rows = converged(r, steps)
     s = r.summary
     front, peak = check_speeds(s)
@@ -260,8 +260,9 @@ def pulse_speed():
     shutil.copytree(r.outdir, cut, dirs_exist_ok=True)
     for role in ("coupler", "fluid", "solid", "meshmotion"):
         os.replace(os.path.join(cut, f"{role}-state-previous.h5"), os.path.join(cut, f"{role}-state.h5"))
-    c = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps - 30), "-continue_from", cut, timeout=600)
+    c = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps - 30), "-continue_from", cut, timeout=350)
     converged(c, steps)
+    check(s["probe_0_peak_time_s"] < 30 * 2e-4, f"probe 0 peaks before step 30 ({1e3 * s['probe_0_peak_time_s']:.2f} ms): the continued run has it only from the history it carries")
     keys = ["wave_speed_m_s", "wave_speed_half_peak_m_s"] + [f"probe_{k}_{w}" for k in range(3) for w in ("peak_time_s", "half_peak_time_s")]
     worst = max(abs(c.summary.get(k, 0) / s[k] - 1) for k in keys)
     check(worst < 1e-6, f"30 + 25 steps (continue_from): the peaks and speeds of the whole run, within {worst:.1e} "

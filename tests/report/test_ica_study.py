@@ -323,13 +323,14 @@ def resumed(out):
         time.sleep(0.02)
     os.killpg(p.pid, signal.SIGTERM)
     p.wait(timeout=60)
-    t1 = time.time()
-    while time.time() - t1 < 60:  # every process of the stopped study ends (the components finish writing)
+    t1, left = time.time(), True
+    while left and time.time() - t1 < 60:  # every process of the stopped study ends (the components finish writing)
         try:
             os.killpg(p.pid, 0)
             time.sleep(0.1)
         except ProcessLookupError:
-            break
+            left = False
+    check(not left, "every process of the stopped study ended within 60 s of SIGTERM")
     rows = len(open(log).readlines()) - 1 if os.path.exists(log) else 0
     check(p.returncode != 0 and 4 <= rows < STEPS, f"the study was stopped in its elastic stage after {rows} of {STEPS} steps (exit {p.returncode})")
     k = cmd.index("--")
@@ -344,10 +345,14 @@ def resumed(out):
         check(steps == want, f"elastic/{name}: the whole stage, steps {steps[0]} to {steps[-1]} ({len(steps)} rows)")
     a, b = (json.load(open(os.path.join(d, "report", "report.json"))) for d in (out, again))
     worst, what = 0.0, ""
+    keys = {lab: sorted(k for k in a[lab] if "second" not in k) for lab in ("rigid", "elastic")}
+    check(all(keys[lab] == sorted(k for k in b[lab] if "second" not in k) for lab in keys),
+          f"the resumed study's report has the uninterrupted one's figures ({sum(map(len, keys.values()))})")
     for lab in ("rigid", "elastic"):
         for k, v in a[lab].items():
-            if isinstance(v, float) and "second" not in k and isinstance(b[lab].get(k), float) and v:
-                d = abs(b[lab][k] / v - 1)
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and "second" not in k:
+                w = b[lab][k]
+                d = abs(w / v - 1) if v else abs(w)  # relative; a zero figure must stay zero
                 worst, what = max((worst, what), (d, f"{lab} {k}"))
     check(worst < 1e-6 and b["elastic"]["steps"] == STEPS, f"the report's figures are the uninterrupted study's within {worst:.1e} (largest: {what})")
 
