@@ -543,6 +543,18 @@ PetscErrorCode FsiGetCheckpointInterval(PetscInt *every)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FsiCheckpointDue(PetscInt run_steps, PetscBool *due)
+{
+  PetscInt  every, before;
+  PetscBool cont;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiGetCheckpointInterval(&every));
+  PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &before));
+  *due = (every > 0 && run_steps > 0 && (before + run_steps) % every == 0) ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiStateFileTime(const char path[], PetscReal *time)
 {
   double t = FsiStateTryTime(path);

@@ -81,6 +81,9 @@ PetscErrorCode FsiGetContinueHistory(PetscBool *set, char dir[], size_t len, Pet
 int FsiContinueHistoryKnown(long long *steps, const char **dir);
 /* checkpoint_interval: a state file every that many steps (0: at the end only). */
 PetscErrorCode FsiGetCheckpointInterval(PetscInt *every);
+/* Whether a state file is due after this run's run_steps-th step: every checkpoint_interval steps of
+   the whole history (a continued run's too, so that it checkpoints at the uninterrupted run's steps). */
+PetscErrorCode FsiCheckpointDue(PetscInt run_steps, PetscBool *due);
 /* The time stored in a state file (not collective). */
 PetscErrorCode FsiStateFileTime(const char path[], PetscReal *time);
 /* The n nodes' values of every rank gathered on rank 0 into global-id order: *all = [nglobal, ncomp]

@@ -224,6 +224,7 @@ PetscErrorCode CplRun(void)
   CplFirstIteration first = CPL_FIRST_ALL;
   PetscReal *x, *xt, *hist[3];
   PetscInt nhist = 0, checkpoint;
+  PetscBool due;
   PetscBool cont;
   char state_path[PETSC_MAX_PATH_LEN + 32];
   FsiCsv csv;
@@ -324,7 +325,7 @@ PetscErrorCode CplRun(void)
     nhist = 1;
   }
 
-  PetscCall(FsiGetCheckpointInterval(&checkpoint));
+  PetscCall(FsiGetCheckpointInterval(&checkpoint)); /* a bad value stops the set-up; FsiCheckpointDue says when */
   snprintf(state_path, sizeof state_path, "%s/coupler-state.h5", ex->outdir);
   PetscCall(FsiGetContinueState(FSI_ROLE_COUPLER, path, sizeof path, &cont));
   if (cont) PetscCall(CplReadState(path, acc, n, hist, &nhist));
@@ -454,10 +455,12 @@ PetscErrorCode CplRun(void)
                               step + 1, nsteps, (double)(t + dt), k, res, a, b));
     }
     /* after the step's row, as every component: a state file's step has its rows in the CSV files */
-    if (checkpoint > 0 && (step + 1) % checkpoint == 0) PetscCall(CplWriteState(state_path, t + dt, step + 1, acc, n, hist, nhist));
+    PetscCall(FsiCheckpointDue(step + 1, &due));
+    if (due) PetscCall(CplWriteState(state_path, t + dt, step + 1, acc, n, hist, nhist));
   }
   PetscCall(FsiCsvDestroy(&csv));
-  if (nsteps > 0 && (checkpoint <= 0 || nsteps % checkpoint)) PetscCall(CplWriteState(state_path, t0 + nsteps * dt, nsteps, acc, n, hist, nhist));
+  PetscCall(FsiCheckpointDue(nsteps, &due));
+  if (nsteps > 0 && !due) PetscCall(CplWriteState(state_path, t0 + nsteps * dt, nsteps, acc, n, hist, nhist)); /* unless the last step wrote it */
   ex->timing     = PETSC_FALSE;
   cpl.loop_wall1 = MPI_Wtime();
   cpl.loop_cpu1  = FsiCPUSeconds();

@@ -297,7 +297,7 @@ PetscErrorCode FluidRun(void)
     fs->wss_time = fs->state_wss[4 * fs->nv];
     PetscCall(PetscFree(fs->state_wss));
   }
-  PetscCall(FsiGetCheckpointInterval(&checkpoint));
+  PetscCall(FsiGetCheckpointInterval(&checkpoint)); /* a bad value stops the set-up; FsiCheckpointDue says when */
   PetscCheck((!coupled && link.motion == MPI_COMM_NULL) || PetscAbsReal(fs->start_time - t0) <= 1e-9 * PetscMax(1, PetscAbsReal(t0)),
              PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "the fluid starts at t = %g s (%s), the other components at time_start = %g s: give time: {start: %g} in %s (or -time_start %g)",
@@ -437,7 +437,9 @@ PetscErrorCode FluidRun(void)
       }
       /* a run stopped later can be continued: alone, from every output step; with other components,
          at the checkpoints they write theirs at too (common/fsistate.h) */
-      if ((checkpoint > 0 && steps % checkpoint == 0) || (!coupled && link.motion == MPI_COMM_NULL && out && (before + info.step + 1) % interval == 0)) {
+      PetscBool due;
+      PetscCall(FsiCheckpointDue(steps, &due));
+      if (due || (!coupled && link.motion == MPI_COMM_NULL && out && (before + info.step + 1) % interval == 0)) {
         PetscCall(FluidSolverWriteState(fs, state_path, steps));
         state_steps = steps;
       }

@@ -62,6 +62,7 @@ PetscErrorCode MeshMotionRun(void)
   FsiParticipant p;
   PetscBool coupled, prescribed, final_dump = PETSC_FALSE, cont;
   PetscInt checkpoint;
+  PetscBool due;
   PetscReal last_time = 0;
   char state[PETSC_MAX_PATH_LEN + 64];
   MPI_Comm fluid;
@@ -91,7 +92,7 @@ PetscErrorCode MeshMotionRun(void)
   PetscCall(MeshMotionSetUp(mm));
   PetscCall(FsiGetContinueState(FSI_ROLE_MESHMOTION, path, sizeof path, &cont));
   if (cont) PetscCall(MeshMotionReadState(mm, path)); /* continue_from: the mesh where the run before left it */
-  PetscCall(FsiGetCheckpointInterval(&checkpoint));
+  PetscCall(FsiGetCheckpointInterval(&checkpoint)); /* a bad value stops the set-up; FsiCheckpointDue says when */
   PetscCall(MeshMotionGetDM(mm, &dm));
   PetscCall(MeshMotionGetWallNodes(mm, &nwall, &gids, &xyz));
   PetscCall(MeshMotionHasPrescribedMotion(mm, &prescribed));
@@ -161,7 +162,8 @@ PetscErrorCode MeshMotionRun(void)
       PetscCall(MeshMotionGetStats(mm, &st, NULL));
       PetscCall(MMWriteRow(csv, &s, &st, step_iterations));
       tot.steps++;
-      if (checkpoint > 0 && tot.steps % checkpoint == 0) PetscCall(MeshMotionWriteState(mm, state, s.time + s.dt, tot.steps));
+      PetscCall(FsiCheckpointDue(tot.steps, &due));
+      if (due) PetscCall(MeshMotionWriteState(mm, state, s.time + s.dt, tot.steps));
       last_time = s.time + s.dt;
       if (out && (before + s.step + 1) % output_interval == 0) {
         PetscCall(MeshMotionGetDisplacement(mm, &u));
@@ -171,7 +173,8 @@ PetscErrorCode MeshMotionRun(void)
       }
     }
   }
-  if (tot.steps > 0 && (checkpoint <= 0 || tot.steps % checkpoint)) PetscCall(MeshMotionWriteState(mm, state, last_time, tot.steps));
+  PetscCall(FsiCheckpointDue(tot.steps, &due));
+  if (tot.steps > 0 && !due) PetscCall(MeshMotionWriteState(mm, state, last_time, tot.steps)); /* unless the last step wrote it */
   if (final_dump) {
     snprintf(path, sizeof path, "%s/meshmotion-final.csv", outdir);
     PetscCall(MeshMotionWriteDisplacementCSV(mm, path));

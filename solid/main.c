@@ -34,6 +34,7 @@ static PetscErrorCode SolidRun(void)
   FsiStepInfo info = {0, 0, 0, 0}, last = {0, 0, 0, 0};
   PetscBool coupled;
   PetscInt n, every, newton_total = 0, nsolves = 0, nfig, checkpoint, accepted = 0;
+  PetscBool due;
   PetscBool cont;
   char state[PETSC_MAX_PATH_LEN + 32];
   const PetscInt *gids;
@@ -65,7 +66,7 @@ static PetscErrorCode SolidRun(void)
   PetscCall(FsiGetOutputDir(dir, sizeof dir));
   PetscCall(FsiSolidOutputOpen(s, dir));
   PetscCall(FsiSolidGetOutputEvery(s, &every));
-  PetscCall(FsiGetCheckpointInterval(&checkpoint));
+  PetscCall(FsiGetCheckpointInterval(&checkpoint)); /* a bad value stops the set-up; FsiCheckpointDue says when */
   PetscCall(PetscSNPrintf(state, sizeof state, "%s/solid-state.h5", dir));
   PetscCall(FsiSolidGetInterfaceDisplacement(s, disp));
   PetscCall(FsiParticipantWriteField(p, "displacement", disp));
@@ -97,11 +98,13 @@ static PetscErrorCode SolidRun(void)
       PetscCall(FsiSolidVerifyStep(v, last.step, last.time + last.dt));
       PetscCall(FsiSolidWriteOutput(s, last.step + 1, last.time + last.dt, MPI_Wtime() - t0));
       accepted++;
-      if (checkpoint > 0 && accepted % checkpoint == 0) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt));
+      PetscCall(FsiCheckpointDue(accepted, &due));
+      if (due) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt));
     }
   }
   if (every <= 0) PetscCall(FsiSolidWriteOutput(s, -1, last.time + last.dt, 0));
-  if (accepted > 0 && (checkpoint <= 0 || accepted % checkpoint)) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt));
+  PetscCall(FsiCheckpointDue(accepted, &due));
+  if (accepted > 0 && !due) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt)); /* unless the last step wrote it */
   PetscCall(FsiSolidVerifyGetFigures(v, &nfig, &keys, &values));
   for (PetscInt k = 0; k < nfig; k++) PetscCall(FsiParticipantSummaryAdd(p, keys[k], values[k]));
   PetscCall(

@@ -364,9 +364,13 @@ def continued():
     names = sorted(f for f in os.listdir(first.outdir) if f.endswith(".h5") and "state" in f)
     want = sorted(f"{r}-state{g}.h5" for r in ("coupler", "fluid", "solid", "meshmotion") for g in ("", "-previous"))
     check(names == want, f"every component wrote its state at step 2 (checkpoint_interval) and 3 (the end): {names}")
-    more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir, *fields,
+    more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir, *fields, "-checkpoint_interval", "2",
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
     converged(more, 6)
+    import h5py
+    gens = {r: [round(float(h5py.File(os.path.join(more.outdir, f"{r}-state{g}.h5"), "r").attrs["time"]) / 1e-4) for g in ("-previous", "")]
+            for r in ("coupler", "fluid", "solid", "meshmotion")}
+    check(all(v == [4, 6] for v in gens.values()), f"the continued run checkpoints at the history's steps 4 and 6 (checkpoint_interval 2), as the uninterrupted run would: {gens}")
     same_steps(full, more, "3 + 3 steps (fluid and mesh motion on 2 ranks in the second)")
     same_fields(full, more, "3 + 3 steps")
     same_averages(full, more, first, "3 + 3 steps")
