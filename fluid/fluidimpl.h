@@ -6,6 +6,8 @@
 #include "windkessel.h"
 #include "womersley.h"
 
+#define FLUID_STATE_MAX_PROBES 8 /* fluidrun.c's FLUID_MAX_PROBES */
+
 typedef enum { FLUID_INLET_PLUG = 0, FLUID_INLET_PARABOLIC, FLUID_INLET_WOMERSLEY, FLUID_INLET_TRACTION } FluidInletProfile;
 typedef enum { FLUID_OUTLET_TRACTION = 0, FLUID_OUTLET_RC, FLUID_OUTLET_RCR } FluidOutletModel;
 typedef enum { FLUID_INITIAL_ZERO = 0, FLUID_INITIAL_INFLOW, FLUID_INITIAL_FILE } FluidInitial;
@@ -113,6 +115,10 @@ struct _p_FluidSolver {
      and the time they cover), borrowed, written to the state file; and, continued, the state file's, or NULL */
   PetscReal   *wss_int, *wss_abs, wss_time;
   PetscReal   *state_wss; /* 4 per local vertex (int tau dt, int |tau| dt), then the time */
+  /* the wall probes' stations and width (fluidrun.c), written to the state file; continued, the state
+     file's (state_nprobes -1: the file has none, as one of an earlier version) */
+  PetscInt     nprobes, state_nprobes;
+  PetscReal    probes[FLUID_STATE_MAX_PROBES + 1], state_probes[FLUID_STATE_MAX_PROBES + 1];
   PetscBool    start_time_set;
   FluidMotion  motion;
   PetscReal    motion_amplitude, motion_period;

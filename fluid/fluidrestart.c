@@ -14,6 +14,8 @@
  *                                     newest first) and slabs (how many of the three levels are solved
  *                                     slabs, 0-3). Written when the run solved at least one slab.
  *   /mesh_displacement [N,3]          the mesh at that time, when it had moved (a coupled or prescribed run)
+ *   /wall_probes [n+1]                  the wall probes' stations and their width (fluidrun.c), when it has
+ *                                     probes: a continued run must have the same (its probe history is carried)
  *   /wss_integrals [N,4], /wss_average_time [1]   int tau dt (3) and int |tau| dt per node and the time
  *                                     they cover (TAWSS and OSI), so that a continued run's go on
  *   attributes on /: time (physical, s), step, history_steps (common/fsistate.h), nodes, mesh (the mesh file's path when written),
@@ -217,6 +219,12 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[], PetscInt
       if (origin > -PETSC_MAX_REAL) ok = ok && FsiH5WriteAttribute(file, "ramp_origin", H5T_NATIVE_DOUBLE, 1, &origin) >= 0; /* none: a developed flow, as the file it came from */
       ok  = ok && FsiH5WriteAttribute(file, "step", H5T_NATIVE_LLONG, 1, &step) >= 0;
       ok  = ok && FsiH5WriteAttribute(file, "history_steps", H5T_NATIVE_LLONG, 1, &history) >= 0;
+      if (ok && fs->nprobes > 0) { /* the wall probes' stations, then their width */
+        hsize_t np = (hsize_t)fs->nprobes + 1;
+        double  pv[FLUID_STATE_MAX_PROBES + 1];
+        for (PetscInt k = 0; k <= fs->nprobes; k++) pv[k] = (double)fs->probes[k];
+        ok = FsiH5WriteDoubles(file, "wall_probes", 1, &np, pv) >= 0;
+      }
       ok  = ok && FsiH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
       ok  = ok && str >= 0 && H5Tset_size(str, strlen(fs->mesh_file) + 1) >= 0;
@@ -417,6 +425,15 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     if (has && cont) {
       PetscCall(PetscMalloc1(3 * fs->nv + 1, &fs->state_mesh_disp));
       PetscCall(FsiStateReadNodal(st, "mesh_displacement", ng, fs->nv, gids, 3, fs->state_mesh_disp));
+    }
+    fs->state_nprobes = -1;
+    if (cont) { /* the wall probes it had (none: the dataset is missing, as in files of earlier versions) */
+      PetscInt np;
+      PetscCall(FsiStateGetArrayLength(st, "wall_probes", &np));
+      if (np > 0 && np <= FLUID_STATE_MAX_PROBES + 1) {
+        PetscCall(FsiStateReadArray(st, "wall_probes", np, fs->state_probes));
+        fs->state_nprobes = np - 1;
+      }
     }
     PetscCall(FsiStateHas(st, "wss_integrals", &has));
     PetscCall(PetscFree(fs->state_wss));

@@ -46,7 +46,7 @@ static PetscErrorCode FluidMotionReceive(FluidSolver fs, FluidMotionLink *l, con
  * of each station (inlet and outlet rims left out), per accepted step. It is the displacement the
  * fluid received from fsi-meshmotion, i.e. the solid's interface displacement in an elastic scene.
  * From the times at which the probes peak, the pulse speed (first to last probe). */
-#define FLUID_MAX_PROBES 8
+#define FLUID_MAX_PROBES FLUID_STATE_MAX_PROBES
 typedef struct {
   PetscInt   n, nsteps, cap;
   PetscReal  s[FLUID_MAX_PROBES], width;
@@ -269,6 +269,9 @@ PetscErrorCode FluidRun(void)
     if (!set) probes.n = 0;
   }
   PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-probe_width", &probes.width, NULL));
+  fs->nprobes = probes.n; /* in the state file: a continued run must keep them (its probe history is carried) */
+  for (PetscInt k = 0; k < probes.n; k++) fs->probes[k] = probes.s[k];
+  fs->probes[probes.n] = probes.width;
   PetscCall(FluidSolverSetUp(fs));
   PetscCall(FluidSolverGetWallNodes(fs, &nwall, NULL, &gids, &coords));
   PetscCall(PetscMalloc1(3 * nwall, &force));
@@ -287,6 +290,16 @@ PetscErrorCode FluidRun(void)
     if (link.motion != MPI_COMM_NULL || fs->motion != FLUID_MOTION_NONE) PetscCall(FluidSolverSetMeshPosition(fs, fs->state_mesh_disp));
     else PetscCall(PetscPrintf(PETSC_COMM_WORLD, "fsi-fluid: %s holds a moved mesh; this scene does not move the mesh, so the flow goes on on the mesh file's\n", fs->initial_file));
     PetscCall(PetscFree(fs->state_mesh_disp));
+  }
+  if (fs->continued && fs->state_nprobes >= 0) { /* the probes' histories are carried: the same stations, or none */
+    PetscBool same = fs->state_nprobes == probes.n ? PETSC_TRUE : PETSC_FALSE;
+    char      was[256] = "", now[256] = "";
+    for (PetscInt k = 0; same && k <= probes.n; k++) same = PetscAbsReal(fs->state_probes[k] - fs->probes[k]) <= 1e-12 * PetscMax(1, PetscAbsReal(fs->probes[k])) ? PETSC_TRUE : PETSC_FALSE;
+    for (PetscInt k = 0; k < fs->state_nprobes; k++) PetscCall(PetscSNPrintf(was + strlen(was), sizeof was - strlen(was), "%s%g", k ? "," : "", (double)fs->state_probes[k]));
+    for (PetscInt k = 0; k < probes.n; k++) PetscCall(PetscSNPrintf(now + strlen(now), sizeof now - strlen(now), "%s%g", k ? "," : "", (double)probes.s[k]));
+    PetscCheck(same, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+               "fluid_wall_probes = [%s] (width %g) %s, the run it continues had [%s] (width %g): a continued run goes on with the probes' histories, so keep its wall_probes and probe_width",
+               now, (double)probes.width, FsiOptionOrigin("fluid_wall_probes"), was, (double)fs->state_probes[fs->state_nprobes]);
   }
   if (fs->state_wss) { /* continued: the WSS averages of the run before go on over this one's steps */
     for (PetscInt v = 0; v < fs->nv; v++) { /* owned vertices: a ghost's accumulate nothing (its WSS is its owner's) */

@@ -441,7 +441,8 @@ def continued():
     bad = [("no step common to all", [cut], "different steps"),
            ("a folder without state files", [tempfile.mkdtemp(prefix="fsitest-empty-")], "no readable coupler-state.h5"),
            ("time_start with continue_from", [first.outdir, "-time_start", "0.5"], "drop time_start"),
-           ("the output folder itself", [first.outdir, "-output", first.outdir], "another output folder")]
+           ("the output folder itself", [first.outdir, "-output", first.outdir], "another output folder"),
+           ("other wall probes (their histories are carried)", [first.outdir, "-fluid_wall_probes", "0.01,0.03"], "keep its wall_probes")]
     for what, args, text in bad:
         r = fsirun(COARSE, *opts, "-time_steps", "1", "-continue_from", *args, timeout=120)
         lines = r.error_lines()
