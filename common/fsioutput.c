@@ -247,6 +247,7 @@ static const char *FsiOutputRewrite(const char from[], const char to[], const Fs
     }
     if (n != (fld->cell ? nc : nv)) why = "has a field of another mesh";
     w = (double *)malloc(sizeof(double) * (n * c + 1));
+    if (!w) why = "is too large to rewrite here (out of memory)";
     for (hsize_t r = 0; !why && r < n; r++)
       for (hsize_t k = 0; k < c; k++) w[r * c + k] = v[(hsize_t)row[r] * c + k];
     dims[0] = n, dims[1] = c;
@@ -296,6 +297,7 @@ static const char *FsiOutputRowMap(const char oldmesh[], const char newmesh[], l
     for (hsize_t r = 0; !why && r < no; r++) gmax = PetscMax(gmax, (long long)go[r]);
     pos = (long long *)malloc(sizeof(long long) * (size_t)(gmax + 2));
     *rows[k] = (long long *)malloc(sizeof(long long) * (nn + 1));
+    if (!pos || !*rows[k]) why = "its node ids take too much memory";
     for (long long g = 0; !why && g <= gmax; g++) pos[g] = -1;
     for (hsize_t r = 0; !why && r < no; r++)
       if (go[r] >= 0) pos[(long long)go[r]] = (long long)r;
