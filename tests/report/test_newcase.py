@@ -4,7 +4,8 @@ The meshes are cases/bifurcation's lumen-fluid.msh / lumen-solid.msh (made from 
 tools/geometry/stl2meshes, ctest geometry-stl-bifurcation); the inflow is 40 samples of a 0.8-s cycle in
 mL/s, not the ICA's. Asserted:
   1. newcase writes rigid.yaml and elastic.yaml; they differ from the template's (cases/bifurcation)
-     only in the keys newcase sets (output, meshes, inflow, outlets, the mesh motion's slip);
+     only in the keys newcase sets (output, meshes, inflow, outlets, the mesh motion's slip, the
+     tissue support: 0.1 E h / R^2 of this wall, and on the ICA's own meshes the ICA's own 1e7 Pa/m);
   2. their outlets are tuned: fsi-windkessel on the written rigid.yaml gives 85.00-115.00 mmHg (the
      target) to 0.01 mmHg, with the flow split by Murray's law on the outlets' areas (A^(3/2));
   3. cases/ica/study --case on it runs 3 steps of each wall on the samples' own 0.8-s cycle and its
@@ -69,7 +70,8 @@ def main():
     check(p.returncode == 0 and os.path.exists(os.path.join(mine, "rigid.yaml")) and os.path.exists(os.path.join(mine, "elastic.yaml")),
           "newcase writes rigid.yaml and elastic.yaml")
     # 1. only the keys newcase sets differ from the template's
-    allowed = re.compile(r"^\('output',\)$|^\('fluid', 'mesh'\)$|^\('solid', 'mesh'\)$|^\('fluid', 'inlet', |^\('fluid', 'outlet|^\('meshmotion', 'slip'\)$")
+    allowed = re.compile(r"^\('output',\)$|^\('fluid', 'mesh'\)$|^\('solid', 'mesh'\)$|^\('fluid', 'inlet', |^\('fluid', 'outlet|^\('meshmotion', 'slip'\)$"
+                         r"|^\('solid', 'support_stiffness'\)$")
     for scene in ("rigid", "elastic"):
         a, b = keys(os.path.join(mine, scene + ".yaml")), keys(case("bifurcation", scene + ".yaml"))
         diff = sorted(str(k) for k in set(a) | set(b) if a.get(k) != b.get(k))
@@ -77,6 +79,9 @@ def main():
         check(not other, f"{scene}.yaml: the template's keys but those newcase sets ({len(diff)} differ: {', '.join(diff)})")
         check(a[("fluid", "outlets")] == "outlet_1,outlet_2" and a[("fluid", "inlet", "samples_file")].endswith("flow.csv"),
               f"{scene}.yaml: the mesh's two outlets and the samples")
+    # the tissue support for this wall: 0.1 E h / R^2 at the inlet, R = 2 mm and h = 0.3 mm (cases/bifurcation/README.md)
+    k = float(keys(os.path.join(mine, "elastic.yaml"))[("solid", "support_stiffness")])
+    check(abs(k / (0.1 * 1.0e6 * 0.3e-3 / 2e-3 ** 2) - 1) < 0.01, f"elastic.yaml: the tissue support {k:.4g} Pa/m = 0.1 E h / R^2 of this wall (7.5e6)")
     # 2. the outlets are tuned
     out = os.path.join(work, "wk.json")
     r = subprocess.run([os.path.join(BIN, "fsi-windkessel"), os.path.join(mine, "rigid.yaml"), "-json", out, "-target", "85,115", "-split", "murray"],
@@ -104,6 +109,11 @@ def main():
     k = keys(os.path.join(ica, "elastic.yaml"))
     check(p.returncode == 0 and k.get(("fluid", "outlets")) == "outlet" and k.get(("meshmotion", "slip")) == "inlet,outlet"
           and ("fluid", "outlet", "resistance") in k, "cases/ica as the template: one outlet, and the slip line added to its mesh motion")
+    ks, kica = float(k[("solid", "support_stiffness")]), float(keys(case("ica", "elastic.yaml"))[("solid", "support_stiffness")])
+    check(abs(ks / kica - 1) < 0.01, f"  ... and on the ICA's own meshes its own tissue support, {ks:.4g} Pa/m (cases/ica/elastic.yaml: {kica:.4g})")
+    p = newcase(os.path.join(work, "soft"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--support-fraction", "0.05")
+    k2 = float(keys(os.path.join(work, "soft", "elastic.yaml"))[("solid", "support_stiffness")])
+    check(p.returncode == 0 and abs(k2 / 3.75e6 - 1) < 0.01, f"--support-fraction 0.05: {k2:.4g} Pa/m")
     # 3. the study on it, on the samples' own cycle
     env = dict(os.environ, FSIRUN=os.path.join(BIN, "fsirun"))
     p = subprocess.run([sys.executable, case("ica", "study"), "--case", mine, "--startup-cycles", "0", "--cycles", "0.0375",
@@ -123,13 +133,14 @@ def main():
            ((os.path.join(work, "b4"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--target", "100,90"), "could not tune")]
     bad += [((os.path.join(work, "b5"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--template", os.path.join(work, "b5")), "no rigid.yaml"),
             ((case("bifurcation"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--force"), "template folder"),
-            ((os.path.join(work, "b6"), "--meshes", case("bifurcation", "lumen"), "--waveform", wave, "--flow", "4"), "below 1e-3")]
+            ((os.path.join(work, "b6"), "--meshes", case("bifurcation", "lumen"), "--waveform", wave, "--flow", "4"), "below 1e-3"),
+            ((os.path.join(work, "b7"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--support-fraction", "0"), "--support-fraction")]
     for args, word in bad:
         p = newcase(*args)
         errs = [l for l in p.stderr.splitlines() if l.startswith("error:")]
         check(p.returncode != 0 and len(errs) == 1 and word in errs[0] and "Traceback" not in p.stderr, f"one error line naming {word!r}: {errs[:1]}")
     check(not os.path.exists(os.path.join(work, "b4", ".newcase-draft.yaml")), "no draft left behind by the failed tuning")
-    check(not any(os.path.exists(os.path.join(work, b)) for b in ("b1", "b2", "b3", "b4", "b6")), "no case folder made for bad input")
+    check(not any(os.path.exists(os.path.join(work, b)) for b in ("b1", "b2", "b3", "b4", "b6", "b7")), "no case folder made for bad input")
     shutil.rmtree(work)
 
 
