@@ -118,7 +118,14 @@ PetscErrorCode MeshMotionRun(void)
   { /* a continued run: the largest displacement is over the history meshmotion.csv carries */
     PetscInt nb;
     PetscBool cont;
+    const char *mins[] = {"min_quality", "min_quality_ratio", "min_jacobian", "min_jacobian_ratio"};
+    PetscReal  *v, *to[] = {&tot.min_quality, &tot.min_quality_ratio, &tot.min_jacobian, &tot.min_jacobian_ratio};
     PetscCall(FsiCsvGetCarried(csv, "max_displacement", &nb, &tot.max_displacement, NULL));
+    PetscCall(FsiCsvGetCarriedRows(csv, 4, mins, &nb, &v)); /* and the mesh's quality (the carried part's at its accepted steps) */
+    for (PetscInt r = 0; r < nb; r++)
+      for (PetscInt k = 0; k < 4; k++)
+        if (!PetscIsNanReal(v[4 * r + k])) *to[k] = PetscMin(*to[k], v[4 * r + k]);
+    PetscCall(PetscFree(v));
     PetscCall(FsiGetContinueHistory(&cont, NULL, 0, NULL, &before)); /* its output steps are the history's */
   }
   snprintf(state, sizeof state, "%s/meshmotion-state.h5", outdir);
@@ -181,11 +188,10 @@ PetscErrorCode MeshMotionRun(void)
   }
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_chi", chi));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality_initial", st0.min_quality));
-  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality", tot.solves ? tot.min_quality : st0.min_quality));
-  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality_ratio", tot.solves ? tot.min_quality_ratio : 1));
-  PetscCall(
-      FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_m3", tot.solves ? tot.min_jacobian : st0.min_jacobian));
-  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_ratio", tot.solves ? tot.min_jacobian_ratio : 1));
+  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality", tot.min_quality < PETSC_MAX_REAL ? tot.min_quality : st0.min_quality));
+  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_quality_ratio", tot.min_quality_ratio < PETSC_MAX_REAL ? tot.min_quality_ratio : 1));
+  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_m3", tot.min_jacobian < PETSC_MAX_REAL ? tot.min_jacobian : st0.min_jacobian));
+  PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_min_jacobian_ratio", tot.min_jacobian_ratio < PETSC_MAX_REAL ? tot.min_jacobian_ratio : 1));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_max_displacement_m", tot.max_displacement));
   PetscCall(FsiParticipantSummaryAdd(p, "meshmotion_solves", (PetscReal)tot.solves));
   {

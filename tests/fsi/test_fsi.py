@@ -309,7 +309,8 @@ def same_steps(full, part, name, tol=1e-6):
             worst = max([worst] + [abs(float(a[key]) - float(b[key])) / scale for a, b in zip(f, q)])
         same = len(q) == len(f) and [x["step"] for x in f] == [x["step"] for x in q]
         check(same and worst < tol, f"{name}: {file} ({len(q)} rows; {', '.join(keys)}) within {worst:.1e} of the uninterrupted run's (tolerance {tol:g})")
-    for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_wss_pa", "max_displacement_m"):
+    for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_wss_pa", "max_displacement_m", "meshmotion_max_displacement_m",
+                "meshmotion_min_quality", "meshmotion_min_jacobian_ratio"):
         a, b = full.summary[key], part.summary[key]
         check(abs(a - b) <= 1e-6 * abs(a), f"{name}: summary.json {key} over the whole history, {b:.6g} (uninterrupted {a:.6g})")
 

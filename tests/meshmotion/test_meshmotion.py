@@ -281,6 +281,19 @@ def fluid():
           f"the continued run's fluid.csv holds the uninterrupted run's 5 steps: t = {', '.join(y['time'] for y in rb)} s, outlet flow within {worst:.1e}")
     mb = b.csv("meshmotion.csv")
     check([x["step"] for x in mb] == [str(k) for k in range(5)], f"and its meshmotion.csv steps 0 to 4: {[x['step'] for x in mb]}")
+    # a whole period (20 steps) as 16 + 4: the mesh motion's extremes (the largest expansion at a quarter
+    # period, the lowest quality at the largest contraction, three quarters) fall in the first part, so
+    # the continued summary has them only from the rows it carries
+    f20 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "20", timeout=300)
+    c16 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "16", timeout=300)
+    d4 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "4", "-continue_from", c16.outdir, timeout=300)
+    rows20 = f20.csv("meshmotion.csv")
+    peak = max(range(len(rows20)), key=lambda k: float(rows20[k]["max_displacement"]))
+    low = min(range(len(rows20)), key=lambda k: float(rows20[k]["min_quality"]))
+    check(f20.rc == c16.rc == d4.rc == 0 and peak < 16 and low < 16, f"20 steps: the mesh moves most at step {peak} and its quality is lowest at step {low}, in the first 16")
+    for key in ("meshmotion_max_displacement_m", "meshmotion_min_quality", "meshmotion_min_jacobian_ratio", "max_wall_displacement_m"):
+        x, y = f20.summary[key], d4.summary[key]
+        check(abs(y - x) <= 1e-6 * abs(x), f"16 + 4 steps: summary.json {key} {y:.8g} over the whole run (uninterrupted {x:.8g})")
 
 TESTS = {f.__name__: f for f in (expand, bend, ranks, matrix_lag, invert, scene, coupled, bad_input, fluid)}
 
