@@ -363,12 +363,16 @@ static PetscErrorCode FsiStandaloneNext(FsiParticipant p, FsiAction *action)
   case FSI_ACTION_ACCEPT:
     if (p->info.step >= 0 && !p->rank) {
       double now = MPI_Wtime(), per = now - p->t_step;
-      char a[32], b[32];
+      char a[32], b[32], run[64] = "";
+      long long before;
+      const char *from;
       FsiFormatSeconds(per, a, sizeof a);
       FsiFormatSeconds(per * (double)(p->nsteps - p->info.step - 1), b, sizeof b);
+      if (FsiContinueHistoryKnown(&before, &from)) /* a continued run: where it is in the whole run */
+        snprintf(run, sizeof run, " (%lld/%lld of the run)", before + (long long)p->info.step + 1, before + (long long)p->nsteps);
       PetscCall(PetscPrintf(PETSC_COMM_SELF,
-                            "%s: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  %s/step, %s left\n", FsiGetName(),
-                            p->info.step + 1, p->nsteps, (double)(p->info.time + p->info.dt), a, b));
+                            "%s: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s%s  %s/step, %s left\n", FsiGetName(),
+                            p->info.step + 1, p->nsteps, (double)(p->info.time + p->info.dt), run, a, b));
     }
     if (p->info.step + 1 >= p->nsteps) {
       *action = FSI_ACTION_FINISH;

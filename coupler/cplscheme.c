@@ -430,7 +430,11 @@ PetscErrorCode CplRun(void)
       double now = MPI_Wtime(), wall = now - ts, left;
       if (step == 0) cpl.step1_wall0 = now;
       left = (step == 0 ? wall : (now - cpl.step1_wall0) / (double)step) * (double)(nsteps - step - 1);
-      char a[32], b[32], res[256] = "";
+      char a[32], b[32], res[256] = "", run[64] = "";
+      long long before;
+      const char *from;
+      if (FsiContinueHistoryKnown(&before, &from)) /* a continued run: where it is in the whole run */
+        snprintf(run, sizeof run, " (%lld/%lld of the run)", before + (long long)step + 1, before + (long long)nsteps);
       {
         PetscReal row[3 + 2 * FSI_MAX_FIELDS + 1];
         PetscInt  nc = 0;
@@ -450,9 +454,9 @@ PetscErrorCode CplRun(void)
       FsiFormatSeconds(left, b, sizeof b);
       if (!quiet)
         PetscCall(PetscPrintf(PETSC_COMM_SELF,
-                              "coupler: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s  iterations %2" PetscInt_FMT
+                              "coupler: step %" PetscInt_FMT "/%" PetscInt_FMT " t = %.6g s%s  iterations %2" PetscInt_FMT
                               "  residual%s  %s/step, %s left\n",
-                              step + 1, nsteps, (double)(t + dt), k, res, a, b));
+                              step + 1, nsteps, (double)(t + dt), run, k, res, a, b));
     }
     /* after the step's row, as every component: a state file's step has its rows in the CSV files */
     PetscCall(FsiCheckpointDue(step + 1, &due));

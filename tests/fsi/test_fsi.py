@@ -368,6 +368,7 @@ def continued():
     more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir, *fields, "-checkpoint_interval", "2",
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
     converged(more, 6)
+    check("coupler: step 1/3 t = 0.0004 s (4/6 of the run)" in more.out, "its progress lines say where it is in the whole run (step 1/3 ... 4/6 of the run)")
     import h5py
     gens = {r: [round(float(h5py.File(os.path.join(more.outdir, f"{r}-state{g}.h5"), "r").attrs["time"]) / 1e-4) for g in ("-previous", "")]
             for r in ("coupler", "fluid", "solid", "meshmotion")}
@@ -426,6 +427,7 @@ def continued():
     check(len(fc) == 6 and [(x["step"], x["time"]) for x in fc] == [(x["step"], x["time"]) for x in fa] and dq < 1e-6,
           f"rigid scene, 3 + 3 steps: fluid.csv holds the uninterrupted run's 6 steps, the inflow within {dq:.1e}")
     same_averages(ra, rc, rb, "rigid scene, 3 + 3 steps")
+    check("step 3/3 t = 0.0006 s (6/6 of the run)" in rc.out, "the fluid alone says where it is in the whole run too (step 3/3 ... 6/6 of the run)")
     # the wall killed while it wrote step 3's file: its step-2 file is its newest, the others have 3 and 2
     import shutil
     cut = tempfile.mkdtemp(prefix="fsitest-cut-")
