@@ -18,12 +18,6 @@
     if ((expr) < 0) SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "HDF5 call %s failed (%s)", what, out->current_tmp);       \
   } while (0)
 
-/* two times of one step (as FsiSameTime of the state files; a CSV's %.10g is within it) */
-static PetscBool FsiCsvSameTime(double a, double b)
-{
-  return fabs(a - b) <= 1e-9 * PetscMax(1.0, fabs(a)) ? PETSC_TRUE : PETSC_FALSE;
-}
-
 typedef struct {
   char name[64];
   PetscInt ncomp;
@@ -355,7 +349,7 @@ static PetscErrorCode FsiOutputCarry(FsiOutput out)
       const FsiOutputStep *s = &steps[i];
       char from[2 * PETSC_MAX_PATH_LEN], to[2 * PETSC_MAX_PATH_LEN];
       /* the steps up to the continued one; a run's closing fields (its averages) are the continued run's to write */
-      if (s->step >= FSI_OUTPUT_FINAL_STEP || (s->time > time && !FsiCsvSameTime(s->time, time))) continue;
+      if (s->step >= FSI_OUTPUT_FINAL_STEP || (s->time > time && !FsiSameTime(s->time, time))) continue;
       snprintf(from, sizeof from, "%s/%s-%06" PetscInt_FMT ".h5", olddir, out->name, s->step);
       snprintf(to, sizeof to, "%s/%s-%06" PetscInt_FMT ".h5", out->dir, out->name, s->step);
       (void)remove(to);
@@ -778,7 +772,7 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
       p++;
     }
     if (k + 1 < csv->ncols) break;
-    if (!FsiCsvSameTime(v[csv->time_col], time) && v[csv->time_col] > time) break; /* after the continued step */
+    if (!FsiSameTime(v[csv->time_col], time) && v[csv->time_col] > time) break; /* after the continued step */
     fputs(line, csv->f);
     csv->last_time = v[csv->time_col];
     if (csv->ncarried == csv->rows_cap) {
@@ -909,7 +903,7 @@ PetscErrorCode FsiCsvWriteRow(FsiCsv csv, const PetscReal values[])
   PetscFunctionBeginUser;
   /* a continued run: a row of the step it continues from is there already; its steps number on */
   if (csv->carried && csv->ncarried && csv->time_col >= 0 &&
-      (values[csv->time_col] < csv->last_time || FsiCsvSameTime(values[csv->time_col], csv->last_time)))
+      (values[csv->time_col] < csv->last_time || FsiSameTime(values[csv->time_col], csv->last_time)))
     PetscFunctionReturn(PETSC_SUCCESS);
   if (csv->f) {
     char line[4096];

@@ -407,7 +407,7 @@ static double FsiStateTryTime(const char path[])
   return t;
 }
 
-static PetscBool FsiSameTime(double a, double b)
+PetscBool FsiSameTime(double a, double b)
 {
   return fabs(a - b) <= 1e-9 * PetscMax(1.0, fabs(a)) ? PETSC_TRUE : PETSC_FALSE;
 }

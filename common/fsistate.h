@@ -84,6 +84,8 @@ PetscErrorCode FsiGetCheckpointInterval(PetscInt *every);
 /* Whether a state file is due after this run's run_steps-th step: every checkpoint_interval steps of
    the whole history (a continued run's too, so that it checkpoints at the uninterrupted run's steps). */
 PetscErrorCode FsiCheckpointDue(PetscInt run_steps, PetscBool *due);
+/* Whether two times are those of one step (1e-9 relative; a CSV's %.10g is within it). */
+PetscBool FsiSameTime(double a, double b);
 /* The time stored in a state file (not collective). */
 PetscErrorCode FsiStateFileTime(const char path[], PetscReal *time);
 /* The n nodes' values of every rank gathered on rank 0 into global-id order: *all = [nglobal, ncomp]
