@@ -346,6 +346,7 @@ PetscErrorCode FluidRun(void)
   cols[ncols++] = "uniform_deviation_rel";
   cols[ncols++] = "uniform_pressure_deviation_rel";
   cols[ncols++] = "max_wall_displacement_m";
+  cols[ncols++] = "max_mesh_displacement_m";
   cols[ncols++] = "volume_m3";
   for (PetscInt k = 0; k < probes.n; k++) {
     PetscCall(PetscSNPrintf(probe_names[k], sizeof probe_names[k], "probe_%" PetscInt_FMT "_radial_m", k));
@@ -362,6 +363,8 @@ PetscErrorCode FluidRun(void)
     if (nb) max_wss = PetscMax(max_wss, m);
     PetscCall(FsiCsvGetCarried(csv, "max_wall_displacement_m", &nb, &m, NULL));
     if (nb) max_wall_disp = PetscMax(max_wall_disp, m);
+    PetscCall(FsiCsvGetCarried(csv, "max_mesh_displacement_m", &nb, &m, NULL));
+    if (nb) max_mesh_disp = PetscMax(max_mesh_disp, m);
     if (probes.n > 0) { /* the probes' history too: the pulse's peak times and speed over the whole run */
       const char *pc[1 + FLUID_MAX_PROBES];
       PetscReal  *v;
@@ -424,6 +427,7 @@ PetscErrorCode FluidRun(void)
       row[k++] = rep.uniform_deviation_rel;
       row[k++] = rep.uniform_pressure_deviation_rel;
       row[k++] = umax;
+      row[k++] = rep.max_mesh_displacement;
       row[k++] = rep.volume;
       for (PetscInt j = 0; j < probes.n; j++) row[k++] = radial[j];
       PetscCall(FsiCsvWriteRow(csv, row));

@@ -300,7 +300,7 @@ def same_steps(full, part, name, tol=1e-6):
           f"{name}: coupling.csv holds the uninterrupted run's steps, numbered the same, with its block iterations: {[int(x['iterations']) for x in pc]}")
     check(len(fc) == len(pc) and all(abs(float(a["time"]) - float(b["time"])) < 1e-12 for a, b in zip(fc, pc)),
           f"{name}: on the uninterrupted run's clock (t = {pc[0]['time']} to {pc[-1]['time']} s)")
-    for file, keys in (("fluid.csv", ("inlet_flow", "max_wall_displacement_m", "probe_0_radial_m", "probe_1_radial_m", "volume_m3")),
+    for file, keys in (("fluid.csv", ("inlet_flow", "max_wall_displacement_m", "max_mesh_displacement_m", "probe_0_radial_m", "probe_1_radial_m", "volume_m3")),
                        ("solid.csv", ("max_displacement_m", "kinetic_energy_j", "strain_energy_j"))):
         f, q = full.csv(file), part.csv(file)
         worst = 0

@@ -291,7 +291,8 @@ def fluid():
     peak = max(range(len(rows20)), key=lambda k: float(rows20[k]["max_displacement"]))
     low = min(range(len(rows20)), key=lambda k: float(rows20[k]["min_quality"]))
     check(f20.rc == c16.rc == d4.rc == 0 and peak < 16 and low < 16, f"20 steps: the mesh moves most at step {peak} and its quality is lowest at step {low}, in the first 16")
-    for key in ("meshmotion_max_displacement_m", "meshmotion_min_quality", "meshmotion_min_jacobian_ratio", "max_wall_displacement_m"):
+    for key in ("meshmotion_max_displacement_m", "meshmotion_min_quality", "meshmotion_min_jacobian_ratio", "max_wall_displacement_m",
+                "max_mesh_displacement_m"):
         x, y = f20.summary[key], d4.summary[key]
         check(abs(y - x) <= 1e-6 * abs(x), f"16 + 4 steps: summary.json {key} {y:.8g} over the whole run (uninterrupted {x:.8g})")
 
