@@ -24,10 +24,11 @@ static struct {
   PetscBool finished, reported, quiet_exit;
   FsiProcInfo *table;
   int world_size;
+  MPI_Comm comm; /* this executable's own communicator (PETSC_COMM_WORLD), split from MPI_COMM_WORLD */
   char last_error[FSI_REASON_LEN];
   void (*abort_hook)(const char *, int, void *);
   void *abort_ctx;
-} fsi = {.step = -1};
+} fsi = {.step = -1, .comm = MPI_COMM_NULL};
 
 const char *FsiCaseFile(void)
 {
@@ -267,6 +268,7 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   /* each executable of an MPMD job computes on its own communicator, never on MPI_COMM_WORLD */
   MPI_Comm_split(MPI_COMM_WORLD, appnum, wrank, &comm);
   PETSC_COMM_WORLD = comm;
+  fsi.comm         = comm;
   me.appnum        = appnum;
   me.role          = role;
   fsi.table        = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
@@ -308,6 +310,7 @@ PetscErrorCode FsiFinalize(void)
   fsi.table = NULL;
   PetscCall(PetscPopErrorHandler());
   PetscCall(PetscFinalize());
+  if (fsi.comm != MPI_COMM_NULL) MPI_Comm_free(&fsi.comm); /* after PETSc, which used it */
   MPI_Finalize();
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -603,6 +603,10 @@ PetscErrorCode FsiParticipantDestroy(FsiParticipant *pp)
   }
   FsiSetAbortHook(NULL, NULL);
   fsi_active = NULL;
+  /* the intercommunicators (freeing one is local: a peer that has ended or died is not waited for) */
+  if (p->cpl != MPI_COMM_NULL) PetscCallMPI(MPI_Comm_free(&p->cpl));
+  for (int r = 0; r < FSI_NUM_ROLES; r++)
+    if (p->peer[r] != MPI_COMM_NULL) PetscCallMPI(MPI_Comm_free(&p->peer[r]));
   for (int i = 0; i < p->nfields; i++) PetscCall(PetscFree(p->fields[i].values));
   PetscCall(PetscFree2(p->gids, p->coords));
   PetscCall(PetscFree(p->summary));

@@ -433,6 +433,7 @@ PetscErrorCode CplExchangeDestroy(CplExchange *ex)
     CplComponent *c = &ex->comp[r];
     PetscCall(PetscFree2(c->rank_n, c->rank_off));
     PetscCall(PetscFree2(c->to_canonical, c->buf));
+    if (c->inter != MPI_COMM_NULL) PetscCallMPI(MPI_Comm_free(&c->inter));
   }
   for (int g = 0; g < ex->nfields; g++) PetscCall(PetscFree2(ex->fields[g].values, ex->fields[g].prev));
   PetscCall(PetscFree2(ex->coords, ex->gids));

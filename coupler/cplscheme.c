@@ -489,7 +489,7 @@ PetscErrorCode CplRun(void)
   PetscCall(PetscFree(components_json));
   PetscCall(PetscFree5(x, xt, hist[0], hist[1], hist[2]));
   PetscCall(CplAccelDestroy(&acc));
+  FsiSetAbortHook(NULL, NULL); /* the hook tells the components through ex's communicators */
   PetscCall(CplExchangeDestroy(ex));
-  FsiSetAbortHook(NULL, NULL);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
