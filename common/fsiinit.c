@@ -273,6 +273,11 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   me.role          = role;
   fsi.table        = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
   MPI_Allgather(&me, 2, MPI_INT, fsi.table, 2, MPI_INT, MPI_COMM_WORLD);
+  if (wrank == 0) { /* every process of the job has started MPI: fsirun's start-up watch may end */
+    const char *started = getenv("FSI_STARTED_FILE");
+    FILE       *f       = started && started[0] ? fopen(started, "w") : NULL;
+    if (f) fclose(f);
+  }
 
   /* the sleep-poll waits (fsiwait.c) sleep for microseconds: without this, Linux rounds each sleep
      up by its default 50 us timer slack, and every hand-over between processes pays for it */

@@ -97,6 +97,30 @@ def hang():
     check(r.summary["status"] == "failed" and "reason" in r.summary, "summary.json says failed, with the reason")
 
 
+def not_mpi():
+    """An executable that is no MPI program in a component's place: one that exits at once (0) leaves
+    the others in MPI_Init, where no timeout of the framework runs yet; fsirun's start-up watch stops
+    the job (FSI_START_TIMEOUT, here 5 s) with one line. One that fails at once (exit 1) makes mpirun
+    stop the job without any component's word: fsirun says so in one line."""
+    env = dict(os.environ, FSI_START_TIMEOUT="5")
+    out = tempfile.mkdtemp(prefix="fsitest-")
+    t0 = time.time()
+    p = subprocess.run([os.path.join(BIN, "fsirun"), TOY, "-output", out, "-launch_solid_exe", "/bin/true"], capture_output=True,
+                       text=True, timeout=120, env=env, cwd=out)
+    dt, errs = time.time() - t0, [l for l in p.stderr.splitlines() if l.startswith("error: ")]
+    print(p.stderr[-2000:])
+    check(p.returncode != 0 and dt < 30, f"-launch_solid_exe /bin/true: the job is stopped (exit {p.returncode}) in {dt:.1f} s, not left waiting")
+    check(len(errs) == 1 and "not all started MPI within 5 s" in errs[0], f"with one line that says why: {errs}")
+    time.sleep(2)
+    left = subprocess.run(["pgrep", "-f", f"-output {out}"], capture_output=True, text=True).stdout.split()
+    check(not left, f"no process of it is left: {left}")
+    r = fsirun(TOY, "-launch_solid_exe", "/bin/false", timeout=120)
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "no component said why" in errs[0], f"-launch_solid_exe /bin/false: exit {r.rc}, one line: {errs}")
+    r = fsirun(TOY, "-time_steps", "2")
+    check(r.rc == 0 and not r.error_lines(), "a good job under the same watch runs as before")
+
+
 def nan_field():
     r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", "nan")
     check(r.rc != 0, "a NaN in an exchanged field stops the run")
@@ -261,6 +285,7 @@ TESTS = {
     "die_abort": lambda: die("abort"),
     "die_segv": lambda: die("segv"),
     "hang": hang,
+    "not_mpi": not_mpi,
     "nan_field": nan_field,
     "wait_cpu": wait_cpu,
     "dry_run": dry_run,
