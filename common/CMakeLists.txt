@@ -3,4 +3,4 @@
 file(GLOB FSI_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_library(fsicommon STATIC ${FSI_COMMON_SOURCES})
 target_include_directories(fsicommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fsicommon PUBLIC PkgConfig::PETSC PkgConfig::HDF5 metis::metis MPI::MPI_C m)
+target_link_libraries(fsicommon PUBLIC PkgConfig::PETSC PkgConfig::HDF5 PkgConfig::YAML metis::metis MPI::MPI_C m)

@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <yaml.h>
 
 static struct {
   FsiRole role;
@@ -26,6 +27,7 @@ static struct {
   int world_size;
   MPI_Comm comm; /* this executable's own communicator (PETSC_COMM_WORLD), split from MPI_COMM_WORLD */
   char last_error[FSI_REASON_LEN];
+  char context[512]; /* FsiSetErrorContext: what the component is doing, for errors PETSc raises */
   void (*abort_hook)(const char *, int, void *);
   void *abort_ctx;
 } fsi = {.step = -1, .comm = MPI_COMM_NULL};
@@ -106,6 +108,73 @@ static void FsiReport(const char *what, const char *extra_where)
   fflush(stderr);
 }
 
+void FsiSetErrorContext(const char *context)
+{
+  snprintf(fsi.context, sizeof fsi.context, "%s", context ? context : "");
+}
+
+/* The key whose value is `value` in the options (case file and command line), or 0: PETSc's own
+   messages on a value it cannot parse name the value only. */
+static int FsiKeyOfValue(const char *value, char key[], size_t len)
+{
+  char  *all = NULL;
+  size_t n   = strlen(value);
+  int    found = 0;
+  if (!n || PetscOptionsGetAll(NULL, &all) || !all) return 0;
+  for (char *c = strstr(all, value); c && !found; c = strstr(c + 1, value)) {
+    char *k;
+    if (c - all < 3 || c[-1] != ' ' || (c[n] && strncmp(c + n, " -", 2) && strcmp(c + n, " "))) continue; /* "-key value " */
+    for (k = c - 2; k > all && k[-1] != ' '; k--) {}
+    if (*k != '-') continue;
+    snprintf(key, len, "%.*s", (int)(c - 1 - (k + 1)), k + 1);
+    found = 1;
+  }
+  PetscFree(all);
+  return found;
+}
+
+/* Messages a user can act on, said in the case's terms: PETSc's parse errors name the value only,
+   and the framework's messages name the case file as the place of a key (a key given on the command
+   line is said to be there). */
+static void FsiExplain(const char *mess, char out[], size_t len)
+{
+  char        key[128], value[128], kind[32];
+  const char *c;
+  snprintf(out, len, "%s", mess);
+  if (!strncmp(mess, "Input string ", 13) && (c = strstr(mess, " has no ")) && c - mess - 13 < (int)sizeof value) {
+    snprintf(value, sizeof value, "%.*s", (int)(c - mess - 13), mess + 13); /* "1000 kg": up to " has no" */
+    if (FsiKeyOfValue(value, key, sizeof key))
+      snprintf(out, len, "%.100s = %.100s %s: not %s", key, value, FsiOptionOrigin(key), !strncmp(c + 8, "integer", 7) ? "an integer" : "a number");
+  } else if ((c = strstr(mess, "Unknown logical value: ")) && sscanf(c + 23, "%127s", value) == 1) {
+    if (FsiKeyOfValue(value, key, sizeof key))
+      snprintf(out, len, "%.100s = %.100s %s: not true or false (yes/no, 1/0)", key, value, FsiOptionOrigin(key));
+  } else if (sscanf(mess, "Unable to find requested %31s type %127s", kind, value) == 2) {
+    if (FsiKeyOfValue(value, key, sizeof key)) snprintf(out, len, "%.100s = %.100s %s: PETSc has no %s type of that name", key, value, FsiOptionOrigin(key), kind);
+  } else if (sscanf(mess, "Unknown option %127s for -%127[a-zA-Z0-9_]", value, key) == 2) {
+    const char *avail = strstr(mess, "Available options:");
+    snprintf(out, len, "%.100s = %.100s %s is not one of the choices:%.200s", key, value, FsiOptionOrigin(key), avail ? avail + 18 : "");
+    for (char *d = out + strlen(out); d > out && (d[-1] == '.' || d[-1] == ' '); d--) d[-1] = 0;
+  } else if (!strncmp(mess, "Insufficient data, read only", 28)) { /* PetscViewerRead at the end of a file */
+    snprintf(out, len, "the file ends before its data does (cut short?): %.200s", mess);
+  } else if (fsi.have_case) { /* "key = value in CASE: ..." with the key given on the command line */
+    char        in_case[PETSC_MAX_PATH_LEN + 8];
+    const char *at;
+    size_t      k = strspn(mess, "abcdefghijklmnopqrstuvwxyz0123456789_");
+    snprintf(in_case, sizeof in_case, " in %s", fsi.casefile);
+    at = strstr(mess, in_case);
+    if (k > 0 && k < sizeof key && at && (!strncmp(mess + k, " = ", 3) || !strncmp(mess + k, " in ", 4))) {
+      snprintf(key, sizeof key, "%.*s", (int)k, mess);
+      if (!strcmp(FsiOptionOrigin(key), "on the command line"))
+        snprintf(out, len, "%.*s on the command line%s", (int)(at - mess), mess, at + strlen(in_case));
+    }
+  }
+  if (fsi.context[0] && strncmp(out, fsi.context, strlen(fsi.context))) { /* what the component was doing */
+    char tmp[FSI_REASON_LEN];
+    snprintf(tmp, sizeof tmp, "%s", out);
+    snprintf(out, len, "%.250s: %.250s", fsi.context, tmp);
+  }
+}
+
 static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, const char *file, PetscErrorCode n,
                                       PetscErrorType p, const char *mess, void *ctx)
 {
@@ -117,10 +186,13 @@ static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, 
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
   }
+  char said[FSI_REASON_LEN];
   if (!mess || !mess[0]) {
     PetscErrorMessage(n, &text, NULL);
     mess = text ? text : "unknown error";
   }
+  FsiExplain(mess, said, sizeof said);
+  mess = said;
   /* a collective error is seen by every rank: one of them speaks */
   if (size > 1 && rank != 0) {
     fsi.reported = PETSC_TRUE;
@@ -140,8 +212,10 @@ static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, 
   case PETSC_ERR_FP:
   case PETSC_ERR_NOT_CONVERGED:
   case PETSC_ERR_LIB:
+  case PETSC_ERR_ARG_UNKNOWN_TYPE: /* a misspelt solver type */
     break;
   default:
+    if (fun && !strncmp(fun, "PetscOptions", 12)) break; /* a value PETSc's options cannot take */
     snprintf(loc, sizeof loc, "%s() in %s:%d", fun, file, line);
   }
   FsiReport(mess, loc);
@@ -239,12 +313,53 @@ static PetscErrorCode FsiCommandLinePaths(void)
 const char *FsiOptionOrigin(const char name[])
 {
   static char in_case[PETSC_MAX_PATH_LEN + 3];
-  if (name[0] == '-') name++;
-  for (int i = 1; i < fsi.argc; i++)
-    if (fsi.argv[i][0] == '-' && !strcasecmp(fsi.argv[i] + 1, name)) return "on the command line";
+  while (name[0] == '-') name++;
+  for (int i = 1; i < fsi.argc; i++) { /* -key or --key */
+    const char *a = fsi.argv[i];
+    if (a[0] != '-') continue;
+    while (a[0] == '-') a++;
+    if (!strcasecmp(a, name)) return "on the command line";
+  }
+  {
+    char      opt[256];
+    PetscBool set = PETSC_TRUE;
+    snprintf(opt, sizeof opt, "-%s", name);
+    if (PetscOptionsHasName(NULL, NULL, opt, &set) == PETSC_SUCCESS && !set) return "by default"; /* given nowhere */
+  }
   if (!fsi.have_case) return "in the options";
   snprintf(in_case, sizeof in_case, "in %s", fsi.casefile);
   return in_case;
+}
+
+/* A case file that is no valid YAML: where and why, from libyaml itself (PETSc's loader says only
+   "YAML parser loading error"). */
+static PetscErrorCode FsiCheckYAML(const char path[])
+{
+  yaml_parser_t   parser;
+  yaml_document_t doc;
+  FILE           *f = fopen(path, "rb");
+  char            why[512] = "";
+
+  PetscFunctionBeginUser;
+  PetscCheck(f, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "cannot open case file %s: %s", path, strerror(errno));
+  PetscCheck(yaml_parser_initialize(&parser), PETSC_COMM_WORLD, PETSC_ERR_MEM, "cannot start a YAML parser for %s", path);
+  yaml_parser_set_input_file(&parser, f);
+  for (;;) {
+    int empty;
+    if (!yaml_parser_load(&parser, &doc)) {
+      snprintf(why, sizeof why, "line %lu, column %lu: %s%s%s", (unsigned long)parser.problem_mark.line + 1,
+               (unsigned long)parser.problem_mark.column + 1, parser.problem ? parser.problem : "not valid YAML",
+               parser.context ? " " : "", parser.context ? parser.context : "");
+      break;
+    }
+    empty = !yaml_document_get_root_node(&doc);
+    yaml_document_delete(&doc);
+    if (empty) break; /* the end of the stream */
+  }
+  yaml_parser_delete(&parser);
+  fclose(f);
+  PetscCheck(!why[0], PETSC_COMM_WORLD, PETSC_ERR_FILE_UNEXPECTED, "case file %s is not valid YAML: %s", path, why);
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[])
@@ -299,6 +414,7 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
     FILE *f = fopen(fsi.casefile, "r");
     PetscCheck(f, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "cannot open case file %s: %s", fsi.casefile, strerror(errno));
     fclose(f);
+    PetscCall(FsiCheckYAML(fsi.casefile));
     PetscCall(PetscOptionsInsertFileYAML(PETSC_COMM_WORLD, NULL, fsi.casefile, PETSC_TRUE));
     /* the command line overrides the case file */
     PetscCall(PetscOptionsInsertArgs(NULL, *argc - 1, *argv + 1));

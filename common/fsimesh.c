@@ -1,5 +1,6 @@
 /* Gmsh -> distributed DMPlex with rank-independent vertex and cell ids. See fsimesh.h. */
 #include "fsimesh.h"
+#include "fsiparticipant.h"
 #include <petscsf.h>
 #include <metis.h>
 
@@ -288,7 +289,13 @@ PetscErrorCode FsiMeshLoad(MPI_Comm comm, const char file[], PetscInt ngroups, c
 
   PetscCall(PetscOptionsHasName(NULL, NULL, "-dm_plex_gmsh_use_regions", &set));
   if (!set) PetscCall(PetscOptionsSetValue(NULL, "-dm_plex_gmsh_use_regions", "true"));
-  PetscCall(DMPlexCreateGmshFromFile(comm, file, PETSC_TRUE, &serial));
+  {
+    char what[PETSC_MAX_PATH_LEN + 64];
+    snprintf(what, sizeof what, "reading the mesh file %s (gmsh MSH 2.2 or 4.1)", file);
+    FsiSetErrorContext(what); /* PETSc's reader names no file */
+    PetscCall(DMPlexCreateGmshFromFile(comm, file, PETSC_TRUE, &serial));
+    FsiSetErrorContext(NULL);
+  }
   if (!set) PetscCall(PetscOptionsClearValue(NULL, "-dm_plex_gmsh_use_regions"));
   PetscCall(FsiMeshCheckSerialCells(serial, file));
   for (PetscInt g = 0; g < ngroups; g++) PetscCall(FsiMeshCheckGroupFile(serial, file, groups[g]));

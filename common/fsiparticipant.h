@@ -83,8 +83,12 @@ void FsiAbort(PetscErrorCode ierr);
 
 /* The case file's path (NULL when none was given), this component's role and name. Not collective. */
 const char *FsiCaseFile(void);
-/* Where an option was given, for messages: "on the command line" or "in <the case file>". */
+/* Where an option was given, for messages: "on the command line", "in <the case file>", or "by default"
+   when it was given nowhere. */
 const char *FsiOptionOrigin(const char name[]);
+/* What the component is doing ("reading the mesh file F (key fluid: mesh)"), put before the message of
+   an error raised inside it (PETSc's own messages name no file); NULL clears it. Not collective. */
+void FsiSetErrorContext(const char *context);
 FsiRole FsiGetRole(void);
 const char *FsiGetName(void);
 /* The output folder (case key `output`, option -output), created if missing. */

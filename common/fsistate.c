@@ -8,6 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 #include <math.h>
+#include <errno.h>
+#include <sys/stat.h>
 
 struct _p_FsiState {
   MPI_Comm comm;
@@ -419,6 +421,14 @@ PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], Fs
   int first = -1;
 
   PetscFunctionBeginUser;
+  {
+    struct stat st;
+    PetscCheck(!stat(dir, &st), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "continue_from %s %s: %s (it names the output folder of the run to continue)", dir,
+               FsiOptionOrigin("continue_from"), strerror(errno));
+    PetscCheck(S_ISDIR(st.st_mode), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
+               "continue_from %s %s is a file, not a folder: give the output folder of the run to continue (the one holding its *-state.h5)", dir,
+               FsiOptionOrigin("continue_from"));
+  }
   for (int r = 0; r < FSI_NUM_ROLES; r++) {
     if (!present[r]) continue;
     for (int w = 0; w < 2; w++) {

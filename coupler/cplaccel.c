@@ -47,8 +47,8 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc)
   PetscCall(PetscOptionsGetString(NULL, NULL, "-cpl_accel_type", a->type, sizeof a->type, NULL));
   PetscCall(PetscFunctionListFind(CplAccelList, a->type, &create));
   PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-             "unknown acceleration cpl_accel_type = %s in %s (known: constant, aitken, iqnils)", a->type,
-             FsiCaseFile() ? FsiCaseFile() : "the options");
+             "cpl_accel_type = %s %s: no such acceleration (known: constant, aitken, iqnils)", a->type,
+             FsiOptionOrigin("cpl_accel_type"));
   a->relaxation = 0.1;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_relaxation", &a->relaxation, &set));
   PetscCheck(a->relaxation > 0 && a->relaxation <= 2, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,

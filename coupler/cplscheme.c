@@ -255,9 +255,9 @@ PetscErrorCode CplRun(void)
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_max_iterations", &max_its, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_min_iterations", &min_its, NULL));
   PetscCheck(max_its >= 1 && min_its >= 1 && min_its <= max_its, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-             "cpl_min_iterations = %" PetscInt_FMT " and cpl_max_iterations = %" PetscInt_FMT
-             " in %s: need 1 <= min <= max",
-             min_its, max_its, cf);
+             "cpl_min_iterations = %" PetscInt_FMT " (%s) and cpl_max_iterations = %" PetscInt_FMT
+             " (%s): need 1 <= min <= max",
+             min_its, FsiOptionOrigin("cpl_min_iterations"), max_its, FsiOptionOrigin("cpl_max_iterations"));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_rtol", &rtol, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_atol", &atol, NULL));
   PetscCheck(rtol > 0 || atol > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,

@@ -295,6 +295,20 @@ static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
   PetscCall(PetscOptionsEnum("-scheme", "Windkessel time scheme", NULL, FsiWindkesselSchemes, (PetscEnum)scheme, (PetscEnum *)&scheme, NULL));
   PetscOptionsEnd();
   PetscCall(PetscSNPrintf(key, sizeof key, "-%s", prefix));
+  if (o->model != FLUID_OUTLET_TRACTION) { /* a value missing or wrong: a misspelt key first, then the value, in the case's terms */
+    const char *need[3]   = {"capacitance", o->model == FLUID_OUTLET_RC ? "resistance" : "distal_resistance", "proximal_resistance"};
+    PetscReal   values[3] = {c, o->model == FLUID_OUTLET_RC ? r : rd, rp};
+    for (int k = 0; k < (o->model == FLUID_OUTLET_RC ? 2 : 3); k++) {
+      char name[200];
+      if (values[k] > 0 && !PetscIsInfOrNanReal(values[k])) continue;
+      if (k == 2 && values[k] == 0) continue; /* R_p = 0: an RCR outlet that is an RC one */
+      PetscCall(FsiCheckOptionsLeft(prefix));
+      PetscCall(PetscSNPrintf(name, sizeof name, "%s%s", prefix, need[k]));
+      SETERRQ(fs->comm, PETSC_ERR_USER_INPUT, "%s = %g %s: must be %s (an %s outlet takes %s)", name, (double)values[k], FsiOptionOrigin(name),
+              k == 2 ? "0 or positive" : "positive", o->model == FLUID_OUTLET_RC ? "RC" : "RCR",
+              o->model == FLUID_OUTLET_RC ? "resistance and capacitance" : "proximal_resistance, distal_resistance and capacitance");
+    }
+  }
   if (o->model == FLUID_OUTLET_RC) {
     PetscCheck(rp == 0 && rd == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rc in %s: give resistance and capacitance (proximal/distal_resistance are for rcr)", key, FsiCaseFile() ? FsiCaseFile() : "the options");
     PetscCall(FsiWindkesselSetUp(FSI_WINDKESSEL_RC, 0, c, r, pd, scheme, key, &o->wk));

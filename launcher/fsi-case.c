@@ -146,6 +146,25 @@ static PetscErrorCode CheckFiles(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The launcher's keys given without a value (`-time_steps` as the last word): PETSc takes them as
+   not set, and the run would be said to miss what the case file does give. */
+static PetscErrorCode CheckValuesGiven(void)
+{
+  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", "time_start", "continue_from", "checkpoint_interval", NULL};
+
+  PetscFunctionBeginUser;
+  for (int i = 0; keys[i]; i++) {
+    char      opt[64], value[8];
+    PetscBool has, set;
+    snprintf(opt, sizeof opt, "-%s", keys[i]);
+    PetscCall(PetscOptionsHasName(NULL, NULL, opt, &has));
+    if (!has) continue;
+    PetscCall(PetscOptionsGetString(NULL, NULL, opt, value, sizeof value, &set));
+    PetscCheck(set && value[0], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s %s has no value", keys[i], FsiOptionOrigin(keys[i]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* The keys the launcher owns: scene, output, time_dt, time_steps, time_start, launch_<role>_exe|ranks,
    and the keys every component reads: continue_from, checkpoint_interval (common/fsistate.h). */
 static PetscBool IsLauncherKey(const char *key)
@@ -204,6 +223,7 @@ static PetscErrorCode Run(int argc, char **argv)
 
   /* a typo first: a misspelt key would otherwise show up as a missing one */
   PetscCall(CheckTopLevelKeys());
+  PetscCall(CheckValuesGiven());
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-scene", SceneNames, (PetscEnum *)&scene, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "the case has no scene: key scene: rigid | elastic | prescribed | solid in %s", Case());

@@ -221,7 +221,15 @@ def bad_input():
             break
         i += n + 1
     open(inverted, "w").write("\n".join(lines))
+    # a mesh file cut short (PETSc's reader names no file: the message must)
+    cut = os.path.join(tempfile.mkdtemp(prefix="fsimesh-"), "cut.msh")
+    open(cut, "w").write(open(mesh).read()[:3000])
     cases = [
+        (("-fluid_mesh", cut), "reading the mesh file " + cut),
+        (("-fluid_outlet_resistence", "3e9"), "unknown key fluid_outlet_resistence"),  # the misspelt key, not "R = 0"
+        (("-fluid_outlet_resistance", "0"), "fluid_outlet_resistance = 0. on the command line: must be positive"),
+        (("-fluid_ksp_type", "gmress"), "fluid_ksp_type = gmress on the command line: PETSc has no KSP type"),
+        (("-fluid_density", "1000 kg"), "fluid_density = 1000 kg on the command line: not a number"),
         (("-fluid_outlets", "outflow"), "outflow"),
         (("-fluid_density", "0"), "fluid_density"),
         (("-fluid_viscosity", "-1"), "fluid_viscosity"),
@@ -238,7 +246,8 @@ def bad_input():
     for opts, word in cases:
         r = fsirun(wk, "-fluid_mesh", mesh, *opts, timeout=60)
         errs = r.error_lines()
-        check(r.rc != 0 and len(errs) >= 1 and word in errs[0], f"{' '.join(opts)}: non-zero exit, one error line naming {word!r}: {errs[:1]}")
+        check(r.rc != 0 and len(errs) >= 1 and word in errs[0] and ".c:" not in errs[0],
+              f"{' '.join(opts)}: non-zero exit, one error line naming {word!r} (and no place in the source): {errs[:1]}")
         check(not os.path.exists(os.path.join(r.outdir, "fluid-velocity.csv")), "no field output left behind")
     r = fsirun(wk, "-fluid_mesh", inverted, timeout=60)
     errs = r.error_lines()

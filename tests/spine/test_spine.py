@@ -234,14 +234,15 @@ def make_meshes():
     check(p.returncode != 0 and p.stderr.startswith("error: make-meshes:") and "Traceback" not in p.stderr, f"without gmsh: one error line, {p.stderr.strip()[:160]}")
 
 
-def bad(name, text, expect_words, before_start=True):
+def bad(name, text, expect_words, before_start=True, options=()):
     c = write_case(text)
-    r = fsirun(c, timeout=60)
+    r = fsirun(c, *options, timeout=60)
     errs = r.error_lines()
     check(r.rc != 0, f"{name}: non-zero exit")
     check(len(errs) == 1, f"{name}: one error line: {errs}")
     for w in expect_words:
         check(w in errs[0], f"{name}: the error names '{w}'")
+    check(".c:" not in errs[0], f"{name}: and no place in PETSc's or the framework's source: {errs[0]}")
     if before_start:
         check(r.summary is None and "coupler:" not in r.out, f"{name}: reported before any solver starts")
 
@@ -259,11 +260,21 @@ launch:
 def bad_cases():
     bad("unknown top-level key", GOOD.replace("time:", "tme:"), ["tme_dt", "case.yaml"])
     bad("unknown component key", GOOD + "fluid: {nodez: 10}\n", ["fluid_nodez", "case.yaml", "toy-fluid"], before_start=False)
-    bad("wrong type", GOOD.replace("dt: 0.1", "dt: abc"), ["abc"])
+    bad("wrong type", GOOD.replace("dt: 0.1", "dt: abc"), ["time_dt = abc in", "case.yaml", "not a number"])
+    bad("not YAML", GOOD + "fluid:\n  a: 1\n   b: 2\n", ["case.yaml", "not valid YAML", "line 10"])
+    # given on the command line: the messages say so, not "in case.yaml"
+    bad("wrong type on the command line", GOOD, ["time_steps = ten on the command line", "not an integer"], options=("-time_steps", "ten"))
+    bad("a key without its value", GOOD, ["time_steps on the command line has no value"], options=("-time_steps",))
+    bad("unknown option with two dashes", GOOD, ["-dryrun on the command line"], options=("--dryrun",))
+    bad("a coupler value on the command line", GOOD, ["cpl_rtol = -1", "on the command line", "at least one must be positive"], before_start=False,
+        options=("-cpl_rtol", "-1", "-cpl_atol", "0"))
+    bad("an unknown acceleration on the command line", GOOD, ["cpl_accel_type = iqn on the command line", "aitken"], before_start=False,
+        options=("-cpl_accel_type", "iqn"))
+    bad("continue_from a folder that is not there", GOOD, ["continue_from", "nothere", "No such file or directory"], options=("-continue_from", "nothere"))
     bad("missing mesh file", GOOD + "fluid: {mesh: nothere.msh}\n", ["fluid_mesh", "nothere.msh"])
     bad("missing data file", GOOD + "fluid: {waveform_file: nowave.txt}\n", ["fluid_waveform_file", "nowave.txt"])
     bad("elastic scene without a solid", GOOD.replace("solid: {exe: toy-solid}", "solid: {exe: none}"), ["solid", "elastic"])
-    bad("unknown scene", GOOD.replace("scene: elastic", "scene: elastik"), ["elastik"])
+    bad("unknown scene", GOOD.replace("scene: elastic", "scene: elastik"), ["scene = elastik in", "case.yaml", "rigid elastic prescribed solid"])
     bad("missing executable", GOOD.replace("toy-solid", "no-such-solid"), ["no-such-solid"])
     # typed by hand, without fsirun: the coupler refuses a coupled scene without a solid
     c = write_case(GOOD)
