@@ -3,6 +3,7 @@
 #include "fsiprotocol.h"
 #include "fsistate.h"
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <stdio.h>
@@ -28,6 +29,7 @@ static struct {
   MPI_Comm comm; /* this executable's own communicator (PETSC_COMM_WORLD), split from MPI_COMM_WORLD */
   char last_error[FSI_REASON_LEN];
   char context[512]; /* FsiSetErrorContext: what the component is doing, for errors PETSc raises */
+  char job_error[PETSC_MAX_PATH_LEN]; /* FSI_JOB_DIR/first-error (fsirun's job folder), or "" */
   void (*abort_hook)(const char *, int, void *);
   void *abort_ctx;
 } fsi = {.step = -1, .comm = MPI_COMM_NULL};
@@ -87,6 +89,33 @@ static void FsiWhere(char where[], size_t len)
     snprintf(where, len, "setup");
 }
 
+/* The job's first error line, kept where fsirun made a folder for the job (FSI_JOB_DIR): a process that
+   fails before it can tell the coupler (in its set-up) is killed by MPI_Abort, and the survivors,
+   stopped by SIGTERM, then know why, for summary.json. The first writer wins (O_EXCL). Signal-safe. */
+static void FsiJobErrorWrite(const char *line)
+{
+  int fd;
+  if (!fsi.job_error[0]) return;
+  fd = open(fsi.job_error, O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) return;
+  if (write(fd, line, strlen(line)) < 0) {
+  }
+  close(fd);
+}
+
+static const char *FsiJobErrorRead(char buf[], size_t len)
+{
+  int     fd;
+  ssize_t n;
+  if (!fsi.job_error[0] || (fd = open(fsi.job_error, O_RDONLY)) < 0) return NULL;
+  n = read(fd, buf, len - 1);
+  close(fd);
+  if (n <= 0) return NULL;
+  buf[n] = 0;
+  while (n > 0 && (buf[n - 1] == '\n' || buf[n - 1] == ' ')) buf[--n] = 0;
+  return buf;
+}
+
 /* Prints `error: <name>: <what> (<where>)` once per process; remembers the line for summary.json. */
 static void FsiReport(const char *what, const char *extra_where)
 {
@@ -106,6 +135,7 @@ static void FsiReport(const char *what, const char *extra_where)
   memcpy(fsi.last_error, line, sizeof fsi.last_error - 1); /* truncates a very long line for summary.json */
   fprintf(stderr, "%s\n", line);
   fflush(stderr);
+  FsiJobErrorWrite(fsi.last_error);
 }
 
 void FsiSetErrorContext(const char *context)
@@ -235,10 +265,13 @@ static void FsiSignal(int sig)
     if (write(STDERR_FILENO, msg, (size_t)n) < 0) {
     }
     fsi.reported = PETSC_TRUE;
+    FsiJobErrorWrite(msg);
   }
-  if (fsi.abort_hook)
-    fsi.abort_hook(sig == SIGTERM ? "the MPI job was terminated because another process died" : msg, sig,
-                   fsi.abort_ctx);
+  if (fsi.abort_hook) {
+    static char first[FSI_REASON_LEN];
+    const char *why = sig == SIGTERM ? FsiJobErrorRead(first, sizeof first) : msg;
+    fsi.abort_hook(why ? why : "the MPI job was stopped (SIGTERM): another process died, or the job was stopped from outside", sig, fsi.abort_ctx);
+  }
   fsi.quiet_exit = PETSC_TRUE;
   signal(sig, SIG_DFL);
   raise(sig);
@@ -388,10 +421,16 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   me.role          = role;
   fsi.table        = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
   MPI_Allgather(&me, 2, MPI_INT, fsi.table, 2, MPI_INT, MPI_COMM_WORLD);
-  if (wrank == 0) { /* every process of the job has started MPI: fsirun's start-up watch may end */
-    const char *started = getenv("FSI_STARTED_FILE");
-    FILE       *f       = started && started[0] ? fopen(started, "w") : NULL;
-    if (f) fclose(f);
+  { /* fsirun's folder for the job: "started" once every process of the job has started MPI (its
+       start-up watch ends), and the job's first error line */
+    const char *job = getenv("FSI_JOB_DIR");
+    if (job && job[0]) {
+      char  path[PETSC_MAX_PATH_LEN];
+      FILE *f;
+      snprintf(fsi.job_error, sizeof fsi.job_error, "%s/first-error", job);
+      snprintf(path, sizeof path, "%s/started", job);
+      if (wrank == 0 && (f = fopen(path, "w"))) fclose(f);
+    }
   }
 
   /* the sleep-poll waits (fsiwait.c) sleep for microseconds: without this, Linux rounds each sleep

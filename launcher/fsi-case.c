@@ -25,6 +25,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <fcntl.h>
+#include <errno.h>
 
 typedef enum { SCENE_RIGID, SCENE_ELASTIC, SCENE_PRESCRIBED, SCENE_SOLID } Scene;
 static const char *const SceneNames[] = {"rigid", "elastic", "prescribed", "solid", "Scene", "SCENE_", NULL};
@@ -165,6 +166,47 @@ static PetscErrorCode CheckValuesGiven(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The output folder can be made (or is one): tried by making the missing levels and removing them
+   again, since a writability test cannot tell (root may "write" into /proc). Otherwise every process
+   of the job would fail on it, each with its own line. */
+static PetscErrorCode CheckOutputFolder(const char out[])
+{
+  struct stat st;
+  char        path[PETSC_MAX_PATH_LEN], made[16][PETSC_MAX_PATH_LEN];
+  int         nmade = 0, err = 0;
+
+  PetscFunctionBeginUser;
+  if (!stat(out, &st)) {
+    PetscCheck(S_ISDIR(st.st_mode), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output %s %s is a file, not a folder", out, FsiOptionOrigin("output"));
+    PetscCheck(!access(out, W_OK | X_OK), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output folder %s %s: cannot write in it (%s)", out,
+               FsiOptionOrigin("output"), strerror(errno));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  snprintf(path, sizeof path, "%s", out);
+  for (char *c = path + 1;; c++) { /* each level from the top: mkdir -p, noting what it made */
+    char keep = *c;
+    if (keep != '/' && keep) continue;
+    *c = 0;
+    if (stat(path, &st)) {
+      if (mkdir(path, 0755)) {
+        err = errno;
+        *c = keep;
+        break;
+      }
+      if (nmade < 16) snprintf(made[nmade++], sizeof made[0], "%s", path);
+    } else if (!S_ISDIR(st.st_mode)) {
+      err = ENOTDIR;
+      *c = keep;
+      break;
+    }
+    *c = keep;
+    if (!keep) break;
+  }
+  for (int k = nmade - 1; k >= 0; k--) rmdir(made[k]);
+  PetscCheck(!err, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output folder %s %s cannot be made: %s", out, FsiOptionOrigin("output"), strerror(err));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* The keys the launcher owns: scene, output, time_dt, time_steps, time_start, launch_<role>_exe|ranks,
    and the keys every component reads: continue_from, checkpoint_interval (common/fsistate.h). */
 static PetscBool IsLauncherKey(const char *key)
@@ -230,6 +272,7 @@ static PetscErrorCode Run(int argc, char **argv)
   PetscCall(PetscOptionsGetString(NULL, NULL, "-output", output, sizeof output, &set));
   PetscCheck(set && output[0], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no output folder: key output in %s",
              Case());
+  PetscCall(CheckOutputFolder(output));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-time_dt", &dt, &set));
   PetscCheck(set, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "the case has no time step: key time: {dt: ...} in %s",
              Case());

@@ -245,6 +245,7 @@ def bad(name, text, expect_words, before_start=True, options=()):
     check(".c:" not in errs[0], f"{name}: and no place in PETSc's or the framework's source: {errs[0]}")
     if before_start:
         check(r.summary is None and "coupler:" not in r.out, f"{name}: reported before any solver starts")
+    return r
 
 
 GOOD = """scene: elastic
@@ -259,7 +260,10 @@ launch:
 
 def bad_cases():
     bad("unknown top-level key", GOOD.replace("time:", "tme:"), ["tme_dt", "case.yaml"])
-    bad("unknown component key", GOOD + "fluid: {nodez: 10}\n", ["fluid_nodez", "case.yaml", "toy-fluid"], before_start=False)
+    r = bad("unknown component key", GOOD + "fluid: {nodez: 10}\n", ["fluid_nodez", "case.yaml", "toy-fluid"], before_start=False)
+    # the fluid failed in its set-up, before it could tell the coupler: summary.json has its line all the same
+    why = (r.summary or {}).get("reason", "")
+    check(r.summary and r.summary["status"] == "failed" and r.error_lines()[0] in why, f"summary.json: failed, with the fluid's line as the reason: {why!r}")
     bad("wrong type", GOOD.replace("dt: 0.1", "dt: abc"), ["time_dt = abc in", "case.yaml", "not a number"])
     bad("not YAML", GOOD + "fluid:\n  a: 1\n   b: 2\n", ["case.yaml", "not valid YAML", "line 10"])
     # given on the command line: the messages say so, not "in case.yaml"
@@ -270,6 +274,9 @@ def bad_cases():
         options=("-cpl_rtol", "-1", "-cpl_atol", "0"))
     bad("an unknown acceleration on the command line", GOOD, ["cpl_accel_type = iqn on the command line", "aitken"], before_start=False,
         options=("-cpl_accel_type", "iqn"))
+    afile = write_case("not a folder\n", name="afile")
+    bad("output is a file", GOOD, ["output " + afile, "is a file, not a folder"], options=("-output", afile))  # once, not once per process
+    bad("output under a file", GOOD, ["output folder " + afile + "/sub", "cannot be made: Not a directory"], options=("-output", afile + "/sub"))
     bad("continue_from a folder that is not there", GOOD, ["continue_from", "nothere", "No such file or directory"], options=("-continue_from", "nothere"))
     bad("missing mesh file", GOOD + "fluid: {mesh: nothere.msh}\n", ["fluid_mesh", "nothere.msh"])
     bad("missing data file", GOOD + "fluid: {waveform_file: nowave.txt}\n", ["fluid_waveform_file", "nowave.txt"])
