@@ -3,6 +3,7 @@
 #include "fsimesh.h"
 #include "fsistate.h"
 #include <hdf5.h>
+#include <glob.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -342,7 +343,13 @@ static PetscErrorCode FsiOutputCarry(FsiOutput out)
     const char *w = NULL;
     snprintf(oldmesh, sizeof oldmesh, "%s/%s-mesh.h5", olddir, out->name);
     snprintf(newmesh, sizeof newmesh, "%s/%s-mesh.h5", out->dir, out->name);
-    if (n < 0) snprintf(why, sizeof why, "%s is missing or unreadable", old);
+    if (n < 0) { /* no index: a loss only if the run wrote field steps (with output_interval beyond its steps it wrote none) */
+      char   pattern[2 * PETSC_MAX_PATH_LEN];
+      glob_t g;
+      snprintf(pattern, sizeof pattern, "%s/%s-[0-9][0-9][0-9][0-9][0-9][0-9].h5", olddir, out->name);
+      if (!glob(pattern, 0, NULL, &g)) snprintf(why, sizeof why, "%s is missing or unreadable", old);
+      globfree(&g);
+    }
     else if (n > 0 && (w = FsiOutputRowMap(oldmesh, newmesh, &vrow, &nv, &crow, &nc, &same))) snprintf(why, sizeof why, "%s: %s", old, w);
     PetscCall(PetscCalloc1(PetscMax(n, 0) + 1, &keep));
     for (PetscInt i = 0; i < n && !why[0]; i++) {

@@ -479,12 +479,14 @@ PetscErrorCode CplRun(void)
   }
   cpl.active = PETSC_FALSE;
   PetscCall(FsiWriteSummaryJSON(ex->outdir, "ok", NULL, nsteps, MPI_Wtime() - cpl.t0, all_json));
-  if (!quiet)
-    PetscCall(PetscPrintf(
-        PETSC_COMM_SELF,
-        "coupler: done, %" PetscInt_FMT " steps, %.3g coupling iterations per step (at most %" PetscInt_FMT
-        "), %.3g s; summary in %s/summary.json\n",
-        nsteps, cpl.steps_before + nsteps ? (double)cpl.its_total / (double)(cpl.steps_before + nsteps) : 0.0, cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
+  if (!quiet) {
+    char whole[64] = ""; /* a continued run's iteration figures are over the whole run (summary.json's) */
+    if (cpl.steps_before > 0) snprintf(whole, sizeof whole, " (%" PetscInt_FMT " in the whole run)", cpl.steps_before + nsteps);
+    PetscCall(PetscPrintf(PETSC_COMM_SELF,
+                          "coupler: done, %" PetscInt_FMT " steps%s, %.3g coupling iterations per step%s (at most %" PetscInt_FMT "), %.3g s; summary in %s/summary.json\n",
+                          nsteps, whole, cpl.steps_before + nsteps ? (double)cpl.its_total / (double)(cpl.steps_before + nsteps) : 0.0,
+                          cpl.steps_before > 0 ? " over the whole run" : "", cpl.its_max, MPI_Wtime() - cpl.t0, ex->outdir));
+  }
   PetscCall(PetscFree(all_json));
   PetscCall(PetscFree(components_json));
   PetscCall(PetscFree5(x, xt, hist[0], hist[1], hist[2]));

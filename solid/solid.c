@@ -159,6 +159,13 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
                       NULL, s->lu_max_size, &s->lu_max_size, NULL));
   PetscCall(PetscOptionsInt("-output_every", "Write fields every n steps (0: at the end only)", NULL, s->output_every,
                             &s->output_every, NULL));
+  { /* the fluid's and the mesh motion's key, where 0 means no fields: the wall's has its own name */
+    PetscBool other;
+    PetscCall(PetscOptionsHasName(NULL, NULL, "-solid_output_interval", &other));
+    PetscCheck(!other, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "solid_output_interval %s: the wall's key is solid: {output_every: N} (fields every N steps; 0: at the end only)",
+               FsiOptionOrigin("solid_output_interval"));
+  }
   PetscCall(PetscOptionsBool("-energy", "Compute the energy every step (CSV)", NULL, s->compute_energy,
                              &s->compute_energy, NULL));
   PetscCall(PetscOptionsRealArray("-initial_displacement_sine",

@@ -450,6 +450,19 @@ def continued():
         r = fsirun(COARSE, *opts, "-time_steps", "1", "-continue_from", *args, timeout=120)
         lines = r.error_lines()
         check(r.rc != 0 and lines and text in lines[0], f"{what}: one error line ({lines[0] if lines else r.err[-300:]})")
+    # a run that wrote no mesh-motion field step (output_interval beyond its steps) has no index to carry:
+    # that is no loss, and no note; with its field files there but its index gone, the note says so
+    none = ("-meshmotion_output_interval", "5")
+    a = fsirun(COARSE, *opts, "-time_steps", "2", *none, timeout=120)
+    b = fsirun(COARSE, *opts, "-time_steps", "1", "-continue_from", a.outdir, *none, timeout=120)
+    notes = [l for l in b.err.splitlines() if "note:" in l]
+    check(a.rc == 0 and b.rc == 0 and not notes, f"continued from a run without mesh-motion fields: no note ({notes})")
+    lost = tempfile.mkdtemp(prefix="fsitest-lost-")
+    shutil.copytree(first.outdir, lost, dirs_exist_ok=True)
+    os.remove(os.path.join(lost, "solid.xdmf"))
+    c = fsirun(COARSE, *opts, "-time_steps", "1", "-continue_from", lost, *fields, timeout=120)
+    notes = [l for l in c.err.splitlines() if "note:" in l]
+    check(c.rc == 0 and len(notes) == 1 and "solid.xdmf is missing" in notes[0], f"continued from a folder whose solid.xdmf is gone, beside its field files: one note ({notes})")
 
 
 TESTS = {f.__name__: f for f in (pulse_tube, ranks, jacobian_keep, traction_inlet, mismatch, stl_artery, bifurcation, no_leaks, pulse_speed, continued)}

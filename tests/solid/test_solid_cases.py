@@ -143,6 +143,7 @@ def bad(what):
         "fixed_missing": (["-solid_fixed_z", "bottom,nosuch"], 'no physical group "nosuch"'),
         "inside_out": (["-solid_pressure", "5e6"], "turned inside out"),
         "unknown_key": (["-solid_Youngs", "1"], "solid_Youngs"),
+        "output_interval": (["-solid_output_interval", "2"], "the wall's key is solid: {output_every: N}"),  # the fluid's name for it
     }
     if what == "inverted_mesh":
         path, elem = inverted_mesh()
