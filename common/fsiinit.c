@@ -287,6 +287,7 @@ static void FsiAtExit(void)
     fprintf(stderr, "%s\n", line);
     fsi.reported = PETSC_TRUE;
     snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
+    FsiJobErrorWrite(line);
     /* still inside MPI: let the coupler write why the run failed */
     if (fsi.abort_hook) fsi.abort_hook(line, 0, fsi.abort_ctx);
   }
