@@ -23,7 +23,7 @@ static struct {
   int argc; /* the command line, whose options override the case file's */
   char **argv;
   PetscInt step;
-  PetscBool finished, reported, quiet_exit;
+  PetscBool finished, reported, printed, quiet_exit;
   FsiProcInfo *table;
   int world_size;
   MPI_Comm comm; /* this executable's own communicator (PETSC_COMM_WORLD), split from MPI_COMM_WORLD */
@@ -56,7 +56,7 @@ PetscInt FsiGetCurrentStep(void)
 }
 void FsiMarkReported(const char *line)
 {
-  fsi.reported = PETSC_TRUE;
+  fsi.reported = fsi.printed = PETSC_TRUE; /* by the process that printed it */
   if (line) snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
 }
 PetscBool FsiErrorWasReported(void)
@@ -133,6 +133,7 @@ static void FsiReport(const char *what, const char *extra_where)
   else
     snprintf(line, sizeof line, "error: %s: %s (%s)", fsi.name, clean, where);
   memcpy(fsi.last_error, line, sizeof fsi.last_error - 1); /* truncates a very long line for summary.json */
+  fsi.printed = PETSC_TRUE;
   fprintf(stderr, "%s\n", line);
   fflush(stderr);
   FsiJobErrorWrite(fsi.last_error);
@@ -144,28 +145,53 @@ void FsiSetErrorContext(const char *context)
 }
 
 /* The key whose value is `value` in the options (case file and command line), or 0: PETSc's own
-   messages on a value it cannot parse name the value only. */
+   messages on a value it cannot parse name the value only. Of several keys with that value, those of
+   this process's part (fluid_, solid_, meshmotion_, cpl_; the launcher's have none) are taken; if
+   still more than one, all of them ("time_dt or time_steps"). */
 static int FsiKeyOfValue(const char *value, char key[], size_t len)
 {
-  char  *all = NULL;
+  static const char *const prefix[] = {"cpl_", "fluid_", "solid_", "meshmotion_"};
+  char  *all = NULL, found[4][128];
   size_t n   = strlen(value);
-  int    found = 0;
+  int    nfound = 0, nours = 0, ours[4];
   if (!n || PetscOptionsGetAll(NULL, &all) || !all) return 0;
-  for (char *c = strstr(all, value); c && !found; c = strstr(c + 1, value)) {
+  for (char *c = strstr(all, value); c && nfound < 4; c = strstr(c + 1, value)) {
     char *k;
     if (c - all < 3 || c[-1] != ' ' || (c[n] && strncmp(c + n, " -", 2) && strcmp(c + n, " "))) continue; /* "-key value " */
     for (k = c - 2; k > all && k[-1] != ' '; k--) {}
-    if (*k != '-') continue;
-    snprintf(key, len, "%.*s", (int)(c - 1 - (k + 1)), k + 1);
-    found = 1;
+    if (*k != '-' || c - 1 - (k + 1) <= 0 || c - 1 - (k + 1) >= (long)sizeof found[0]) continue;
+    snprintf(found[nfound], sizeof found[0], "%.*s", (int)(c - 1 - (k + 1)), k + 1);
+    nfound++;
   }
   PetscFree(all);
-  return found;
+  for (int i = 0; i < nfound; i++) { /* this process's part: the launcher (fsirun) has the keys with no part's prefix */
+    int mine = !strcmp(fsi.name, "fsirun");
+    for (int r = 0; r < 4; r++)
+      if (!strncmp(found[i], prefix[r], strlen(prefix[r]))) mine = !strcmp(fsi.name, "fsirun") ? 0 : (int)fsi.role == r;
+    if (mine) ours[nours++] = i;
+  }
+  if (!nours)
+    for (int i = 0; i < nfound; i++) ours[nours++] = i;
+  key[0] = 0;
+  for (int i = 0; i < nours; i++) {
+    size_t l = strlen(key);
+    snprintf(key + l, len - l, "%s%s", i ? " or " : "", found[ours[i]]);
+  }
+  return nours > 0;
 }
 
 /* Messages a user can act on, said in the case's terms: PETSc's parse errors name the value only,
    and the framework's messages name the case file as the place of a key (a key given on the command
    line is said to be there). */
+/* FsiOptionOrigin of the first of FsiKeyOfValue's keys ("time_dt or time_steps") */
+static const char *FsiOriginOf(const char *keys)
+{
+  char        first[128];
+  const char *or = strstr(keys, " or ");
+  snprintf(first, sizeof first, "%.*s", or ? (int)(or - keys) : (int)strlen(keys), keys);
+  return FsiOptionOrigin(first);
+}
+
 static void FsiExplain(const char *mess, char out[], size_t len)
 {
   char        key[128], value[128], kind[32];
@@ -174,15 +200,15 @@ static void FsiExplain(const char *mess, char out[], size_t len)
   if (!strncmp(mess, "Input string ", 13) && (c = strstr(mess, " has no ")) && c - mess - 13 < (int)sizeof value) {
     snprintf(value, sizeof value, "%.*s", (int)(c - mess - 13), mess + 13); /* "1000 kg": up to " has no" */
     if (FsiKeyOfValue(value, key, sizeof key))
-      snprintf(out, len, "%.100s = %.100s %s: not %s", key, value, FsiOptionOrigin(key), !strncmp(c + 8, "integer", 7) ? "an integer" : "a number");
+      snprintf(out, len, "%.100s = %.100s %s: not %s", key, value, FsiOriginOf(key), !strncmp(c + 8, "integer", 7) ? "an integer" : "a number");
   } else if ((c = strstr(mess, "Unknown logical value: ")) && sscanf(c + 23, "%127s", value) == 1) {
     if (FsiKeyOfValue(value, key, sizeof key))
-      snprintf(out, len, "%.100s = %.100s %s: not true or false (yes/no, 1/0)", key, value, FsiOptionOrigin(key));
+      snprintf(out, len, "%.100s = %.100s %s: not true or false (yes/no, 1/0)", key, value, FsiOriginOf(key));
   } else if (sscanf(mess, "Unable to find requested %31s type %127s", kind, value) == 2) {
-    if (FsiKeyOfValue(value, key, sizeof key)) snprintf(out, len, "%.100s = %.100s %s: PETSc has no %s type of that name", key, value, FsiOptionOrigin(key), kind);
+    if (FsiKeyOfValue(value, key, sizeof key)) snprintf(out, len, "%.100s = %.100s %s: PETSc has no %s type of that name", key, value, FsiOriginOf(key), kind);
   } else if (sscanf(mess, "Unknown option %127s for -%127[a-zA-Z0-9_]", value, key) == 2) {
     const char *avail = strstr(mess, "Available options:");
-    snprintf(out, len, "%.100s = %.100s %s is not one of the choices:%.200s", key, value, FsiOptionOrigin(key), avail ? avail + 18 : "");
+    snprintf(out, len, "%.100s = %.100s %s is not one of the choices:%.200s", key, value, FsiOriginOf(key), avail ? avail + 18 : "");
     for (char *d = out + strlen(out); d > out && (d[-1] == '.' || d[-1] == ' '); d--) d[-1] = 0;
   } else if (!strncmp(mess, "Insufficient data, read only", 28)) { /* PetscViewerRead at the end of a file */
     snprintf(out, len, "the file ends before its data does (cut short?): %.200s", mess);
@@ -256,7 +282,7 @@ static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, 
    mpirun stops the survivors when another process died: they stay quiet. */
 static void FsiSignal(int sig)
 {
-  char msg[256];
+  char msg[256] = "";
   if (sig != SIGTERM && !fsi.reported) {
     char where[64];
     FsiWhere(where, sizeof where);
@@ -264,12 +290,12 @@ static void FsiSignal(int sig)
         snprintf(msg, sizeof msg, "error: %s: killed by signal %d (%s) (%s)\n", fsi.name, sig, strsignal(sig), where);
     if (write(STDERR_FILENO, msg, (size_t)n) < 0) {
     }
-    fsi.reported = PETSC_TRUE;
+    fsi.reported = fsi.printed = PETSC_TRUE;
     FsiJobErrorWrite(msg);
   }
   if (fsi.abort_hook) {
     static char first[FSI_REASON_LEN];
-    const char *why = sig == SIGTERM ? FsiJobErrorRead(first, sizeof first) : msg;
+    const char *why = sig == SIGTERM ? FsiJobErrorRead(first, sizeof first) : msg[0] ? msg : fsi.last_error; /* a signal after the report */
     fsi.abort_hook(why ? why : "the MPI job was stopped (SIGTERM): another process died, or the job was stopped from outside", sig, fsi.abort_ctx);
   }
   fsi.quiet_exit = PETSC_TRUE;
@@ -285,7 +311,7 @@ static void FsiAtExit(void)
     char line[256];
     snprintf(line, sizeof line, "error: %s: exited without finishing the run (%s)", fsi.name, where);
     fprintf(stderr, "%s\n", line);
-    fsi.reported = PETSC_TRUE;
+    fsi.reported = fsi.printed = PETSC_TRUE;
     snprintf(fsi.last_error, sizeof fsi.last_error, "%s", line);
     FsiJobErrorWrite(line);
     /* still inside MPI: let the coupler write why the run failed */
@@ -376,14 +402,19 @@ static PetscErrorCode FsiCheckYAML(const char path[])
 
   PetscFunctionBeginUser;
   PetscCheck(f, PETSC_COMM_WORLD, PETSC_ERR_FILE_OPEN, "cannot open case file %s: %s", path, strerror(errno));
-  PetscCheck(yaml_parser_initialize(&parser), PETSC_COMM_WORLD, PETSC_ERR_MEM, "cannot start a YAML parser for %s", path);
+  if (!yaml_parser_initialize(&parser)) fclose(f);
+  PetscCheck(f && parser.error == YAML_NO_ERROR, PETSC_COMM_WORLD, PETSC_ERR_MEM, "cannot start a YAML parser for %s", path);
   yaml_parser_set_input_file(&parser, f);
   for (;;) {
     int empty;
     if (!yaml_parser_load(&parser, &doc)) {
-      snprintf(why, sizeof why, "line %lu, column %lu: %s%s%s", (unsigned long)parser.problem_mark.line + 1,
-               (unsigned long)parser.problem_mark.column + 1, parser.problem ? parser.problem : "not valid YAML",
-               parser.context ? " " : "", parser.context ? parser.context : "");
+      if (parser.error == YAML_READER_ERROR) /* not UTF-8 text (a Latin-1 letter, UTF-16): no line is known */
+        snprintf(why, sizeof why, "byte %lu: %s (save it as UTF-8 text)", (unsigned long)parser.problem_offset + 1,
+                 parser.problem ? parser.problem : "cannot read it");
+      else
+        snprintf(why, sizeof why, "line %lu, column %lu: %s%s%s", (unsigned long)parser.problem_mark.line + 1,
+                 (unsigned long)parser.problem_mark.column + 1, parser.problem ? parser.problem : "not valid YAML",
+                 parser.context ? " " : "", parser.context ? parser.context : "");
       break;
     }
     empty = !yaml_document_get_root_node(&doc);
@@ -479,6 +510,17 @@ PetscErrorCode FsiFinalize(void)
 void FsiAbort(PetscErrorCode ierr)
 {
   if (!fsi.reported) FsiReport("the run stopped on an error", NULL);
+  else if (!fsi.printed && fsi.job_error[0] && fsi.last_error[0]) {
+    /* a rank other than a communicator's first kept quiet on an error it took for a collective one,
+       which that first rank reports: if none has after a second, it was this rank's alone */
+    struct stat st;
+    for (int i = 0; i < 20 && stat(fsi.job_error, &st); i++) usleep(50000);
+    if (stat(fsi.job_error, &st)) {
+      fprintf(stderr, "%s\n", fsi.last_error);
+      fflush(stderr);
+      FsiJobErrorWrite(fsi.last_error);
+    }
+  }
   if (fsi.abort_hook) fsi.abort_hook(fsi.last_error, 0, fsi.abort_ctx);
   fsi.quiet_exit = PETSC_TRUE;
   if (fsi.world_size <= 1) exit(1);

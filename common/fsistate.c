@@ -423,8 +423,9 @@ PetscErrorCode FsiContinueChoose(const char dir[], const PetscBool present[], Fs
   PetscFunctionBeginUser;
   {
     struct stat st;
-    PetscCheck(!stat(dir, &st), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "continue_from %s %s: %s (it names the output folder of the run to continue)", dir,
-               FsiOptionOrigin("continue_from"), strerror(errno));
+    int e = stat(dir, &st) ? errno : 0;
+    PetscCheck(!e, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "continue_from %s %s: %s (it names the output folder of the run to continue)", dir,
+               FsiOptionOrigin("continue_from"), strerror(e));
     PetscCheck(S_ISDIR(st.st_mode), PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN,
                "continue_from %s %s is a file, not a folder: give the output folder of the run to continue (the one holding its *-state.h5)", dir,
                FsiOptionOrigin("continue_from"));

@@ -274,6 +274,31 @@ static PetscErrorCode FluidInletVelocity(FluidSolver fs, PetscInt v, PetscReal t
 }
 
 /* ------------------------------------------------------------------ options */
+/* The keys given under this outlet's prefix that it did not read (a misspelt one): one error line.
+   Keys of another outlet whose name begins with this one's and "_" (outlet, outlet_2) are that
+   outlet's, not yet read. */
+static PetscErrorCode FluidOutletUnknownKeys(FluidSolver fs, FluidOutlet *o, const char prefix[])
+{
+  PetscInt n;
+  char   **names, **values, bad[512] = "";
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(NULL, &n, &names, &values));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscBool other = PETSC_FALSE;
+    if (strncmp(names[i], prefix, strlen(prefix))) continue;
+    for (PetscInt k = 0; k < fs->noutlets; k++) {
+      size_t l = strlen(fs->outlet[k].name);
+      if (&fs->outlet[k] != o && l > strlen(o->name) && !strncmp(names[i] + 6, fs->outlet[k].name, l) && names[i][6 + l] == '_') other = PETSC_TRUE; /* after "fluid_" */
+    }
+    if (!other && !bad[0]) PetscCall(PetscSNPrintf(bad, sizeof bad, "%s", names[i]));
+  }
+  PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscCheck(!bad[0], fs->comm, PETSC_ERR_USER_INPUT, "unknown key %s %s: outlet %s takes model, resistance, capacitance, proximal_resistance, distal_resistance, distal_pressure, initial_pressure, scheme",
+             bad, FsiOptionOrigin(bad), o->name);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
 {
   char      prefix[128], key[160];
@@ -302,7 +327,7 @@ static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
       char name[200];
       if (values[k] > 0 && !PetscIsInfOrNanReal(values[k])) continue;
       if (k == 2 && values[k] == 0) continue; /* R_p = 0: an RCR outlet that is an RC one */
-      PetscCall(FsiCheckOptionsLeft(prefix));
+      PetscCall(FluidOutletUnknownKeys(fs, o, prefix));
       PetscCall(PetscSNPrintf(name, sizeof name, "%s%s", prefix, need[k]));
       SETERRQ(fs->comm, PETSC_ERR_USER_INPUT, "%s = %g %s: must be %s (an %s outlet takes %s)", name, (double)values[k], FsiOptionOrigin(name),
               k == 2 ? "0 or positive" : "positive", o->model == FLUID_OUTLET_RC ? "RC" : "RCR",
@@ -497,11 +522,11 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
     if (fit->header_line) PetscCall(PetscInfo(NULL, "samples file %s: line %" PetscInt_FMT " read as a header (no numbers in it)\n", samples, fit->header_line));
   }
   fs->noutlets = noutlets;
-  for (PetscInt i = 0; i < noutlets; i++) {
+  for (PetscInt i = 0; i < noutlets; i++) { /* all the names first: FluidOutletUnknownKeys tells the outlets' keys apart */
     PetscCall(PetscStrncpy(fs->outlet[i].name, outlets[i], sizeof fs->outlet[i].name));
     PetscCall(PetscFree(outlets[i]));
-    PetscCall(FluidOutletSetFromOptions(fs, &fs->outlet[i]));
   }
+  for (PetscInt i = 0; i < noutlets; i++) PetscCall(FluidOutletSetFromOptions(fs, &fs->outlet[i]));
   fs->ctx.rho                    = fs->rho;
   fs->ctx.mu                     = fs->mu;
   fs->ctx.include_lsic           = fs->lsic ? 1 : 0;

@@ -172,14 +172,15 @@ static PetscErrorCode CheckValuesGiven(void)
 static PetscErrorCode CheckOutputFolder(const char out[])
 {
   struct stat st;
-  char        path[PETSC_MAX_PATH_LEN], made[16][PETSC_MAX_PATH_LEN];
+  char        path[PETSC_MAX_PATH_LEN];
+  size_t      made[PETSC_MAX_PATH_LEN / 2]; /* where each level this made ends in path */
   int         nmade = 0, err = 0;
 
   PetscFunctionBeginUser;
   if (!stat(out, &st)) {
     PetscCheck(S_ISDIR(st.st_mode), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output %s %s is a file, not a folder", out, FsiOptionOrigin("output"));
-    PetscCheck(!access(out, W_OK | X_OK), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output folder %s %s: cannot write in it (%s)", out,
-               FsiOptionOrigin("output"), strerror(errno));
+    int e = access(out, W_OK | X_OK) ? errno : 0;
+    PetscCheck(!e, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output folder %s %s: cannot write in it (%s)", out, FsiOptionOrigin("output"), strerror(e));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   snprintf(path, sizeof path, "%s", out);
@@ -193,7 +194,7 @@ static PetscErrorCode CheckOutputFolder(const char out[])
         *c = keep;
         break;
       }
-      if (nmade < 16) snprintf(made[nmade++], sizeof made[0], "%s", path);
+      made[nmade++] = (size_t)(c - path);
     } else if (!S_ISDIR(st.st_mode)) {
       err = ENOTDIR;
       *c = keep;
@@ -202,7 +203,10 @@ static PetscErrorCode CheckOutputFolder(const char out[])
     *c = keep;
     if (!keep) break;
   }
-  for (int k = nmade - 1; k >= 0; k--) rmdir(made[k]);
+  for (int k = nmade - 1; k >= 0; k--) { /* the deepest first */
+    path[made[k]] = 0;
+    rmdir(path);
+  }
   PetscCheck(!err, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "output folder %s %s cannot be made: %s", out, FsiOptionOrigin("output"), strerror(err));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -357,6 +361,12 @@ static PetscErrorCode Run(int argc, char **argv)
        stdout (-log_view, -memory_view, ... at PetscFinalize) never becomes part of the command */
     FILE *o = fcntl(3, F_GETFD) != -1 ? fdopen(3, "w") : stdout;
     PetscCheck(o, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot write the command");
+    if (fcntl(4, F_GETFD) != -1) { /* the output folder, for fsirun's job folder (in it: every process sees it) */
+      FILE *d = fdopen(4, "w");
+      PetscCheck(d, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot write the output folder's name");
+      fprintf(d, "%s", output);
+      fclose(d);
+    }
     if (FsiCaseFile()[0] == '/')
       snprintf(casepath, sizeof casepath, "%s", FsiCaseFile());
     else {

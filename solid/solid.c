@@ -162,7 +162,7 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
   { /* the fluid's and the mesh motion's key, where 0 means no fields: the wall's has its own name */
     PetscBool other;
     PetscCall(PetscOptionsHasName(NULL, NULL, "-solid_output_interval", &other));
-    PetscCheck(!other, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+    PetscCheck(!other, s->comm, PETSC_ERR_USER_INPUT,
                "solid_output_interval %s: the wall's key is solid: {output_every: N} (fields every N steps; 0: at the end only)",
                FsiOptionOrigin("solid_output_interval"));
   }

@@ -100,9 +100,9 @@ def hang():
 def not_mpi():
     """An executable that is no MPI program in a component's place: one that exits at once (0) leaves
     the others in MPI_Init, where no timeout of the framework runs yet; fsirun's start-up watch stops
-    the job (FSI_START_TIMEOUT, here 5 s) with one line. One that fails at once (exit 1) makes mpirun
+    the job (FSI_START_TIMEOUT, here 8 s) with one line. One that fails at once (exit 1) makes mpirun
     stop the job without any component's word: fsirun says so in one line."""
-    env = dict(os.environ, FSI_START_TIMEOUT="5")
+    env = dict(os.environ, FSI_START_TIMEOUT="08")  # eight seconds (bash would read 08 as a wrong octal number)
     out = tempfile.mkdtemp(prefix="fsitest-")
     t0 = time.time()
     p = subprocess.run([os.path.join(BIN, "fsirun"), TOY, "-output", out, "-launch_solid_exe", "/bin/true"], capture_output=True,
@@ -110,7 +110,7 @@ def not_mpi():
     dt, errs = time.time() - t0, [l for l in p.stderr.splitlines() if l.startswith("error: ")]
     print(p.stderr[-2000:])
     check(p.returncode != 0 and dt < 30, f"-launch_solid_exe /bin/true: the job is stopped (exit {p.returncode}) in {dt:.1f} s, not left waiting")
-    check(len(errs) == 1 and "not all started MPI within 5 s" in errs[0], f"with one line that says why: {errs}")
+    check(len(errs) == 1 and "not all started MPI within 8 s" in errs[0], f"with one line that says why: {errs}")
     time.sleep(2)
     left = subprocess.run(["pgrep", "-f", f"-output {out}"], capture_output=True, text=True).stdout.split()
     check(not left, f"no process of it is left: {left}")
@@ -265,6 +265,7 @@ def bad_cases():
     why = (r.summary or {}).get("reason", "")
     check(r.summary and r.summary["status"] == "failed" and r.error_lines()[0] in why, f"summary.json: failed, with the fluid's line as the reason: {why!r}")
     bad("wrong type", GOOD.replace("dt: 0.1", "dt: abc"), ["time_dt = abc in", "case.yaml", "not a number"])
+    bad("a value two keys have", GOOD.replace("steps: 2", "steps: 0.1"), ["time_dt or time_steps = 0.1 in", "not an integer"])  # PETSc names the value only
     bad("not YAML", GOOD + "fluid:\n  a: 1\n   b: 2\n", ["case.yaml", "not valid YAML", "line 10"])
     # given on the command line: the messages say so, not "in case.yaml"
     bad("wrong type on the command line", GOOD, ["time_steps = ten on the command line", "not an integer"], options=("-time_steps", "ten"))
