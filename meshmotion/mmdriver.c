@@ -24,13 +24,20 @@ typedef struct {
   PetscInt solves, iterations, iterations_max, steps;
 } MMTotals;
 
-static void MMTotalsAdd(MMTotals *t, const MeshMotionStats *s)
+/* the mesh's extremes over the accepted steps (the rows of meshmotion.csv, which a continued run
+   carries), not over a step's intermediate block iterations */
+static void MMTotalsAccept(MMTotals *t, const MeshMotionStats *s)
 {
   t->min_quality        = PetscMin(t->min_quality, s->min_quality);
   t->min_quality_ratio  = PetscMin(t->min_quality_ratio, s->min_quality_ratio);
   t->min_jacobian       = PetscMin(t->min_jacobian, s->min_jacobian);
   t->min_jacobian_ratio = PetscMin(t->min_jacobian_ratio, s->min_jacobian_ratio);
   t->max_displacement   = PetscMax(t->max_displacement, s->max_displacement);
+}
+
+/* the cost of every solve */
+static void MMTotalsSolve(MMTotals *t, const MeshMotionStats *s)
+{
   t->solve_seconds += s->solve_seconds;
   t->iterations += s->ksp_iterations;
   t->iterations_max = PetscMax(t->iterations_max, s->ksp_iterations);
@@ -159,7 +166,7 @@ PetscErrorCode MeshMotionRun(void)
       PetscCall(MeshMotionSolve(mm, wall_d));
       PetscCall(MeshMotionGetStats(mm, &st, NULL));
       step_iterations += st.ksp_iterations;
-      MMTotalsAdd(&tot, &st);
+      MMTotalsSolve(&tot, &st);
       if (st.inverted) PetscCall(MMWriteRow(csv, &s, &st, step_iterations));
       PetscCall(MeshMotionCheckValid(mm));
       PetscCall(MeshMotionGetDisplacement(mm, &u));
@@ -168,6 +175,7 @@ PetscErrorCode MeshMotionRun(void)
       PetscCall(MeshMotionAccept(mm));
       PetscCall(MeshMotionGetStats(mm, &st, NULL));
       PetscCall(MMWriteRow(csv, &s, &st, step_iterations));
+      MMTotalsAccept(&tot, &st);
       tot.steps++;
       PetscCall(FsiCheckpointDue(tot.steps, &due));
       if (due) PetscCall(MeshMotionWriteState(mm, state, s.time + s.dt, tot.steps));

@@ -309,6 +309,14 @@ def same_steps(full, part, name, tol=1e-6):
             worst = max([worst] + [abs(float(a[key]) - float(b[key])) / scale for a, b in zip(f, q)])
         same = len(q) == len(f) and [x["step"] for x in f] == [x["step"] for x in q]
         check(same and worst < tol, f"{name}: {file} ({len(q)} rows; {', '.join(keys)}) within {worst:.1e} of the uninterrupted run's (tolerance {tol:g})")
+    # the mesh motion's extremes are over its accepted steps, the rows of meshmotion.csv (which a continued
+    # run carries), not over a step's intermediate block iterations (3e-4 larger on the first 3 steps here)
+    for run in (full, part):
+        rows = run.csv("meshmotion.csv")
+        x, q = max(float(r["max_displacement"]) for r in rows), min(float(r["min_quality"]) for r in rows)
+        sx, sq = run.summary["meshmotion_max_displacement_m"], run.summary["meshmotion_min_quality"]
+        check(abs(sx - x) <= 1e-9 * x and abs(sq - q) <= 1e-9 * q,
+              f"{name}: summary.json's mesh-motion extremes are meshmotion.csv's ({sx:.10g} / {x:.10g} m, quality {sq:.10g} / {q:.10g})")
     for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_wss_pa", "max_displacement_m", "meshmotion_max_displacement_m",
                 "meshmotion_min_quality", "meshmotion_min_jacobian_ratio"):
         a, b = full.summary[key], part.summary[key]
