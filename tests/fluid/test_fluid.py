@@ -249,6 +249,13 @@ def bad_input():
         check(r.rc != 0 and len(errs) >= 1 and word in errs[0] and ".c:" not in errs[0],
               f"{' '.join(opts)}: non-zero exit, one error line naming {word!r} (and no place in the source): {errs[:1]}")
         check(not os.path.exists(os.path.join(r.outdir, "fluid-velocity.csv")), "no field output left behind")
+    # a mesh in millimetres (R = 2, L = 12): the run goes on, with one note on the units
+    mm = gmsh(PIPE_GEO, hex=1, n=4, nr=2, nz=12, R=2, L=12)
+    r = fsirun(wk, "-fluid_mesh", mesh, "-time_steps", "1", timeout=60)
+    check(r.rc == 0 and "note:" not in r.err, "the pipe in metres: no note on the units")
+    r = fsirun(wk, "-fluid_mesh", mm, "-time_steps", "1", timeout=60)
+    notes = [l for l in r.err.splitlines() if "note:" in l]
+    check(len(notes) == 1 and "is the mesh in millimetres?" in notes[0], f"the pipe in millimetres: one note asks whether the mesh is in millimetres: {notes}")
     r = fsirun(wk, "-fluid_mesh", inverted, timeout=60)
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) >= 1 and "inverted" in errs[0], f"inverted element: one error line: {errs[:1]}")

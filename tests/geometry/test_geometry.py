@@ -213,6 +213,12 @@ def main():
                            "--scale", "1e-3", "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "closed")])
             print(out)
             meshcheck.check("closed surface" in out, "the STL is taken as closed")
+            meshcheck.check("note:" not in out, "in metres after --scale 1e-3: no note on the units")
+            # the same STL without --scale: meshes 1000 times too large for the solvers (metres); it says so
+            out, dt = run([sys.executable, STL_TOOL, stl, "--thickness", "0.4", "--size", "0.5", "--inlet", "0,0,0",
+                           "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "closed-noscale")])
+            note = [l for l in out.splitlines() if "note:" in l]
+            meshcheck.check(len(note) == 1 and "--scale 1e-3" in note[0], "without --scale: one note asks whether the STL is in millimetres: %s" % note)
             vf, vs = stl_sample_volumes()
             meshcheck.check_pair(os.path.join(work, "closed-fluid.msh"), os.path.join(work, "closed-solid.msh"),
                                  (3000, 8000), (5000, 12000), vf, vs, 0.02)
