@@ -4,3 +4,15 @@ file(GLOB FSI_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_library(fsicommon STATIC ${FSI_COMMON_SOURCES})
 target_include_directories(fsicommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fsicommon PUBLIC PkgConfig::PETSC PkgConfig::HDF5 PkgConfig::YAML metis::metis MPI::MPI_C m)
+
+# For a component built outside this tree (README.md, "Writing a component"): a pkg-config file in
+# the build folder, `PKG_CONFIG_PATH=build/lib/pkgconfig pkg-config --cflags --libs fsicommon`. It
+# names the source headers and the build's library (there is no install step).
+file(WRITE ${CMAKE_BINARY_DIR}/lib/pkgconfig/fsicommon.pc
+"Name: fsicommon
+Description: the FSI framework's adapter API and shared code (common/), from the build folder
+Version: 1
+Requires: PETSc hdf5-openmpi yaml-0.1
+Cflags: -I${CMAKE_CURRENT_SOURCE_DIR}
+Libs: ${CMAKE_BINARY_DIR}/lib/libfsicommon.a -lmetis -lm
+")

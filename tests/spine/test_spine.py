@@ -121,6 +121,21 @@ def not_mpi():
     check(r.rc == 0 and not r.error_lines(), "a good job under the same watch runs as before")
 
 
+def outside_build():
+    """A component built outside the tree the way README.md ("Writing a component") says: mpicc with
+    pkg-config's fsicommon (build/lib/pkgconfig), then run in the toy case in the solid's place."""
+    work = tempfile.mkdtemp(prefix="fsitest-outside-")
+    env = dict(os.environ, PKG_CONFIG_PATH=os.path.join(BIN, "..", "lib", "pkgconfig"))
+    flags = subprocess.run(["pkg-config", "--cflags", "--libs", "fsicommon"], capture_output=True, text=True, env=env)
+    check(flags.returncode == 0, f"pkg-config finds fsicommon in the build folder: {flags.stderr.strip()}")
+    exe = os.path.join(work, "my-solid")
+    cc = subprocess.run(["mpicc", "-O2", os.path.join(os.path.dirname(__file__), "toy.c"), *flags.stdout.split(), "-o", exe],
+                        capture_output=True, text=True, env=env, timeout=120)
+    check(cc.returncode == 0, f"mpicc toy.c $(pkg-config --cflags --libs fsicommon) builds it: {cc.stderr[-1500:]}")
+    r = fsirun(TOY, "-launch_solid_exe", exe)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok" and r.summary["steps"] == 10, "the toy case runs with it in the solid's place")
+
+
 def nan_field():
     r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", "nan")
     check(r.rc != 0, "a NaN in an exchanged field stops the run")
@@ -305,6 +320,7 @@ TESTS = {
     "die_segv": lambda: die("segv"),
     "hang": hang,
     "not_mpi": not_mpi,
+    "outside_build": outside_build,
     "nan_field": nan_field,
     "wait_cpu": wait_cpu,
     "dry_run": dry_run,
