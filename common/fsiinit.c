@@ -85,6 +85,8 @@ static void FsiWhere(char where[], size_t len)
 {
   if (fsi.step >= 0)
     snprintf(where, len, "step %" PetscInt_FMT, fsi.step);
+  else if (fsi.step == FSI_STEP_END)
+    snprintf(where, len, "at the end of the run");
   else
     snprintf(where, len, "setup");
 }
@@ -497,6 +499,7 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
 PetscErrorCode FsiFinalize(void)
 {
   PetscFunctionBeginUser;
+  PetscCall(FsiParticipantDestroyActive()); /* a participant not destroyed: its summary still goes to the coupler */
   fsi.finished = PETSC_TRUE;
   free(fsi.table);
   fsi.table = NULL;

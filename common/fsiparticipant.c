@@ -502,8 +502,11 @@ PetscErrorCode FsiParticipantWriteField(FsiParticipant p, const char name[], con
 
 PetscErrorCode FsiParticipantAbort(FsiParticipant p, const char reason[])
 {
-  PetscFunctionBeginUser;
-  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "%s", reason);
+  (void)p;
+  /* the error handler prints the one line and keeps it; FsiAbort tells the coupler and ends the job */
+  (void)PetscError(PETSC_COMM_SELF, __LINE__, PETSC_FUNCTION_NAME, __FILE__, PETSC_ERR_LIB, PETSC_ERROR_INITIAL, "%s", reason ? reason : "stopped");
+  FsiAbort(PETSC_ERR_LIB);
+  return PETSC_ERR_LIB; /* not reached */
 }
 
 PetscErrorCode FsiParticipantSummaryAdd(FsiParticipant p, const char key[], PetscReal value)
@@ -523,6 +526,20 @@ PetscErrorCode FsiParticipantSummaryAdd(FsiParticipant p, const char key[], Pets
   }
   memcpy(p->summary + p->summary_len, line, len + 1);
   p->summary_len += len;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FsiParticipantDestroyActive(void)
+{
+  PetscFunctionBeginUser;
+  if (!fsi_active) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCheck(fsi_active->last == FSI_ACTION_FINISH, PETSC_COMM_SELF, PETSC_ERR_USER,
+             "FsiFinalize() was called before the run ended (FSI_ACTION_FINISH): the coupler would wait for this component");
+  PetscCall(PetscInfo(NULL, "FsiFinalize: destroying the participant the component left (its summary goes to the coupler)\n"));
+  {
+    FsiParticipant p = fsi_active;
+    PetscCall(FsiParticipantDestroy(&p));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

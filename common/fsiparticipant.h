@@ -28,6 +28,26 @@
  * components by coordinates. Field values are stored node by node, `ncomp` values per node, in the
  * order in which this rank declared its nodes. SI units: forces in newtons, displacements in metres.
  *
+ * What the coupler expects of the fields (the stock components' conventions):
+ *   - "force": the force the fluid exerts on each interface node (N; the wall is pushed outward by a
+ *     pressure), the consistent nodal reaction of the flow over the step (fluid/stkernel.h);
+ *   - "displacement": the wall's total displacement from the mesh file's positions at t_{n+1} (m),
+ *     not an increment;
+ *   - every field the solid role writes is the coupling's unknown: it is accelerated (IQN-ILS,
+ *     Aitken, relaxation) and must converge to rtol. A solid cannot publish diagnostic fields through
+ *     the coupler (put them in its own output or in summary.json);
+ *   - the values written before FsiParticipantInitialize() are the first iteration's (the initial
+ *     state): not written, they are zero;
+ *   - Read/Write/SetInterface copy the arrays (the caller keeps its own). A field written goes out
+ *     at the next FsiParticipantNextAction(): write in ITERATE, not in ACCEPT.
+ *   - At ACCEPT, info holds the step just converged (t_n, dt) and `iteration` the number of its block
+ *     iterations; at FINISH, step is the number of steps run.
+ *
+ * Waiting: a process waits for a peer at most `cpl: {timeout}` seconds (the coupler; components
+ * 2 timeout + 5, so that the coupler is the one to say who hangs), then the job ends with a line
+ * naming what it waited for. The default, 1800 s, leaves room for a large mesh's set-up; a new
+ * adapter is best tried with `-cpl_timeout 10`.
+ *
  * Without a coupler in the MPI job (a scene of one component, e.g. a rigid wall), the same loop runs:
  * FsiParticipantNextAction() then drives the time loop itself from the case keys `time_dt` and
  * `time_steps` (one ITERATE per step), and FsiParticipantDestroy() writes summary.json.
@@ -100,6 +120,7 @@ PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len);
 /* Whether a key names a file: it ends in `mesh` or `file` (any case). */
 PetscBool FsiIsFileKey(const char key[]);
 /* Tell the error reporting which step is running, so that messages name it. Not collective. */
+#define FSI_STEP_END (-2) /* FsiSetCurrentStep: the run is over (its summaries are being collected) */
 void FsiSetCurrentStep(PetscInt step);
 PetscInt FsiGetCurrentStep(void);
 
@@ -117,11 +138,18 @@ PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, Fsi
 PetscErrorCode FsiParticipantReadField(FsiParticipant p, const char name[], PetscReal values[]);
 PetscErrorCode FsiParticipantWriteField(FsiParticipant p, const char name[], const PetscReal values[]);
 /* Tell the coupler this component cannot go on (NaN, divergence, bad input); the whole job stops with
-   `reason` in summary.json. Never returns normally: it ends the process with a non-zero exit code. */
+   `reason` in summary.json and as the component's one error line. Does not return: it ends the
+   process with a non-zero exit code (ctest spine-die_api). */
 PetscErrorCode FsiParticipantAbort(FsiParticipant p, const char reason[]);
-/* Adds a figure to the run's summary.json (flat key -> number). Values from rank 0 count. */
+/* Adds a figure to the run's summary.json (flat key -> number). Rank 0's value counts: reduce a
+   figure over the ranks first (MPI_Allreduce). */
 PetscErrorCode FsiParticipantSummaryAdd(FsiParticipant p, const char key[], PetscReal value);
+/* Ends the participant: after FSI_ACTION_FINISH it sends this component's summary figures to the
+   coupler (which waits for them before it writes summary.json), or without a coupler writes
+   summary.json. FsiFinalize() calls it for a participant still alive; FsiFinalize() before the run's
+   FINISH is an error. */
 PetscErrorCode FsiParticipantDestroy(FsiParticipant *p);
+PetscErrorCode FsiParticipantDestroyActive(void); /* for FsiFinalize() */
 
 /* PETSC_TRUE when a coupler runs this job (otherwise the participant drives its own time loop). */
 PetscErrorCode FsiParticipantIsCoupled(FsiParticipant p, PetscBool *coupled);

@@ -173,8 +173,15 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
     CplComponent *c = &ex->comp[r];
     if (!c->present) continue;
     if (c->hello.version != FSI_PROTOCOL_VERSION || c->hello.role != r || c->hello.nranks != c->nranks) {
-      snprintf(reason, sizeof reason, "%s '%s' speaks protocol version %d, the coupler %d", FsiRoleNames[r],
-               c->hello.name, c->hello.version, FSI_PROTOCOL_VERSION);
+      if (c->hello.version != FSI_PROTOCOL_VERSION)
+        snprintf(reason, sizeof reason, "%s '%s' speaks protocol version %d, the coupler %d", FsiRoleNames[r], c->hello.name, c->hello.version,
+                 FSI_PROTOCOL_VERSION);
+      else if (c->hello.role != r)
+        snprintf(reason, sizeof reason, "the %s's executable '%s' says it is a %s (FsiInitialize's role)", FsiRoleNames[r], c->hello.name,
+                 c->hello.role >= 0 && c->hello.role < FSI_NUM_ROLES ? FsiRoleNames[c->hello.role] : "component of no known role");
+      else
+        snprintf(reason, sizeof reason, "%s '%s' counts %d ranks, the MPI job gives it %d (its participant must be created on its own communicator, PETSC_COMM_WORLD after FsiInitialize)",
+                 FsiRoleNames[r], c->hello.name, (int)c->hello.nranks, (int)c->nranks);
       PetscCall(CplSetupRefuse(ex, &setup, reason));
     }
     for (int f = 0; f < c->hello.nfields; f++) {

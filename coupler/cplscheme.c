@@ -468,7 +468,7 @@ PetscErrorCode CplRun(void)
   ex->timing     = PETSC_FALSE;
   cpl.loop_wall1 = MPI_Wtime();
   cpl.loop_cpu1  = FsiCPUSeconds();
-  FsiSetCurrentStep(-1);
+  FsiSetCurrentStep(FSI_STEP_END); /* an error from here on is "at the end of the run" */
   PetscCall(CplBroadcast(FSI_CMD_FINISH, nsteps, nsteps * dt, dt, 0));
   PetscCall(CplExchangeReceiveSummaries(ex, &components_json));
   CplSummaryExtra(extra, sizeof extra);

@@ -14,7 +14,8 @@
  *   prescribed  fsi-fluid + fsi-meshmotion (wall motion from a function or file)
  *   solid       fsi-solid alone (given pressure)
  * launch: {<role>: {exe: NAME, ranks: N}} replaces a role's executable (a name in build/bin, or a
- * path) or its number of ranks; exe: none leaves the role out (e.g. a 1D fluid that needs no mesh
+ * path: relative to the case file's folder, or on the command line to the working directory) or its number
+ * of ranks; exe: none leaves the role out (e.g. a 1D fluid that needs no mesh
  * motion). */
 #include <fsiprotocol.h>
 #include <fsistate.h>
@@ -72,10 +73,13 @@ static PetscErrorCode FindExecutable(const char bindir[], const char role[], con
   if (strchr(name, '/')) {
     if (name[0] == '/')
       snprintf(path, len, "%s", name);
-    else {
-      char cwd[PETSC_MAX_PATH_LEN / 2];
+    else { /* relative: in the case file to its folder (as its files are), on the command line to the working directory */
+      char cwd[PETSC_MAX_PATH_LEN / 2], rel[PETSC_MAX_PATH_LEN];
       PetscCheck(getcwd(cwd, sizeof cwd), PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot read the working directory");
-      snprintf(path, len, "%s/%.2000s", cwd, name);
+      if (strcmp(Origin("launch_%s_exe", role), "on the command line")) PetscCall(FsiResolvePath(name, rel, sizeof rel));
+      else snprintf(rel, sizeof rel, "%s", name);
+      if (rel[0] == '/') snprintf(path, len, "%.4000s", rel);
+      else snprintf(path, len, "%s/%.2000s", cwd, rel);
     }
   } else
     snprintf(path, len, "%.2000s/%.2000s", bindir, name);

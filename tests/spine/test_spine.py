@@ -88,6 +88,21 @@ def die(mode):
     check(len(errs) >= 1 and "toy-fluid" in errs[0] and "step 2" in errs[0], f"the message names the component and the step: {errs}")
 
 
+def die_api():
+    """FsiParticipantAbort (the adapter API's way to give up) does not return: the job ends with the
+    component's reason as its one line and in summary.json, though the toy would run on."""
+    r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", "api", "-cpl_timeout", "20", timeout=60)
+    errs = r.error_lines()
+    check(r.rc != 0 and r.seconds < 10, f"the job ends with a non-zero exit ({r.rc}) within 10 s ({r.seconds:.1f} s)")
+    check(len(errs) == 1 and "the toy's reason" in errs[0] and "step 2" in errs[0] and ".c:" not in errs[0], f"one line with the reason and the step: {errs}")
+    why = (r.summary or {}).get("reason", "")
+    check(r.summary and r.summary["status"] == "failed" and "the toy's reason" in why, f"summary.json: failed, with the reason ({why!r})")
+    # a component that forgets FsiParticipantDestroy: FsiFinalize sends its summary, the coupler does not wait
+    r = fsirun(TOY, "-fluid_die_mode", "no_destroy", "-cpl_timeout", "20", timeout=60)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok" and r.seconds < 10 and not r.error_lines(),
+          f"no FsiParticipantDestroy in the fluid: FsiFinalize does it, the run ends ok in {r.seconds:.1f} s ({r.error_lines()})")
+
+
 def hang():
     r = fsirun(TOY, "-fluid_die_at_step", "2", "-fluid_die_mode", "hang", "-cpl_timeout", "2", timeout=60)
     check(r.rc != 0, "a fluid stuck in a loop ends the job with a non-zero exit")
@@ -134,6 +149,13 @@ def outside_build():
     check(cc.returncode == 0, f"mpicc toy.c $(pkg-config --cflags --libs fsicommon) builds it: {cc.stderr[-1500:]}")
     r = fsirun(TOY, "-launch_solid_exe", exe)
     check(r.rc == 0 and r.summary and r.summary["status"] == "ok" and r.summary["steps"] == 10, "the toy case runs with it in the solid's place")
+    # named in a case file by a relative path: from the case file's folder (as its files are), run from elsewhere
+    text = open(TOY).read().replace("exe: toy-solid", "exe: ./my-solid")
+    check("./my-solid" in text, "the case names the solid by a relative path")
+    c = os.path.join(work, "case.yaml")
+    open(c, "w").write(text)
+    r = fsirun(c)
+    check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"exe: ./my-solid in {c}, run from another folder: found beside the case ({r.error_lines()})")
 
 
 def nan_field():
@@ -318,6 +340,7 @@ TESTS = {
     "die_exit": lambda: die("exit"),
     "die_abort": lambda: die("abort"),
     "die_segv": lambda: die("segv"),
+    "die_api": die_api,
     "hang": hang,
     "not_mpi": not_mpi,
     "outside_build": outside_build,

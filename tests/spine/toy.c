@@ -108,6 +108,11 @@ static PetscErrorCode ToyRun(void)
     PetscCall(FsiParticipantNextAction(p, &action, &s));
     if (action == FSI_ACTION_FINISH) break;
     if (action != FSI_ACTION_ITERATE) continue;
+    if (s.step == toy.die_at_step && s.iteration == 1 && !strcmp(toy.die_mode, "api")) {
+      /* the adapter API's way to give up; not in a PetscCall on purpose: it must not return */
+      (void)FsiParticipantAbort(p, NAME " gives up: the toy's reason");
+      ToyDie("exit"); /* not reached */
+    }
     if (s.step == toy.die_at_step && s.iteration == 1 && strcmp(toy.die_mode, "nan")) ToyDie(toy.die_mode);
     PetscCall(FsiParticipantReadField(p, READS, toy.in));
     if (toy.work > 0) {
@@ -141,7 +146,7 @@ static PetscErrorCode ToyRun(void)
     PetscCall(FsiParticipantSummaryAdd(p, "area_error_max", err));
   }
 #endif
-  PetscCall(FsiParticipantDestroy(&p));
+  if (strcmp(toy.die_mode, "no_destroy")) PetscCall(FsiParticipantDestroy(&p)); /* no_destroy: FsiFinalize must do it */
   PetscCall(PetscFree3(toy.z, toy.in, toy.out));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
