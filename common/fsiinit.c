@@ -182,9 +182,6 @@ static int FsiKeyOfValue(const char *value, char key[], size_t len)
   return nours > 0;
 }
 
-/* Messages a user can act on, said in the case's terms: PETSc's parse errors name the value only,
-   and the framework's messages name the case file as the place of a key (a key given on the command
-   line is said to be there). */
 /* FsiOptionOrigin of the first of FsiKeyOfValue's keys ("time_dt or time_steps") */
 static const char *FsiOriginOf(const char *keys)
 {
@@ -194,6 +191,9 @@ static const char *FsiOriginOf(const char *keys)
   return FsiOptionOrigin(first);
 }
 
+/* Messages a user can act on, said in the case's terms: PETSc's parse errors name the value only,
+   and the framework's messages name the case file as the place of a key (a key given on the command
+   line is said to be there). */
 static void FsiExplain(const char *mess, char out[], size_t len)
 {
   char        key[128], value[128], kind[32];
@@ -252,9 +252,11 @@ static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, 
   FsiExplain(mess, said, sizeof said);
   mess = said;
   /* a collective error is seen by every rank: one of them speaks */
-  if (size > 1 && rank != 0) {
+  if (size > 1 && rank != 0) { /* kept in the form FsiReport prints, for FsiAbort if no rank printed it */
+    char where[64];
+    FsiWhere(where, sizeof where);
     fsi.reported = PETSC_TRUE;
-    snprintf(fsi.last_error, sizeof fsi.last_error, "error: %s: %s", fsi.name, mess);
+    snprintf(fsi.last_error, sizeof fsi.last_error, "error: %s: %.400s (%s)", fsi.name, mess, where);
     return n;
   }
   /* errors a user can act on say what and where in the case; the others (a bug, memory) also say
