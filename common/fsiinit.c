@@ -256,7 +256,7 @@ static PetscErrorCode FsiErrorHandler(MPI_Comm comm, int line, const char *fun, 
     char where[64];
     FsiWhere(where, sizeof where);
     fsi.reported = PETSC_TRUE;
-    snprintf(fsi.last_error, sizeof fsi.last_error, "error: %s: %.400s (%s)", fsi.name, mess, where);
+    snprintf(fsi.last_error, sizeof fsi.last_error, "error: %.40s: %.400s (%.40s)", fsi.name, mess, where);
     return n;
   }
   /* errors a user can act on say what and where in the case; the others (a bug, memory) also say
