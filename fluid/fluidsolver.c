@@ -301,7 +301,7 @@ static PetscErrorCode FluidOutletUnknownKeys(FluidSolver fs, FluidOutlet *o, con
 
 static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
 {
-  char      prefix[128], key[160];
+  char      prefix[128], key[160], model_key[160];
   PetscReal r = 0, c = 0, rp = 0, rd = 0, pd = 0, p0 = PETSC_MIN_REAL;
   PetscBool set;
   FsiWindkesselScheme scheme = FSI_WINDKESSEL_TRAPEZOIDAL;
@@ -320,6 +320,7 @@ static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
   PetscCall(PetscOptionsEnum("-scheme", "Windkessel time scheme", NULL, FsiWindkesselSchemes, (PetscEnum)scheme, (PetscEnum *)&scheme, NULL));
   PetscOptionsEnd();
   PetscCall(PetscSNPrintf(key, sizeof key, "-%s", prefix));
+  PetscCall(PetscSNPrintf(model_key, sizeof model_key, "%smodel", prefix));
   if (o->model != FLUID_OUTLET_TRACTION) { /* a value missing or wrong: a misspelt key first, then the value, in the case's terms */
     const char *need[3]   = {"capacitance", o->model == FLUID_OUTLET_RC ? "resistance" : "distal_resistance", "proximal_resistance"};
     PetscReal   values[3] = {c, o->model == FLUID_OUTLET_RC ? r : rd, rp};
@@ -335,10 +336,10 @@ static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
     }
   }
   if (o->model == FLUID_OUTLET_RC) {
-    PetscCheck(rp == 0 && rd == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rc in %s: give resistance and capacitance (proximal/distal_resistance are for rcr)", key, FsiCaseFile() ? FsiCaseFile() : "the options");
+    PetscCheck(rp == 0 && rd == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rc %s: give resistance and capacitance (proximal/distal_resistance are for rcr)", key + 1, FsiOptionOrigin(model_key));
     PetscCall(FsiWindkesselSetUp(FSI_WINDKESSEL_RC, 0, c, r, pd, scheme, key, &o->wk));
   } else if (o->model == FLUID_OUTLET_RCR) {
-    PetscCheck(r == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rcr in %s: give proximal_resistance, distal_resistance and capacitance (resistance is for rc)", key, FsiCaseFile() ? FsiCaseFile() : "the options");
+    PetscCheck(r == 0, fs->comm, PETSC_ERR_USER_INPUT, "%smodel = rcr %s: give proximal_resistance, distal_resistance and capacitance (resistance is for rc)", key + 1, FsiOptionOrigin(model_key));
     PetscCall(FsiWindkesselSetUp(FSI_WINDKESSEL_RCR, rp, c, rd, pd, scheme, key, &o->wk));
   }
   if (o->model != FLUID_OUTLET_TRACTION) {
