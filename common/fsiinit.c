@@ -167,10 +167,10 @@ static int FsiKeyOfValue(const char *value, char key[], size_t len)
   }
   PetscFree(all);
   for (int i = 0; i < nfound; i++) { /* this process's part: the launcher (fsirun) has the keys with no part's prefix */
-    int mine = !strcmp(fsi.name, "fsirun");
+    int part = -1;
     for (int r = 0; r < 4; r++)
-      if (!strncmp(found[i], prefix[r], strlen(prefix[r]))) mine = !strcmp(fsi.name, "fsirun") ? 0 : (int)fsi.role == r;
-    if (mine) ours[nours++] = i;
+      if (!strncmp(found[i], prefix[r], strlen(prefix[r]))) part = r;
+    if (!strcmp(fsi.name, "fsirun") ? part < 0 : part == (int)fsi.role) ours[nours++] = i;
   }
   if (!nours)
     for (int i = 0; i < nfound; i++) ours[nours++] = i;

@@ -151,21 +151,23 @@ static PetscErrorCode CheckFiles(void)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The top-level keys the launcher owns besides launch_<role>_exe|ranks (continue_from and
+   checkpoint_interval every component reads too: common/fsistate.h). */
+static const char *const LauncherKeys[] = {"scene", "output", "time_dt", "time_steps", "time_start", "continue_from", "checkpoint_interval", NULL};
+
 /* The launcher's keys given without a value (`-time_steps` as the last word): PETSc takes them as
    not set, and the run would be said to miss what the case file does give. */
 static PetscErrorCode CheckValuesGiven(void)
 {
-  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", "time_start", "continue_from", "checkpoint_interval", NULL};
-
   PetscFunctionBeginUser;
-  for (int i = 0; keys[i]; i++) {
+  for (int i = 0; LauncherKeys[i]; i++) {
     char      opt[64], value[8];
     PetscBool has, set;
-    snprintf(opt, sizeof opt, "-%s", keys[i]);
+    snprintf(opt, sizeof opt, "-%s", LauncherKeys[i]);
     PetscCall(PetscOptionsHasName(NULL, NULL, opt, &has));
     if (!has) continue;
     PetscCall(PetscOptionsGetString(NULL, NULL, opt, value, sizeof value, &set));
-    PetscCheck(set && value[0], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s %s has no value", keys[i], FsiOptionOrigin(keys[i]));
+    PetscCheck(set && value[0], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT, "%s %s has no value", LauncherKeys[i], FsiOptionOrigin(LauncherKeys[i]));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -219,9 +221,8 @@ static PetscErrorCode CheckOutputFolder(const char out[])
    and the keys every component reads: continue_from, checkpoint_interval (common/fsistate.h). */
 static PetscBool IsLauncherKey(const char *key)
 {
-  static const char *const keys[] = {"scene", "output", "time_dt", "time_steps", "time_start", "continue_from", "checkpoint_interval", NULL};
-  for (int i = 0; keys[i]; i++)
-    if (!strcmp(key, keys[i])) return PETSC_TRUE;
+  for (int i = 0; LauncherKeys[i]; i++)
+    if (!strcmp(key, LauncherKeys[i])) return PETSC_TRUE;
   for (int r = 0; r < FSI_NUM_ROLES; r++) {
     char a[64], b[64];
     snprintf(a, sizeof a, "launch_%s_exe", FsiRoleNames[r]);
