@@ -119,6 +119,9 @@ struct _p_FluidSolver {
      file's (state_nprobes -1: the file has none, as one of an earlier version) */
   PetscInt     nprobes, state_nprobes;
   PetscReal    probes[FLUID_STATE_MAX_PROBES + 1], state_probes[FLUID_STATE_MAX_PROBES + 1];
+  /* the lumen's volume at the start of the run's history (fluidrun.c's fluid_volume_initial_m3), written to
+     the state file; continued, the state file's (0: the file has none, as one of an earlier version) */
+  PetscReal    volume_initial, state_volume_initial;
   PetscBool    start_time_set;
   FluidMotion  motion;
   PetscReal    motion_amplitude, motion_period;

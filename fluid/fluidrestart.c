@@ -225,6 +225,11 @@ PetscErrorCode FluidSolverWriteState(FluidSolver fs, const char path[], PetscInt
         for (PetscInt k = 0; k <= fs->nprobes; k++) pv[k] = (double)fs->probes[k];
         ok = FsiH5WriteDoubles(file, "wall_probes", 1, &np, pv) >= 0;
       }
+      if (ok && fs->volume_initial > 0) { /* the history's initial lumen volume, for the summary of a run that continues this one */
+        hsize_t one = 1;
+        double  v0  = (double)fs->volume_initial;
+        ok = FsiH5WriteDoubles(file, "volume_initial", 1, &one, &v0) >= 0;
+      }
       ok  = ok && FsiH5WriteAttribute(file, "nodes", H5T_NATIVE_LLONG, 1, &nodes) >= 0;
       str = H5Tcopy(H5T_C_S1);
       ok  = ok && str >= 0 && H5Tset_size(str, strlen(fs->mesh_file) + 1) >= 0;
@@ -434,6 +439,12 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
         PetscCall(FsiStateReadArray(st, "wall_probes", np, fs->state_probes));
         fs->state_nprobes = np - 1;
       }
+    }
+    fs->state_volume_initial = 0;
+    if (cont) { /* the history's initial volume (missing in files of earlier versions) */
+      PetscInt nv0;
+      PetscCall(FsiStateGetArrayLength(st, "volume_initial", &nv0));
+      if (nv0 == 1) PetscCall(FsiStateReadArray(st, "volume_initial", 1, &fs->state_volume_initial));
     }
     PetscCall(FsiStateHas(st, "wss_integrals", &has));
     PetscCall(PetscFree(fs->state_wss));

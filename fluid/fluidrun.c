@@ -323,6 +323,8 @@ PetscErrorCode FluidRun(void)
   PetscCall(FluidSolverSetUpPreconditioner(fs));
   PetscCall(FsiCheckOptionsLeft("fluid_"));
   PetscCall(FluidMeshVolume(fs, fs->Xn, &volume0)); /* fluid.csv's volume_m3 at t_0 */
+  if (fs->continued && fs->state_volume_initial > 0) volume0 = fs->state_volume_initial; /* at the history's t_0 */
+  fs->volume_initial = volume0;
 
   PetscCall(FsiGetOutputDir(dir, sizeof dir));
   PetscCall(PetscSNPrintf(state_path, sizeof state_path, "%s/fluid-state.h5", dir));

@@ -318,7 +318,7 @@ def same_steps(full, part, name, tol=1e-6):
         check(abs(sx - x) <= 1e-9 * x and abs(sq - q) <= 1e-9 * q,
               f"{name}: summary.json's mesh-motion extremes are meshmotion.csv's ({sx:.10g} / {x:.10g} m, quality {sq:.10g} / {q:.10g})")
     for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_wss_pa", "max_displacement_m", "meshmotion_max_displacement_m",
-                "meshmotion_min_quality", "meshmotion_min_jacobian_ratio"):
+                "meshmotion_min_quality", "meshmotion_min_jacobian_ratio", "fluid_volume_initial_m3"):
         a, b = full.summary[key], part.summary[key]
         check(abs(a - b) <= 1e-6 * abs(a), f"{name}: summary.json {key} over the whole history, {b:.6g} (uninterrupted {a:.6g})")
 
