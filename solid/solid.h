@@ -85,3 +85,6 @@ PetscErrorCode FsiSolidGetDM(FsiSolid s, DM *dm);
 /* Displacement of every vertex this rank owns, with its rank-independent global id (the vertex number
    in the serial mesh). Arrays allocated with PetscMalloc; free with PetscFree. */
 PetscErrorCode FsiSolidGetNodalDisplacement(FsiSolid s, PetscInt *n, PetscInt **gids, PetscReal **u);
+/* The fsi-solid executable's run (solidrun.c): the component on the adapter API, from the options to
+   summary.json; between FsiInitialize and FsiFinalize. */
+PetscErrorCode FsiSolidRun(void);
