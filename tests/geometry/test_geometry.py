@@ -207,10 +207,64 @@ def main():
             v, faces, _ = tool.merge_vertices(tool.read_stl(os.path.join(SOURCE, "cases", "stl-artery", "lumen.stl")))
             v, caps = tool.cap_open_ends(v, faces, tool.boundary_loops(faces))
             v = [tuple(1e3 * c for c in p) for p in v]
+            closed_faces = faces + [t for c in caps for t in c[3]]
+            # as a segmentation tool exports it: binary, single precision (the caps then flat only to ~1e-7 of
+            # their distance from the origin, which stl2meshes mends), into a folder not made yet
+            import struct
+
+            def write_binary(path, tris):
+                with open(path, "wb") as f:
+                    f.write(b"stl-closed test".ljust(80, b" ") + struct.pack("<I", len(tris)))
+                    for t in tris:
+                        f.write(struct.pack("<12fH", 0, 0, 0, *v[t[0]], *v[t[1]], *v[t[2]], 0))
             stl = os.path.join(work, "closed-mm.stl")
-            tool.write_stl_ascii(stl, v, [("lumen", faces + [t for c in caps for t in c[3]])])
+            write_binary(stl, closed_faces)
+            tmp = os.path.join(work, "tmp")  # stl2meshes' work folders: none may stay
+            os.makedirs(tmp)
+            env = dict(os.environ, TMPDIR=tmp)
+            p = subprocess.run([sys.executable, STL_TOOL, stl, "--thickness", "0.4", "--size", "0.5", "--inlet", "0,0,0",
+                                "--scale", "1e-3", "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "new", "closed")],
+                               capture_output=True, text=True, timeout=120, env=env)
+            out = p.stdout + p.stderr
+            meshcheck.check(p.returncode == 0, "a binary single-precision STL, written into a folder not made before: runs (%s)" % out.strip().splitlines()[-1:])
+            import mshread
+            m = mshread.read(os.path.join(work, "new", "closed-fluid.msh"))
+            for g in ("inlet", "outlet"):
+                pts = [m.nodes[t] for t in m.group_nodes(g)]
+                # the plane: through a node, normal to the sum of the group's triangles' area vectors
+                nrm = [0.0, 0.0, 0.0]
+                for _, conn in m.groups[g][1]:
+                    e1, e2 = meshcheck.sub(m.nodes[conn[1]], m.nodes[conn[0]]), meshcheck.sub(m.nodes[conn[2]], m.nodes[conn[0]])
+                    for k in range(3):
+                        nrm[k] += e1[(k + 1) % 3] * e2[(k + 2) % 3] - e1[(k + 2) % 3] * e2[(k + 1) % 3]
+                ln = math.sqrt(sum(x * x for x in nrm))
+                off = max(abs(sum((q[k] - pts[0][k]) * nrm[k] for k in range(3))) / ln for q in pts)
+                across = max(math.dist(q, pts[0]) for q in pts)
+                # the mesh motion slides these nodes in their plane and wants it flat to 1e-6 of the group's size
+                meshcheck.check(off < 1e-12 * across, "the %s of a single-precision STL is flat: %.2g m off its plane, %.2g across" % (g, off, across))
+            shutil.copy(os.path.join(work, "new", "closed-fluid.msh"), os.path.join(work, "closed-fluid.msh"))
+            shutil.copy(os.path.join(work, "new", "closed-solid.msh"), os.path.join(work, "closed-solid.msh"))
+            # a hole (two triangles taken out of the closed surface): one line that says where, no work folder left
+            write_binary(os.path.join(work, "hole.stl"), closed_faces[:40] + closed_faces[42:])
+            p = subprocess.run([sys.executable, STL_TOOL, os.path.join(work, "hole.stl"), "--thickness", "0.4", "--size", "0.5", "--gmsh", args.gmsh,
+                                "--out-prefix", os.path.join(work, "hole")], capture_output=True, text=True, timeout=120, env=env)
+            lines = p.stderr.strip().splitlines()
+            meshcheck.check(p.returncode != 0 and len(lines) == 1 and "a hole in the surface?" in lines[0] and " at (" in lines[0],
+                            "a hole in the STL is named with its place, in one line: %s" % lines)
+            # triangles wound against their neighbours (every 7th): turned, with a note, and meshed
+            write_binary(os.path.join(work, "flipped.stl"), [(t[0], t[2], t[1]) if i % 7 == 3 else t for i, t in enumerate(closed_faces)])
+            p = subprocess.run([sys.executable, STL_TOOL, os.path.join(work, "flipped.stl"), "--thickness", "0.4", "--size", "0.5", "--inlet", "0,0,0",
+                                "--scale", "1e-3", "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "flipped")],
+                               capture_output=True, text=True, timeout=120, env=env)
+            nflip = len([i for i in range(len(closed_faces)) if i % 7 == 3])
+            meshcheck.check(p.returncode == 0 and ("%d of %d triangles were wound against" % (nflip, len(closed_faces))) in p.stderr,
+                            "%d triangles wound the wrong way are turned, with a note, and the STL meshes: %s" % (nflip, (p.stderr or p.stdout).strip().splitlines()[-1:]))
+            meshcheck.check(not os.listdir(tmp), "no work folder of stl2meshes is left behind (%s)" % os.listdir(tmp))
+            # and the surface as a 17-digit ASCII STL, the caps flat: the same meshing
+            stl = os.path.join(work, "closed-mm-ascii.stl")
+            tool.write_stl_ascii(stl, v, [("lumen", closed_faces)])
             out, dt = run([sys.executable, STL_TOOL, stl, "--thickness", "0.4", "--size", "0.5", "--inlet", "0,0,0",
-                           "--scale", "1e-3", "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "closed")])
+                           "--scale", "1e-3", "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "closed-ascii")])
             print(out)
             meshcheck.check("closed surface" in out, "the STL is taken as closed")
             meshcheck.check("note:" not in out, "in metres after --scale 1e-3: no note on the units")
