@@ -145,6 +145,22 @@ def parse_range(s):
     return int(lo), int(hi)
 
 
+def group_flatness(mesh, group):
+    """How far the nodes of a surface group lie off its plane (through its first node, normal to the
+    sum of its faces' area vectors, Newell's rule for triangles and quadrangles), and its size across."""
+    nrm = [0.0, 0.0, 0.0]
+    for _, conn in mesh.groups[group][1]:
+        for i in range(len(conn)):
+            p, q = mesh.nodes[conn[i]], mesh.nodes[conn[(i + 1) % len(conn)]]
+            for k in range(3):
+                nrm[k] += p[(k + 1) % 3] * q[(k + 2) % 3] - p[(k + 2) % 3] * q[(k + 1) % 3]
+    pts = [mesh.nodes[t] for t in mesh.group_nodes(group)]
+    ln = math.sqrt(sum(x * x for x in nrm))
+    off = max(abs(sum((q[k] - pts[0][k]) * nrm[k] for k in range(3))) for q in pts) / ln if ln > 0 else float("inf")
+    across = max(math.dist(q, pts[0]) for q in pts)
+    return off, across
+
+
 def check_pair(fluid_path, solid_path, fluid_nodes=None, solid_nodes=None, fluid_volume=None, solid_volume=None,
                volume_tol=0.02, min_quality=0.02):
     """Runs every check on the pair; returns a dict of figures (node and cell counts, volumes). Raises
@@ -186,6 +202,12 @@ def check_pair(fluid_path, solid_path, fluid_nodes=None, solid_nodes=None, fluid
         rim = {fluid.nodes[t] for t in fluid.group_nodes(end) & fluid.group_nodes("wall")}
         check(set(shared) == rim and len(rim) > 0,
               "the fluid's %s rim (%d nodes) is the inner edge of the solid's fixed_%s" % (end, len(rim), end))
+    # the ends are planes: the mesh motion slides their nodes in their plane and checks it to 1e-6 of
+    # their size (meshmotion_slip); a mesh made in double precision is flat to roundoff
+    ends = sorted(g for g in fluid.groups if g.startswith("outlet_")) or ["outlet"]
+    for mesh, label, g in [(fluid, "fluid", "inlet")] + [(fluid, "fluid", g) for g in ends]:
+        off, across = group_flatness(mesh, g)
+        check(off <= 1e-9 * across, "%s: %s is flat (%.2g m off its plane, %.3g m across)" % (label, g, off, across))
     for key, rng in (("fluid_nodes", fluid_nodes), ("solid_nodes", solid_nodes)):
         if rng:
             lo, hi = rng

@@ -230,16 +230,7 @@ def main():
             import mshread
             m = mshread.read(os.path.join(work, "new", "closed-fluid.msh"))
             for g in ("inlet", "outlet"):
-                pts = [m.nodes[t] for t in m.group_nodes(g)]
-                # the plane: through a node, normal to the sum of the group's triangles' area vectors
-                nrm = [0.0, 0.0, 0.0]
-                for _, conn in m.groups[g][1]:
-                    e1, e2 = meshcheck.sub(m.nodes[conn[1]], m.nodes[conn[0]]), meshcheck.sub(m.nodes[conn[2]], m.nodes[conn[0]])
-                    for k in range(3):
-                        nrm[k] += e1[(k + 1) % 3] * e2[(k + 2) % 3] - e1[(k + 2) % 3] * e2[(k + 1) % 3]
-                ln = math.sqrt(sum(x * x for x in nrm))
-                off = max(abs(sum((q[k] - pts[0][k]) * nrm[k] for k in range(3))) / ln for q in pts)
-                across = max(math.dist(q, pts[0]) for q in pts)
+                off, across = meshcheck.group_flatness(m, g)
                 # the mesh motion slides these nodes in their plane and wants it flat to 1e-6 of the group's size
                 meshcheck.check(off < 1e-12 * across, "the %s of a single-precision STL is flat: %.2g m off its plane, %.2g across" % (g, off, across))
             shutil.copy(os.path.join(work, "new", "closed-fluid.msh"), os.path.join(work, "closed-fluid.msh"))
