@@ -1162,7 +1162,7 @@ PetscErrorCode FsiSolidOutputOpen(FsiSolid s, const char dir[])
                         "residual_norm",
                         "kinetic_energy_j",
                         "strain_energy_j",
-                        "wall_seconds"};
+                        "elapsed_seconds"}; /* since this run's time loop began (fluid.csv's wall_seconds is per step) */
   char path[PETSC_MAX_PATH_LEN];
 
   PetscFunctionBeginUser;

@@ -62,8 +62,9 @@ def run(args, level, ranks, solver):
         print(" ".join(cmd) + "\n" + p.stdout[-3000:] + p.stderr[-3000:], file=sys.stderr)
         return None
     log = p.stdout
-    rows = [l.split(",") for l in open(os.path.join(out, "solid.csv")).read().split("\n")[1:] if l.strip()]
-    secs = [float(r[7]) for r in rows]
+    lines = [l.split(",") for l in open(os.path.join(out, "solid.csv")).read().split("\n") if l.strip()]
+    rows, col = lines[1:], lines[0].index("elapsed_seconds")  # since the time loop began
+    secs = [float(r[col]) for r in rows]
     step_times = [b - a for a, b in zip([0.0] + secs[:-1], secs)]
     newton = [int(float(r[3])) for r in rows]
     lin = [int(x) for x in re.findall(r"Linear solid_ solve converged due to \w+ iterations (\d+)", log)]

@@ -135,6 +135,12 @@ def main():
             ((case("bifurcation"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--force"), "template folder"),
             ((os.path.join(work, "b6"), "--meshes", case("bifurcation", "lumen"), "--waveform", wave, "--flow", "4"), "below 1e-3"),
             ((os.path.join(work, "b7"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--support-fraction", "0"), "--support-fraction")]
+    # meshes in millimetres (an STL in mm meshed without --scale 1e-3): refused, since they would run as a 2-m artery
+    mm = os.path.join(work, "mm", "lumen")
+    r = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "geometry", "stl2meshes"), case("bifurcation", "lumen.stl"), "--thickness", "0.3e-3",
+                        "--size", "0.6e-3", "--inlet", "0,0,0", "--scale", "1e3", "--out-prefix", mm], capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"stl2meshes writes the bifurcation in millimetres ({r.stderr.strip()[-200:]})")
+    bad += [((os.path.join(work, "b8"), "--meshes", mm, "--samples", flow), "stl2meshes --scale 1e-3")]
     for args, word in bad:
         p = newcase(*args)
         errs = [l for l in p.stderr.splitlines() if l.startswith("error:")]

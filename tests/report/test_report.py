@@ -322,6 +322,20 @@ def window():
         fail("two runs with different time steps are accepted")
     except fsireport.ReportError as err:
         check("do not have the same time steps" in str(err), f"two runs with different time steps: {err}")
+    # a rigid run and an elastic one over different times (a start-up and the cycle after it): said so, with both ranges
+    f1, f2 = os.path.join(d, "f1"), os.path.join(d, "f2")
+    fake_run(f1, [0.01 * (i + 1) for i in range(12)], [1.0] * 12)
+    fake_run(f2, [0.13 + 0.01 * i for i in range(3)], [1.0] * 3)
+    try:
+        fsireport.window([fsireport.Run(f1, "rigid"), fsireport.Run(f2, "elastic")], None)
+        fail("two runs that share no time are accepted")
+    except fsireport.ReportError as err:
+        check("share no time" in str(err) and "rigid t in (0, 0.12]" in str(err) and "elastic t in (0.12, 0.15]" in str(err),
+              f"two runs over different times: {err}")
+    # overlapping, from different starts: compared over their common time
+    fake_run(f2, [0.05 + 0.01 * i for i in range(10)], [1.0] * 10)
+    ws, we, desc = fsireport.window([fsireport.Run(f1, "rigid"), fsireport.Run(f2, "elastic")], None)
+    check(abs(ws - 0.04) < 1e-12 and abs(we - 0.12) < 1e-12, f"runs from 0 and 0.04 s: their common time, {desc}")
     e = os.path.join(d, "e")
     os.makedirs(e)
     json.dump({"status": "failed", "reason": "fsi-solid: diverged"}, open(os.path.join(e, "summary.json"), "w"))

@@ -440,11 +440,17 @@ def window(runs, period):
     (start, end, description)."""
     t_end = min(float(r.t[-1]) for r in runs)
     t0 = max(float(r.t[0]) - r.dt for r in runs)
+    if t_end <= t0 + 1e-9 * max(1.0, abs(t_end)):
+        ranges = ", ".join(f"{r.label} t in ({float(r.t[0]) - r.dt:.6g}, {float(r.t[-1]):.6g}] s" for r in runs)
+        raise ReportError(f"the runs share no time ({ranges}): compare runs over the same cycle, as cases/ica/study "
+                          "runs both walls from the same start-up")
     for r in runs[1:]:
-        a, b = runs[0].t[runs[0].t <= t_end + 1e-9], r.t[r.t <= t_end + 1e-9]
+        def common(x):
+            return x.t[(x.t > t0 + 1e-9) & (x.t <= t_end + 1e-9)]
+        a, b = common(runs[0]), common(r)
         if len(a) != len(b) or np.max(np.abs(a - b)) > 1e-3 * runs[0].dt:
-            raise ReportError(f"the runs do not have the same time steps (dt {runs[0].dt:.6g} s, {len(a)} steps, "
-                              f"against {r.dt:.6g} s, {len(b)} steps up to t = {t_end:.6g} s): not two runs of one case")
+            raise ReportError(f"the runs do not have the same time steps in their common time t in ({t0:.6g}, {t_end:.6g}] s "
+                              f"(dt {runs[0].dt:.6g} s, {len(a)} steps, against {r.dt:.6g} s, {len(b)} steps): not two runs of one case")
     if period:
         # a cycle is full if the common steps cover it to half a step (runs may start at a later cycle: a
         # start-up run before them, as in cases/ica/study)
