@@ -18,7 +18,7 @@ struct _p_CplAccel {
   PetscErrorCode (*setup)(CplAccel);
   /* x: in x_k, out x_{k+1}; xt: x~_k = H(x_k); k: iteration within the step */
   PetscErrorCode (*apply)(CplAccel, PetscInt k, PetscReal x[], const PetscReal xt[]);
-  PetscErrorCode (*end_step)(CplAccel); /* the step converged */
+  PetscErrorCode (*end_step)(CplAccel, PetscInt k, const PetscReal x[], const PetscReal xt[]); /* the step converged at iteration k with input x, output xt */
   PetscErrorCode (*destroy)(CplAccel);
   /* optional: what the next steps reuse, into and out of a state file (continue_from); vperm[i] is
      the index in the file's vectors of entry i of this run's (the canonical order may differ) */
@@ -31,7 +31,7 @@ PetscErrorCode CplAccelRegister(const char name[], PetscErrorCode (*create)(CplA
 /* Creates the acceleration named by -cpl_accel_type (default iqnils) for vectors of length n. */
 PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc);
 PetscErrorCode CplAccelApply(CplAccel acc, PetscInt k, PetscReal x[], const PetscReal xt[]);
-PetscErrorCode CplAccelEndStep(CplAccel acc);
+PetscErrorCode CplAccelEndStep(CplAccel acc, PetscInt k, const PetscReal x[], const PetscReal xt[]);
 PetscErrorCode CplAccelDestroy(CplAccel *acc);
 PetscErrorCode CplAccelWriteState(CplAccel acc, FsiState st);
 PetscErrorCode CplAccelReadState(CplAccel acc, FsiState st, const PetscInt vperm[]);

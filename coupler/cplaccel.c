@@ -57,7 +57,7 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc)
   /* the keys of every acceleration are known keys, whichever is chosen: a case file tuned for
      IQN-ILS still runs with -cpl_accel_type aitken */
   {
-    static const char *const keys[] = {"-cpl_accel_max_columns", "-cpl_accel_reuse", "-cpl_accel_filter", NULL};
+    static const char *const keys[] = {"-cpl_accel_max_columns", "-cpl_accel_reuse", "-cpl_accel_filter", "-cpl_accel_keep_last", NULL};
     for (int i = 0; keys[i]; i++) PetscCall(PetscOptionsHasName(NULL, NULL, keys[i], &set));
   }
   PetscCall((*create)(a));
@@ -73,10 +73,10 @@ PetscErrorCode CplAccelApply(CplAccel acc, PetscInt k, PetscReal x[], const Pets
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode CplAccelEndStep(CplAccel acc)
+PetscErrorCode CplAccelEndStep(CplAccel acc, PetscInt k, const PetscReal x[], const PetscReal xt[])
 {
   PetscFunctionBeginUser;
-  if (acc->end_step) PetscCall(acc->end_step(acc));
+  if (acc->end_step) PetscCall(acc->end_step(acc, k, x, xt));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

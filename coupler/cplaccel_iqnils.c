@@ -9,7 +9,12 @@
  * part orthogonal to the newer ones is below `filter` times its own norm (preCICE's QR2 filter), so
  * that near-dependent columns never make the model singular.
  * Options: -cpl_accel_max_columns (50), -cpl_accel_reuse (8 steps), -cpl_accel_filter (1e-3),
- * -cpl_accel_relaxation (the first iteration's factor).
+ * -cpl_accel_relaxation (the first iteration's factor), -cpl_accel_keep_last (false).
+ * Columns come from the iterations the model is applied at: the converged iteration's pair (its
+ * change from the iteration before) is not one, so a step that converged at its second iteration
+ * gives none. preCICE adds that pair when a step converges; -cpl_accel_keep_last does too. Measured
+ * (2026-12-24): tube1d 7.08 -> 7.01 iterations per step, the ICA study's demo cycle 1.779 -> 1.768,
+ * the pulse tube's first 10 steps 80 -> 82 iterations: no clear gain, so the default stays.
  * `reuse` counts the steps that gave columns: a step that converged at its first iteration
  * (-cpl_first_iteration residual) has no pair of iterations to give one, and does not push the
  * older steps' columns out (on the ICA study's coarse cycle such steps would otherwise leave the
@@ -24,6 +29,7 @@ typedef struct {
   PetscInt *col_step; /* the step each column came from, counted over the steps that gave columns */
   PetscReal *r_prev, *xt_prev, *r, *Q, *R, *rhs, *c;
   PetscBool have_prev, added; /* added: this step gave a column */
+  PetscBool keep_last;        /* the converged iteration's pair is a column too */
 } CplIQNILS;
 
 static PetscErrorCode CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j)
@@ -38,10 +44,11 @@ static PetscErrorCode CplIQNILSDeleteColumn(CplAccel a, CplIQNILS *q, PetscInt j
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[], const PetscReal xt[])
+/* The pair of iteration k (input x, output xt) as the newest column, with the one before; then it is
+   the one before the next. */
+static PetscErrorCode CplIQNILSAddPair(CplAccel a, CplIQNILS *q, PetscInt k, const PetscReal x[], const PetscReal xt[])
 {
-  CplIQNILS *q = (CplIQNILS *)a->data;
-  PetscInt n   = a->n, m;
+  PetscInt n = a->n, m;
 
   PetscFunctionBeginUser;
   for (PetscInt i = 0; i < n; i++) q->r[i] = xt[i] - x[i];
@@ -64,6 +71,16 @@ static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[]
   PetscCall(PetscArraycpy(q->r_prev, q->r, n));
   PetscCall(PetscArraycpy(q->xt_prev, xt, n));
   q->have_prev = PETSC_TRUE;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[], const PetscReal xt[])
+{
+  CplIQNILS *q = (CplIQNILS *)a->data;
+  PetscInt n   = a->n, m;
+
+  PetscFunctionBeginUser;
+  PetscCall(CplIQNILSAddPair(a, q, k, x, xt));
 
   /* QR of V by modified Gram-Schmidt with the filter */
   m = 0;
@@ -113,11 +130,14 @@ static PetscErrorCode CplAccelApply_IQNILS(CplAccel a, PetscInt k, PetscReal x[]
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-static PetscErrorCode CplAccelEndStep_IQNILS(CplAccel a)
+static PetscErrorCode CplAccelEndStep_IQNILS(CplAccel a, PetscInt k, const PetscReal x[], const PetscReal xt[])
 {
   CplIQNILS *q = (CplIQNILS *)a->data;
 
   PetscFunctionBeginUser;
+  /* the converged iteration's pair too, as preCICE does: the next steps' model then holds this step's
+     last change (a step that converged at its second iteration gives its one column this way) */
+  if (q->keep_last) PetscCall(CplIQNILSAddPair(a, q, k, x, xt));
   /* keep the columns of the last `reuse` steps that gave columns for the next one */
   if (q->added) {
     for (PetscInt j = q->ncols - 1; j >= 0; j--)
@@ -203,6 +223,8 @@ PetscErrorCode CplAccelCreate_IQNILS(CplAccel a)
   q->max_cols = 50;
   q->reuse    = 8;
   q->filter   = 1e-3;
+  q->keep_last = PETSC_FALSE;
+  PetscCall(PetscOptionsGetBool(NULL, NULL, "-cpl_accel_keep_last", &q->keep_last, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_max_columns", &q->max_cols, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_reuse", &q->reuse, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_filter", &q->filter, NULL));

@@ -409,8 +409,8 @@ PetscErrorCode CplRun(void)
               " iterations with acceleration %s at t = %g s (relative residuals %s; tolerance %g)",
               max_its, acc->type, (double)(t + dt), res, (double)rtol);
     }
+    PetscCall(CplAccelEndStep(acc, PetscMin(k, max_its - 1), x, xt)); /* the converged iteration's pair */
     k = PetscMin(k + 1, max_its);
-    PetscCall(CplAccelEndStep(acc));
     PetscCall(CplBroadcast(FSI_CMD_ACCEPT, step, t, dt, k));
     /* history for the predictor: the solid's output of the converged iteration */
     {
