@@ -42,6 +42,9 @@ typedef struct {
   PetscReal seconds;                    /* wall time of the step's solves */
   /* verification against the straight-pipe analytic solution (-fluid_verify pipe), else -1 */
   PetscReal velocity_error_rel, wss_error_rel, wss_error_rms_rel, pressure_gradient_error_rel;
+  /* the coupler's wall force there (the slab mean): its axial total over the wall's area against the
+     analytic WSS at mid-slab, relative; else -1 */
+  PetscReal wall_force_error_rel;
   /* uniform flow U = fluid_wall_velocity (-fluid_verify uniform), else -1: max over the nodes and both
      time levels of |u - U| / |U|, and the pressure's spread (max - min) / (rho |U|^2) */
   PetscReal uniform_deviation_rel, uniform_pressure_deviation_rel;

@@ -240,7 +240,7 @@ PetscErrorCode FluidRun(void)
   const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        checkpoint = 0, state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscInt        before = 0; /* a continued run: the history's steps before it (common/fsistate.h) */
-  PetscReal      *force, max_wss = 0, seconds = 0, err[6] = {0, 0, 0, 0, 0, 0}, avg_start = 0, max_avg[2] = {0, 0};
+  PetscReal      *force, max_wss = 0, seconds = 0, err[7] = {0, 0, 0, 0, 0, 0, 0}, avg_start = 0, max_avg[2] = {0, 0};
   PetscReal      *tau_int, *tau_abs, volume0 = 0, last_time = 0, max_wall_disp = 0, max_mesh_disp = 0, t0 = 0;
   PetscBool       t0_set;
   FluidProbes     probes = {0};
@@ -440,6 +440,7 @@ PetscErrorCode FluidRun(void)
         err[3] = PetscMax(err[3], rep.pressure_gradient_error_rel);
         err[4] = PetscMax(err[4], rep.uniform_deviation_rel);
         err[5] = PetscMax(err[5], rep.uniform_pressure_deviation_rel);
+        err[6] = PetscMax(err[6], rep.wall_force_error_rel);
         nverified++;
       }
       if (rep.time > avg_start) { /* WSS time average and oscillatory shear index */
@@ -543,6 +544,7 @@ PetscErrorCode FluidRun(void)
       PetscCall(FsiParticipantSummaryAdd(link.p, "wss_error_rel", err[1]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "wss_error_rms_rel", err[2]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "pressure_drop_error_rel", err[3]));
+      PetscCall(FsiParticipantSummaryAdd(link.p, "wall_force_error_rel", err[6]));
     }
     if (nverified > 0 && fs->verify == FLUID_VERIFY_UNIFORM) {
       PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_deviation_rel", err[4]));

@@ -290,6 +290,10 @@ def womersley():
             s = r.summary
             check(s["velocity_error_rel"] < 0.03, f"{kind}, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
             check(s["wss_error_rel"] < 0.05, f"{kind}, {name}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes, {100 * s['wss_error_rms_rel']:.2f}% RMS)")
+            # the force the coupler gets (the slab mean of the consistent reaction): its axial total over the
+            # wall's area is Womersley's WSS at mid-slab (measured on hexahedra 0.47% at peak systole, 3.7% at
+            # end diastole, where the WSS is small; 0.15% on the systolic upstroke)
+            check(s["wall_force_error_rel"] < 0.05, f"{kind}, {name}: the coupler's wall force within 5% of Womersley's WSS times the area ({100 * s['wall_force_error_rel']:.2f}%)")
     inflow_samples(wom, meshes[0][1])
     # unstructured tetrahedra: the velocity is within the 3%, the WSS is not within 5% at this
     # size (measured 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the error is
