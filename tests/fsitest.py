@@ -3,9 +3,11 @@ summary.json and CSV files, and fail with a message that says what was expected.
 
 Every test is a small Python script registered with ctest (see tests/*/CMakeLists.txt); it gets the
 build's bin folder from the environment variable FSI_BIN and the source tree from FSI_SOURCE."""
+import atexit
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -14,12 +16,39 @@ import time
 BIN = os.environ.get("FSI_BIN", os.path.join(os.path.dirname(__file__), "..", "build", "bin"))
 SOURCE = os.environ.get("FSI_SOURCE", os.path.join(os.path.dirname(__file__), ".."))
 
+# Every temporary folder of a test (its runs' outputs, its case files: tempfile's) lies in one scratch
+# folder of the test's process, removed when the test passes and kept, with its name printed, when it
+# fails (or with FSI_KEEP_SCRATCH=1): repeated ctest runs used to leave gigabytes in /tmp. Caches that
+# outlive a test (the pulse tube's meshes) go to SYSTEM_TMP. Only this process's tempfile calls are
+# redirected: the MPI jobs keep the system's TMPDIR.
+SYSTEM_TMP = tempfile.gettempdir()
+SCRATCH = tempfile.mkdtemp(prefix="fsitest-scratch-")
+tempfile.tempdir = SCRATCH
+_failed = []
+
+
+def _note_exception(kind, value, tb, _hook=sys.excepthook):
+    _failed.append(kind.__name__)
+    _hook(kind, value, tb)
+
+
+sys.excepthook = _note_exception
+
+
+@atexit.register
+def _scratch_done():
+    if _failed or os.environ.get("FSI_KEEP_SCRATCH"):
+        print(f"scratch kept in {SCRATCH}", flush=True)
+    else:
+        shutil.rmtree(SCRATCH, ignore_errors=True)
+
 
 def case(*parts):
     return os.path.join(SOURCE, "cases", *parts)
 
 
 def fail(msg):
+    _failed.append(msg)
     print("FAIL: " + msg, flush=True)
     sys.exit(1)
 

@@ -42,6 +42,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+import fsitest  # noqa: E402
 from fsitest import BIN, ICA_PERIOD, case, check, converged, fail, fsirun, ica_waveform, pulse_tube_pair, write_case  # noqa: E402
 from pulse_speed import C_L, C_MK, K_LAME, check_speeds  # noqa: E402
 
@@ -52,7 +53,7 @@ L, R, P, RHO = 0.05, 0.005, 1333.2, 1000.0
 
 def meshes():
     """The coarse hexahedral fluid/solid pair (made once per build folder)."""
-    d = os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-pulse-tube-meshes")
+    d = os.environ.get("FSI_WORK") or os.path.join(fsitest.SYSTEM_TMP, "fsi-test-pulse-tube-meshes")
     return pulse_tube_pair(d, "x", 2.5e-3)
 
 

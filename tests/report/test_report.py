@@ -38,6 +38,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+import fsitest  # noqa: E402
 from fsitest import SOURCE, case, check, fail, fsirun, pulse_tube_pair  # noqa: E402
 
 SCRIPT = os.path.join(SOURCE, "tools", "report", "fsireport.py")
@@ -48,7 +49,7 @@ STEPS = 3
 
 def work():
     """This test's own folder in the build tree (the two tests may run at the same time)."""
-    return os.path.join(os.environ.get("FSI_WORK") or os.path.join(tempfile.gettempdir(), "fsi-test-report"), sys.argv[1])
+    return os.path.join(os.environ.get("FSI_WORK") or os.path.join(fsitest.SYSTEM_TMP, "fsi-test-report"), sys.argv[1])
 
 
 def fresh(name):
