@@ -445,7 +445,10 @@ PetscErrorCode CplRun(void)
           size_t l = strlen(res);
           row[nc++] = ex->fields[g].res_rel;
           row[nc++] = ex->fields[g].res_abs;
-          snprintf(res + l, sizeof res - l, " %s %.2e", ex->fields[g].name, (double)ex->fields[g].res_rel);
+          /* a field not judged at a first iteration (first_iteration residual: the force's change is then
+             the step's change of load) says so, so that a step ended after one iteration does not look unconverged */
+          PetscBool unjudged = k == 1 && first == CPL_FIRST_RESIDUAL && !ex->fields[g].accelerated ? PETSC_TRUE : PETSC_FALSE;
+          snprintf(res + l, sizeof res - l, " %s %.2e%s", ex->fields[g].name, (double)ex->fields[g].res_rel, unjudged ? " (the step's load change)" : "");
         }
         row[nc++] = wall;
         PetscCall(FsiCsvWriteRow(csv, row));

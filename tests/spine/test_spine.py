@@ -54,6 +54,12 @@ def toy_first_iteration():
         r = fsirun(TOY, "-cpl_rtol", str(rtol), "-cpl_first_iteration", first)
         check(r.rc == 0 and r.summary["status"] == "ok", f"first_iteration {first}: status ok")
         runs[first] = (r.summary, [int(x["iterations"]) for x in r.csv("coupling.csv")])
+        lines = [l for l in r.out.splitlines() if l.startswith("coupler: step")]
+        marked = [l for l in lines if "(the step's load change)" in l]
+        one = [l for l in lines if " iterations  1 " in l]
+        # a step ended at its first iteration shows its unjudged field's residual as the load change it is
+        check(len(lines) == len(runs[first][1]) and marked == one and (first == "residual") == bool(one),
+              f"first_iteration {first}: the progress lines mark the {len(one)} one-iteration steps' unjudged residual ({marked[:1]})")
     its_all, its_res = runs["all"][1], runs["residual"][1]
     print("iterations per step: all", its_all, "residual", its_res)
     # all: the pressure's change over the step (its sin(t) term, ~0.1 relative) is measured at the
