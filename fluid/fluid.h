@@ -35,6 +35,7 @@ typedef struct {
   PetscInt  step;
   PetscReal time; /* t_{n+1} */
   PetscReal inlet_flow;
+  PetscReal inlet_pressure; /* Pa, the area mean of the nodal pressure over the inlet at t_{n+1} */
   PetscInt  noutlets;
   PetscReal outlet_flow[FLUID_MAX_OUTLETS], outlet_pressure[FLUID_MAX_OUTLETS];
   PetscReal max_wss;                    /* Pa, over the wall nodes */

@@ -549,6 +549,28 @@ PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *v
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The area mean of the nodal pressure at t_{n+1} over a surface group (the inlet, a zero-traction outlet). */
+static PetscErrorCode FluidGroupMeanPressure(FluidSolver fs, const char group[], PetscReal *p)
+{
+  PetscReal         *wa, loc[2] = {0, 0}, glob[2];
+  const PetscScalar *u;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(fs->nv + 1, &wa));
+  PetscCall(FluidGroupWeights(fs, group, fs->Xn1, NULL, wa));
+  PetscCall(VecGetArrayRead(fs->Uloc, &u));
+  for (PetscInt v = 0; v < fs->nv; v++)
+    if (fs->owned[v]) {
+      loc[0] += wa[v] * PetscRealPart(u[8 * v + 7]);
+      loc[1] += wa[v];
+    }
+  PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
+  PetscCall(PetscFree(wa));
+  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, fs->comm));
+  *p = glob[1] > 0 ? glob[0] / glob[1] : 0;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep)
 {
   PetscScalar q;
@@ -564,23 +586,9 @@ PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep)
     PetscCall(VecDot(fs->U, out->c, &q));
     rep->outlet_flow[o] = PetscRealPart(q);
     if (out->model != FLUID_OUTLET_TRACTION) rep->outlet_pressure[o] = out->p_n;
-    else { /* the area mean of the nodal pressure */
-      PetscReal         *wa, loc[2] = {0, 0}, glob[2];
-      const PetscScalar *u;
-      PetscCall(PetscMalloc1(fs->nv, &wa));
-      PetscCall(FluidGroupWeights(fs, out->name, fs->Xn1, NULL, wa));
-      PetscCall(VecGetArrayRead(fs->Uloc, &u));
-      for (PetscInt v = 0; v < fs->nv; v++)
-        if (fs->owned[v]) {
-          loc[0] += wa[v] * PetscRealPart(u[8 * v + 7]);
-          loc[1] += wa[v];
-        }
-      PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
-      PetscCall(PetscFree(wa));
-      PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, fs->comm));
-      rep->outlet_pressure[o] = glob[0] / glob[1];
-    }
+    else PetscCall(FluidGroupMeanPressure(fs, out->name, &rep->outlet_pressure[o]));
   }
+  PetscCall(FluidGroupMeanPressure(fs, fs->inlet_group, &rep->inlet_pressure));
   rep->max_wss           = fs->max_wss;
   rep->newton_iterations = fs->newton_step;
   rep->linear_iterations = fs->linear_step;

@@ -237,7 +237,7 @@ PetscErrorCode FluidRun(void)
   FsiCsv          csv;
   FsiOutput       out = NULL;
   char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
-  const char     *cols[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
+  const char     *cols[17 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        checkpoint = 0, state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscInt        before = 0; /* a continued run: the history's steps before it (common/fsistate.h) */
   PetscReal      *force, max_wss = 0, seconds = 0, err[7] = {0, 0, 0, 0, 0, 0, 0}, avg_start = 0, max_avg[2] = {0, 0};
@@ -331,6 +331,7 @@ PetscErrorCode FluidRun(void)
   cols[ncols++] = "step";
   cols[ncols++] = "time";
   cols[ncols++] = "inlet_flow";
+  cols[ncols++] = "inlet_pressure";
   for (PetscInt o = 0; o < fs->noutlets; o++) {
     PetscCall(PetscSNPrintf(names[2 * o], sizeof names[0], "%s_flow", fs->outlet[o].name));
     PetscCall(PetscSNPrintf(names[2 * o + 1], sizeof names[0], "%s_pressure", fs->outlet[o].name));
@@ -398,7 +399,7 @@ PetscErrorCode FluidRun(void)
         PetscCall(FsiParticipantWriteField(link.p, "force", force));
       }
     } else if (action == FSI_ACTION_ACCEPT) {
-      PetscReal row[16 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES], umax, radial[FLUID_MAX_PROBES];
+      PetscReal row[17 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES], umax, radial[FLUID_MAX_PROBES];
       PetscInt  k = 0;
       PetscCall(FluidSolverAcceptStep(fs, &rep));
       PetscCall(FluidWallDisplacement(fs, &probes, &umax, radial));
@@ -414,6 +415,7 @@ PetscErrorCode FluidRun(void)
       row[k++]  = (PetscReal)info.step;
       row[k++]  = rep.time;
       row[k++]  = rep.inlet_flow;
+      row[k++]  = rep.inlet_pressure;
       for (PetscInt o = 0; o < fs->noutlets; o++) {
         row[k++] = rep.outlet_flow[o];
         row[k++] = rep.outlet_pressure[o];
@@ -504,6 +506,7 @@ PetscErrorCode FluidRun(void)
     if (fs->block_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_jacobians_kept", (PetscReal)fs->jacobians_kept));
     if (fs->slab_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_slab_jacobians_kept", (PetscReal)fs->slab_jacobians_kept));
     PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_flow", rep.inlet_flow));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_pressure", rep.inlet_pressure));
     if (fs->inlet.have_fit) { /* the inflow's series fitted to samples_file */
       PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_waveform_modes", (PetscReal)fs->inlet.wave.nmodes));
       PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_flow_mean", fs->inlet.q_mean));

@@ -371,7 +371,8 @@ class Run:
         return k if abs(self.t[k] - t) <= 0.5 * self.dt else None
 
     def pressure_keys(self):
-        return [k for k in self.fluid if k.endswith("_pressure")]
+        """The outlets' pressure columns (<outlet>_pressure; not the inlet's mean pressure)."""
+        return [k for k in self.fluid if k.endswith("_pressure") and k != "inlet_pressure"]
 
 
 class WallDisplacement:
