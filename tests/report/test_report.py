@@ -262,9 +262,9 @@ def fake_run(folder, times, flow, status="ok"):
     os.makedirs(folder, exist_ok=True)
     json.dump({"status": status, "steps": len(times)}, open(os.path.join(folder, "summary.json"), "w"))
     with open(os.path.join(folder, "fluid.csv"), "w") as f:
-        f.write("step,time,inlet_flow,outlet_flow,outlet_pressure,max_wss_pa,max_wall_displacement_m\n")
-        for i, (t, q) in enumerate(zip(times, flow)):
-            f.write(f"{i},{t:.10g},{q:.10g},{q:.10g},{13332 + 1000 * q:.10g},{2 * q:.10g},0\n")
+        f.write("step,time,inlet_flow,inlet_pressure,outlet_flow,outlet_pressure,max_wss_pa,max_wall_displacement_m\n")
+        for i, (t, q) in enumerate(zip(times, flow)):  # the drop along the vessel: 100 q Pa
+            f.write(f"{i},{t:.10g},{q:.10g},{13332 + 1100 * q:.10g},{q:.10g},{13332 + 1000 * q:.10g},{2 * q:.10g},0\n")
 
 
 def window():
@@ -279,8 +279,10 @@ def window():
     p, _, fig = report("--elastic", a, "--period", "1")
     check(p.returncode == 0 and fig["peak_time_s"] == 1.6 and fig["elastic"]["peak_max_wss_pa"] == 10.0,
           f"peak systole {fig and fig['peak_time_s']} s: the largest inflow of the last full cycle, (1, 2] s; max WSS there 10 Pa")
-    check(abs(fig["elastic"]["window_pressure_max_mmhg"] - (13332 + 5000) / 133.322) < 1e-9,
+    check(abs(fig["elastic"]["window_pressure_max_mmhg"] - (13332 + 5000) / 133.322387415) < 1e-9,
           "the outlet pressure range of the window is that of the last full cycle")
+    drop = fig["elastic"]["peak_pressure_drop_mmhg"]
+    check(len(drop) == 1 and abs(drop[0] - 500 / 133.322387415) < 1e-9, f"the pressure drop at peak systole, inlet to outlet: 500 Pa ({drop} mmHg)")
     sys.path.insert(0, os.path.dirname(SCRIPT))
     import fsireport
     fsireport.need_modules()

@@ -35,7 +35,7 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
-MMHG = 133.322
+MMHG = 133.322387415  # Pa (the study and newcase use the same)
 FLAT = 5e-3  # two runs' inflow peaks at different steps are one peak if each run's inflow there is this close to its maximum
 OSI_THRESHOLD = 0.1  # the report gives the share of the wall where the OSI is above this (a common marker of oscillating shear)
 SEED = {"wss_ratio": 139.0 / 186.0, "displacement_over_diameter": 0.815e-3 / 4.0e-3, "area_change_A": 0.06}
@@ -650,6 +650,8 @@ def figures(runs, a):
             per.update(max_wall_displacement_m=float(f["max_wall_displacement_m"][j]), max_wall_displacement_time_s=float(r.t[j]) if moved else None,
                        peak_wall_displacement_m=float(f["max_wall_displacement_m"][k]))
         ps = [f[key] for key in r.pressure_keys()]
+        if ps and "inlet_pressure" in f:  # the drop along the vessel at peak systole: inlet mean less each outlet's
+            per["peak_pressure_drop_mmhg"] = [float((f["inlet_pressure"][k] - p[k]) / MMHG) for p in ps]
         if ps:
             sel = (r.t > ws + 1e-3 * r.dt) & (r.t <= we + 1e-3 * r.dt)
             allp = np.concatenate(ps)
@@ -697,6 +699,8 @@ def table(fig, runs):
              (f"outlet pressure over the run{every} (mmHg)", [f"{fmt(fig[l].get('pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('pressure_max_mmhg'), '.1f')}" for l in labels]),
              (f"outlet pressure in the window{every} (mmHg)", [f"{fmt(fig[l].get('window_pressure_min_mmhg'), '.1f')} .. {fmt(fig[l].get('window_pressure_max_mmhg'), '.1f')}" for l in labels]),
              ("coupling iterations per step, mean / max", [f"{fmt(fig[l].get('coupling_iterations_mean'), '.2f')} / {fmt(fig[l].get('coupling_iterations_max'), '.0f')}" for l in labels]),
+             (f"pressure drop, inlet to outlet{'s' if n > 1 else ''}, at peak systole (mmHg)",
+              [" / ".join(fmt(d, ".3g") for d in fig[l]["peak_pressure_drop_mmhg"]) if fig[l].get("peak_pressure_drop_mmhg") else fmt(None) for l in labels]),
              ("wall time (s)", T("wall_seconds", ".1f")),
              ("fluid s per step (its solves, all block iterations)", T("fluid_seconds_per_step", ".2f")),
              ("solid / meshmotion / coupler CPU s per step", [" / ".join(fmt(fig[l].get(f"{c}_cpu_seconds_per_step"), ".2f") for c in ("solid", "meshmotion", "coupler")) for l in labels])]
@@ -771,8 +775,8 @@ def plots(runs, fig, out):
         made.append(name)
 
     figure("inlet_flow.png", "inlet flow", "Q (mL/s)", [(r.label, r.t, 1e6 * r.fluid["inlet_flow"]) for r in runs])
-    figure("outlet_pressure.png", "outlet pressure", "p (mmHg)",
-           [(f"{r.label} {k}", r.t, r.fluid[k] / MMHG) for r in runs for k in r.pressure_keys()])
+    figure("outlet_pressure.png", "outlet pressure (and the inlet's mean)", "p (mmHg)",
+           [(f"{r.label} {k}", r.t, r.fluid[k] / MMHG) for r in runs for k in r.pressure_keys() + ["inlet_pressure"] if k in r.fluid])
     figure("max_wss.png", "maximum WSS on the wall (without the rims)", "WSS (Pa)", [(r.label, r.t, r.fluid["max_wss_pa"]) for r in runs])
     figure("max_displacement.png", "maximum wall displacement", "|u| (mm)",
            [(r.label, r.t, 1e3 * r.fluid["max_wall_displacement_m"]) for r in runs
