@@ -491,6 +491,8 @@ PetscErrorCode FluidRun(void)
     PetscCall(FsiMeshGetGlobalVertexCount(fs->dm, &ng));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_nodes", (PetscReal)ng));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_volume_initial_m3", volume0));
+    /* the inlet's lumen radius, in metres as the solvers take the mesh: a mesh in millimetres shows here */
+    if (fs->inlet.radius > 0) PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_radius_m", fs->inlet.radius));
   }
   PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_ranks", (PetscReal)fs->size));
   if (steps > 0) {

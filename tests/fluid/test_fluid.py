@@ -264,6 +264,7 @@ def bad_input():
     r = fsirun(wk, "-fluid_mesh", mm, "-time_steps", "1", timeout=60)
     notes = [l for l in r.err.splitlines() if "note:" in l]
     check(len(notes) == 1 and "is the mesh in millimetres?" in notes[0], f"the pipe in millimetres: one note asks whether the mesh is in millimetres: {notes}")
+    check(r.summary and abs(r.summary["inlet_radius_m"] - 2) < 1e-9, f"  ... and summary.json shows the radius the solvers took: inlet_radius_m = {r.summary and r.summary.get('inlet_radius_m')}")
     r = fsirun(wk, "-fluid_mesh", inverted, timeout=60)
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) >= 1 and "inverted" in errs[0], f"inverted element: one error line: {errs[:1]}")
