@@ -747,14 +747,44 @@ PetscErrorCode FsiContinueCounterpart(const char path[], char old[], size_t len,
 }
 
 
-/* rank 0: copies the rows of the run this one continues up to its time into the new file (the same
-   columns only), with their column maxima and sums; a line on stderr when it cannot */
+/* The old file's column of each of this run's (by name; -1: none). A column renamed since is found by its
+   old name: solid.csv's elapsed_seconds was wall_seconds (a file with a wall_seconds column of its own,
+   fluid.csv's, per step, is not given it). *added and *gone count the columns that have no counterpart. */
+static void FsiCsvColumnMap(FsiCsv csv, char *oldhead, PetscInt map[], PetscInt *nold, PetscInt *added, PetscInt *gone)
+{
+  char    *names[256], *save = NULL, *tok;
+  PetscInt n = 0, used[256] = {0};
+  PetscBool new_has_wall = PETSC_FALSE;
+
+  oldhead[strcspn(oldhead, "\r\n")] = 0;
+  for (tok = strtok_r(oldhead, ",", &save); tok && n < 256; tok = strtok_r(NULL, ",", &save)) names[n++] = tok;
+  for (PetscInt c = 0; c < csv->ncols; c++)
+    if (!strcmp(csv->names[c], "wall_seconds")) new_has_wall = PETSC_TRUE;
+  *added = 0;
+  for (PetscInt c = 0; c < csv->ncols; c++) {
+    map[c] = -1;
+    for (PetscInt j = 0; j < n && map[c] < 0; j++)
+      if (!strcmp(csv->names[c], names[j]) || (!new_has_wall && !strcmp(csv->names[c], "elapsed_seconds") && !strcmp(names[j], "wall_seconds"))) map[c] = j;
+    if (map[c] < 0) (*added)++;
+    else used[map[c]] = 1;
+  }
+  *gone = 0;
+  for (PetscInt j = 0; j < n; j++) *gone += !used[j];
+  *nold = n;
+}
+
+/* rank 0: copies the rows of the run this one continues up to its time into the new file, with their
+   column maxima and sums. A file of other columns (one written before a column was added) is carried by
+   column name, -1 in a column it does not have (as in any column that does not apply); a line on
+   stderr says so, or why nothing could be carried. */
 static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char old[], PetscReal time)
 {
   FILE *g = fopen(old, "r");
   char *line;
   size_t cap = 1 << 16;
   const char *why = NULL;
+  PetscBool same = PETSC_TRUE;
+  PetscInt map[256], nold = csv->ncols, added = 0, gone = 0;
 
   PetscFunctionBeginUser;
   if (!g) {
@@ -763,25 +793,41 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
   }
   PetscCall(PetscMalloc1(cap, &line));
   for (PetscInt c = 0; c < csv->ncols; c++) csv->carried_max[c] = NAN; /* no value yet */
-  if (!fgets(line, (int)cap, g) || strcmp(line, header)) why = "has other columns than this run's";
-  else if (csv->time_col < 0) why = "has no time column";
+  if (!fgets(line, (int)cap, g)) why = "is empty";
+  else if (strcmp(line, header)) {
+    same = PETSC_FALSE;
+    FsiCsvColumnMap(csv, line, map, &nold, &added, &gone);
+    if (csv->time_col < 0 || map[csv->time_col] < 0) why = "has no time column";
+  } else if (csv->time_col < 0) why = "has no time column";
   while (!why && fgets(line, (int)cap, g)) {
-    double v[256];
-    PetscInt k = 0;
-    char *p = line, *e;
-    size_t len = strlen(line);
+    double v[256], w[256];
+    PetscInt k = 0, tcol = same ? csv->time_col : map[csv->time_col];
+    char *p = line, *e, *tok[256];
+    size_t len = strlen(line), tlen[256];
     if (len == 0 || line[len - 1] != '\n') break; /* a row cut off by a stop: not carried */
-    for (; k < csv->ncols && k < 256; k++) {
-      v[k] = strtod(p, &e);
+    for (; k < nold && k < 256; k++) {
+      tok[k] = p; /* the value's text, written again as it was when the columns differ */
+      v[k]   = strtod(p, &e);
       if (e == p) v[k] = NAN; /* an empty value */
-      p = strchr(e, ',');
+      p       = strchr(e, ',');
+      tlen[k] = p ? (size_t)(p - tok[k]) : strcspn(tok[k], "\r\n");
       if (!p) break;
       p++;
     }
-    if (k + 1 < csv->ncols) break;
-    if (!FsiSameTime(v[csv->time_col], time) && v[csv->time_col] > time) break; /* after the continued step */
-    fputs(line, csv->f);
-    csv->last_time = v[csv->time_col];
+    if (k + 1 < nold) break;
+    if (!FsiSameTime(v[tcol], time) && v[tcol] > time) break; /* after the continued step */
+    if (same) {
+      fputs(line, csv->f);
+      for (PetscInt c = 0; c < csv->ncols && c < 256; c++) w[c] = v[c];
+    } else { /* this run's columns, by name */
+      for (PetscInt c = 0; c < csv->ncols && c < 256; c++) {
+        w[c] = map[c] >= 0 ? v[map[c]] : NAN;
+        if (map[c] >= 0) fprintf(csv->f, "%s%.*s", c ? "," : "", (int)tlen[map[c]], tok[map[c]]);
+        else fprintf(csv->f, "%s-1", c ? "," : "");
+      }
+      fputc('\n', csv->f);
+    }
+    csv->last_time = w[csv->time_col];
     if (csv->ncarried == csv->rows_cap) {
       PetscReal *r;
       csv->rows_cap = PetscMax(64, 2 * csv->rows_cap);
@@ -790,11 +836,11 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
       PetscCall(PetscFree(csv->rows));
       csv->rows = r;
     }
-    for (PetscInt c = 0; c < csv->ncols; c++) csv->rows[csv->ncarried * csv->ncols + c] = c < 256 ? (PetscReal)v[c] : NAN;
+    for (PetscInt c = 0; c < csv->ncols; c++) csv->rows[csv->ncarried * csv->ncols + c] = c < 256 ? (PetscReal)w[c] : NAN;
     for (PetscInt c = 0; c < csv->ncols && c < 256; c++) {
-      if (isnan(v[c])) continue;
-      csv->carried_max[c] = isnan(csv->carried_max[c]) ? v[c] : PetscMax(csv->carried_max[c], v[c]);
-      csv->carried_sum[c] += v[c];
+      if (isnan(w[c])) continue;
+      csv->carried_max[c] = isnan(csv->carried_max[c]) ? w[c] : PetscMax(csv->carried_max[c], w[c]);
+      csv->carried_sum[c] += w[c];
     }
     csv->ncarried++;
   }
@@ -803,7 +849,13 @@ static PetscErrorCode FsiCsvCarry(FsiCsv csv, const char header[], const char ol
   for (PetscInt c = 0; c < csv->ncols; c++)
     if (isnan(csv->carried_max[c])) csv->carried_max[c] = 0; /* an empty column */
   if (why) PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr, "%s: note: %s %s, so %s holds this run's steps only\n", FsiGetName(), old, why, csv->path));
-  else csv->carried = PETSC_TRUE;
+  else {
+    csv->carried = PETSC_TRUE;
+    if (!same)
+      PetscCall(PetscFPrintf(PETSC_COMM_SELF, stderr,
+                             "%s: note: %s has other columns than this run's (%" PetscInt_FMT " new, %" PetscInt_FMT " no longer written): its rows are carried by column name, -1 in the new ones\n",
+                             FsiGetName(), old, added, gone));
+  }
   fflush(csv->f);
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -58,6 +58,23 @@ def bar():
     check(steps(xf) == steps(xm), f"and its solid.xdmf the uninterrupted run's output steps {steps(xm)}")
     check(abs(more.summary["max_displacement_m"] - full.summary["max_displacement_m"]) <= 1e-8 * full.summary["max_displacement_m"],
           f"summary.json max_displacement_m over both parts: {more.summary['max_displacement_m']:.6g} m (uninterrupted {full.summary['max_displacement_m']:.6g} m)")
+    # a folder written before a CSV column was added or renamed (solid.csv's elapsed_seconds was wall_seconds,
+    # residual_norm here stands for a column this version no longer writes): its rows are carried by column
+    # name, with a note, -1 in the column it lacks
+    path = os.path.join(first.outdir, "solid.csv")
+    rows = open(path).read().splitlines()
+    head = rows[0].split(",")
+    drop = head.index("strain_energy_j")
+    old_rows = [",".join(c for i, c in enumerate(l.split(",")) if i != drop) for l in rows]
+    old_rows[0] = old_rows[0].replace("elapsed_seconds", "wall_seconds")
+    open(path, "w").write("\n".join(old_rows) + "\n")
+    again = fsirun(BAR, "-time_steps", "10", "-continue_from", first.outdir)
+    c = again.csv("solid.csv")
+    notes = [l for l in again.err.splitlines() if "carried by column name" in l]
+    check(again.rc == 0 and len(c) == 21 and len(notes) == 1 and all(x["strain_energy_j"] == "-1" for x in c[:11])
+          and all(abs(float(x["max_displacement_m"]) - float(y["max_displacement_m"])) <= 1e-8 * abs(float(y["max_displacement_m"])) + 1e-30 for x, y in zip(c, a))
+          and [x["elapsed_seconds"] for x in c[:11]] == [l.split(",")[-1] for l in rows[1:12]],
+          f"a solid.csv of other columns is carried by name: 21 rows, -1 in the column it lacked, elapsed_seconds from its wall_seconds ({notes})")
 
 def dump(np_, *args):
     out = tempfile.mktemp(prefix="solid-dump-")
