@@ -258,7 +258,7 @@ static PetscErrorCode FluidWallGradient(FluidSolver fs, const PetscReal wall[], 
  * after the time it is second-order accurate at (README, "Coupled mode"). Its value at t_{n+1} cannot be
  * had from the two levels' reactions: read as a traction linear over the slab, -(4 R_a1 - 2 R_a0)/dt is
  * 47-62% off Womersley's on the systolic upstroke (the levels' reactions also hold the fluid's inertia in
- * the nodes' support and the jump term), while their sum is within 0.15-0.54% at mid-slab
+ * the nodes' support and the jump term), while their sum is within 0.47% (peak systole) and 3.7% (end diastole) of it at mid-slab
  * (wall_force_error_rel). WSS, the slab mean too, tangential to the nodal
  * area-weighted normal n:
  *   hexahedra: the consistent-flux traction F_a / int N_a dA (the most accurate on hexahedra: README);

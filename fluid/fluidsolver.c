@@ -905,10 +905,10 @@ static PetscErrorCode FluidSetUpBoundary(FluidSolver fs)
     PetscCall(MPIU_Allreduce(&smax, &gsmax, 1, MPIU_REAL, MPIU_MAX, fs->comm));
     if (in->radius == 0) in->radius = grmax;
     fs->length = gsmax;
-    /* the framework works in metres: an artery's lumen is 0.5-15 mm across its radius */
+    /* the framework works in metres: an artery's lumen radius is 0.5-15 mm; a note outside 0.1-50 mm */
     if (grmax > 0.05 || (grmax > 0 && grmax < 1e-4))
       PetscCall(PetscFPrintf(fs->comm, PETSC_STDERR,
-                            "%s: note: the inlet's radius in the mesh is %g m; the solvers work in metres (an artery's is 0.5-15 mm): "
+                            "%s: note: the inlet's radius in the mesh is %g m; the solvers work in metres (an artery's lumen radius lies well inside 0.1-50 mm): "
                             "is the mesh in %s? (tools/geometry/stl2meshes --scale; gmsh -setnumber ...)\n",
                             FsiGetName(), (double)grmax, grmax > 0.05 ? "millimetres" : "other units"));
     if (fs->verify_margin < 0) fs->verify_margin = 2 * in->radius;

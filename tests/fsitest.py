@@ -21,6 +21,8 @@ SOURCE = os.environ.get("FSI_SOURCE", os.path.join(os.path.dirname(__file__), ".
 # fails (or with FSI_KEEP_SCRATCH=1): repeated ctest runs used to leave gigabytes in /tmp. Caches that
 # outlive a test (the pulse tube's meshes) go to SYSTEM_TMP. Only this process's tempfile calls are
 # redirected: the MPI jobs keep the system's TMPDIR.
+# A test counts as passed when it ends normally or by sys.exit(0) or sys.exit(77) (ctest's skip); any other
+# exit code, an uncaught exception, a failed check or a signal (atexit does not run then) keeps the folder.
 SYSTEM_TMP = tempfile.gettempdir()
 SCRATCH = tempfile.mkdtemp(prefix="fsitest-scratch-")
 tempfile.tempdir = SCRATCH
@@ -32,7 +34,14 @@ def _note_exception(kind, value, tb, _hook=sys.excepthook):
     _hook(kind, value, tb)
 
 
+def _note_exit(code=0, _exit=sys.exit):  # sys.exit by any module (argparse, the study's fail()) passes here
+    if code not in (None, 0, 77):
+        _failed.append(f"exit {code!r}")
+    _exit(code)
+
+
 sys.excepthook = _note_exception
+sys.exit = _note_exit
 
 
 @atexit.register

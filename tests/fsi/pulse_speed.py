@@ -5,7 +5,7 @@ version, tests/fsi/test_fsi.py; cases/pulse-tube/README.md, "Pulse speed", has t
 
   build/bin/fsirun cases/pulse-tube/pulse-tube.yaml                 # writes out/pulse-tube
   python3 tests/fsi/pulse_speed.py out/pulse-tube                   # checks it
-  python3 tests/fsi/pulse_speed.py --run [fsirun options]           # both (into a temporary folder)
+  python3 tests/fsi/pulse_speed.py --run [fsirun options]           # both, into out/pulse-tube-check
 
 Checks: every step converged with IQN-ILS (mean and max iterations printed); the front (half-peak)
 speed between the two wall probes (summary.json wave_speed_half_peak_m_s) within 10 % of the
@@ -74,7 +74,11 @@ def check_run(r, rtol=1e-4, max_it=60):
 
 if __name__ == "__main__":
     if len(sys.argv) >= 2 and sys.argv[1] == "--run":
-        check_run(fsirun(case("pulse-tube", "pulse-tube.yaml"), *sys.argv[2:], timeout=36000))
+        # an hour's run: into a folder that stays (the tests' scratch goes when they pass)
+        out = os.path.abspath(os.path.join("out", "pulse-tube-check"))
+        os.makedirs(out, exist_ok=True)
+        check_run(fsirun(case("pulse-tube", "pulse-tube.yaml"), *sys.argv[2:], timeout=36000, outdir=out))
+        print(f"the run is in {out}")
     elif len(sys.argv) == 2 and os.path.isdir(sys.argv[1]):
         check_run(Run(0, "", "", sys.argv[1], 0.0))
     else:

@@ -205,7 +205,7 @@ def check_pair(fluid_path, solid_path, fluid_nodes=None, solid_nodes=None, fluid
     # the ends are planes: the mesh motion slides their nodes in their plane and checks it to 1e-6 of
     # their size (meshmotion_slip); a mesh made in double precision is flat to roundoff
     ends = sorted(g for g in fluid.groups if g.startswith("outlet_")) or ["outlet"]
-    for mesh, label, g in [(fluid, "fluid", "inlet")] + [(fluid, "fluid", g) for g in ends]:
+    for mesh, label, g in [(fluid, "fluid", "inlet")] + [(fluid, "fluid", g) for g in ends] + [(solid, "solid", "fixed_inlet")]:
         off, across = group_flatness(mesh, g)
         check(off <= 1e-9 * across, "%s: %s is flat (%.2g m off its plane, %.3g m across)" % (label, g, off, across))
     for key, rng in (("fluid_nodes", fluid_nodes), ("solid_nodes", solid_nodes)):

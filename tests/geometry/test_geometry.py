@@ -242,6 +242,13 @@ def main():
             lines = p.stderr.strip().splitlines()
             meshcheck.check(p.returncode != 0 and len(lines) == 1 and "a hole in the surface?" in lines[0] and " at (" in lines[0],
                             "a hole in the STL is named with its place, in one line: %s" % lines)
+            # sizes in millimetres for an STL in metres (the open sample): every open end is narrower than the elements,
+            # which says the units, not holes
+            p = subprocess.run([sys.executable, STL_TOOL, os.path.join(SOURCE, "cases", "stl-artery", "lumen.stl"), "--thickness", "0.4", "--size", "0.5",
+                                "--gmsh", args.gmsh, "--out-prefix", os.path.join(work, "units")], capture_output=True, text=True, timeout=120, env=env)
+            lines = p.stderr.strip().splitlines()
+            meshcheck.check(p.returncode != 0 and len(lines) == 1 and "in the STL's units" in lines[0] and not os.path.exists(os.path.join(work, "units-fluid.msh")),
+                            "sizes in other units than the STL's: one line that says so: %s" % lines)
             # triangles wound against their neighbours (every 7th): turned, with a note, and meshed
             write_binary(os.path.join(work, "flipped.stl"), [(t[0], t[2], t[1]) if i % 7 == 3 else t for i, t in enumerate(closed_faces)])
             p = subprocess.run([sys.executable, STL_TOOL, os.path.join(work, "flipped.stl"), "--thickness", "0.4", "--size", "0.5", "--inlet", "0,0,0",

@@ -56,6 +56,22 @@ def keys(path):
     return out
 
 
+def msh41_scaled(src, dst, factor):
+    """An ASCII MSH 4.1 file with its node coordinates times factor (the $Nodes blocks: a header, the tags,
+    then one line of coordinates per node)."""
+    lines = open(src).read().split("\n")
+    i = lines.index("$Nodes")
+    nblocks = int(lines[i + 1].split()[0])
+    k = i + 2
+    for _ in range(nblocks):
+        _, _, parametric, n = (int(x) for x in lines[k].split())
+        check(parametric == 0, f"{src}: parametric nodes")
+        for j in range(k + 1 + n, k + 1 + 2 * n):
+            lines[j] = " ".join(repr(factor * float(x)) for x in lines[j].split())
+        k += 1 + 2 * n
+    open(dst, "w").write("\n".join(lines))
+
+
 def main():
     work = tempfile.mkdtemp(prefix="fsi-newcase-")
     flow = os.path.join(work, "flow.csv")
@@ -137,9 +153,9 @@ def main():
             ((os.path.join(work, "b7"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--support-fraction", "0"), "--support-fraction")]
     # meshes in millimetres (an STL in mm meshed without --scale 1e-3): refused, since they would run as a 2-m artery
     mm = os.path.join(work, "mm", "lumen")
-    r = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "geometry", "stl2meshes"), case("bifurcation", "lumen.stl"), "--thickness", "0.3e-3",
-                        "--size", "0.6e-3", "--inlet", "0,0,0", "--scale", "1e3", "--out-prefix", mm], capture_output=True, text=True, timeout=120)
-    check(r.returncode == 0, f"stl2meshes writes the bifurcation in millimetres ({r.stderr.strip()[-200:]})")
+    os.makedirs(os.path.dirname(mm))
+    for part in ("fluid", "solid"):
+        msh41_scaled(case("bifurcation", f"lumen-{part}.msh"), f"{mm}-{part}.msh", 1e3)
     bad += [((os.path.join(work, "b8"), "--meshes", mm, "--samples", flow), "stl2meshes --scale 1e-3")]
     for args, word in bad:
         p = newcase(*args)
