@@ -549,25 +549,31 @@ PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *v
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* The area mean of the nodal pressure at t_{n+1} over a surface group (the inlet, a zero-traction outlet). */
+/* The area mean of the pressure over a surface group (the inlet, a zero-traction outlet), over the slab:
+   the mean of its two levels' area means (t_n^+ on the positions at t_n, t_{n+1}^- on those at t_{n+1}).
+   The levels' own values are the incompressibility constraint's multiplier and swing about the mean:
+   on the pulse tube's traction inlet (1333.2 Pa) they were 474 and 2101 Pa in the first slab, their
+   mean 1288 Pa, and at its zero-traction outlet -76 and +72 Pa (fluid/README.md, "Inlet pressure"). */
 static PetscErrorCode FluidGroupMeanPressure(FluidSolver fs, const char group[], PetscReal *p)
 {
-  PetscReal         *wa, loc[2] = {0, 0}, glob[2];
+  PetscReal         *wa, loc[4] = {0, 0, 0, 0}, glob[4];
   const PetscScalar *u;
 
   PetscFunctionBeginUser;
   PetscCall(PetscMalloc1(fs->nv + 1, &wa));
-  PetscCall(FluidGroupWeights(fs, group, fs->Xn1, NULL, wa));
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
-  for (PetscInt v = 0; v < fs->nv; v++)
-    if (fs->owned[v]) {
-      loc[0] += wa[v] * PetscRealPart(u[8 * v + 7]);
-      loc[1] += wa[v];
-    }
+  for (PetscInt l = 0; l < 2; l++) {
+    PetscCall(FluidGroupWeights(fs, group, l ? fs->Xn1 : fs->Xn, NULL, wa));
+    for (PetscInt v = 0; v < fs->nv; v++)
+      if (fs->owned[v]) {
+        loc[2 * l] += wa[v] * PetscRealPart(u[8 * v + 4 * l + 3]);
+        loc[2 * l + 1] += wa[v];
+      }
+  }
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
   PetscCall(PetscFree(wa));
-  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, fs->comm));
-  *p = glob[1] > 0 ? glob[0] / glob[1] : 0;
+  PetscCall(MPIU_Allreduce(loc, glob, 4, MPIU_REAL, MPIU_SUM, fs->comm));
+  *p = glob[1] > 0 && glob[3] > 0 ? (glob[0] / glob[1] + glob[2] / glob[3]) / 2 : 0;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

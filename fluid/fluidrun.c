@@ -214,7 +214,9 @@ static PetscErrorCode FluidWriteFields(FluidSolver fs, FsiOutput out, PetscInt s
   PetscCall(VecGetArrayRead(fs->Uloc, &u));
   for (PetscInt v = 0; v < fs->nv; v++) {
     for (PetscInt d = 0; d < 3; d++) vel[3 * v + d] = PetscRealPart(u[8 * v + 4 + d]);
-    p[v] = PetscRealPart(u[8 * v + 7]);
+    /* the pressure over the slab, like the WSS and the wall force: its level values, the incompressibility
+       constraint's multiplier, swing about it (README, "Inlet pressure") */
+    p[v] = PetscRealPart(u[8 * v + 3] + u[8 * v + 7]) / 2;
   }
   PetscCall(VecRestoreArrayRead(fs->Uloc, &u));
   PetscCall(FsiOutputBeginStep(out, step, time));

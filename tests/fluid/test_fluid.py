@@ -45,12 +45,12 @@ def poiseuille():
     check(s["pressure_drop_error_rel"] < 0.02, f"pressure drop within 2% of 8 mu Q L/(pi R^4) ({100 * s['pressure_drop_error_rel']:.2f}%)")
     check(s["velocity_error_rel"] < 0.01, f"velocity within 1% of the parabola ({100 * s['velocity_error_rel']:.2f}%)")
     # the inlet's mean pressure over a zero-traction outlet: the whole pipe's drop, 8 mu Q L / (pi R^4) = 9.6 Pa
-    # (the profile is developed from the inlet on, so no entrance loss is added). Measured -5.6% on these
-    # 0.3-mm layers, -2.5% on 0.15-mm ones (first order): the slope's -1.4% and the first layer of elements
-    # at the velocity-Dirichlet inlet, where the stabilised equal-order pressure stays flat (fluid/README.md)
+    # (the profile is developed from the inlet on, so no entrance loss is added). Measured -3.6% on these
+    # 0.3-mm layers, -1.35% on 0.15-mm ones: the slope's -1.4% and the first layer of elements at the
+    # velocity-Dirichlet inlet, where the stabilised equal-order pressure stays flat (fluid/README.md)
     dp = 8 * 4e-3 * 1.2566370614359172e-6 * 12e-3 / (math.pi * 2e-3 ** 4)
-    check(abs(s["inlet_pressure"] / dp - 1) < 0.07 and abs(s["outlet_pressure"]) < 0.01 * dp,
-          f"inlet pressure {s['inlet_pressure']:.4f} Pa within 7% of the drop {dp:.4f} Pa ({100 * (s['inlet_pressure'] / dp - 1):+.1f}%; outlet {s['outlet_pressure']:.2e} Pa)")
+    check(abs(s["inlet_pressure"] / dp - 1) < 0.05 and abs(s["outlet_pressure"]) < 0.01 * dp,
+          f"inlet pressure {s['inlet_pressure']:.4f} Pa within 5% of the drop {dp:.4f} Pa ({100 * (s['inlet_pressure'] / dp - 1):+.1f}%; outlet {s['outlet_pressure']:.2e} Pa)")
     # max_wss_pa is over every wall node off the rims, end effects included: report it only
     print(f"max WSS {s['max_wss_pa']:.4f} Pa (Poiseuille 0.16 Pa; the inlet corner adds its own shear)")
     # tetrahedra (1498 nodes): the recovered-gradient WSS (fluid/README.md), measured 6.4% max and 2.6%

@@ -76,6 +76,14 @@ def pulse_tube():
     q = [float(x["inlet_flow"]) for x in fl]
     check(all(v > 0 for v in q), f"the traction inlet drives an inflow ({q[-1]:.3e} m^3/s at 0.8 ms)")
     check(abs(float(fl[-1]["outlet_flow"])) < q[-1], "less flows out than in: the compliant wall stores volume")
+    # the pressures at the traction ends over each slab: the inlet's 1333.2 Pa, the outlet's 0. Measured on this
+    # pair: the inlet 1212 .. 1395 Pa step by step, -1.0% over the 8 steps, the outlet -9.9 .. -2.3 Pa; the levels'
+    # own values, the constraint's multiplier, swing 474 .. 2101 Pa and -76 .. +72 Pa in the first slab
+    pin = [float(x["inlet_pressure"]) for x in fl]
+    pout = [float(x["outlet_pressure"]) for x in fl]
+    check(all(abs(p / 1333.2 - 1) < 0.1 for p in pin) and abs(sum(pin) / len(pin) / 1333.2 - 1) < 0.02 and all(abs(p) < 0.01 * 1333.2 for p in pout),
+          f"the slab-mean pressure at the inlet is the applied 1333.2 Pa within 10% at each step ({min(pin):.1f} .. {max(pin):.1f} Pa) and "
+          f"2% over the steps ({sum(pin) / len(pin):.1f} Pa), at the zero-traction outlet 0 within 1% of it ({min(pout):.2f} .. {max(pout):.2f} Pa)")
     # the wall-time split (bench/ica): every process's time loop and the part it waited; the block
     # iterations run one component at a time (mesh motion, fluid, solid), so their busy times add up to
     # the coupler's loop at most (15 % for the steps' ends, where all of them accept and write at once)
