@@ -378,7 +378,8 @@ static void CellErrorSquare(StElementType type, const PetscReal x[][3], const Pe
  *     field, i.e. the nodal errors, interpolated) divided by sqrt(volume), over the centreline
  *     velocity: the RMS over the sections of the section's L2 error;
  *   WSS: the axial WSS of the wall nodes there, max and RMS relative error;
- *   axial pressure gradient: least-squares slope of the nodal pressure. */
+ *   axial pressure gradient: least-squares slope of the nodal pressure over the slab (the mean of its two
+ *     levels, as the output's) against the analytic gradient at mid-slab. */
 static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
 {
   FluidInlet *in = &fs->inlet;
@@ -394,7 +395,7 @@ static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
   if (in->profile == FLUID_INLET_WOMERSLEY) {
     PetscCall(FsiWomersleyWallShearStress(&in->wom, tm, &wss_ex));
     fwss_ex = wss_ex; /* the wall force is the slab mean too */
-    PetscCall(FsiWomersleyPressureGradient(&in->wom, t1, &dpdz_ex));
+    PetscCall(FsiWomersleyPressureGradient(&in->wom, tm, &dpdz_ex));
     PetscCall(FsiWomersleyCentrelineVelocity(&in->wom, t1, &u0));
     /* ramps are not part of the analytic solution: use verify_start past the ramp */
   } else {
@@ -402,12 +403,12 @@ static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
     PetscCheck(in->profile == FLUID_INLET_PARABOLIC, fs->comm, PETSC_ERR_USER_INPUT,
                "fluid_verify = pipe needs fluid_inlet_type parabolic or womersley");
     if (in->have_waveform) PetscCall(FsiWaveformEval(&in->wave, tm, &s));
-    wss_ex  = 4 * mu * in->q_mean * s / (PETSC_PI * R * R * R); /* the WSS is the slab mean */
+    wss_ex  = 4 * mu * in->q_mean * s / (PETSC_PI * R * R * R); /* the WSS and the pressure are the slab mean */
     fwss_ex = wss_ex;
+    dpdz_ex = -8 * mu * in->q_mean * s / (PETSC_PI * R * R * R * R);
     if (in->have_waveform) PetscCall(FsiWaveformEval(&in->wave, t1, &s));
-    q       = in->q_mean * s;
-    dpdz_ex = -8 * mu * q / (PETSC_PI * R * R * R * R);
-    u0      = 2 * q / (PETSC_PI * R * R);
+    q  = in->q_mean * s;
+    u0 = 2 * q / (PETSC_PI * R * R);
   }
   PetscCall(PetscCalloc2(3 * fs->nv, &err, fs->nv, &need));
   for (PetscInt c = 0; c < fs->ncells; c++) { /* the cells of the middle part and their vertices */
@@ -427,7 +428,7 @@ static PetscErrorCode FluidVerifyPipe(FluidSolver fs, FluidStepReport *rep)
       for (PetscInt d = 0; d < 3; d++) err[3 * v + d] = PetscRealPart(u[8 * v + 4 + d]) - uex * e[d];
     }
     if (!fs->owned[v] || s < lo || s > hi) continue;
-    p = PetscRealPart(u[8 * v + 7]);
+    p = PetscRealPart(u[8 * v + 3] + u[8 * v + 7]) / 2;
     loc[1] += 1;
     loc[2] += s;
     loc[3] += p;

@@ -10,7 +10,7 @@
 # (tetrahedra: -setnumber hex 0 -setnumber n 6, 1498 nodes: WSS 6.4% max, 2.6% RMS, fluid/README.md;
 # layered tetrahedra on the nodes of the hexahedra, -setnumber hex 2 and the same n, nr, nz: WSS 0.69%
 # max with the recovered gradient (the default on tetrahedra), 1.99% with -fluid_wss_method flux,
-# pressure drop 0.41%).
+# pressure drop 1.38%; hexahedra 0.68%, tetrahedra 0.45%: the slab-mean pressure).
 # Use Gmsh format 4.1: PETSc 3.18 reads the physical groups of some
 # 2.2 files wrongly (faces of one group also land in others).
 scene: rigid

@@ -11,9 +11,9 @@
 # velocity_error_rel (L2 norm of the velocity error over that part of the pipe, over the square root of
 # its volume and over the centreline velocity), wss_error_rel (max) and
 # wss_error_rms_rel of the axial WSS (slab mean, against the analytic WSS at mid-slab),
-# pressure_drop_error_rel (axial pressure gradient, relative to the analytic gradient at the time: 18-30%
-# at peak systole, where the gradient is small; near end diastole it passes through zero and the ratio
-# means nothing, 4.3 there; fluid/README.md, "dG(1) in time"). fluid/README.md has the figures and the
+# pressure_drop_error_rel (axial gradient of the slab-mean pressure, relative to the analytic gradient at
+# mid-slab: 4.2% at peak systole, where the gradient is small, 12.5% near end diastole, where it passes
+# through zero; the t_{n+1}^- level alone gave 18% and 430%: fluid/README.md, "dG(1) in time"). fluid/README.md has the figures and the
 # study against h and dt (bench/fluid/womersley_study.py).
 # The start time is the fluid's own key (fluid: start_time, where the analytic field is taken): in this
 # rigid scene the fluid is the only clock; a coupled scene sets time: {start} for every component.

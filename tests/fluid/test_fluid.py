@@ -46,7 +46,7 @@ def poiseuille():
     check(s["velocity_error_rel"] < 0.01, f"velocity within 1% of the parabola ({100 * s['velocity_error_rel']:.2f}%)")
     # the inlet's mean pressure over a zero-traction outlet: the whole pipe's drop, 8 mu Q L / (pi R^4) = 9.6 Pa
     # (the profile is developed from the inlet on, so no entrance loss is added). Measured -3.6% on these
-    # 0.3-mm layers, -1.35% on 0.15-mm ones: the slope's -1.4% and the first layer of elements at the
+    # 0.3-mm layers, -1.35% on 0.15-mm ones: part the slope's -0.7%, part the first layer of elements at the
     # velocity-Dirichlet inlet, where the stabilised equal-order pressure stays flat (fluid/README.md)
     dp = 8 * 4e-3 * 1.2566370614359172e-6 * 12e-3 / (math.pi * 2e-3 ** 4)
     check(abs(s["inlet_pressure"] / dp - 1) < 0.05 and abs(s["outlet_pressure"]) < 0.01 * dp,
@@ -303,6 +303,11 @@ def womersley():
             # wall's area is Womersley's WSS at mid-slab (measured on hexahedra 0.47% at peak systole, 3.7% at
             # end diastole, where the WSS is small; 0.15% on the systolic upstroke)
             check(s["wall_force_error_rel"] < 0.05, f"{kind}, {name}: the coupler's wall force within 5% of Womersley's WSS times the area ({100 * s['wall_force_error_rel']:.2f}%)")
+            # the axial gradient of the slab-mean pressure against Womersley's at mid-slab: measured 4.2% / 12.5%
+            # (hexahedra) and 2.0% / 7.8% (layered tetrahedra) at peak systole / end diastole, where the gradient
+            # is small and passes through zero; the t_{n+1}^- level alone gave 18% and 430% (fluid/README.md)
+            bound = 0.06 if "systole" in name else 0.16
+            check(s["pressure_drop_error_rel"] < bound, f"{kind}, {name}: the pressure gradient within {100 * bound:.0f}% of Womersley's ({100 * s['pressure_drop_error_rel']:.2f}%)")
     inflow_samples(wom, meshes[0][1])
     # unstructured tetrahedra: the velocity is within the 3%, the WSS is not within 5% at this
     # size (measured 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the error is
