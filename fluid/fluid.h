@@ -35,9 +35,11 @@ typedef struct {
   PetscInt  step;
   PetscReal time; /* t_{n+1} */
   PetscReal inlet_flow;
-  PetscReal inlet_pressure; /* Pa, the area mean of the nodal pressure over the inlet at t_{n+1} */
+  PetscReal inlet_pressure; /* Pa, the area mean of the pressure over the inlet, over the slab (its two levels' mean) */
   PetscInt  noutlets;
-  PetscReal outlet_flow[FLUID_MAX_OUTLETS], outlet_pressure[FLUID_MAX_OUTLETS];
+  /* outlet_pressure: a Windkessel's at t_{n+1}, a zero-traction outlet's area mean over the slab;
+     outlet_pressure_mean: either over the slab, what inlet_pressure is compared with (the pressure drop) */
+  PetscReal outlet_flow[FLUID_MAX_OUTLETS], outlet_pressure[FLUID_MAX_OUTLETS], outlet_pressure_mean[FLUID_MAX_OUTLETS];
   PetscReal max_wss;                    /* Pa, over the wall nodes */
   PetscInt  newton_iterations, linear_iterations;
   PetscReal seconds;                    /* wall time of the step's solves */

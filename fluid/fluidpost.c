@@ -592,8 +592,13 @@ PetscErrorCode FluidReport(FluidSolver fs, FluidStepReport *rep)
     FluidOutlet *out = &fs->outlet[o];
     PetscCall(VecDot(fs->U, out->c, &q));
     rep->outlet_flow[o] = PetscRealPart(q);
-    if (out->model != FLUID_OUTLET_TRACTION) rep->outlet_pressure[o] = out->p_n;
-    else PetscCall(FluidGroupMeanPressure(fs, out->name, &rep->outlet_pressure[o]));
+    if (out->model != FLUID_OUTLET_TRACTION) { /* the Windkessel's pressure at t_{n+1}; over the slab its traction is linear from p_n */
+      rep->outlet_pressure[o]      = out->p_next;
+      rep->outlet_pressure_mean[o] = (out->p_n + out->p_next) / 2;
+    } else {
+      PetscCall(FluidGroupMeanPressure(fs, out->name, &rep->outlet_pressure[o]));
+      rep->outlet_pressure_mean[o] = rep->outlet_pressure[o];
+    }
   }
   PetscCall(FluidGroupMeanPressure(fs, fs->inlet_group, &rep->inlet_pressure));
   rep->max_wss           = fs->max_wss;

@@ -139,7 +139,7 @@ static PetscBool FluidProbePeak(const FluidProbes *pr, PetscInt k, PetscReal *tp
   return PETSC_TRUE;
 }
 
-/* velocity.csv: gid, u, p at t_{n+1} of every vertex, by global id (rank 0 writes). For comparisons
+/* velocity.csv: gid, u, p at t_{n+1}^- (the state, not the output's slab-mean pressure) of every vertex, by global id (rank 0 writes). For comparisons
    across rank counts. */
 static PetscErrorCode FluidWriteNodalCSV(FluidSolver fs, const char dir[])
 {
@@ -238,8 +238,8 @@ PetscErrorCode FluidRun(void)
   PetscBool       coupled, write_csv = PETSC_FALSE;
   FsiCsv          csv;
   FsiOutput       out = NULL;
-  char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[2 * FLUID_MAX_OUTLETS][96];
-  const char     *cols[17 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
+  char            dir[PETSC_MAX_PATH_LEN], path[PETSC_MAX_PATH_LEN], state_path[PETSC_MAX_PATH_LEN], names[3 * FLUID_MAX_OUTLETS][96];
+  const char     *cols[17 + 3 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES];
   PetscInt        checkpoint = 0, state_steps = -1, ncols = 0, interval = 10, steps = 0, nwall, newton = 0, linear = 0, nout = 0, nverified = 0;
   PetscInt        before = 0; /* a continued run: the history's steps before it (common/fsistate.h) */
   PetscReal      *force, max_wss = 0, seconds = 0, err[7] = {0, 0, 0, 0, 0, 0, 0}, avg_start = 0, max_avg[2] = {0, 0};
@@ -335,10 +335,12 @@ PetscErrorCode FluidRun(void)
   cols[ncols++] = "inlet_flow";
   cols[ncols++] = "inlet_pressure";
   for (PetscInt o = 0; o < fs->noutlets; o++) {
-    PetscCall(PetscSNPrintf(names[2 * o], sizeof names[0], "%s_flow", fs->outlet[o].name));
-    PetscCall(PetscSNPrintf(names[2 * o + 1], sizeof names[0], "%s_pressure", fs->outlet[o].name));
-    cols[ncols++] = names[2 * o];
-    cols[ncols++] = names[2 * o + 1];
+    PetscCall(PetscSNPrintf(names[3 * o], sizeof names[0], "%s_flow", fs->outlet[o].name));
+    PetscCall(PetscSNPrintf(names[3 * o + 1], sizeof names[0], "%s_pressure", fs->outlet[o].name));
+    PetscCall(PetscSNPrintf(names[3 * o + 2], sizeof names[0], "%s_pressure_drop", fs->outlet[o].name)); /* from the inlet, over the slab */
+    cols[ncols++] = names[3 * o];
+    cols[ncols++] = names[3 * o + 1];
+    cols[ncols++] = names[3 * o + 2];
   }
   cols[ncols++] = "max_wss_pa";
   cols[ncols++] = "newton_iterations";
@@ -401,7 +403,7 @@ PetscErrorCode FluidRun(void)
         PetscCall(FsiParticipantWriteField(link.p, "force", force));
       }
     } else if (action == FSI_ACTION_ACCEPT) {
-      PetscReal row[17 + 2 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES], umax, radial[FLUID_MAX_PROBES];
+      PetscReal row[17 + 3 * FLUID_MAX_OUTLETS + FLUID_MAX_PROBES], umax, radial[FLUID_MAX_PROBES];
       PetscInt  k = 0;
       PetscCall(FluidSolverAcceptStep(fs, &rep));
       PetscCall(FluidWallDisplacement(fs, &probes, &umax, radial));
@@ -421,6 +423,7 @@ PetscErrorCode FluidRun(void)
       for (PetscInt o = 0; o < fs->noutlets; o++) {
         row[k++] = rep.outlet_flow[o];
         row[k++] = rep.outlet_pressure[o];
+        row[k++] = rep.inlet_pressure - rep.outlet_pressure_mean[o];
       }
       row[k++] = rep.max_wss;
       row[k++] = (PetscReal)rep.newton_iterations;

@@ -1591,6 +1591,7 @@ PetscErrorCode FluidSolverAcceptStep(FluidSolver fs, FluidStepReport *rep)
   PetscCall(VecCopy(fs->Uhist[0], fs->Uhist[1]));
   PetscCall(VecCopy(fs->Uprev, fs->Uhist[0]));
   PetscCall(VecCopy(fs->Uloc, fs->Uprev));
+  PetscCall(FluidReport(fs, rep)); /* before t_n's positions and outlet states give way to t_{n+1}'s: it needs both */
   PetscCall(PetscArraycpy(fs->Xn, fs->Xn1, 3 * fs->nv));
   fs->dt_prev[1] = fs->dt_prev[0];
   fs->dt_prev[0] = fs->dt;
@@ -1601,7 +1602,6 @@ PetscErrorCode FluidSolverAcceptStep(FluidSolver fs, FluidStepReport *rep)
     out->state_n = out->state_next;
     out->p_n     = out->p_next;
   }
-  PetscCall(FluidReport(fs, rep));
   fs->step++;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -46,7 +46,7 @@ def poiseuille():
     check(s["velocity_error_rel"] < 0.01, f"velocity within 1% of the parabola ({100 * s['velocity_error_rel']:.2f}%)")
     # the inlet's mean pressure over a zero-traction outlet: the whole pipe's drop, 8 mu Q L / (pi R^4) = 9.6 Pa
     # (the profile is developed from the inlet on, so no entrance loss is added). Measured -3.6% on these
-    # 0.3-mm layers, -1.35% on 0.15-mm ones: part the slope's -0.7%, part the first layer of elements at the
+    # 0.3-mm layers, -1.35% on 0.15-mm ones: part the slope's error (0.68% in size), part the first layer of elements at the
     # velocity-Dirichlet inlet, where the stabilised equal-order pressure stays flat (fluid/README.md)
     dp = 8 * 4e-3 * 1.2566370614359172e-6 * 12e-3 / (math.pi * 2e-3 ** 4)
     check(abs(s["inlet_pressure"] / dp - 1) < 0.05 and abs(s["outlet_pressure"]) < 0.01 * dp,
@@ -497,6 +497,12 @@ def windkessel_ica():
     check(dev < 0.03, f"within 3% of the RC model's periodic response at every step ({100 * dev:.2f}% max)")
     p0 = 11525
     check(abs(p[-1] / p0 - 1) < 0.01, f"periodic: p(T) = {p[-1]:.0f} Pa vs p(0) = {p0} Pa ({100 * (p[-1] / p0 - 1):+.2f}%)")
+    # the pressure drop from the inlet is taken over the slab at both ends: the Windkessel's pressure is at t_{n+1}
+    # (outlet_pressure), its traction linear from t_n's over the slab, so the drop is against their mean
+    pin, drop = [float(x["inlet_pressure"]) for x in rows], [float(x["outlet_pressure_drop"]) for x in rows]
+    worst = max(abs(drop[k] - (pin[k] - (p[k - 1] + p[k]) / 2)) for k in range(1, len(rows)))
+    check(worst < 1e-6 * max(p) and 0 < max(drop) < 0.05 * max(p), f"outlet_pressure_drop = inlet_pressure less the outlet's slab mean "
+          f"(within {worst:.1e} Pa; the drop up to {max(drop):.1f} Pa)")
     print(f"{r.seconds:.1f} s for the cycle, {r.summary['fluid_newton_iterations_mean']:.2f} Newton iterations per slab")
 
 

@@ -262,9 +262,9 @@ def fake_run(folder, times, flow, status="ok"):
     os.makedirs(folder, exist_ok=True)
     json.dump({"status": status, "steps": len(times)}, open(os.path.join(folder, "summary.json"), "w"))
     with open(os.path.join(folder, "fluid.csv"), "w") as f:
-        f.write("step,time,inlet_flow,inlet_pressure,outlet_flow,outlet_pressure,max_wss_pa,max_wall_displacement_m\n")
+        f.write("step,time,inlet_flow,inlet_pressure,outlet_flow,outlet_pressure,outlet_pressure_drop,max_wss_pa,max_wall_displacement_m\n")
         for i, (t, q) in enumerate(zip(times, flow)):  # the drop along the vessel: 100 q Pa
-            f.write(f"{i},{t:.10g},{q:.10g},{13332 + 1100 * q:.10g},{q:.10g},{13332 + 1000 * q:.10g},{2 * q:.10g},0\n")
+            f.write(f"{i},{t:.10g},{q:.10g},{13332 + 1100 * q:.10g},{q:.10g},{13332 + 1000 * q:.10g},{100 * q:.10g},{2 * q:.10g},0\n")
 
 
 def window():

@@ -650,8 +650,9 @@ def figures(runs, a):
             per.update(max_wall_displacement_m=float(f["max_wall_displacement_m"][j]), max_wall_displacement_time_s=float(r.t[j]) if moved else None,
                        peak_wall_displacement_m=float(f["max_wall_displacement_m"][k]))
         ps = [f[key] for key in r.pressure_keys()]
-        if ps and "inlet_pressure" in f:  # the drop along the vessel at peak systole: inlet mean less each outlet's
-            per["peak_pressure_drop_mmhg"] = [float((f["inlet_pressure"][k] - p[k]) / MMHG) for p in ps]
+        drops = [f[key + "_drop"] for key in r.pressure_keys() if key + "_drop" in f]
+        if drops:  # the drop along the vessel at peak systole, inlet to each outlet, both over the slab (fluid.csv)
+            per["peak_pressure_drop_mmhg"] = [float(d[k] / MMHG) for d in drops]
         if ps:
             sel = (r.t > ws + 1e-3 * r.dt) & (r.t <= we + 1e-3 * r.dt)
             allp = np.concatenate(ps)
