@@ -4,7 +4,6 @@
 
 const char *const FluidWssMethods[] = {"auto", "flux", "gradient", "FluidWssMethod", "FLUID_WSS_", NULL};
 
-
 /* ------------------------------------------------------------------ WSS by a recovered wall gradient
    (used on tetrahedra, see FluidWallPost). G = grad u at wall node a from a least-squares fit of a
    quadratic polynomial q, q(x_a) = u_a (the wall's velocity), to the nodal velocities (the slab mean
@@ -302,7 +301,6 @@ PetscErrorCode FluidWallPost(FluidSolver fs)
       fs->wss[3 * v + d] = t[d] - tn * n[d];
       w += PetscSqr(fs->wss[3 * v + d]);
     }
-
     /* not on the rims of the inlet and outlets: there the reaction also holds the constraint force of
        the inflow profile, or the outlet face's share of the traction, and the fit straddles the corner
        between the no-slip wall and the inflow profile */
@@ -554,7 +552,8 @@ PetscErrorCode FluidMeshVolume(FluidSolver fs, const PetscReal X[], PetscReal *v
    the mean of its two levels' area means (t_n^+ on the positions at t_n, t_{n+1}^- on those at t_{n+1}).
    The levels' own values are the incompressibility constraint's multiplier and swing about the mean:
    on the pulse tube's traction inlet (1333.2 Pa) they were 474 and 2101 Pa in the first slab, their
-   mean 1288 Pa, and at its zero-traction outlet -76 and +72 Pa (fluid/README.md, "Inlet pressure"). */
+   mean 1288 Pa, and at its zero-traction outlet -76 and +72 Pa (fluid/README.md, "Inlet pressure").
+   FluidReport calls it before the accepted step's positions replace t_n's. */
 static PetscErrorCode FluidGroupMeanPressure(FluidSolver fs, const char group[], PetscReal *p)
 {
   PetscReal         *wa, loc[4] = {0, 0, 0, 0}, glob[4];
