@@ -44,6 +44,22 @@ sys.excepthook = _note_exception
 sys.exit = _note_exit
 
 
+class ExitCaught:
+    """with ExitCaught() as e: code that may sys.exit (a tool's own fail(), called in this process); e.code is
+    the exit code (0 when the code returned). Such an exit is the tool's answer, not this test's failure."""
+
+    def __enter__(self):
+        self.code, self._n = 0, len(_failed)
+        return self
+
+    def __exit__(self, kind, value, tb):
+        if kind is SystemExit:
+            self.code = value.code
+            del _failed[self._n:]
+            return True
+        return False
+
+
 @atexit.register
 def _scratch_done():
     if _failed or os.environ.get("FSI_KEEP_SCRATCH"):

@@ -49,7 +49,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from fsitest import case, check, lame_supported  # noqa: E402
+from fsitest import ExitCaught, case, check, lame_supported  # noqa: E402
 
 STEPS = 19
 A, H = 2.0e-3, 0.4e-3  # lumen radius, wall thickness (cases/ica/README.md)
@@ -238,12 +238,9 @@ def inflow_period(out):
     import io
     for path, words in ((case("pulse-tube", "pulse-tube.yaml"), ("traction", "--period")), (case("windkessel", "windkessel.yaml"), ("steady", "--period"))):
         err = io.StringIO()
-        try:
-            with contextlib.redirect_stderr(err):
-                study.inflow_period(fsirun, path, [])
-            code = 0
-        except SystemExit as e:
-            code = e.code
+        with ExitCaught() as e, contextlib.redirect_stderr(err):
+            study.inflow_period(fsirun, path, [])
+        code = e.code
         lines = [l for l in err.getvalue().splitlines() if l.startswith("error:")]
         check(code == 1 and len(lines) == 1 and all(w in lines[0] for w in words),
               f"{os.path.basename(path)}: no period to read, one error line naming {', '.join(words)}: {lines}")
