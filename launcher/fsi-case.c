@@ -383,6 +383,13 @@ static PetscErrorCode Run(int argc, char **argv)
     if (geteuid() == 0) fprintf(o, "--allow-run-as-root%c", 0);
     if (total > ncores) fprintf(o, "--oversubscribe%c", 0);
     fprintf(o, "-q%c", 0);
+    /* A job without the coupler (the rigid, prescribed and solid scenes): no grace time before SIGKILL.
+       Once a process has ended with a non-zero status, Open MPI's mpirun sends the job SIGTERM and
+       then SIGKILL a second (odls_base_sigkill_timeout) apart, and waits that out even when no other
+       process is left: every failed run of the fluid alone paid 2.0 s after its error line (0.4 s with
+       0). The grace is for the SIGTERM handler of the coupler, which writes summary.json in it; the
+       components' handlers write nothing on SIGTERM (the failing rank wrote its summary before). */
+    if (!need[FSI_ROLE_COUPLER]) fprintf(o, "--mca%codls_base_sigkill_timeout%c0%c", 0, 0, 0);
     /* a yield the user chose for Open MPI stays: fsi-solid turns it off only when it is mpirun's own
        (solid/README.md, "Waiting for a core") */
     if (getenv("OMPI_MCA_mpi_yield_when_idle")) fprintf(o, "-x%cFSI_MPI_YIELD=user%c", 0, 0);
