@@ -292,9 +292,10 @@ def womersley():
     # 1.25% / 2.58% max, 0.72% / 1.97% RMS, fluid/README.md)
     meshes = (("hexahedra", gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16), ()),
               ("layered tetrahedra", gmsh(PIPE_GEO, hex=2, n=8, nr=4, nz=16), ("-fluid_wss_method", "flux")))
+    runs = {}
     for kind, mesh, extra in meshes:
         for name, opts in times:
-            r = fsirun(wom, "-fluid_mesh", mesh, *extra, *opts)
+            r = runs[kind, name] = fsirun(wom, "-fluid_mesh", mesh, *extra, *opts)
             ok(r, f"Womersley on {kind}, {name}")
             s = r.summary
             check(s["velocity_error_rel"] < 0.03, f"{kind}, {name}: velocity at mid-length within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
@@ -308,7 +309,7 @@ def womersley():
             # is small and passes through zero; the t_{n+1}^- level alone gave 18% and 430% (fluid/README.md)
             bound = 0.06 if "systole" in name else 0.16
             check(s["pressure_drop_error_rel"] < bound, f"{kind}, {name}: the pressure gradient within {100 * bound:.0f}% of Womersley's ({100 * s['pressure_drop_error_rel']:.2f}%)")
-    inflow_samples(wom, meshes[0][1])
+    inflow_samples(wom, meshes[0][1], runs["hexahedra", times[0][0]])
     # unstructured tetrahedra: the velocity is within the issue's 3%, the WSS is not within 5% at this
     # size (measured 12.0% max / 5.4% RMS at peak systole, 20.5% / 14.0% at end diastole): the error is
     # the P1 solution's on irregular near-wall elements (the recovery fed the analytic field at these
@@ -339,12 +340,13 @@ def ica_samples(path, n, mean_ml_s):
             f.write(f"{t:.12f},{mean_ml_s * q:.12f}\n")
 
 
-def inflow_samples(wom, mesh):
+def inflow_samples(wom, mesh, ref):
     """cases/womersley/womersley-samples.yaml: the Womersley case with its inflow given as 48 samples
     of the cycle in mL/s (inlet: {samples_file: ica-flow-samples.csv}, no flow key) instead of the
     Fourier series and Q_mean. The fit (20 modes, exact for a 20-mode series on 48 uniform samples,
     fluid/waveform.h) and its mean give the same inflow, so the run equals the Fourier run to the
-    summary's digits. The committed samples are what ica_samples writes."""
+    summary's digits. The committed samples are what ica_samples writes. ref: the Fourier run of wom on
+    mesh (womersley's first)."""
     d = tempfile.mkdtemp(prefix="fsisamples-")
     samples = os.path.join(d, "flow.csv")
     ica_samples(samples, 48, 4.0)
@@ -352,7 +354,6 @@ def inflow_samples(wom, mesh):
           "cases/womersley/ica-flow-samples.csv is the ICA waveform's 48 samples at 4 mL/s")
     text = open(case("womersley", "womersley-samples.yaml")).read()
     check("samples_file: ica-flow-samples.csv" in text and "flow:" not in text, "the samples case has the samples and no flow key")
-    ref = fsirun(wom, "-fluid_mesh", mesh)
     r = fsirun(case("womersley", "womersley-samples.yaml"), "-fluid_mesh", mesh)
     ok(ref, "Womersley from the Fourier series")
     ok(r, "Womersley from 48 samples in mL/s")

@@ -17,7 +17,7 @@ if(GMSH)
       ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"
       PROCESSORS 2 TIMEOUT 300 RESOURCE_LOCK fsi-pulse-tube-meshes)
   endforeach()
-  # 55 coupled steps and the last 25 again (continued), about 80 s on 2 idle cores: the time-out leaves room for a loaded machine
+  # 55 coupled steps and the last 15 again (continued), about 70 s on 2 idle cores: the time-out leaves room for a loaded machine
   set_tests_properties(fsi-pulse_speed PROPERTIES TIMEOUT 900)
 else()
   message(STATUS "gmsh not found: the fsi tests are not registered")

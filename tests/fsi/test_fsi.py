@@ -244,9 +244,10 @@ def pulse_speed():
     """Issue 6's proof 1 in ctest. Coarser than the case in time as well as space: dt = 2e-4 s (the
     case's 1e-4 s takes twice the steps; the front is then 4.645 m/s on this pair, -8.3 %, against
     4.857 m/s at 2e-4 s, cases/pulse-tube/README.md), so the 3 stations' peaks fall inside 55 steps.
-    The same run continued from its step 30 gives the same peaks (the probes' history carried)."""
-    steps = 55
-    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), "-checkpoint_interval", "30", timeout=500)
+    The same run continued from its step 40 gives the same peaks (the probes' history carried: two of the
+    three stations peak before it)."""
+    steps, cut_step = 55, 40
+    r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), "-checkpoint_interval", str(cut_step), timeout=500)
     rows = converged(r, steps)
     s = r.summary
     front, peak = check_speeds(s)
@@ -262,20 +263,22 @@ def pulse_speed():
     # the wall's compliance: the pulse's 1333.2 Pa over the thick ring's lumen stiffness (the thin-wall
     # E h / R^2 would give 1.11e-4 m, 15 % less)
     check(abs(u0 / want - 1) < 0.10, f"the wall at 12.5 mm bulges by the thick ring's p / K = {want:.3e} m within 10%: {u0:.3e} m")
-    # continued from step 30 (the run's checkpoint, its state-previous files), the last 25 steps give the
-    # same peaks and speeds: the probes' history before step 30 comes from the fluid.csv it carries
+    # continued from step 40 (the run's checkpoint, its state-previous files), the last 15 steps give the
+    # same peaks and speeds: the probes' history before step 40 comes from the fluid.csv it carries
     import shutil
     cut = tempfile.mkdtemp(prefix="fsitest-speed-")
     shutil.copytree(r.outdir, cut, dirs_exist_ok=True)
     for role in ("coupler", "fluid", "solid", "meshmotion"):
         os.replace(os.path.join(cut, f"{role}-state-previous.h5"), os.path.join(cut, f"{role}-state.h5"))
-    c = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps - 30), "-continue_from", cut, timeout=350)
+    c = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps - cut_step), "-continue_from", cut, timeout=350)
     converged(c, steps)
-    check(s["probe_0_peak_time_s"] < 30 * 2e-4, f"probe 0 peaks before step 30 ({1e3 * s['probe_0_peak_time_s']:.2f} ms): the continued run has it only from the history it carries")
+    check(s["probe_1_peak_time_s"] < cut_step * 2e-4 < s["probe_2_peak_time_s"],
+          f"probes 0 and 1 peak before step {cut_step} ({1e3 * s['probe_1_peak_time_s']:.2f} ms), probe 2 after it ({1e3 * s['probe_2_peak_time_s']:.2f} ms): "
+          "the continued run has the first two only from the history it carries")
     keys = ["wave_speed_m_s", "wave_speed_half_peak_m_s"] + [f"probe_{k}_{w}" for k in range(3) for w in ("peak_time_s", "half_peak_time_s")]
     worst = max(abs(c.summary.get(k, 0) / s[k] - 1) for k in keys)
-    check(worst < 1e-6, f"30 + 25 steps (continue_from): the peaks and speeds of the whole run, within {worst:.1e} "
-          f"(speed {c.summary.get('wave_speed_m_s', float('nan')):.4f} m/s; probe 0 peaks at {1e3 * c.summary.get('probe_0_peak_time_s', float('nan')):.2f} ms, before step 30)")
+    check(worst < 1e-6, f"{cut_step} + {steps - cut_step} steps (continue_from): the peaks and speeds of the whole run, within {worst:.1e} "
+          f"(speed {c.summary.get('wave_speed_m_s', float('nan')):.4f} m/s; probe 1 peaks at {1e3 * c.summary.get('probe_1_peak_time_s', float('nan')):.2f} ms, before step {cut_step})")
     its = [int(x["iterations"]) for x in rows]
     print(f"figures: front {front:.3f} m/s ({front / C_L - 1:+.1%} thick, {front / C_MK - 1:+.1%} thin), peak {peak:.3f} m/s "
           f"({peak / C_L - 1:+.1%} thick, {peak / C_MK - 1:+.1%} thin), iterations mean {sum(its) / len(its):.2f} max {max(its)}, wall {r.seconds:.0f} s")
