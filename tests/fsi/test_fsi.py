@@ -288,9 +288,12 @@ def no_leaks():
     """All four executables free what they allocate through PETSc: -malloc_dump lists every block
     still held at PetscFinalize, one line '[rank] N bytes func() at file:line' each; in a run from rest and
     in one continued from its state files (on 2 ranks: its output carries the first run's, rewritten
-    in the new row order)."""
+    in the new row order). The continued run, which goes through everything the first does and the
+    continuation besides, also runs under -malloc_debug: the whole heap checked at every PetscMalloc and
+    PetscFree, and fresh memory filled with NaN (22 s against 4.7 s for the first run's step, which
+    -malloc_dump alone still traces and checks block by block at each free)."""
     out = ("-fluid_output_interval", "1", "-solid_output_every", "1")
-    r = fsirun(COARSE, *meshes(), "-time_steps", "1", *out, "-malloc_debug", "-malloc_dump", timeout=240)
+    r = fsirun(COARSE, *meshes(), "-time_steps", "1", *out, "-malloc_dump", timeout=240)
     converged(r, 1)
     held = [l for l in r.err.splitlines() + r.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
     check(not held, f"nothing left allocated at exit in coupler, fluid, solid and meshmotion: {held[:6]}")
@@ -298,7 +301,7 @@ def no_leaks():
                "-launch_meshmotion_ranks", "2", "-malloc_debug", "-malloc_dump", timeout=240)
     converged(c, 2)  # its coupling.csv carries the first run's step
     held = [l for l in c.err.splitlines() + c.out.splitlines() if re.match(r"^\[\s*\d+\]\s*\d+ bytes ", l)]
-    check(not held, f"nor in a run continued from its state files (continue_from): {held[:6]}")
+    check(not held, f"nor in a run continued from its state files (continue_from), with the heap checked at every call: {held[:6]}")
 
 
 def same_steps(full, part, name, tol=1e-6):
