@@ -476,7 +476,7 @@ def continued():
     # a run that wrote no mesh-motion field step (output_interval beyond its steps) has no index to carry:
     # that is no loss, and no note; with its field files there but its index gone, the note says so
     none = ("-meshmotion_output_interval", "5")
-    a = fsirun(COARSE, *opts, "-time_steps", "2", *none, timeout=120)
+    a = fsirun(COARSE, *opts, "-time_steps", "1", *none, timeout=120)
     b = fsirun(COARSE, *opts, "-time_steps", "1", "-continue_from", a.outdir, *none, timeout=120)
     notes = [l for l in b.err.splitlines() if "note:" in l]
     check(a.rc == 0 and b.rc == 0 and not notes, f"continued from a run without mesh-motion fields: no note ({notes})")

@@ -12,7 +12,7 @@ if(GMSH)
   foreach(t expand bend ranks matrix_lag invert scene coupled bad_input fluid)
     add_test(NAME meshmotion-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_meshmotion.py ${t})
     set_tests_properties(meshmotion-${t} PROPERTIES
-      ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};FSI_MPIRUN=${FSI_MPIRUN};GMSH=${GMSH}"
+      ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};FSI_MPIRUN=${FSI_MPIRUN};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"
       PROCESSORS 2 TIMEOUT 120)
   endforeach()
 else()

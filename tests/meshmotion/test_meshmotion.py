@@ -23,13 +23,23 @@ WORK = tempfile.mkdtemp(prefix="fsimm-")
 
 
 def mesh(kind="tet", h=0.8e-3):
-    """A pipe mesh of tetrahedra or hexahedra, made once per test."""
-    path = os.path.join(WORK, f"pipe-{kind}.msh")
+    """A pipe mesh of tetrahedra or hexahedra, made by gmsh once per build folder (FSI_WORK; once per test
+    without it), under a name that holds a digest of pipe.geo, so that an edited script is meshed anew.
+    Written to a temporary name and moved: a test running beside never reads half a file."""
+    import hashlib
+    digest = hashlib.sha1(open(GEO, "rb").read()).hexdigest()[:10]
+    folder = os.environ.get("FSI_WORK") or WORK
+    path = os.path.join(folder, f"pipe-{kind}-h{h:g}-{digest}.msh")
     if not os.path.exists(path):
-        cmd = [GMSH, "-3", "-format", "msh41", "-setnumber", "h", str(h), "-setnumber", "hex", "1" if kind == "hex" else "0", GEO, "-o", path]
+        os.makedirs(folder, exist_ok=True)
+        tmp = tempfile.mkdtemp(dir=folder)
+        part = os.path.join(tmp, "pipe.msh")
+        cmd = [GMSH, "-3", "-format", "msh41", "-setnumber", "h", str(h), "-setnumber", "hex", "1" if kind == "hex" else "0", GEO, "-o", part]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
-        if p.returncode != 0 or not os.path.exists(path):
+        if p.returncode != 0 or not os.path.exists(part):
             fail("gmsh failed: " + " ".join(cmd) + "\n" + p.stdout[-2000:] + p.stderr[-2000:])
+        os.replace(part, path)
+        os.rmdir(tmp)
     return path
 
 
@@ -257,21 +267,24 @@ def fluid():
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         fail("gmsh failed: " + " ".join(cmd) + "\n" + p.stdout[-2000:] + p.stderr[-2000:])
-    r = fsirun(os.path.join(SOURCE, "cases", "meshmotion-pipe", "fluid-radial.yaml"), "-fluid_mesh", msh, timeout=300)
-    check(r.rc == 0 and r.summary["status"] == "ok", "prescribed scene: fsirun starts fsi-fluid and fsi-meshmotion, the fluid takes the moved mesh")
+    case = os.path.join(SOURCE, "cases", "meshmotion-pipe", "fluid-radial.yaml")
+    # a whole period (20 steps); its first 5 are the case's own run (time: steps: 5), the reference of the
+    # continuations below
+    f20 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "20", timeout=300)
+    check(f20.rc == 0 and f20.summary["status"] == "ok", "prescribed scene: fsirun starts fsi-fluid and fsi-meshmotion, the fluid takes the moved mesh")
     R, L, A, T, dt = 2e-3, 12e-3, 1e-4, 0.1, 0.005
     f = 16 / (2 * math.pi) * math.sin(2 * math.pi / 16)  # the mesh's 16-gon section over pi R^2
 
     def volume(t):
         return f * math.pi * (R + A * math.sin(2 * math.pi * t / T)) ** 2 * L
 
-    rows = r.csv("fluid.csv")
-    check(len(rows) == 5, "5 steps")
-    check_outflow_volume(rows, volume, dt)
-    check("meshmotion_min_quality" in r.summary, "summary.json (the fluid's) carries meshmotion's figures")
+    all_rows = f20.csv("fluid.csv")
+    check(len(all_rows) == 20, "20 steps")
+    check_outflow_volume(all_rows, volume, dt)
+    rows = all_rows[:5]
+    check("meshmotion_min_quality" in f20.summary, "summary.json (the fluid's) carries meshmotion's figures")
     # continue_from without a coupler: 2 steps, then 3 more from their state files (the fluid's moved
-    # mesh at t_n and the mesh motion's displacement) are the 5 steps above
-    case = os.path.join(SOURCE, "cases", "meshmotion-pipe", "fluid-radial.yaml")
+    # mesh at t_n and the mesh motion's displacement) are the uninterrupted run's first 5 steps
     a = fsirun(case, "-fluid_mesh", msh, "-time_steps", "2", timeout=300)
     b = fsirun(case, "-fluid_mesh", msh, "-time_steps", "3", "-continue_from", a.outdir, timeout=300)
     check(a.rc == 0 and b.rc == 0, f"2 steps, then 3 from their state files (exit {a.rc}, {b.rc}; {b.error_lines()})")
@@ -281,10 +294,9 @@ def fluid():
           f"the continued run's fluid.csv holds the uninterrupted run's 5 steps: t = {', '.join(y['time'] for y in rb)} s, outlet flow within {worst:.1e}")
     mb = b.csv("meshmotion.csv")
     check([x["step"] for x in mb] == [str(k) for k in range(5)], f"and its meshmotion.csv steps 0 to 4: {[x['step'] for x in mb]}")
-    # a whole period (20 steps) as 16 + 4: the mesh motion's extremes (the largest expansion at a quarter
+    # the whole period as 16 + 4: the mesh motion's extremes (the largest expansion at a quarter
     # period, the lowest quality at the largest contraction, three quarters) fall in the first part, so
     # the continued summary has them only from the rows it carries
-    f20 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "20", timeout=300)
     c16 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "16", timeout=300)
     d4 = fsirun(case, "-fluid_mesh", msh, "-time_steps", "4", "-continue_from", c16.outdir, timeout=300)
     rows20 = f20.csv("meshmotion.csv")
