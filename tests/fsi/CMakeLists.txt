@@ -11,11 +11,13 @@ else()
 endif()
 find_program(GMSH gmsh)
 if(GMSH)
+  # no resource lock: the tests share the pair of meshes in FSI_WORK, which fsitest.pulse_tube_pair
+  # writes under a temporary name and moves, so that two tests starting together may both make it
   foreach(t pulse_tube ranks jacobian_keep traction_inlet mismatch no_leaks pulse_speed continued)
     add_test(NAME fsi-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_fsi.py ${t})
     set_tests_properties(fsi-${t} PROPERTIES
       ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"
-      PROCESSORS 2 TIMEOUT 300 RESOURCE_LOCK fsi-pulse-tube-meshes)
+      PROCESSORS 2 TIMEOUT 300)
   endforeach()
   # 55 coupled steps and the last 15 again (continued), about 70 s on 2 idle cores: the time-out leaves room for a loaded machine
   set_tests_properties(fsi-pulse_speed PROPERTIES TIMEOUT 900)
