@@ -4,6 +4,7 @@
 #include "fsistate.h"
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <stdio.h>
@@ -431,6 +432,63 @@ static PetscErrorCode FsiCheckYAML(const char path[])
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The start-up watch of a job typed by hand (fsirun has its own, outside the job: FSI_JOB_DIR set).
+   An executable of the mpirun line that is no MPI program leaves the others in MPI_Init, or in the
+   first collective on MPI_COMM_WORLD, for ever: no timeout of the framework runs there yet. A thread
+   started before MPI_Init ends the process with one line after FSI_START_TIMEOUT seconds (default
+   120, 0: none) unless MPI has started in time; mpirun then stops the rest of the job. World rank 0
+   (from Open MPI's OMPI_COMM_WORLD_RANK, known before MPI_Init) says it; the others wait 5 s more,
+   by when mpirun has ended them, and speak only if it has not (rank 0 being the program that is no
+   MPI program). */
+static int fsi_started;
+static int fsi_start_limit;
+
+static void *FsiStartWatch(void *arg)
+{
+  const char *rank = getenv("OMPI_COMM_WORLD_RANK");
+  int         later = rank && strcmp(rank, "0") ? 50 : 0;
+  (void)arg;
+  for (int tick = 0; tick < 10 * fsi_start_limit + later; tick++) {
+    struct timespec ts = {0, 100000000L};
+    if (__atomic_load_n(&fsi_started, __ATOMIC_ACQUIRE)) return NULL;
+    nanosleep(&ts, NULL);
+  }
+  if (__atomic_load_n(&fsi_started, __ATOMIC_ACQUIRE)) return NULL;
+  {
+    char msg[512];
+    int  n = snprintf(msg, sizeof msg,
+                      "error: %s: the job's processes have not all started MPI within %d s (FSI_START_TIMEOUT): is every "
+                      "executable of the mpirun line a component of this framework (an MPI program)? (setup)\n",
+                      fsi.name, fsi_start_limit);
+    if (write(STDERR_FILENO, msg, (size_t)n) < 0) {
+    }
+  }
+  _exit(1);
+}
+
+static void FsiStartWatchBegin(const char name[])
+{
+  const char *job = getenv("FSI_JOB_DIR"), *limit = getenv("FSI_START_TIMEOUT");
+  char       *end;
+  long        v = 120;
+  pthread_t   thread;
+
+  if (job && job[0]) return; /* fsirun watches this job */
+  if (limit && limit[0]) {
+    errno = 0;
+    v     = strtol(limit, &end, 10);
+    if (errno || *end || v < 0 || v > 86400) {
+      const char *rank = getenv("OMPI_COMM_WORLD_RANK"); /* one line for the job: world rank 0's */
+      if (!rank || !strcmp(rank, "0")) fprintf(stderr, "error: %s: FSI_START_TIMEOUT=%s in the environment must be a whole number of seconds (0: no start-up watch) (setup)\n", name, limit);
+      fsi.reported = PETSC_TRUE; /* that line is the report */
+      exit(1);
+    }
+  }
+  if (!v) return;
+  fsi_start_limit = (int)v;
+  if (!pthread_create(&thread, NULL, FsiStartWatch, NULL)) pthread_detach(thread);
+}
+
 PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[])
 {
   int flag = 0, *appnum_attr = NULL, appnum = 0, wrank, initialized;
@@ -441,8 +499,10 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   snprintf(fsi.name, sizeof fsi.name, "%s", name);
   atexit(FsiAtExit);
   MPI_Initialized(&initialized);
+  if (!initialized) FsiStartWatchBegin(name);
   if (!initialized && MPI_Init(argc, argv) != MPI_SUCCESS) {
     fprintf(stderr, "error: %s: MPI_Init failed (setup)\n", name);
+    fsi.reported = PETSC_TRUE;
     exit(1);
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &wrank);
@@ -457,6 +517,7 @@ PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char n
   me.role          = role;
   fsi.table        = (FsiProcInfo *)malloc(sizeof(FsiProcInfo) * (size_t)fsi.world_size);
   MPI_Allgather(&me, 2, MPI_INT, fsi.table, 2, MPI_INT, MPI_COMM_WORLD);
+  __atomic_store_n(&fsi_started, 1, __ATOMIC_RELEASE); /* every process of the job is in MPI: the watch ends */
   { /* fsirun's folder for the job: "started" once every process of the job has started MPI (its
        start-up watch ends), and the job's first error line */
     const char *job = getenv("FSI_JOB_DIR");

@@ -2,6 +2,7 @@
 the real fsi-coupler, started by fsirun. Usage: test_spine.py TEST (see TESTS below)."""
 import os
 import shutil
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -122,7 +123,8 @@ def not_mpi():
     """An executable that is no MPI program in a component's place: one that exits at once (0) leaves
     the others in MPI_Init, where no timeout of the framework runs yet; fsirun's start-up watch stops
     the job (FSI_START_TIMEOUT, here 8 s) with one line. One that fails at once (exit 1) makes mpirun
-    stop the job without any component's word: fsirun says so in one line."""
+    stop the job without any component's word: fsirun says so in one line. The mpirun line typed by hand,
+    without fsirun, is stopped by the components' own start-up watch (FSI_START_TIMEOUT too)."""
     env = dict(os.environ, FSI_START_TIMEOUT="08")  # eight seconds (bash would read 08 as a wrong octal number)
     out = tempfile.mkdtemp(prefix="fsitest-")
     t0 = time.time()
@@ -135,6 +137,26 @@ def not_mpi():
     time.sleep(2)
     left = subprocess.run(["pgrep", "-f", f"-output {out}"], capture_output=True, text=True).stdout.split()
     check(not left, f"no process of it is left: {left}")
+    # the same job typed by hand (fsirun's --dry-run line, no fsirun around it): the components' own
+    # watch (common/fsiinit.c) stops it, with one line from world rank 0
+    hand = tempfile.mkdtemp(prefix="fsitest-")
+    dry = subprocess.run([os.path.join(BIN, "fsirun"), TOY, "-output", hand, "-launch_solid_exe", "/bin/true", "--dry-run"],
+                         capture_output=True, text=True, timeout=60)
+    line = shlex.split(dry.stdout.strip().splitlines()[-1]) if dry.returncode == 0 and dry.stdout.strip() else []
+    check(line[:1] == ["mpirun"], f"--dry-run prints the mpirun line: {dry.stdout[-300:]}{dry.stderr[-300:]}")
+    env3 = {k: v for k, v in os.environ.items() if k != "FSI_JOB_DIR"}
+    env3["FSI_START_TIMEOUT"] = "3"
+    t0 = time.time()
+    p = subprocess.run(line, capture_output=True, text=True, timeout=120, env=env3, cwd=hand)
+    dt, errs = time.time() - t0, [l for l in p.stderr.splitlines() if l.startswith("error: ")]
+    check(p.returncode != 0 and dt < 30, f"the mpirun line typed by hand with /bin/true as the solid: stopped (exit {p.returncode}) in {dt:.1f} s")
+    check(len(errs) == 1 and "coupler" in errs[0] and "not all started MPI within 3 s" in errs[0], f"with one line, the coupler's: {errs}")
+    time.sleep(1)
+    left = subprocess.run(["pgrep", "-f", f"-output {hand}"], capture_output=True, text=True).stdout.split()
+    check(not left, f"no process of it is left: {left}")
+    good = subprocess.run([os.path.join(BIN, "fsirun"), TOY, "-output", hand, "-time_steps", "2", "--dry-run"], capture_output=True, text=True, timeout=60)
+    p = subprocess.run(shlex.split(good.stdout.strip().splitlines()[-1]), capture_output=True, text=True, timeout=120, env=env3, cwd=hand)
+    check(p.returncode == 0 and not [l for l in p.stderr.splitlines() if l.startswith("error: ")], f"a good job typed by hand under the same watch runs (exit {p.returncode})")
     r = fsirun(TOY, "-launch_solid_exe", "/bin/false", timeout=120)
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) == 1 and "no component said why" in errs[0], f"-launch_solid_exe /bin/false: exit {r.rc}, one line: {errs}")
