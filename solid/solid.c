@@ -1263,6 +1263,15 @@ PetscErrorCode FsiSolidGetMaterial(FsiSolid s, PetscReal *E, PetscReal *nu, Pets
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode FsiSolidGetWallModel(FsiSolid s, PetscReal *support_stiffness, const char **support_group, PetscBool *prestress)
+{
+  PetscFunctionBeginUser;
+  if (support_stiffness) *support_stiffness = s->support_group[0] ? s->support_stiffness : 0;
+  if (support_group) *support_group = s->support_group;
+  if (prestress) *prestress = s->iface_prestress;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group)
 {
   PetscFunctionBeginUser;

@@ -81,6 +81,9 @@ PetscErrorCode FsiSolidGetOutputEvery(FsiSolid s, PetscInt *every);
 /* Material parameters as set (E, nu, rho), and the applied pressure. Not collective. */
 PetscErrorCode FsiSolidGetMaterial(FsiSolid s, PetscReal *E, PetscReal *nu, PetscReal *rho);
 PetscErrorCode FsiSolidGetPressure(FsiSolid s, PetscReal *p, const char **group);
+/* What holds the wall besides its fixed groups: the elastic support's stiffness (Pa/m, 0 without one)
+   and its group, and whether the first interface load is carried as a prestress. Not collective. */
+PetscErrorCode FsiSolidGetWallModel(FsiSolid s, PetscReal *support_stiffness, const char **support_group, PetscBool *prestress);
 PetscErrorCode FsiSolidGetDM(FsiSolid s, DM *dm);
 /* Displacement of every vertex this rank owns, with its rank-independent global id (the vertex number
    in the serial mesh). Arrays allocated with PetscMalloc; free with PetscFree. */

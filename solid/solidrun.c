@@ -106,6 +106,13 @@ PetscErrorCode FsiSolidRun(void)
   for (PetscInt k = 0; k < nfig; k++) PetscCall(FsiParticipantSummaryAdd(p, keys[k], values[k]));
   PetscCall(
       FsiParticipantSummaryAdd(p, "solid_newton_iterations_mean", nsolves ? (PetscReal)newton_total / nsolves : 0));
+  { /* the wall model, for a report that sets this wall beside another (tools/report: the seed's free wall) */
+    PetscReal k;
+    PetscBool pre;
+    PetscCall(FsiSolidGetWallModel(s, &k, NULL, &pre));
+    PetscCall(FsiParticipantSummaryAdd(p, "solid_support_stiffness_pa_m", k));
+    PetscCall(FsiParticipantSummaryAdd(p, "solid_interface_prestress", pre ? 1.0 : 0.0));
+  }
   PetscCall(FsiParticipantDestroy(&p));
   PetscCall(FsiSolidVerifyDestroy(&v));
   PetscCall(FsiSolidDestroy(&s));

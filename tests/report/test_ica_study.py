@@ -197,6 +197,13 @@ def report(out):
     print("\n".join(f"  {what}: {met}" for what, met in rows))
     check("## Checks" in md and len(rows) == 5 and all(met == "yes" for _, met in rows),
           "report.md's Checks: every step ran and the outlet pressure stayed in 80-120 mmHg for both walls, the summary.json figures are there")
+    # the study's wall is held by the tissue support and prestressed (cases/ica/elastic.yaml): the report says
+    # so beside the seed's figures, from the solid's summary.json
+    s = json.load(open(os.path.join(out, "elastic", "summary.json")))
+    check(s.get("solid_support_stiffness_pa_m") == 1e7 and s.get("solid_interface_prestress") == 1,
+          f"the elastic summary.json names the wall model: support {s.get('solid_support_stiffness_pa_m')} Pa/m, prestress {s.get('solid_interface_prestress')}")
+    check("**This wall is not the seed's.**" in md and "1e7 Pa/m" in md and "a prestress" in md and "Against the seed" in md,
+          "report.md says why this wall moves less than the seed's: its support and its prestress, with where to read more")
 
 
 def load_study():

@@ -126,6 +126,8 @@ def pulse_tube():
     check(int(np.argmax(fr["inlet_flow"])) == k and fig["peak_time_s"] == fe["time"][k],
           f"peak systole is the step of largest inlet flow in both runs: t = {fig['peak_time_s']:g} s, stated in report.md")
     check(f"Peak systole: t = {fig['peak_time_s']:.6g} s" in md, "report.md states the peak-systole time and how it was chosen")
+    check("not the seed's" not in md and el.summary.get("solid_support_stiffness_pa_m") == 0 and el.summary.get("solid_interface_prestress") == 0,
+          "the pulse tube's wall is held at its ends only, as the seed's: summary.json says so, and report.md adds no note on the wall model")
     step = int(fe["step"][k]) + 1  # the field files are numbered by the step that ends at t
     for lab, f in (("rigid", fr), ("elastic", fe)):
         v, vmax = fig[lab]["peak_max_wss_pa"], fig[lab]["max_wss_pa"]

@@ -660,7 +660,8 @@ def figures(runs, a):
             per.update(pressure_min_mmhg=float(allp.min() / MMHG), pressure_max_mmhg=float(allp.max() / MMHG),
                        window_pressure_min_mmhg=float(win.min() / MMHG), window_pressure_max_mmhg=float(win.max() / MMHG))
         for key in ("coupling_iterations_mean", "coupling_iterations_max", "max_displacement_m", "wall_seconds",
-                    "fluid_seconds_per_step", "wave_speed_m_s", "wave_speed_half_peak_m_s", "fluid_nodes"):
+                    "fluid_seconds_per_step", "wave_speed_m_s", "wave_speed_half_peak_m_s", "fluid_nodes",
+                    "solid_support_stiffness_pa_m", "solid_interface_prestress"):
             if r.get(key) is not None:
                 per[key] = r.get(key)
         for role in ("solid", "meshmotion", "coupler"):  # a continued run's CPU time is its own steps' (summary.json steps)
@@ -747,7 +748,27 @@ def comparison(fig):
     if "wss_difference_min_pa" in fig:
         out.append(f"| WSS difference elastic - rigid at peak systole, min .. max (Pa) | {fig['wss_difference_min_pa']:.4g} .. "
                    f"{fig['wss_difference_max_pa']:.4g} | |")
-    return out if len(out) > 4 else []
+    if len(out) <= 4:
+        return []
+    why = wall_model(fig.get("elastic", {}))
+    return out + (["", why] if why else [])
+
+
+def wall_model(el):
+    """What holds this elastic wall that did not hold the seed's (free but for its fixed ends, loaded by the
+    whole pressure), from the solid's summary figures; '' when nothing does (or the run does not say)."""
+    k, pre = el.get("solid_support_stiffness_pa_m") or 0, el.get("solid_interface_prestress") or 0
+    held = []
+    if k > 0:
+        held.append(f"held by an elastic support (surrounding tissue, {f'{k:g}'.replace('e+0', 'e').replace('e+', 'e')} Pa/m on its supported surface)")
+    if pre:
+        held.append("in equilibrium with the first step's interface load (a prestress: it moves with the change of the "
+                    "load since then, about the pulse pressure, not with the whole pressure)")
+    if not held:
+        return ""
+    return ("**This wall is not the seed's.** The elastic wall of these runs is " + " and ".join(held) + "; the seed's wall "
+            "was held at its ends only and took the whole pressure as its load. Expect a smaller displacement and a smaller "
+            "elastic-against-rigid change of the WSS than the seed's (cases/ica/README.md, \"Against the seed\").")
 
 
 def plots(runs, fig, out):
