@@ -1,7 +1,16 @@
 # libfsicommon: what two or more executables share (case loading, the coupling protocol and the
 # adapter API, mesh I/O and partitioning, output). Every .c file in this folder belongs to it.
 file(GLOB FSI_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
-add_library(fsicommon STATIC ${FSI_COMMON_SOURCES})
+# the keys the components query, for the "did you mean" of an unknown key (knownkeys.cmake)
+set(FSI_KEY_SPECS "fluid_|${CMAKE_SOURCE_DIR}/fluid;solid_|${CMAKE_SOURCE_DIR}/solid;meshmotion_|${CMAKE_SOURCE_DIR}/meshmotion;cpl_|${CMAKE_SOURCE_DIR}/coupler")
+file(GLOB FSI_KEY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fluid/*.c ${CMAKE_SOURCE_DIR}/solid/*.c
+     ${CMAKE_SOURCE_DIR}/meshmotion/*.c ${CMAKE_SOURCE_DIR}/coupler/*.c)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fsiknownkeys.c
+  COMMAND ${CMAKE_COMMAND} "-DSPECS=${FSI_KEY_SPECS}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fsiknownkeys.c
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/knownkeys.cmake
+  DEPENDS ${FSI_KEY_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/knownkeys.cmake
+  COMMENT "the components' option keys (fsiknownkeys.c)" VERBATIM)
+add_library(fsicommon STATIC ${FSI_COMMON_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/fsiknownkeys.c)
 target_include_directories(fsicommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fsicommon PUBLIC PkgConfig::PETSC PkgConfig::HDF5 PkgConfig::YAML metis::metis MPI::MPI_C m)
 

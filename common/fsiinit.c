@@ -2,6 +2,7 @@
  * executable of the framework. */
 #include "fsiprotocol.h"
 #include "fsistate.h"
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
@@ -595,13 +596,88 @@ void FsiAbort(PetscErrorCode ierr)
   exit(1);
 }
 
+/* The keys the components query (generated from their sources by common/knownkeys.cmake), and PETSc
+   solver keys a case sets most, for the "did you mean" of an unknown key */
+extern const char *const FsiKnownKeys[];
+static const char *const FsiSolverKeys[] = {"ksp_type", "ksp_rtol", "ksp_atol", "ksp_max_it", "ksp_gmres_restart", "ksp_monitor",
+                                            "ksp_converged_reason", "ksp_view", "pc_type", "pc_factor_mat_solver_type",
+                                            "pc_gamg_threshold", "pc_gamg_coarse_eq_limit", "mg_levels_ksp_type", "mg_levels_pc_type",
+                                            "snes_type", "snes_rtol", "snes_atol", "snes_stol", "snes_max_it", "snes_monitor",
+                                            "snes_converged_reason", "snes_linesearch_type", "snes_lag_preconditioner", NULL};
+
+/* Levenshtein distance of a and b, letters compared without case, capped at 9 */
+static int FsiKeyDistance(const char *a, const char *b)
+{
+  size_t la = strlen(a), lb = strlen(b);
+  int    row[128];
+  if (la >= 127 || lb >= 127) return 9;
+  for (size_t j = 0; j <= lb; j++) row[j] = (int)j;
+  for (size_t i = 1; i <= la; i++) {
+    int diag = row[0], best = (int)i;
+    row[0] = (int)i;
+    for (size_t j = 1; j <= lb; j++) {
+      int up = row[j], cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+      int v  = PetscMin(PetscMin(up + 1, row[j - 1] + 1), diag + cost);
+      row[j] = v;
+      diag   = up;
+      best   = PetscMin(best, v);
+    }
+    if (best > 8) return 9;
+  }
+  return PetscMin(row[lb], 9);
+}
+
+static char fsi_key_subs[8][64];
+static int  fsi_nkey_subs;
+
+PetscErrorCode FsiAddKeyPrefix(const char sub[])
+{
+  PetscFunctionBeginUser;
+  if (fsi_nkey_subs < 8) snprintf(fsi_key_subs[fsi_nkey_subs++], sizeof fsi_key_subs[0], "%s", sub);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* The known key under prefix nearest to name, if it is near enough to be a misspelling of it (at most
+   one edit in 5 letters, and 2 at most): "" otherwise */
+static void FsiKeySuggestion(const char prefix[], const char name[], char out[], size_t len)
+{
+  int  best = 9;
+  char cand[256];
+  int  limit = PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
+  int  own   = !strcmp(fsi.name, "fsi-fluid") || !strcmp(fsi.name, "fsi-solid") || !strcmp(fsi.name, "fsi-meshmotion") ||
+            !strcmp(fsi.name, "coupler"); /* the components FsiKnownKeys was made from */
+
+  out[0] = 0;
+  for (int sub = -1; sub < fsi_nkey_subs; sub++) { /* the prefix itself, then the run-time prefixes under it */
+    const char *p = sub < 0 ? prefix : fsi_key_subs[sub];
+    if (strncmp(p, prefix, strlen(prefix))) continue;
+    for (int pass = 0; pass < 2; pass++) {
+      const char *const *list = pass ? FsiSolverKeys : FsiKnownKeys;
+      if (pass && sub >= 0) continue;
+      if (!pass && !own) continue; /* another component in a role (tube1d-solid, yours) has keys of its own */
+      for (int i = 0; list[i]; i++) {
+        int d;
+        if (pass) snprintf(cand, sizeof cand, "%s%s", prefix, list[i]);
+        else if (strncmp(list[i], prefix, strlen(prefix))) continue;
+        else snprintf(cand, sizeof cand, "%s%s", p, list[i] + strlen(prefix)); /* the key's tail under p */
+        d = FsiKeyDistance(name, cand);
+        if (d > 0 && d < best) {
+          best = d;
+          snprintf(out, len, "%s", cand);
+        }
+      }
+    }
+  }
+  if (best > limit) out[0] = 0;
+}
+
 PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
 {
   PetscInt n;
   char **names, **values;
   size_t plen;
-  char bad[4096] = "";
-  int nbad       = 0;
+  char bad[4096] = "", hint[2048] = "", hint1[256] = "";
+  int nbad = 0, nhint = 0;
   char where[PETSC_MAX_PATH_LEN + 64] = "";
 
   PetscFunctionBeginUser;
@@ -616,14 +692,22 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
     if (!where[0]) snprintf(where, sizeof where, "%s", FsiOptionOrigin(names[i]));
     else if (strcmp(where, FsiOptionOrigin(names[i]))) snprintf(where, sizeof where, "in the case file and on the command line");
     if (nbad++ < 8) {
-      size_t l = strlen(bad);
+      size_t l = strlen(bad), m = strlen(hint);
+      char   near[256];
       snprintf(bad + l, sizeof bad - l, "%s%s", nbad > 1 ? ", " : "", names[i]);
+      FsiKeySuggestion(prefix, names[i], near, sizeof near);
+      if (near[0]) { /* the pair, and the suggestion alone for a single unknown key */
+        size_t q = strlen(hint1);
+        snprintf(hint + m, sizeof hint - m, "%s%s for %s", hint[0] ? ", " : "", near, names[i]);
+        snprintf(hint1 + q, sizeof hint1 - q, "%s", near);
+        nhint++;
+      }
     }
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
-  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s %s: no part of %s uses %s",
-             nbad > 1 ? "s" : "", bad, where[0] ? where : "in the options", fsi.name,
-             nbad > 1 ? "them" : "it");
+  PetscCheck(!nbad, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "unknown key%s %s %s: no part of %s uses %s%s%s%s",
+             nbad > 1 ? "s" : "", bad, where[0] ? where : "in the options", fsi.name, nbad > 1 ? "them" : "it",
+             nhint ? "; did you mean " : "", nbad > 1 ? hint : hint1, nhint ? "?" : "");
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -127,6 +127,9 @@ PetscInt FsiGetCurrentStep(void);
 /* Reports every option under `prefix` (e.g. "fluid_") that nothing has queried, as an error naming
    the key and the case file. Call it after all objects were set up from options. */
 PetscErrorCode FsiCheckOptionsLeft(const char prefix[]);
+/* Keys under a prefix made at run time (an outlet's "fluid_<name>_"): an unknown key under it is
+   compared with the component's keys under sub as well, for FsiCheckOptionsLeft's "did you mean" */
+PetscErrorCode FsiAddKeyPrefix(const char sub[]);
 
 PetscErrorCode FsiParticipantCreate(MPI_Comm comm, FsiParticipant *p);
 PetscErrorCode FsiParticipantSetInterface(FsiParticipant p, PetscInt n, const PetscInt gids[],

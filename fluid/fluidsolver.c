@@ -308,6 +308,7 @@ static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
 
   PetscFunctionBeginUser;
   PetscCall(PetscSNPrintf(prefix, sizeof prefix, "fluid_%s_", o->name));
+  PetscCall(FsiAddKeyPrefix(prefix)); /* a misspelt outlet key gets a "did you mean" too */
   o->model = FLUID_OUTLET_TRACTION;
   PetscOptionsBegin(fs->comm, prefix, "Outlet", NULL);
   PetscCall(PetscOptionsEnum("-model", "Outlet model", NULL, FluidOutletModels, (PetscEnum)o->model, (PetscEnum *)&o->model, NULL));

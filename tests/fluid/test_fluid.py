@@ -234,7 +234,10 @@ def bad_input():
     open(cut, "w").write(open(mesh).read()[:3000])
     cases = [
         (("-fluid_mesh", cut), "reading the mesh file " + cut),
-        (("-fluid_outlet_resistence", "3e9"), "unknown key fluid_outlet_resistence"),  # the misspelt key, not "R = 0"
+        # the misspelt key, not "R = 0", and the key meant: an outlet's, whose prefix is made at run time
+        (("-fluid_outlet_resistence", "3e9"), "unknown key fluid_outlet_resistence on the command line: no part of fsi-fluid uses it; did you mean fluid_outlet_resistance?"),
+        (("-fluid_viscosty", "3e-3"), "unknown key fluid_viscosty on the command line: no part of fsi-fluid uses it; did you mean fluid_viscosity?"),
+        (("-fluid_ksp_rtoll", "1e-6"), "did you mean fluid_ksp_rtol?"),  # a PETSc solver key under the prefix
         (("-fluid_outlet_resistance", "0"), "fluid_outlet_resistance = 0. on the command line: must be positive"),
         (("-fluid_ksp_type", "gmress"), "fluid_ksp_type = gmress on the command line: PETSc has no KSP type"),
         (("-fluid_density", "1000 kg"), "fluid_density = 1000 kg on the command line: not a number"),
@@ -257,6 +260,12 @@ def bad_input():
         check(r.rc != 0 and len(errs) >= 1 and word in errs[0] and ".c:" not in errs[0],
               f"{' '.join(opts)}: non-zero exit, one error line naming {word!r} (and no place in the source): {errs[:1]}")
         check(not os.path.exists(os.path.join(r.outdir, "fluid-velocity.csv")), "no field output left behind")
+    # keys far from every known one get no guess; several at once, each its own
+    r = fsirun(wk, "-fluid_mesh", mesh, "-fluid_zzzz", "1", "-fluid_dencity", "1000", timeout=60)
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "unknown keys fluid_dencity, fluid_zzzz on the command line" in errs[0]
+          and errs[0].count("did you mean") == 1 and "did you mean fluid_density for fluid_dencity? " in errs[0] + " ",
+          f"two unknown keys: one line, a guess only for the one near a key: {errs}")
     # a mesh in millimetres (R = 2, L = 12): the run goes on, with one note on the units
     mm = gmsh(PIPE_GEO, hex=1, n=4, nr=2, nz=12, R=2, L=12)
     r = fsirun(wk, "-fluid_mesh", mesh, "-time_steps", "1", timeout=60)

@@ -243,7 +243,7 @@ meshmotion:
 
 def bad_input():
     c = case("tet", steps=1)
-    for opts, words in ((("-meshmotion_chii", "1"), ("meshmotion_chii",)),
+    for opts, words in ((("-meshmotion_chii", "1"), ("meshmotion_chii", "did you mean meshmotion_chi?")),
                         (("-meshmotion_chi", "-1"), ("meshmotion_chi = -1",)),
                         (("-meshmotion_slip", "wall"), ("not planar", "wall")),
                         (("-meshmotion_wall", "lumen"), ("lumen",)),

@@ -260,6 +260,10 @@ def paths():
     r = fsirun(TOY, "-cpl_bogus", "1")
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) == 1 and "cpl_bogus on the command line" in errs[0], f"an unknown key typed on the command line is said to be there: {errs}")
+    r = fsirun(TOY, "-cpl_accel_typ", "aitken")
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "did you mean cpl_accel_type?" in errs[0] and "did you mean" not in r.err.replace(errs[0], ""),
+          f"a misspelt coupler key: the key it is near is named: {errs}")
     text = GOOD + "fluid: {mesh: nothere.msh}\n# Mesh: gmsh -3 pipe.geo -setnumber n 4 -o nothere.msh\n"
     r = fsirun(write_case(text))
     errs = r.error_lines()
