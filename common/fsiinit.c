@@ -627,13 +627,13 @@ static int FsiKeyDistance(const char *a, const char *b)
   return PetscMin(row[lb], 9);
 }
 
-static char fsi_key_subs[8][64];
+static char fsi_key_subs[32][64]; /* more than the fluid's FLUID_MAX_OUTLETS */
 static int  fsi_nkey_subs;
 
 PetscErrorCode FsiAddKeyPrefix(const char sub[])
 {
   PetscFunctionBeginUser;
-  if (fsi_nkey_subs < 8) snprintf(fsi_key_subs[fsi_nkey_subs++], sizeof fsi_key_subs[0], "%s", sub);
+  if (fsi_nkey_subs < 32) snprintf(fsi_key_subs[fsi_nkey_subs++], sizeof fsi_key_subs[0], "%s", sub);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
