@@ -6,6 +6,8 @@ foreach(t poiseuille windkessel ranks bad_input womersley moving uniform windkes
     ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}"
     PROCESSORS 2 TIMEOUT 300)
 endforeach()
+# the Womersley verification's seven runs: 60-110 s
+set_tests_properties(fluid-womersley PROPERTIES TIMEOUT 600)
 # Continuing a run from its fluid-state.h5 (fluid/fluidrestart.c)
 add_test(NAME fluid-restart COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py)
 set_tests_properties(fluid-restart PROPERTIES
