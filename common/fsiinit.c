@@ -438,18 +438,16 @@ static PetscErrorCode FsiCheckYAML(const char path[])
    first collective on MPI_COMM_WORLD, for ever: no timeout of the framework runs there yet. A thread
    started before MPI_Init ends the process with one line after FSI_START_TIMEOUT seconds (default
    120, 0: none) unless MPI has started in time; mpirun then stops the rest of the job. World rank 0
-   (from Open MPI's OMPI_COMM_WORLD_RANK, known before MPI_Init) says it; the others wait 5 s more,
-   by when mpirun has ended them, and speak only if it has not (rank 0 being the program that is no
-   MPI program). */
+   (from Open MPI's OMPI_COMM_WORLD_RANK, known before MPI_Init) says it; rank r waits 3 r s more, by
+   when mpirun has ended it, and speaks only if no lower rank did (one of them being the program that
+   is no MPI program). */
 static int fsi_started;
-static int fsi_start_limit;
+static int fsi_start_limit, fsi_start_later; /* s, and tenths of a second more for world ranks above 0 */
 
 static void *FsiStartWatch(void *arg)
 {
-  const char *rank = getenv("OMPI_COMM_WORLD_RANK");
-  int         later = rank && strcmp(rank, "0") ? 50 : 0;
   (void)arg;
-  for (int tick = 0; tick < 10 * fsi_start_limit + later; tick++) {
+  for (int tick = 0; tick < 10 * fsi_start_limit + fsi_start_later; tick++) {
     struct timespec ts = {0, 100000000L};
     if (__atomic_load_n(&fsi_started, __ATOMIC_ACQUIRE)) return NULL;
     nanosleep(&ts, NULL);
@@ -487,7 +485,20 @@ static void FsiStartWatchBegin(const char name[])
   }
   if (!v) return;
   fsi_start_limit = (int)v;
-  if (!pthread_create(&thread, NULL, FsiStartWatch, NULL)) pthread_detach(thread);
+  { /* read here, not in the thread: MPI_Init sets environment variables meanwhile. Rank r > 0 speaks
+       3 s x r later (at most 30 s), after mpirun's stop of a job whose lower rank spoke (SIGCONT, 1 s,
+       SIGTERM): one line, also when world rank 0 is the program that is no MPI program */
+    const char *rank = getenv("OMPI_COMM_WORLD_RANK");
+    long        r    = rank ? strtol(rank, NULL, 10) : 0;
+    fsi_start_later  = (int)(30 * PetscMin(PetscMax(r, 0), 10));
+  }
+  { /* the thread takes no signal: SIGTERM and the fatal ones go to the main thread's handlers */
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    if (!pthread_create(&thread, NULL, FsiStartWatch, NULL)) pthread_detach(thread);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+  }
 }
 
 PetscErrorCode FsiInitialize(int *argc, char ***argv, FsiRole role, const char name[], const char help[])
@@ -604,6 +615,14 @@ static const char *const FsiSolverKeys[] = {"ksp_type", "ksp_rtol", "ksp_atol", 
                                             "pc_gamg_threshold", "pc_gamg_coarse_eq_limit", "mg_levels_ksp_type", "mg_levels_pc_type",
                                             "snes_type", "snes_rtol", "snes_atol", "snes_stol", "snes_max_it", "snes_monitor",
                                             "snes_converged_reason", "snes_linesearch_type", "snes_lag_preconditioner", NULL};
+/* which of them a prefix has: the fluid a SNES and a KSP, the wall and the mesh motion a KSP under their
+   own Newton or none, the coupler no PETSc solver */
+static PetscBool FsiSolverKeyApplies(const char prefix[], const char key[])
+{
+  if (!strcmp(prefix, "fluid_")) return PETSC_TRUE;
+  if (!strcmp(prefix, "solid_") || !strcmp(prefix, "meshmotion_")) return strncmp(key, "snes_", 5) ? PETSC_TRUE : PETSC_FALSE;
+  return PETSC_FALSE;
+}
 
 /* Levenshtein distance of a and b, letters compared without case, capped at 9 */
 static int FsiKeyDistance(const char *a, const char *b)
@@ -627,14 +646,31 @@ static int FsiKeyDistance(const char *a, const char *b)
   return PetscMin(row[lb], 9);
 }
 
-static char fsi_key_subs[32][64]; /* more than the fluid's FLUID_MAX_OUTLETS */
-static int  fsi_nkey_subs;
+static struct {
+  char               prefix[64];
+  const char *const *tails;
+} fsi_key_subs[32]; /* more than the fluid's FLUID_MAX_OUTLETS */
+static int fsi_nkey_subs;
 
-PetscErrorCode FsiAddKeyPrefix(const char sub[])
+PetscErrorCode FsiAddKeyPrefix(const char sub[], const char *const tails[])
 {
   PetscFunctionBeginUser;
-  if (fsi_nkey_subs < 32) snprintf(fsi_key_subs[fsi_nkey_subs++], sizeof fsi_key_subs[0], "%s", sub);
+  if (fsi_nkey_subs < 32) {
+    snprintf(fsi_key_subs[fsi_nkey_subs].prefix, sizeof fsi_key_subs[0].prefix, "%s", sub);
+    fsi_key_subs[fsi_nkey_subs++].tails = tails;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* whether key (under prefix) is one of a run-time prefix's tails, read only under that prefix
+   (FsiKnownKeys has the outlet's -resistance as fluid_resistance) */
+static PetscBool FsiKeyIsSubTail(const char prefix[], const char key[])
+{
+  const char *tail = key + strlen(prefix);
+  for (int s = 0; s < fsi_nkey_subs; s++)
+    for (int i = 0; fsi_key_subs[s].tails && fsi_key_subs[s].tails[i]; i++)
+      if (!strcmp(tail, fsi_key_subs[s].tails[i])) return PETSC_TRUE;
+  return PETSC_FALSE;
 }
 
 /* The known key under prefix nearest to name, if it is near enough to be a misspelling of it (at most
@@ -648,23 +684,32 @@ static void FsiKeySuggestion(const char prefix[], const char name[], char out[],
             !strcmp(fsi.name, "coupler"); /* the components FsiKnownKeys was made from */
 
   out[0] = 0;
-  for (int sub = -1; sub < fsi_nkey_subs; sub++) { /* the prefix itself, then the run-time prefixes under it */
-    const char *p = sub < 0 ? prefix : fsi_key_subs[sub];
-    if (strncmp(p, prefix, strlen(prefix))) continue;
-    for (int pass = 0; pass < 2; pass++) {
-      const char *const *list = pass ? FsiSolverKeys : FsiKnownKeys;
-      if (pass && sub >= 0) continue;
+  for (int sub = -1; sub < fsi_nkey_subs; sub++) { /* the prefix's own keys, then each run-time prefix's */
+    const char *const *list = sub >= 0 ? fsi_key_subs[sub].tails : NULL;
+    if (sub >= 0 && (strncmp(fsi_key_subs[sub].prefix, prefix, strlen(prefix)) || !list)) continue;
+    for (int pass = 0; pass < 2 && sub < 0; pass++) {
+      const char *const *keys = pass ? FsiSolverKeys : FsiKnownKeys;
       if (!pass && !own) continue; /* another component in a role (tube1d-solid, yours) has keys of its own */
-      for (int i = 0; list[i]; i++) {
+      for (int i = 0; keys[i]; i++) {
         int d;
-        if (pass) snprintf(cand, sizeof cand, "%s%s", prefix, list[i]);
-        else if (strncmp(list[i], prefix, strlen(prefix))) continue;
-        else snprintf(cand, sizeof cand, "%s%s", p, list[i] + strlen(prefix)); /* the key's tail under p */
+        if (pass && !FsiSolverKeyApplies(prefix, keys[i])) continue;
+        if (pass) snprintf(cand, sizeof cand, "%s%s", prefix, keys[i]);
+        else if (strncmp(keys[i], prefix, strlen(prefix)) || FsiKeyIsSubTail(prefix, keys[i])) continue;
+        else snprintf(cand, sizeof cand, "%s", keys[i]);
         d = FsiKeyDistance(name, cand);
         if (d > 0 && d < best) {
           best = d;
           snprintf(out, len, "%s", cand);
         }
+      }
+    }
+    for (int i = 0; list && list[i]; i++) {
+      int d;
+      snprintf(cand, sizeof cand, "%s%s", fsi_key_subs[sub].prefix, list[i]);
+      d = FsiKeyDistance(name, cand);
+      if (d > 0 && d < best) {
+        best = d;
+        snprintf(out, len, "%s", cand);
       }
     }
   }
@@ -696,7 +741,7 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[])
       char   near[256];
       snprintf(bad + l, sizeof bad - l, "%s%s", nbad > 1 ? ", " : "", names[i]);
       FsiKeySuggestion(prefix, names[i], near, sizeof near);
-      if (near[0]) { /* the pair, and the suggestion alone for a single unknown key */
+      if (near[0] && nhint < 3) { /* the pair, and the suggestion alone for a single unknown key (3 at most: one line) */
         size_t q = strlen(hint1);
         snprintf(hint + m, sizeof hint - m, "%s%s for %s", hint[0] ? ", " : "", near, names[i]);
         snprintf(hint1 + q, sizeof hint1 - q, "%s", near);

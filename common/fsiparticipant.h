@@ -127,9 +127,10 @@ PetscInt FsiGetCurrentStep(void);
 /* Reports every option under `prefix` (e.g. "fluid_") that nothing has queried, as an error naming
    the key and the case file. Call it after all objects were set up from options. */
 PetscErrorCode FsiCheckOptionsLeft(const char prefix[]);
-/* Keys under a prefix made at run time (an outlet's "fluid_<name>_"): an unknown key under it is
-   compared with the component's keys under sub as well, for FsiCheckOptionsLeft's "did you mean" */
-PetscErrorCode FsiAddKeyPrefix(const char sub[]);
+/* Keys read under a prefix made at run time (an outlet's "fluid_<name>_" with its tails "model",
+   "resistance", ...; tails NULL-terminated, kept, not copied): FsiCheckOptionsLeft's "did you mean"
+   offers them under that prefix, and not under the component's own */
+PetscErrorCode FsiAddKeyPrefix(const char sub[], const char *const tails[]);
 
 PetscErrorCode FsiParticipantCreate(MPI_Comm comm, FsiParticipant *p);
 PetscErrorCode FsiParticipantSetInterface(FsiParticipant p, PetscInt n, const PetscInt gids[],

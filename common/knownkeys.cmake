@@ -1,7 +1,16 @@
 # Writes OUT, a C file with the option keys the framework's own components query (fsiknownkeys.c, for
-# the "did you mean" of an unknown key, common/fsiinit.c). SPECS: a list of PREFIX|FOLDER; every string
-# literal "-name" in FOLDER/*.c is a key, under PREFIX unless it starts with it. A literal that is no
-# key (a value, a key of another prefix) only adds a candidate that no misspelling comes near.
+# the "did you mean" of an unknown key, common/fsiinit.c), then touches STAMP. SPECS: a list of
+# PREFIX|FOLDER; every string literal "-name" in FOLDER/*.c is a key, under PREFIX unless it starts
+# with it. Left out: literals of another component's prefix (the mesh motion reads -fluid_mesh) and
+# the case's global keys, which a component reads without a prefix (time_dt, output, ...). Keys read
+# under a prefix made at run time (an outlet's) are told apart at run time (FsiAddKeyPrefix).
+set(others "")
+foreach(spec ${SPECS})
+  string(REPLACE "|" ";" parts "${spec}")
+  list(GET parts 0 prefix)
+  list(APPEND others "${prefix}")
+endforeach()
+set(globals "time_;output;continue_from;checkpoint_interval;launch_;scene;log_;malloc_;options_;help;info")
 set(keys "")
 foreach(spec ${SPECS})
   string(REPLACE "|" ";" parts "${spec}")
@@ -9,11 +18,21 @@ foreach(spec ${SPECS})
   list(GET parts 1 folder)
   file(GLOB sources "${folder}/*.c")
   foreach(f ${sources})
-    file(STRINGS "${f}" lines REGEX "\"-[a-z][a-z0-9_]*\"")
+    file(STRINGS "${f}" lines REGEX "\"-[A-Za-z][A-Za-z0-9_]*\"")
     foreach(l ${lines})
-      string(REGEX MATCHALL "\"-[a-z][a-z0-9_]*\"" found "${l}")
+      string(REGEX MATCHALL "\"-[A-Za-z][A-Za-z0-9_]*\"" found "${l}")
       foreach(k ${found})
         string(REGEX REPLACE "^\"-(.*)\"$" "\\1" k "${k}")
+        set(skip OFF)
+        foreach(o ${others} ${globals})
+          string(FIND "${k}" "${o}" at)
+          if(at EQUAL 0 AND NOT o STREQUAL prefix)
+            set(skip ON)
+          endif()
+        endforeach()
+        if(skip)
+          continue()
+        endif()
         string(FIND "${k}" "${prefix}" at)
         if(NOT at EQUAL 0)
           set(k "${prefix}${k}")
@@ -34,3 +53,4 @@ string(APPEND text "  NULL};\n")
 file(WRITE "${OUT}.tmp" "${text}")
 execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different "${OUT}.tmp" "${OUT}")
 file(REMOVE "${OUT}.tmp")
+file(TOUCH "${STAMP}")

@@ -299,6 +299,10 @@ static PetscErrorCode FluidOutletUnknownKeys(FluidSolver fs, FluidOutlet *o, con
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* the keys read under an outlet's prefix fluid_<name>_, below (for FsiAddKeyPrefix) */
+static const char *const FluidOutletKeys[] = {"model", "resistance", "capacitance", "proximal_resistance", "distal_resistance",
+                                              "distal_pressure", "initial_pressure", "scheme", NULL};
+
 static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
 {
   char      prefix[128], key[160], model_key[160];
@@ -308,7 +312,7 @@ static PetscErrorCode FluidOutletSetFromOptions(FluidSolver fs, FluidOutlet *o)
 
   PetscFunctionBeginUser;
   PetscCall(PetscSNPrintf(prefix, sizeof prefix, "fluid_%s_", o->name));
-  PetscCall(FsiAddKeyPrefix(prefix)); /* a misspelt outlet key gets a "did you mean" too */
+  PetscCall(FsiAddKeyPrefix(prefix, FluidOutletKeys)); /* a misspelt outlet key gets a "did you mean" too */
   o->model = FLUID_OUTLET_TRACTION;
   PetscOptionsBegin(fs->comm, prefix, "Outlet", NULL);
   PetscCall(PetscOptionsEnum("-model", "Outlet model", NULL, FluidOutletModels, (PetscEnum)o->model, (PetscEnum *)&o->model, NULL));

@@ -384,8 +384,8 @@ static PetscErrorCode Run(int argc, char **argv)
     if (total > ncores) fprintf(o, "--oversubscribe%c", 0);
     fprintf(o, "-q%c", 0);
     /* A job without the coupler (the rigid, prescribed and solid scenes): no grace time before SIGKILL.
-       Once a process has ended with a non-zero status, Open MPI's mpirun sends the job SIGTERM and
-       then SIGKILL a second (odls_base_sigkill_timeout) apart, and waits that out even when no other
+       Once a process has ended with a non-zero status, Open MPI's mpirun sends the job SIGCONT, SIGTERM
+       and SIGKILL, a second (odls_base_sigkill_timeout) apart, and waits that out even when no other
        process is left: every failed run of the fluid alone paid 2.0 s after its error line (0.4 s with
        0). The grace is for the SIGTERM handler of the coupler, which writes summary.json in it; the
        components' handlers write nothing on SIGTERM (the failing rank wrote its summary before). */

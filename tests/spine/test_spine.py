@@ -2,6 +2,7 @@
 the real fsi-coupler, started by fsirun. Usage: test_spine.py TEST (see TESTS below)."""
 import os
 import shutil
+import signal
 import shlex
 import subprocess
 import sys
@@ -146,17 +147,32 @@ def not_mpi():
     check(line[:1] == ["mpirun"], f"--dry-run prints the mpirun line: {dry.stdout[-300:]}{dry.stderr[-300:]}")
     env3 = {k: v for k, v in os.environ.items() if k != "FSI_JOB_DIR"}
     env3["FSI_START_TIMEOUT"] = "3"
+    def by_hand(cmd):  # the job in its own session, so that a time-out ends all of it, not only mpirun
+        q = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env3, cwd=hand, start_new_session=True)
+        try:
+            out, err = q.communicate(timeout=120)
+        except subprocess.TimeoutExpired:
+            os.killpg(q.pid, signal.SIGKILL)
+            q.communicate()
+            fail(f"the mpirun line typed by hand was still running after 120 s: {' '.join(cmd)[:300]}")
+        return subprocess.CompletedProcess(cmd, q.returncode, out, err)
     t0 = time.time()
-    p = subprocess.run(line, capture_output=True, text=True, timeout=120, env=env3, cwd=hand)
+    p = by_hand(line)
     dt, errs = time.time() - t0, [l for l in p.stderr.splitlines() if l.startswith("error: ")]
     check(p.returncode != 0 and dt < 30, f"the mpirun line typed by hand with /bin/true as the solid: stopped (exit {p.returncode}) in {dt:.1f} s")
     check(len(errs) == 1 and "coupler" in errs[0] and "not all started MPI within 3 s" in errs[0], f"with one line, the coupler's: {errs}")
     time.sleep(1)
     left = subprocess.run(["pgrep", "-f", f"-output {hand}"], capture_output=True, text=True).stdout.split()
     check(not left, f"no process of it is left: {left}")
-    good = subprocess.run([os.path.join(BIN, "fsirun"), TOY, "-output", hand, "-time_steps", "2", "--dry-run"], capture_output=True, text=True, timeout=60)
-    p = subprocess.run(shlex.split(good.stdout.strip().splitlines()[-1]), capture_output=True, text=True, timeout=120, env=env3, cwd=hand)
-    check(p.returncode == 0 and not [l for l in p.stderr.splitlines() if l.startswith("error: ")], f"a good job typed by hand under the same watch runs (exit {p.returncode})")
+    # a good job that runs past the watch's 3 s (the toy fluid busy 0.5 s per iteration): the watch ended
+    # once MPI had started
+    good = subprocess.run([os.path.join(BIN, "fsirun"), TOY, "-output", hand, "-time_steps", "2", "-fluid_work", "0.5", "--dry-run"],
+                          capture_output=True, text=True, timeout=60)
+    t0 = time.time()
+    p = by_hand(shlex.split(good.stdout.strip().splitlines()[-1]))
+    dt = time.time() - t0
+    check(p.returncode == 0 and dt > 3.5 and not [l for l in p.stderr.splitlines() if l.startswith("error: ")],
+          f"a good job typed by hand under the same watch runs past its 3 s ({dt:.1f} s, exit {p.returncode})")
     r = fsirun(TOY, "-launch_solid_exe", "/bin/false", timeout=120)
     errs = r.error_lines()
     check(r.rc != 0 and len(errs) == 1 and "no component said why" in errs[0], f"-launch_solid_exe /bin/false: exit {r.rc}, one line: {errs}")
