@@ -560,6 +560,10 @@ PetscErrorCode FluidRun(void)
       PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_deviation_rel", err[4]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_pressure_deviation_rel", err[5]));
     }
+  } else if (before > 0) { /* a continued run of no steps: the whole-run figures of the history it carries */
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wss_pa", max_wss));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wall_displacement_m", max_wall_disp));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_mesh_displacement_m", max_mesh_disp));
   }
   PetscCall(FsiParticipantDestroy(&link.p));
   PetscCall(PetscFree(link.disp));

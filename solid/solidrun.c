@@ -104,6 +104,11 @@ PetscErrorCode FsiSolidRun(void)
   if (accepted > 0 && !due) PetscCall(FsiSolidWriteState(s, state, last.time + last.dt)); /* unless the last step wrote it */
   PetscCall(FsiSolidVerifyGetFigures(v, &nfig, &keys, &values));
   for (PetscInt k = 0; k < nfig; k++) PetscCall(FsiParticipantSummaryAdd(p, keys[k], values[k]));
+  if (!accepted) { /* a continued run of no steps: the largest displacement of the history it carries */
+    PetscReal before;
+    PetscCall(FsiSolidGetHistoryMaxDisplacement(s, &before));
+    if (before > 0) PetscCall(FsiParticipantSummaryAdd(p, "max_displacement_m", before));
+  }
   PetscCall(
       FsiParticipantSummaryAdd(p, "solid_newton_iterations_mean", nsolves ? (PetscReal)newton_total / nsolves : 0));
   { /* the wall model, for a report that sets this wall beside another (tools/report: the seed's free wall) */

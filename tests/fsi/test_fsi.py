@@ -388,6 +388,11 @@ def continued():
     names = sorted(f for f in os.listdir(first.outdir) if f.endswith(".h5") and "state" in f)
     want = sorted(f"{r}-state{g}.h5" for r in ("coupler", "fluid", "solid", "meshmotion") for g in ("", "-previous"))
     check(names == want, f"every component wrote its state at step 2 (checkpoint_interval) and 3 (the end): {names}")
+    # continued by no steps: summary.json still has the whole-run figures of the history it carries
+    zero = fsirun(COARSE, *opts, "-time_steps", "0", "-continue_from", first.outdir, timeout=120)
+    keys = ("max_wss_pa", "max_displacement_m", "max_wall_displacement_m", "max_mesh_displacement_m", "coupling_iterations_mean")
+    same = zero.rc == 0 and zero.summary and all(k in zero.summary and abs(zero.summary[k] - first.summary[k]) <= 1e-9 * abs(first.summary[k]) for k in keys)
+    check(same, f"a continuation of 0 steps: summary.json has the first run's {', '.join(keys)} ({zero.summary and {k: zero.summary.get(k) for k in keys}})")
     more = fsirun(COARSE, *opts, "-time_steps", "3", "-continue_from", first.outdir, *fields, "-checkpoint_interval", "2",
                   "-launch_fluid_ranks", "2", "-launch_meshmotion_ranks", "2", timeout=240)
     converged(more, 6)
