@@ -675,44 +675,36 @@ static PetscBool FsiKeyIsSubTail(const char prefix[], const char key[])
 
 /* The known key under prefix nearest to name, if it is near enough to be a misspelling of it (at most
    one edit in 5 letters, and 2 at most): "" otherwise */
+/* the candidate head + tail against name: kept in out if nearer than best */
+static void FsiKeyConsider(const char name[], const char head[], const char tail[], int *best, char out[], size_t len)
+{
+  char cand[256];
+  int  d;
+
+  snprintf(cand, sizeof cand, "%s%s", head, tail);
+  d = FsiKeyDistance(name, cand);
+  if (d > 0 && d < *best) {
+    *best = d;
+    snprintf(out, len, "%s", cand);
+  }
+}
+
 static void FsiKeySuggestion(const char prefix[], const char name[], char out[], size_t len)
 {
-  int  best = 9;
-  char cand[256];
-  int  limit = PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
-  int  own   = !strcmp(fsi.name, "fsi-fluid") || !strcmp(fsi.name, "fsi-solid") || !strcmp(fsi.name, "fsi-meshmotion") ||
-            !strcmp(fsi.name, "coupler"); /* the components FsiKnownKeys was made from */
+  size_t plen  = strlen(prefix);
+  int    best  = 9;
+  int    limit = PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
+  int    own   = !strcmp(fsi.name, "fsi-fluid") || !strcmp(fsi.name, "fsi-solid") || !strcmp(fsi.name, "fsi-meshmotion") ||
+            !strcmp(fsi.name, "coupler"); /* the components FsiKnownKeys was made from; another in a role (tube1d-solid, yours) has keys of its own */
 
   out[0] = 0;
-  for (int sub = -1; sub < fsi_nkey_subs; sub++) { /* the prefix's own keys, then each run-time prefix's */
-    const char *const *list = sub >= 0 ? fsi_key_subs[sub].tails : NULL;
-    if (sub >= 0 && (strncmp(fsi_key_subs[sub].prefix, prefix, strlen(prefix)) || !list)) continue;
-    for (int pass = 0; pass < 2 && sub < 0; pass++) {
-      const char *const *keys = pass ? FsiSolverKeys : FsiKnownKeys;
-      if (!pass && !own) continue; /* another component in a role (tube1d-solid, yours) has keys of its own */
-      for (int i = 0; keys[i]; i++) {
-        int d;
-        if (pass && !FsiSolverKeyApplies(prefix, keys[i])) continue;
-        if (pass) snprintf(cand, sizeof cand, "%s%s", prefix, keys[i]);
-        else if (strncmp(keys[i], prefix, strlen(prefix)) || FsiKeyIsSubTail(prefix, keys[i])) continue;
-        else snprintf(cand, sizeof cand, "%s", keys[i]);
-        d = FsiKeyDistance(name, cand);
-        if (d > 0 && d < best) {
-          best = d;
-          snprintf(out, len, "%s", cand);
-        }
-      }
-    }
-    for (int i = 0; list && list[i]; i++) {
-      int d;
-      snprintf(cand, sizeof cand, "%s%s", fsi_key_subs[sub].prefix, list[i]);
-      d = FsiKeyDistance(name, cand);
-      if (d > 0 && d < best) {
-        best = d;
-        snprintf(out, len, "%s", cand);
-      }
-    }
-  }
+  for (int i = 0; own && FsiKnownKeys[i]; i++) /* the prefix's own keys */
+    if (!strncmp(FsiKnownKeys[i], prefix, plen) && !FsiKeyIsSubTail(prefix, FsiKnownKeys[i])) FsiKeyConsider(name, "", FsiKnownKeys[i], &best, out, len);
+  for (int i = 0; FsiSolverKeys[i]; i++) /* the PETSc solver keys under it */
+    if (FsiSolverKeyApplies(prefix, FsiSolverKeys[i])) FsiKeyConsider(name, prefix, FsiSolverKeys[i], &best, out, len);
+  for (int s = 0; s < fsi_nkey_subs; s++) /* each run-time prefix's keys */
+    if (!strncmp(fsi_key_subs[s].prefix, prefix, plen))
+      for (int i = 0; fsi_key_subs[s].tails && fsi_key_subs[s].tails[i]; i++) FsiKeyConsider(name, fsi_key_subs[s].prefix, fsi_key_subs[s].tails[i], &best, out, len);
   if (best > limit) out[0] = 0;
 }
 

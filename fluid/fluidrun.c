@@ -500,8 +500,12 @@ PetscErrorCode FluidRun(void)
     if (fs->inlet.radius > 0) PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_radius_m", fs->inlet.radius));
   }
   PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_ranks", (PetscReal)fs->size));
-  if (steps > 0) {
+  if (steps > 0 || before > 0) { /* over the history a continued run carries too, also one of no steps */
     PetscCall(FsiParticipantSummaryAdd(link.p, "max_wss_pa", max_wss));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wall_displacement_m", max_wall_disp));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "max_mesh_displacement_m", max_mesh_disp));
+  }
+  if (steps > 0) {
     /* over wss_average_seconds: from wss_average_start, and over the runs this one continues */
     PetscCall(FsiParticipantSummaryAdd(link.p, "max_tawss_pa", max_avg[0]));
     PetscCall(FsiParticipantSummaryAdd(link.p, "max_osi", max_avg[1]));
@@ -526,8 +530,6 @@ PetscErrorCode FluidRun(void)
       PetscCall(PetscSNPrintf(key, sizeof key, "%s_pressure", fs->outlet[o].name));
       PetscCall(FsiParticipantSummaryAdd(link.p, key, rep.outlet_pressure[o]));
     }
-    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wall_displacement_m", max_wall_disp));
-    PetscCall(FsiParticipantSummaryAdd(link.p, "max_mesh_displacement_m", max_mesh_disp));
     if (probes.n > 0) {
       PetscReal tp[FLUID_MAX_PROBES], up[FLUID_MAX_PROBES], th[FLUID_MAX_PROBES];
       PetscBool all = PETSC_TRUE;
@@ -560,10 +562,6 @@ PetscErrorCode FluidRun(void)
       PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_deviation_rel", err[4]));
       PetscCall(FsiParticipantSummaryAdd(link.p, "uniform_flow_pressure_deviation_rel", err[5]));
     }
-  } else if (before > 0) { /* a continued run of no steps: the whole-run figures of the history it carries */
-    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wss_pa", max_wss));
-    PetscCall(FsiParticipantSummaryAdd(link.p, "max_wall_displacement_m", max_wall_disp));
-    PetscCall(FsiParticipantSummaryAdd(link.p, "max_mesh_displacement_m", max_mesh_disp));
   }
   PetscCall(FsiParticipantDestroy(&link.p));
   PetscCall(PetscFree(link.disp));
