@@ -1,3 +1,5 @@
 file(GLOB FSI_coupler_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(fsi-coupler ${FSI_coupler_SOURCES})
-target_link_libraries(fsi-coupler PRIVATE fsicommon)
+# BLAS and LAPACK (IQN-IMVJ's SVD) are PETSc's dependencies, but its pkg-config file names only libpetsc
+find_package(LAPACK REQUIRED)
+target_link_libraries(fsi-coupler PRIVATE fsicommon ${LAPACK_LIBRARIES})

@@ -39,6 +39,7 @@ PetscErrorCode CplAccelReadState(CplAccel acc, FsiState st, const PetscInt vperm
 PetscErrorCode CplAccelCreate_Constant(CplAccel);
 PetscErrorCode CplAccelCreate_Aitken(CplAccel);
 PetscErrorCode CplAccelCreate_IQNILS(CplAccel);
+PetscErrorCode CplAccelCreate_IQNIMVJ(CplAccel);
 
 /* ---- exchange with the components ------------------------------------------------------------ */
 typedef struct {

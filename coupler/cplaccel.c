@@ -1,5 +1,5 @@
 /* Accelerations of the block iterations, chosen by name (-cpl_accel_type) from a registry: constant
- * under-relaxation and Aitken's dynamic relaxation here, IQN-ILS in cplaccel_iqnils.c. */
+ * under-relaxation and Aitken's dynamic relaxation here, IQN-ILS and IQN-IMVJ in cplaccel_iqn.c. */
 #include "coupler.h"
 #include <math.h>
 
@@ -30,6 +30,7 @@ PetscErrorCode CplAccelRegisterAll(void)
   PetscCall(CplAccelRegister("constant", CplAccelCreate_Constant));
   PetscCall(CplAccelRegister("aitken", CplAccelCreate_Aitken));
   PetscCall(CplAccelRegister("iqnils", CplAccelCreate_IQNILS));
+  PetscCall(CplAccelRegister("iqnimvj", CplAccelCreate_IQNIMVJ));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -47,7 +48,7 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc)
   PetscCall(PetscOptionsGetString(NULL, NULL, "-cpl_accel_type", a->type, sizeof a->type, NULL));
   PetscCall(PetscFunctionListFind(CplAccelList, a->type, &create));
   PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-             "cpl_accel_type = %s %s: no such acceleration (known: constant, aitken, iqnils)", a->type,
+             "cpl_accel_type = %s %s: no such acceleration (known: constant, aitken, iqnils, iqnimvj)", a->type,
              FsiOptionOrigin("cpl_accel_type"));
   a->relaxation = 0.1;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_relaxation", &a->relaxation, &set));
@@ -57,7 +58,8 @@ PetscErrorCode CplAccelCreate(PetscInt n, CplAccel *acc)
   /* the keys of every acceleration are known keys, whichever is chosen: a case file tuned for
      IQN-ILS still runs with -cpl_accel_type aitken */
   {
-    static const char *const keys[] = {"-cpl_accel_max_columns", "-cpl_accel_reuse", "-cpl_accel_filter", "-cpl_accel_keep_last", NULL};
+    static const char *const keys[] = {"-cpl_accel_max_columns", "-cpl_accel_reuse", "-cpl_accel_filter", "-cpl_accel_keep_last",
+                                       "-cpl_accel_max_rank",    "-cpl_accel_truncation", NULL};
     for (int i = 0; keys[i]; i++) PetscCall(PetscOptionsHasName(NULL, NULL, keys[i], &set));
   }
   PetscCall((*create)(a));

@@ -5,7 +5,7 @@
 
 static const char help[] =
     "fsi-coupler CASE.yaml [options]: time loop and block iterations of a coupled FSI run.\n"
-    "  -cpl_accel_type constant|aitken|iqnils  -cpl_accel_relaxation W  -cpl_rtol R  -cpl_max_iterations N\n";
+    "  -cpl_accel_type constant|aitken|iqnils|iqnimvj  -cpl_accel_relaxation W  -cpl_rtol R  -cpl_max_iterations N\n";
 
 int main(int argc, char **argv)
 {
