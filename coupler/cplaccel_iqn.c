@@ -34,7 +34,12 @@
  * -cpl_accel_truncation (1e-3), and -cpl_accel_max_columns, -cpl_accel_filter,
  * -cpl_accel_keep_last as above (true by default here: the converged pair updates J);
  * -cpl_accel_reuse does not apply. Memory: 3 n (max_rank + max_columns) values besides the
- * columns. */
+ * columns. Measured (2026-12-24, block iterations): tube1d 7.39 per step against IQN-ILS's 7.08, the
+ * pulse tube's ctest pair 86 against 76 in 10 steps (no truncation and rank 400: 86 too), with a
+ * wall 10 times lighter 103 against 90 in 6, the ICA demo 2.20 against 2.15 per step, the toy 5.8
+ * against 3.6: IQN-ILS with 8 reused steps fits their columns together, while this update
+ * overwrites J on each new step's columns what earlier steps taught there, so IQN-ILS stays the
+ * default (README, "Verification"; tests/coupler/test_accel.c shows both on a linear map). */
 #include "coupler.h"
 #include <petscblaslapack.h>
 #include <math.h>

@@ -37,14 +37,14 @@ def toy_ranks():
 
 def toy_accels():
     means = {}
-    for acc, w in (("aitken", "0.5"), ("constant", "0.3"), ("iqnils", "0.1")):
+    for acc, w in (("aitken", "0.5"), ("constant", "0.3"), ("iqnils", "0.1"), ("iqnimvj", "0.1")):
         r = fsirun(TOY, "-cpl_accel_type", acc, "-cpl_accel_relaxation", w)
         check(r.rc == 0 and r.summary["status"] == "ok" and r.summary["area_error_max"] < 1e-9, f"{acc} converges to the closed form")
         means[acc] = r.summary["coupling_iterations_mean"]
     print("mean iterations:", means)
     # on this diagonal linear map Aitken's scalar factor is already the exact inverse: both it and
     # IQN-ILS beat constant relaxation; the IQN-ILS < Aitken ordering is asserted on the 1D tube
-    check(max(means["iqnils"], means["aitken"]) < means["constant"], "IQN-ILS and Aitken need fewer iterations than constant relaxation")
+    check(max(means["iqnils"], means["iqnimvj"], means["aitken"]) < means["constant"], "IQN-ILS, IQN-IMVJ and Aitken need fewer iterations than constant relaxation")
 
 
 def toy_first_iteration():

@@ -28,7 +28,7 @@ target_link_libraries(tube1d-solid-newton PRIVATE tube1dcomponent)
 
 # coupled across processes with the real fsi-coupler (tests/tube1d/test_tube1d.py)
 find_program(PYTHON3 python3 REQUIRED)
-foreach(t tight standard aitken_vs_iqnils gauss_seidel ranks swap dies)
+foreach(t tight standard aitken_vs_iqnils iqnimvj gauss_seidel ranks swap dies)
   add_test(NAME tube1d-coupled-${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_tube1d.py ${t})
   set_tests_properties(tube1d-coupled-${t} PROPERTIES
     ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR}"

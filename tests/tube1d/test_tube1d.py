@@ -95,6 +95,20 @@ def aitken_vs_iqnils():
     check(mi < ma, f"IQN-ILS ({mi}) needs fewer iterations per step than Aitken ({ma})")
 
 
+def iqnimvj():
+    # IQN-IMVJ (coupler/cplaccel_iqn.c) across processes: the same solution as the monolithic one
+    # within the tolerance's 1e-4 (as `standard`), every step converged, and no more iterations than
+    # preCICE's IQN-ILS on this tube (8.59 per step; measured 7.39, IQN-ILS 7.08 with its 8 reused steps)
+    r = coupled("-cpl_accel_type", "iqnimvj")
+    e = rel_error(fields(r.outdir, "tube1d-fluid-fields.csv"), monolithic())
+    check(e["p"] < 1e-4 and e["a"] < 1e-4, f"IQN-IMVJ within 1e-4 of monolithic: pressure {e['p']:.2e}, area {e['a']:.2e}")
+    m = r.summary["coupling_iterations_mean"]
+    print(f"IQN-IMVJ: {m} iterations per step on average, at most {r.summary['coupling_iterations_max']} (preCICE 3.4.1 IQN-ILS: 8.59, at most 20)")
+    check(m <= 8.59, f"IQN-IMVJ mean {m} <= 8.59 over the 100 steps")
+    rows = r.csv("coupling.csv")
+    check(len(rows) == 100 and all(float(x["pressure_residual_rel"]) < 1e-5 and float(x["area_residual_rel"]) < 1e-5 for x in rows), "every step converged on both fields")
+
+
 def gauss_seidel():
     r = fsirun(TUBE, "-cpl_quiet", "-cpl_accel_type", "constant", "-cpl_accel_relaxation", "1")
     check(r.rc != 0, "plain Gauss-Seidel on the tube stops with a non-zero exit")
@@ -128,7 +142,7 @@ def dies():
         check(len(errs) == 1 and f"tube1d-{who}" in errs[0] and "step 5" in errs[0], f"one line naming the component and the step: {errs}")
 
 
-TESTS = {"tight": tight, "standard": standard, "aitken_vs_iqnils": aitken_vs_iqnils, "gauss_seidel": gauss_seidel, "ranks": ranks, "swap": swap, "dies": dies}
+TESTS = {"tight": tight, "standard": standard, "aitken_vs_iqnils": aitken_vs_iqnils, "iqnimvj": iqnimvj, "gauss_seidel": gauss_seidel, "ranks": ranks, "swap": swap, "dies": dies}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2 or sys.argv[1] not in TESTS:
