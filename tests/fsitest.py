@@ -5,6 +5,7 @@ Every test is a small Python script registered with ctest (see tests/*/CMakeList
 build's bin folder from the environment variable FSI_BIN and the source tree from FSI_SOURCE."""
 import atexit
 import csv
+import hashlib
 import json
 import os
 import shutil
@@ -175,20 +176,28 @@ def check_outflow_volume(rows, volume, dt, tol=0.01):
 
 def pulse_tube_pair(folder, name, dz):
     """The coarse hexahedral fluid/wall pair of cases/pulse-tube (4 elements per quarter, 2 + 2 radial,
-    layers of dz metres), made by gmsh once into folder as <name>-fluid.msh and <name>-solid.msh
+    layers of dz metres), made by gmsh once into folder as <name>-<digest>-fluid.msh and -solid.msh
     (written under a temporary folder and moved, so a test running beside never sees half a file).
+    The digest is of the gmsh settings and of the two scripts (pulse-tube.geo and the vessel.geo it
+    includes), so that an edited script or another dz is meshed anew rather than read from the cache.
     Returns the options that give them to a run: -fluid_mesh F -solid_mesh S."""
-    f, s = os.path.join(folder, f"{name}-fluid.msh"), os.path.join(folder, f"{name}-solid.msh")
+    geo = case("pulse-tube", "pulse-tube.geo")
+    settings = ["-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2", "-setnumber", "nrw", "2",
+                "-setnumber", "dz", repr(dz)]
+    h = hashlib.sha1(" ".join(settings).encode())
+    for script in (geo, os.path.join(SOURCE, "tools", "geometry", "vessel.geo")):
+        with open(script, "rb") as fh:
+            h.update(fh.read())
+    tag = f"{name}-{h.hexdigest()[:10]}"
+    f, s = os.path.join(folder, f"{tag}-fluid.msh"), os.path.join(folder, f"{tag}-solid.msh")
     if not (os.path.exists(f) and os.path.exists(s)):
         os.makedirs(folder, exist_ok=True)
         tmp = tempfile.mkdtemp(dir=folder)
-        cmd = [os.environ.get("GMSH", "gmsh"), "-setnumber", "hex", "1", "-setnumber", "n", "4", "-setnumber", "nrf", "2",
-               "-setnumber", "nrw", "2", "-setnumber", "dz", repr(dz), "-setstring", "outdir", tmp, "-setstring", "name", name,
-               case("pulse-tube", "pulse-tube.geo"), "-parse_and_exit"]
+        cmd = [os.environ.get("GMSH", "gmsh"), *settings, "-setstring", "outdir", tmp, "-setstring", "name", tag, geo, "-parse_and_exit"]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
         if p.returncode != 0:
             fail("gmsh failed: " + p.stderr[-500:])
-        os.replace(os.path.join(tmp, f"{name}-solid.msh"), s)
-        os.replace(os.path.join(tmp, f"{name}-fluid.msh"), f)
+        os.replace(os.path.join(tmp, f"{tag}-solid.msh"), s)
+        os.replace(os.path.join(tmp, f"{tag}-fluid.msh"), f)
         os.rmdir(tmp)
     return ["-fluid_mesh", f, "-solid_mesh", s]
