@@ -21,25 +21,29 @@
  * next one with fewer columns and three iterations instead of two).
  *
  * IQN-IMVJ: the multi-vector update (Bogaers, Kok, Reddy & Franz 2014; Lindner, Mehl & Uekermann
- * 2015). The earlier steps enter as the inverse Jacobian J the last step ended with, not as columns:
- * with this step's columns only,
+ * 2015). The earlier steps also enter as the inverse Jacobian J the last step ended with:
  *     J_k = J + (W - J V) V^+,      x_{k+1} = x~_k - J_k r_k = x~_k + W c - J (r_k + V c),
- * the J closest to the old one (Frobenius norm) that maps this step's V onto its W; a step's first
- * iteration takes x_1 = x~_0 - J r_0. With J = 0 this is IQN-ILS without reuse. J is n x n, so it is
+ * the J closest to the old one (Frobenius norm) that maps V onto W; a step's first iteration without
+ * columns takes x_1 = x~_0 - J r_0. So IQN-ILS's step stands on the span of the columns, and J acts on
+ * the part of r_k they do not explain, where IQN-ILS takes x~_k as it is. Lindner et al.'s IMVJ has
+ * this step's columns only (-cpl_accel_reuse 0); here the `reuse` steps' columns stay by default, as
+ * in IQN-ILS, and each step's end fits J to all of them. With J = 0 this is IQN-ILS. J is n x n, so it is
  * kept as a truncated SVD, J = U diag(s) Phi^T, updated at the end of each step by the rank-k term
  * (W - J V) R^-1 Q^T (V = Q R) with Brand's method (2006): the new columns are orthogonalised
  * against U and Phi, a (rank + k) square matrix is decomposed by LAPACK, and the singular values
  * below `truncation` times the largest are dropped, as are all beyond `max_rank` (preCICE's RS-SVD
- * restart, without its chunks: the SVD is the only memory). Options: -cpl_accel_max_rank (100),
- * -cpl_accel_truncation (1e-3), and -cpl_accel_max_columns, -cpl_accel_filter,
- * -cpl_accel_keep_last as above (true by default here: the converged pair updates J);
- * -cpl_accel_reuse does not apply. Memory: 3 n (max_rank + max_columns) values besides the
- * columns. Measured (2026-12-24, block iterations): tube1d 7.39 per step against IQN-ILS's 7.08, the
- * pulse tube's ctest pair 86 against 76 in 10 steps (no truncation and rank 400: 86 too), with a
- * wall 10 times lighter 103 against 90 in 6, the ICA demo 2.20 against 2.15 per step, the toy 5.8
- * against 3.6: IQN-ILS with 8 reused steps fits their columns together, while this update
- * overwrites J on each new step's columns what earlier steps taught there, so IQN-ILS stays the
- * default (README, "Verification"; tests/coupler/test_accel.c shows both on a linear map). */
+ * restart, without its chunks: the SVD and the reused columns are the only memory). Options:
+ * -cpl_accel_max_rank (100), -cpl_accel_truncation (1e-3), and the four above (keep_last true by
+ * default here: the converged pair updates J). Memory: 3 n (max_rank + max_columns) values besides
+ * the columns, allocated at the start (a max_rank above n only wastes it).
+ * Measured (2026-12-24, block iterations; README, "Verification" has the table): IQN-ILS against
+ * IQN-IMVJ with its 8 reused steps against IMVJ without reuse: tube1d 7.08 / 7.00 / 7.39 per step; the
+ * pulse tube's ctest pair in 40 steps 273 / 223 / 261 (10 steps: 76 / 73 / 86); with a wall 10 times
+ * lighter, 6 steps, 90 / 84 / 103; the toy 3.6 / 3.2 / 5.8; the ICA demo 2.15 / 2.15 / 2.20 per step.
+ * Without reuse the update makes J exact on each step's columns and leaves it on their complement,
+ * so what earlier steps taught in directions the new columns share is rewritten (on the linear map of
+ * tests/coupler/test_accel.c J's error stays at 0.5); the reused columns keep it. The update at a
+ * step's end costs 0.14 s at most at the seed's size (12,720 values, 50 columns, rank 100). */
 #include "coupler.h"
 #include <petscblaslapack.h>
 #include <math.h>
@@ -124,7 +128,7 @@ static PetscErrorCode CplIQNFactor(CplAccel a, CplIQN *q)
     }
     for (PetscInt i = 0; i < n; i++) norm += qj[i] * qj[i];
     norm = PetscSqrtReal(norm);
-    if (norm0 == 0 || norm < q->filter * norm0) {
+    if (norm == 0 || norm < q->filter * norm0) {
       PetscCall(CplIQNDeleteColumn(a, q, j));
       continue;
     }
@@ -282,12 +286,11 @@ static PetscErrorCode CplAccelEndStep_IQN(CplAccel a, PetscInt k, const PetscRea
   /* the converged iteration's pair too, as preCICE does: the next steps' model then holds this step's
      last change (a step that converged at its second iteration gives its one column this way) */
   if (q->keep_last) PetscCall(CplIQNAddPair(a, q, k, x, xt));
-  if (q->imvj) {
-    /* this step's columns go into J; the next step starts without columns */
+  if (q->imvj && q->added) { /* J fitted to the columns (this step's and the reused ones) */
     PetscCall(CplIQNFactor(a, q));
     if (q->ncols) PetscCall(CplIQNJacobianUpdate(a, q));
-    q->ncols = 0;
-  } else if (q->added) {
+  }
+  if (q->added) {
     /* keep the columns of the last `reuse` steps that gave columns for the next one */
     for (PetscInt j = q->ncols - 1; j >= 0; j--)
       if (q->col_step[j] <= q->step - q->reuse) PetscCall(CplIQNDeleteColumn(a, q, j));
@@ -315,48 +318,48 @@ static PetscErrorCode CplAccelDestroy_IQN(CplAccel a)
 }
 
 /* What the next steps reuse (continue_from), so that the continued run's first step has the model
-   the uninterrupted run's would have: IQN-ILS's columns and their steps, IQN-IMVJ's J. */
+   the uninterrupted run's would have: the reused columns and their steps (both; named iqnils_* as
+   before IQN-IMVJ, so that either reads the other's), and IQN-IMVJ's J. */
 static PetscErrorCode CplAccelWriteState_IQN(CplAccel a, FsiState st)
 {
   CplIQN *q = (CplIQN *)a->data;
+  PetscReal info[3] = {(PetscReal)q->ncols, (PetscReal)q->step, (PetscReal)a->n}, *cs;
 
   PetscFunctionBeginUser;
+  PetscCall(FsiStateWriteArray(st, "iqnils_info", 3, info));
+  PetscCall(FsiStateWriteArray(st, "iqnils_V", q->ncols * a->n, q->V));
+  PetscCall(FsiStateWriteArray(st, "iqnils_W", q->ncols * a->n, q->W));
+  PetscCall(PetscMalloc1(q->ncols + 1, &cs));
+  for (PetscInt j = 0; j < q->ncols; j++) cs[j] = (PetscReal)q->col_step[j];
+  PetscCall(FsiStateWriteArray(st, "iqnils_column_steps", q->ncols, cs));
+  PetscCall(PetscFree(cs));
   if (q->imvj) {
-    PetscReal info[2] = {(PetscReal)q->rank, (PetscReal)a->n};
-    PetscCall(FsiStateWriteArray(st, "iqnimvj_info", 2, info));
+    PetscReal jinfo[2] = {(PetscReal)q->rank, (PetscReal)a->n};
+    PetscCall(FsiStateWriteArray(st, "iqnimvj_info", 2, jinfo));
     PetscCall(FsiStateWriteArray(st, "iqnimvj_U", q->rank * a->n, q->U));
     PetscCall(FsiStateWriteArray(st, "iqnimvj_Phi", q->rank * a->n, q->Phi));
     PetscCall(FsiStateWriteArray(st, "iqnimvj_S", q->rank, q->S));
-  } else {
-    PetscReal info[3] = {(PetscReal)q->ncols, (PetscReal)q->step, (PetscReal)a->n}, *cs;
-    PetscCall(FsiStateWriteArray(st, "iqnils_info", 3, info));
-    PetscCall(FsiStateWriteArray(st, "iqnils_V", q->ncols * a->n, q->V));
-    PetscCall(FsiStateWriteArray(st, "iqnils_W", q->ncols * a->n, q->W));
-    PetscCall(PetscMalloc1(q->ncols + 1, &cs));
-    for (PetscInt j = 0; j < q->ncols; j++) cs[j] = (PetscReal)q->col_step[j];
-    PetscCall(FsiStateWriteArray(st, "iqnils_column_steps", q->ncols, cs));
-    PetscCall(PetscFree(cs));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode CplIQNReadJacobian(CplAccel a, CplIQN *q, FsiState st, const PetscInt vperm[])
 {
-  PetscReal info[2], *U, *Phi;
+  PetscReal info[2], *U, *Phi, *S;
   PetscInt len, rk, n = a->n;
 
   PetscFunctionBeginUser;
   PetscCall(FsiStateGetArrayLength(st, "iqnimvj_info", &len));
-  if (len != 2) PetscFunctionReturn(PETSC_SUCCESS); /* written with another acceleration: start afresh */
+  if (len != 2) PetscFunctionReturn(PETSC_SUCCESS); /* written by IQN-ILS: J starts at 0 */
   PetscCall(FsiStateReadArray(st, "iqnimvj_info", 2, info));
   rk = (PetscInt)info[0];
   PetscCheck((PetscInt)info[1] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
              "the coupler's state file has an IQN-IMVJ Jacobian of %" PetscInt_FMT " rows, this run's interface needs %" PetscInt_FMT,
              (PetscInt)info[1], n);
-  PetscCall(PetscMalloc2(rk * n + 1, &U, rk * n + 1, &Phi));
+  PetscCall(PetscMalloc3(rk * n + 1, &U, rk * n + 1, &Phi, rk + 1, &S));
   PetscCall(FsiStateReadArray(st, "iqnimvj_U", rk * n, U));
   PetscCall(FsiStateReadArray(st, "iqnimvj_Phi", rk * n, Phi));
-  PetscCall(FsiStateReadArray(st, "iqnimvj_S", rk, q->work));
+  PetscCall(FsiStateReadArray(st, "iqnimvj_S", rk, S));
   /* a smaller -cpl_accel_max_rank than the run before's keeps the largest singular values */
   q->rank = PetscMin(rk, q->max_rank);
   for (PetscInt j = 0; j < q->rank; j++) {
@@ -364,9 +367,9 @@ static PetscErrorCode CplIQNReadJacobian(CplAccel a, CplIQN *q, FsiState st, con
       q->U[j * n + i]   = U[j * n + vperm[i]];
       q->Phi[j * n + i] = Phi[j * n + vperm[i]];
     }
-    q->S[j] = q->work[j];
+    q->S[j] = S[j];
   }
-  PetscCall(PetscFree2(U, Phi));
+  PetscCall(PetscFree3(U, Phi, S));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -377,12 +380,9 @@ static PetscErrorCode CplAccelReadState_IQN(CplAccel a, FsiState st, const Petsc
   PetscInt len, nc, n = a->n;
 
   PetscFunctionBeginUser;
-  if (q->imvj) {
-    PetscCall(CplIQNReadJacobian(a, q, st, vperm));
-    PetscFunctionReturn(PETSC_SUCCESS);
-  }
+  if (q->imvj) PetscCall(CplIQNReadJacobian(a, q, st, vperm));
   PetscCall(FsiStateGetArrayLength(st, "iqnils_info", &len));
-  if (len != 3) PetscFunctionReturn(PETSC_SUCCESS); /* written with another acceleration: start afresh */
+  if (len != 3) PetscFunctionReturn(PETSC_SUCCESS); /* written with another acceleration: no columns */
   PetscCall(FsiStateReadArray(st, "iqnils_info", 3, info));
   nc = (PetscInt)info[0];
   PetscCheck((PetscInt)info[2] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
@@ -426,8 +426,10 @@ static PetscErrorCode CplIQNCreate(CplAccel a, PetscBool imvj)
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_max_columns", &q->max_cols, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_reuse", &q->reuse, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_filter", &q->filter, NULL));
-  PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_max_rank", &q->max_rank, NULL));
-  PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_truncation", &q->truncation, NULL));
+  if (imvj) { /* IQN-ILS leaves them unread (and unjudged): cplaccel.c marks them as known keys */
+    PetscCall(PetscOptionsGetInt(NULL, NULL, "-cpl_accel_max_rank", &q->max_rank, NULL));
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_accel_truncation", &q->truncation, NULL));
+  }
   PetscCheck(q->max_cols >= 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "cpl_accel_max_columns = %" PetscInt_FMT " in %s must be at least 1", q->max_cols, cf);
   PetscCheck(q->reuse >= 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,

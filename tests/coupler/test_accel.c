@@ -3,41 +3,46 @@
  * Jacobian).
  *
  * 1. IQN-IMVJ's update. Its Jacobian is a truncated SVD updated by Brand's method; the reference
- *    is the formula itself on dense n x n matrices, J <- J + (W - J V) (V^T V)^-1 V^T, applied to
- *    eight random steps of 1 to 5 columns (n = 30, no truncation). Bound 1e-12 relative: both are
- *    backward stable and the matrices are of norm 1 with (V^T V) far from singular (random columns),
- *    so round-off gives 1e-15 (measured 4.3e-15). A lost column, a transposed factor or a wrong
- *    orthogonalisation gives order 1. With -cpl_accel_max_rank 4 the rank stays at 4.
+ *    is the formula itself on dense n x n matrices, J <- J + (W - J V) (V^T V)^-1 V^T, then truncated
+ *    by a dense SVD, over eight random steps of 1 to 5 columns (n = 30): without truncation, with
+ *    max_rank 4, and with truncation 0.3 (singular values below 0.3 times the largest dropped). Bound
+ *    1e-12 relative: both ways are backward stable, the matrices are of norm ~1 and (V^T V) is far from
+ *    singular (random columns), and the singular values at each cut are well apart; round-off gives
+ *    1e-15 (measured 4.3e-15 untruncated). A lost column, a transposed factor, a wrong orthogonalisation
+ *    or a wrong cut gives order 1. Then the first iteration of a step without columns: x = x~ - J r
+ *    with that J, to 1e-12.
  *
  * 2. A linear interface map, x~ = H(x) = A x + b_s, whose fixed point x* = (I - A)^-1 b_s is known.
- *    A = -Q diag(lambda) Q^T (+ a small skew part), lambda from 0.02 to 4 on a log scale over n = 40:
- *    the strong added-mass regime, where plain Gauss-Seidel (x_{k+1} = x~_k) diverges since
- *    lambda_max > 1. b_s turns and grows with the step s, so every step has its own fixed point. The
- *    loop is the scheme's (cplscheme.c): x~_k = H(x_k); converged when |x~_k - x_k| <= 1e-10 |x~_k|;
- *    else CplAccelApply; at convergence CplAccelEndStep; the next step starts from the converged x~.
- *    For iqnils (reuse 8), iqnils with reuse 0 and iqnimvj it asserts
- *    - that every step converges and ends within 1e-8 of x*, relative (the stopping test's 1e-10
- *      times the condition number of I - A, at most 1.02 / 0.02 = 51, with two orders to spare);
+ *    A = -Q diag(lambda) Q^T (+ a skew part of norm ~0.1), lambda from 0.02 to 4 on a log scale over n = 400
+ *    unknowns, many more than the 50 columns a model keeps (as on an artery's interface): the strong
+ *    added-mass regime, where plain Gauss-Seidel (x_{k+1} = x~_k) diverges since lambda_max > 1. b_s
+ *    turns and grows with the step s, so every step has its own fixed point. The loop is the scheme's
+ *    (cplscheme.c): x~_k = H(x_k); converged when |x~_k - x_k| <= 1e-10 |x~_k|; else CplAccelApply;
+ *    at convergence CplAccelEndStep; the next step starts from the converged x~.
+ *    For iqnils and iqnimvj, each with its 8 reused steps and without reuse, it asserts
+ *    - that every step converges and its x~ is within 1e-8 of x*, relative: x~ - x* = A (A - I)^-1 r
+ *      with |A| <= 4 and |(A - I)^-1| <= 1 / 1.02 (the eigenvalues of I - A are 1 + lambda), so the
+ *      stopping test's |r| <= 1e-10 |x~| bounds the error by 4e-10, with a factor 25 to spare;
  *    - that a run continued from a state file written after step 20 repeats the uninterrupted run's
  *      steps 20..59 bit for bit (the state file carries the whole model); with its unknowns numbered
  *      in another order (the vperm of CplAccelReadState) it repeats step 20 to the evaluation and to
  *      1e-12 and converges to x* at every step (its sums run in another order, so a singular value at
  *      the truncation or a column at the filter can fall the other way later on);
- *    and
- *    - that the first step, which has nothing from earlier steps, is the same for all three (J = 0
- *      makes IQN-IMVJ IQN-ILS without reuse);
- *    - that IQN-IMVJ carries what the earlier steps taught: over steps 20..59 it needs under 0.4 times
- *      the evaluations of IQN-ILS without reuse (measured: 4.47 against 21.00 per step). Were the
- *      update or its use at a step's first iteration lost, it would need as many.
- *    IQN-ILS with its 8 steps' 50 columns spans all 40 directions here and is Newton's method after
- *    step 3 (2 evaluations per step); IQN-IMVJ's Jacobian is not exact (the update keeps J on the
- *    complement of each step's columns, not on what earlier steps saw there), which is why it is not
- *    the default (coupler/cplaccel_iqn.c has the coupled cases' figures).
+ *    - that the first step, which has nothing from earlier steps, is the same for all four;
+ *    - that IQN-IMVJ needs fewer evaluations of H than IQN-ILS over steps 20..59: under 0.75 times
+ *      with reuse (measured 2.70 against 4.85 per step), under 0.8 times without (measured 15.85
+ *      against 26.0). Were its J not updated, or not used, it would need as many.
+ *    IQN-IMVJ without reuse is Lindner et al.'s: its J's error against H's exact inverse Jacobian
+ *    A (A - I)^-1 is printed (0.51 after step 59: each update leaves J as it was on the complement of
+ *    the step's columns and rewrites what earlier steps taught in the directions the two share).
+ *    And runs continued with a smaller max_rank and max_columns than the state file's: they read the
+ *    largest singular values into their smaller arrays (ctest runs this test with -malloc_debug, which
+ *    catches a write past an array), and with rank 30 and 40 columns the run converges at every step.
  * Usage: test-coupler-accel [-tmpdir DIR] */
 #include "cplaccel.c"
 #include "cplaccel_iqn.c"
 
-#define N     40
+#define N     400
 #define STEPS 60
 #define CUT   20
 
@@ -46,7 +51,14 @@ static int fails;
 static void Report(PetscBool ok, const char *what, double value, double bound)
 {
   if (!ok) fails++;
-  PetscCallAbort(PETSC_COMM_SELF, PetscPrintf(PETSC_COMM_WORLD, "%s %-80s %.3g (bound %.3g)\n", ok ? "ok  " : "FAIL", what, value, bound));
+  PetscCallAbort(PETSC_COMM_SELF, PetscPrintf(PETSC_COMM_WORLD, "%s %-92s %.3g (bound %.3g)\n", ok ? "ok  " : "FAIL", what, value, bound));
+}
+
+/* the larger of a and b, with NaN as the largest */
+static PetscReal Worse(PetscReal a, PetscReal b)
+{
+  if (PetscIsNanReal(a) || PetscIsNanReal(b)) return PETSC_INFINITY;
+  return PetscMax(a, b);
 }
 
 /* uniform in [-0.5, 0.5), reproducible */
@@ -59,30 +71,68 @@ static PetscReal Rand(PetscRandom rnd)
 
 /* ---- 1. the SVD update against the dense formula ------------------------------------------ */
 #define NS 30
-static PetscErrorCode UpdateTest(PetscRandom rnd)
+
+/* J = its best approximation of rank <= maxrank without the singular values below trunc times the largest */
+static PetscErrorCode DenseTruncate(PetscReal J[], PetscInt maxrank, PetscReal trunc)
 {
-  CplAccel a;
-  CplIQN *q;
-  PetscReal J[NS * NS] = {0}, Jn[NS * NS], D[NS * 5], G[25], P[5 * NS], worst = 0;
-  PetscBLASInt piv[5], info;
+  PetscReal M[NS * NS], U[NS * NS], VT[NS * NS], s[NS], work[10 * NS];
+  PetscBLASInt n = NS, lw = 10 * NS, info;
+  PetscInt keep = 0;
 
   PetscFunctionBeginUser;
-  for (int pass = 0; pass < 2; pass++) {
+  PetscCall(PetscArraycpy(M, J, NS * NS));
+  PetscCallBLAS("LAPACKgesvd", LAPACKgesvd_("A", "A", &n, &n, M, &n, s, U, &n, VT, &n, work, &lw, &info));
+  while (keep < PetscMin(NS, maxrank) && s[keep] > trunc * s[0]) keep++;
+  for (int i = 0; i < NS; i++)
+    for (int j = 0; j < NS; j++) {
+      PetscReal v = 0;
+      for (PetscInt l = 0; l < keep; l++) v += U[l * NS + i] * s[l] * VT[j * NS + l];
+      J[j * NS + i] = v;
+    }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscReal JacobianError(CplIQN *q, PetscInt n, const PetscReal J[])
+{
+  PetscReal e = 0, nrm = 0;
+  for (PetscInt i = 0; i < n; i++)
+    for (PetscInt j = 0; j < n; j++) {
+      PetscReal v = 0;
+      for (PetscInt l = 0; l < q->rank; l++) v += q->U[l * n + i] * q->S[l] * q->Phi[l * n + j];
+      e += PetscSqr(v - J[j * n + i]);
+      nrm += PetscSqr(J[j * n + i]);
+    }
+  return PetscSqrtReal(e / nrm);
+}
+
+static PetscErrorCode UpdateTest(PetscRandom rnd)
+{
+  const char *label[] = {"without truncation", "max_rank 4", "truncation 0.3"}, *rank[] = {"100", "4", "100"}, *trunc[] = {"0", "0", "0.3"};
+  const PetscInt cap[] = {100, 4, 100};
+  const PetscReal cut[] = {0, 0, 0.3};
+
+  PetscFunctionBeginUser;
+  for (int pass = 0; pass < 3; pass++) {
+    CplAccel a;
+    CplIQN *q;
+    PetscReal J[NS * NS] = {0}, Jn[NS * NS], D[NS * 5], G[25], P[5 * NS], worst = 0;
+    PetscBLASInt piv[5], info;
     PetscInt maxrank = 0;
-    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_truncation", "0"));
-    if (pass) PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_max_rank", "4"));
+    char what[128];
+
+    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_truncation", trunc[pass]));
+    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_max_rank", rank[pass]));
     PetscCall(PetscNew(&a));
     a->n          = NS;
     a->relaxation = 0.1;
     PetscCall(CplAccelCreate_IQNIMVJ(a));
     q = (CplIQN *)a->data;
-    PetscCall(PetscArrayzero(J, NS * NS));
     for (int s = 0; s < 8; s++) {
       PetscInt k = 1 + (s * 3) % 5;
-      PetscBLASInt bk = (PetscBLASInt)k;
+      PetscBLASInt bk = (PetscBLASInt)k, ns = NS;
       q->ncols = k;
       for (int i = 0; i < NS * k; i++) q->V[i] = Rand(rnd), q->W[i] = Rand(rnd);
-      /* dense: D = W - J V; P = (V^T V)^-1 V^T; Jn = J + D P */
+      /* dense: D = W - J V; P = (V^T V)^-1 V^T; Jn = J + D P, truncated */
       for (int c = 0; c < k; c++)
         for (int i = 0; i < NS; i++) {
           PetscReal v = q->W[c * NS + i];
@@ -97,34 +147,36 @@ static PetscErrorCode UpdateTest(PetscRandom rnd)
         }
       for (int c = 0; c < k; c++)
         for (int j = 0; j < NS; j++) P[j * k + c] = q->V[c * NS + j];
-      {
-        PetscBLASInt ns = NS;
-        PetscCallBLAS("LAPACKgesv", LAPACKgesv_(&bk, &ns, G, &bk, piv, P, &bk, &info));
-      }
+      PetscCallBLAS("LAPACKgesv", LAPACKgesv_(&bk, &ns, G, &bk, piv, P, &bk, &info));
       for (int i = 0; i < NS; i++)
         for (int j = 0; j < NS; j++) {
           PetscReal v = J[j * NS + i];
           for (int c = 0; c < k; c++) v += D[c * NS + i] * P[j * k + c];
           Jn[j * NS + i] = v;
         }
+      PetscCall(DenseTruncate(Jn, cap[pass], cut[pass]));
       PetscCall(CplIQNFactor(a, q));
       PetscCall(CplIQNJacobianUpdate(a, q));
       maxrank = PetscMax(maxrank, q->rank);
-      if (!pass) {
-        PetscReal e = 0, nrm = 0;
-        for (int i = 0; i < NS; i++)
-          for (int j = 0; j < NS; j++) {
-            PetscReal v = 0;
-            for (PetscInt l = 0; l < q->rank; l++) v += q->U[l * NS + i] * q->S[l] * q->Phi[l * NS + j];
-            e += PetscSqr(v - Jn[j * NS + i]);
-            nrm += PetscSqr(Jn[j * NS + i]);
-          }
-        worst = PetscMax(worst, PetscSqrtReal(e / nrm));
-      }
+      worst   = Worse(worst, JacobianError(q, NS, Jn));
       PetscCall(PetscArraycpy(J, Jn, NS * NS));
     }
-    if (!pass) Report(worst < 1e-12, "iqnimvj: the SVD-updated J is the dense J + (W - J V) V^+ over 8 steps, relative", worst, 1e-12);
-    else Report(maxrank == 4, "iqnimvj: with max_rank 4 the rank stays at 4", maxrank, 4);
+    PetscCall(PetscSNPrintf(what, sizeof what, "iqnimvj, %s: the SVD-updated J is the dense J + (W - J V) V^+ over 8 steps (rank %d)",
+                            label[pass], (int)maxrank));
+    Report(worst < 1e-12 && (pass != 1 || maxrank == 4), what, worst, 1e-12);
+    if (!pass) { /* a step's first iteration: x = x~ - J (x~ - x) */
+      PetscReal x[NS], xt[NS], ref[NS], d = 0;
+      for (int i = 0; i < NS; i++) x[i] = Rand(rnd), xt[i] = Rand(rnd);
+      for (int i = 0; i < NS; i++) {
+        ref[i] = xt[i];
+        for (int j = 0; j < NS; j++) ref[i] -= J[j * NS + i] * (xt[j] - x[j]);
+      }
+      q->ncols     = 0;
+      q->have_prev = PETSC_FALSE;
+      PetscCall(CplAccelApply(a, 0, x, xt));
+      for (int i = 0; i < NS; i++) d = Worse(d, PetscAbsReal(x[i] - ref[i]));
+      Report(d < 1e-12, "iqnimvj: a step's first iteration is x~ - J r with that J, to", d, 1e-12);
+    }
     PetscCall(CplAccelDestroy(&a));
   }
   PetscCall(PetscOptionsClearValue(NULL, "-cpl_accel_truncation"));
@@ -134,13 +186,22 @@ static PetscErrorCode UpdateTest(PetscRandom rnd)
 
 /* ---- 2. the linear map ------------------------------------------------------------------------ */
 typedef struct {
-  PetscReal A[N * N]; /* column-major */
+  PetscReal A[N * N];       /* column-major */
+  PetscReal xs[STEPS][N];   /* x* of each step */
+  PetscReal Jstar[N * N];   /* A (A - I)^-1, H's inverse Jacobian in the accelerations' sense */
 } Map;
 
-static void MapInit(Map *m, PetscRandom rnd)
+static void Load(PetscInt s, PetscInt i, PetscReal *b)
 {
-  PetscReal Q[N * N];
+  *b = (1 + 0.05 * s) * PetscCosReal(0.3 * s + 0.7 * i) + 0.2 * PetscSinReal(1.3 * i);
+}
 
+static PetscErrorCode MapInit(Map *m, PetscRandom rnd)
+{
+  static PetscReal Q[N * N], M[N * N], B[N * STEPS], T[N * N];
+  PetscBLASInt n = N, nrhs = STEPS, piv[N], info;
+
+  PetscFunctionBeginUser;
   for (int i = 0; i < N * N; i++) Q[i] = Rand(rnd);
   for (int j = 0; j < N; j++) { /* orthonormal columns by Gram-Schmidt */
     PetscReal *qj = Q + j * N, nrm = 0;
@@ -153,32 +214,30 @@ static void MapInit(Map *m, PetscRandom rnd)
     for (int i = 0; i < N; i++) qj[i] /= PetscSqrtReal(nrm);
   }
   for (int i = 0; i < N; i++)
+    for (int l = 0; l < N; l++) T[l * N + i] = -Q[l * N + i] * 0.02 * PetscPowReal(200.0, l / (N - 1.0));
+  for (int i = 0; i < N; i++)
     for (int j = 0; j < N; j++) {
       PetscReal s = 0;
-      for (int l = 0; l < N; l++) s -= Q[l * N + i] * 0.02 * PetscPowReal(200.0, l / (N - 1.0)) * Q[l * N + j];
-      m->A[j * N + i] = s + 0.01 * (i < j ? 1 : (i > j ? -1 : 0));
+      for (int l = 0; l < N; l++) s += T[l * N + i] * Q[l * N + j];
+      m->A[j * N + i] = s + 0.01 * (i < j ? 1 : (i > j ? -1 : 0)) / PetscSqrtReal(N);
     }
-}
-
-/* b_s, its entry i at entry perm[i] (the continued run numbers the unknowns in another order) */
-static void Load(PetscInt s, const PetscInt perm[], PetscReal b[])
-{
-  for (int i = 0; i < N; i++) {
-    PetscInt p = perm[i];
-    b[i] = (1 + 0.05 * s) * PetscCosReal(0.3 * s + 0.7 * p) + 0.2 * PetscSinReal(1.3 * p);
-  }
-}
-
-/* x = (I - A)^-1 b by LAPACK's LU */
-static PetscErrorCode Exact(const Map *m, const PetscReal b[], PetscReal x[])
-{
-  PetscReal M[N * N];
-  PetscBLASInt n = N, one = 1, piv[N], info;
-
-  PetscFunctionBeginUser;
+  /* x* = (I - A)^-1 b_s for every step, by one LU */
   for (int i = 0; i < N * N; i++) M[i] = -m->A[i];
-  for (int i = 0; i < N; i++) M[i * N + i] += 1, x[i] = b[i];
-  PetscCallBLAS("LAPACKgesv", LAPACKgesv_(&n, &one, M, &n, piv, x, &n, &info));
+  for (int i = 0; i < N; i++) M[i * N + i] += 1;
+  for (int s = 0; s < STEPS; s++)
+    for (int i = 0; i < N; i++) Load(s, i, &B[s * N + i]);
+  PetscCallBLAS("LAPACKgesv", LAPACKgesv_(&n, &nrhs, M, &n, piv, B, &n, &info));
+  for (int s = 0; s < STEPS; s++)
+    for (int i = 0; i < N; i++) m->xs[s][i] = B[s * N + i];
+  /* J* = A (A - I)^-1 = -A (I - A)^-1: solve (I - A)^T Z = A^T, J* = -Z^T */
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) T[j * N + i] = m->A[i * N + j];
+  {
+    PetscBLASInt nn = N;
+    PetscCallBLAS("LAPACKgetrs", LAPACKgetrs_("T", &n, &nn, M, &n, piv, T, &n, &info));
+  }
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) m->Jstar[j * N + i] = -T[i * N + j];
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -188,33 +247,37 @@ typedef struct {
   PetscBool ok;
 } Run;
 
-/* Steps from..to-1 starting at x (left at the last step's x~); the state file `save` after step CUT - 1 */
+/* Steps from..to-1 starting at x (left at the last step's x~), with the unknowns in the order perm
+   (entry i is the map's perm[i]); the state file `save` after step CUT - 1 */
 static PetscErrorCode Steps(const Map *m, const PetscInt perm[], CplAccel acc, PetscInt from, PetscInt to, PetscReal x[], Run *run, const char save[])
 {
-  PetscReal xt[N], b[N], xs[N];
+  PetscReal xt[N], b[N];
 
   PetscFunctionBeginUser;
+  run->ok = PETSC_TRUE;
   for (PetscInt s = from; s < to; s++) {
     PetscInt k;
     PetscReal d = 0, v = 0;
-    Load(s, perm, b);
+    for (int i = 0; i < N; i++) Load(s, perm[i], &b[i]);
     for (k = 0; k < 500; k++) {
       d = v = 0;
       for (int i = 0; i < N; i++) {
-        xt[i] = b[i];
-        for (int j = 0; j < N; j++) xt[i] += m->A[j * N + i] * x[j];
+        PetscReal y = b[i];
+        for (int j = 0; j < N; j++) y += m->A[perm[j] * N + perm[i]] * x[j];
+        xt[i] = y;
         d += PetscSqr(xt[i] - x[i]);
         v += PetscSqr(xt[i]);
       }
-      if (d <= 1e-20 * v) break;
+      if (PetscIsInfOrNanReal(d) || PetscIsInfOrNanReal(v)) k = 499; /* diverged: not converged */
+      else if (d <= 1e-20 * v) break;
+      if (k == 499) break;
       PetscCall(CplAccelApply(acc, k, x, xt));
     }
-    if (k == 500) run->ok = PETSC_FALSE;
+    if (k >= 499) run->ok = PETSC_FALSE;
     PetscCall(CplAccelEndStep(acc, k, x, xt));
-    PetscCall(Exact(m, b, xs));
     d = v = 0;
-    for (int i = 0; i < N; i++) d += PetscSqr(xt[i] - xs[i]), v += PetscSqr(xs[i]);
-    run->err[s] = PetscSqrtReal(d / v);
+    for (int i = 0; i < N; i++) d += PetscSqr(xt[i] - m->xs[s][perm[i]]), v += PetscSqr(m->xs[s][perm[i]]);
+    run->err[s] = PetscIsInfOrNanReal(d) ? PETSC_INFINITY : PetscSqrtReal(d / v);
     run->its[s] = k + 1;
     PetscCall(PetscArraycpy(run->x[s], xt, N));
     PetscCall(PetscArraycpy(x, xt, N));
@@ -228,14 +291,34 @@ static PetscErrorCode Steps(const Map *m, const PetscInt perm[], CplAccel acc, P
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* A run continued from the state file path with the unknowns in the order perm, from x20, to step to */
+static PetscErrorCode Continue(const Map *m, const PetscInt perm[], const char path[], const PetscReal x20[], Run *cont, PetscInt *rank, PetscInt to)
+{
+  CplAccel acc;
+  FsiState st;
+  PetscReal xc[N];
+
+  PetscFunctionBeginUser;
+  for (int i = 0; i < N; i++) xc[i] = x20[perm[i]];
+  PetscCall(CplAccelCreate(N, &acc));
+  PetscCall(FsiStateOpen(PETSC_COMM_SELF, path, &st));
+  PetscCall(CplAccelReadState(acc, st, perm));
+  PetscCall(FsiStateClose(&st));
+  if (rank) *rank = ((CplIQN *)acc->data)->rank;
+  PetscCall(Steps(m, perm, acc, CUT, to, xc, cont, NULL));
+  PetscCall(CplAccelDestroy(&acc));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 int main(int argc, char **argv)
 {
-  const char *name[] = {"iqnils", "iqnils reuse 0", "iqnimvj"}, *type[] = {"iqnils", "iqnils", "iqnimvj"};
+  const char *name[] = {"iqnils", "iqnils reuse 0", "iqnimvj", "iqnimvj reuse 0"};
+  const char *type[] = {"iqnils", "iqnils", "iqnimvj", "iqnimvj"}, *reuse[] = {"8", "0", "8", "0"};
   char tmpdir[PETSC_MAX_PATH_LEN] = ".", path[PETSC_MAX_PATH_LEN], what[256];
   static Map m;
-  static Run run[3], cont;
-  static Map mp;
-  PetscInt id[N], vperm[N], late[3] = {0, 0, 0};
+  static Run run[4], cont;
+  static PetscInt id[N], vperm[N];
+  PetscInt late[4] = {0, 0, 0, 0};
   PetscRandom rnd;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
@@ -244,78 +327,97 @@ int main(int argc, char **argv)
   PetscCall(PetscRandomSetSeed(rnd, 12345));
   PetscCall(PetscRandomSeed(rnd));
   PetscCall(UpdateTest(rnd));
-  MapInit(&m, rnd);
+  PetscCall(MapInit(&m, rnd));
   PetscCall(PetscRandomDestroy(&rnd));
-  /* the continued run's unknowns in another order: its entry i is the first run's vperm[i] */
+  /* the reordered continuation's entry i is the first run's vperm[i] */
   for (int i = 0; i < N; i++) id[i] = i, vperm[i] = (7 * i + 3) % N;
-  for (int i = 0; i < N; i++)
-    for (int j = 0; j < N; j++) mp.A[j * N + i] = m.A[vperm[j] * N + vperm[i]];
-  for (int t = 0; t < 3; t++) {
+  for (int t = 0; t < 4; t++) {
     CplAccel acc;
-    PetscReal x[N] = {0}, xc[N], x20[N], emax = 0;
-    FsiState st;
+    PetscReal x[N] = {0}, x20[N], emax = 0;
 
     PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_type", type[t]));
-    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_reuse", t == 1 ? "0" : "8"));
+    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_reuse", reuse[t]));
     PetscCall(PetscSNPrintf(path, sizeof path, "%s/accel-%d.h5", tmpdir, t));
-    run[t].ok = PETSC_TRUE;
     PetscCall(CplAccelCreate(N, &acc));
     PetscCall(Steps(&m, id, acc, 0, CUT, x, &run[t], path));
     PetscCall(PetscArraycpy(x20, x, N));
-    PetscCall(Steps(&m, id, acc, CUT, STEPS, x, &run[t], NULL));
+    {
+      PetscBool ok = run[t].ok;
+      PetscCall(Steps(&m, id, acc, CUT, STEPS, x, &run[t], NULL));
+      run[t].ok = (PetscBool)(ok && run[t].ok);
+    }
+    if (t == 3)
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "iqnimvj reuse 0: J against H's inverse Jacobian after step %d: %.3f relative (Frobenius)\n", STEPS - 1,
+                            (double)JacobianError((CplIQN *)acc->data, N, m.Jstar)));
     PetscCall(CplAccelDestroy(&acc));
-    for (PetscInt s = 0; s < STEPS; s++) emax = PetscMax(emax, run[t].err[s]);
+    for (PetscInt s = 0; s < STEPS; s++) emax = Worse(emax, run[t].err[s]);
     for (PetscInt s = CUT; s < STEPS; s++) late[t] += run[t].its[s];
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: evaluations per step:", name[t]));
     for (PetscInt s = 0; s < STEPS; s++) PetscCall(PetscPrintf(PETSC_COMM_WORLD, " %" PetscInt_FMT, run[t].its[s]));
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "\n"));
     PetscCall(PetscSNPrintf(what, sizeof what, "%s: every step converged; largest error against x*", name[t]));
     Report(run[t].ok && emax < 1e-8, what, emax, 1e-8);
-    /* continued from the state file: in the same order, bit for bit; in another, its first step (the
-       sums run in another order, and a singular value at the truncation or a column at the filter
-       can then fall the other way later on) and converged to x* at every step */
+    /* continued from the state file: in the same order bit for bit; in another, its first step and
+       converged to x* at every step */
     for (int o = 0; o < 2; o++) {
       const PetscInt *perm = o ? vperm : id;
       PetscReal dmax = 0, cmax = 0, d0 = 0;
       PetscBool same;
 
-      cont.ok = PETSC_TRUE;
-      for (int i = 0; i < N; i++) xc[i] = x20[perm[i]];
-      PetscCall(CplAccelCreate(N, &acc));
-      PetscCall(FsiStateOpen(PETSC_COMM_SELF, path, &st));
-      PetscCall(CplAccelReadState(acc, st, perm));
-      PetscCall(FsiStateClose(&st));
-      PetscCall(Steps(o ? &mp : &m, perm, acc, CUT, STEPS, xc, &cont, NULL));
-      PetscCall(CplAccelDestroy(&acc));
+      PetscCall(Continue(&m, perm, path, x20, &cont, NULL, STEPS));
       same = cont.ok;
       for (PetscInt s = CUT; s < STEPS; s++) {
-        same = same && cont.its[s] == run[t].its[s];
-        cmax = PetscMax(cmax, cont.err[s]);
-        for (int i = 0; i < N; i++) dmax = PetscMax(dmax, PetscAbsReal(cont.x[s][i] - run[t].x[s][perm[i]]));
+        same = (PetscBool)(same && cont.its[s] == run[t].its[s]);
+        cmax = Worse(cmax, cont.err[s]);
+        for (int i = 0; i < N; i++) dmax = Worse(dmax, PetscAbsReal(cont.x[s][i] - run[t].x[s][perm[i]]));
       }
-      for (int i = 0; i < N; i++) d0 = PetscMax(d0, PetscAbsReal(cont.x[CUT][i] - run[t].x[CUT][perm[i]]));
+      for (int i = 0; i < N; i++) d0 = Worse(d0, PetscAbsReal(cont.x[CUT][i] - run[t].x[CUT][perm[i]]));
       if (!o) {
         PetscCall(PetscSNPrintf(what, sizeof what, "%s: continued after step %d, the same evaluations (%s) and x to", name[t], CUT, same ? "yes" : "no"));
-        Report(same && dmax == 0, what, dmax, 0);
+        Report((PetscBool)(same && dmax == 0), what, dmax, 0);
       } else {
         PetscCall(PetscSNPrintf(what, sizeof what, "%s: continued, unknowns reordered: step %d the same (%s), x to", name[t], CUT,
                                 cont.its[CUT] == run[t].its[CUT] ? "yes" : "no"));
-        Report(cont.its[CUT] == run[t].its[CUT] && d0 < 1e-12, what, d0, 1e-12);
+        Report((PetscBool)(cont.its[CUT] == run[t].its[CUT] && d0 < 1e-12), what, d0, 1e-12);
         PetscCall(PetscSNPrintf(what, sizeof what, "%s: continued, unknowns reordered: every step converged; error against x*", name[t]));
-        Report(cont.ok && cmax < 1e-8, what, cmax, 1e-8);
+        Report((PetscBool)(cont.ok && cmax < 1e-8), what, cmax, 1e-8);
+      }
+    }
+    if (t == 2) { /* continued with smaller arrays than the run that wrote the file (rank 100, 50 columns) */
+      const char *sizes[][2] = {{"3", "2"}, {"30", "40"}};
+      for (int z = 0; z < 2; z++) {
+        PetscInt rank = -1;
+        PetscReal cmax = 0;
+        PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_max_rank", sizes[z][0]));
+        PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_max_columns", sizes[z][1]));
+        PetscCall(Continue(&m, id, path, x20, &cont, &rank, z ? STEPS : CUT));
+        PetscCall(PetscOptionsClearValue(NULL, "-cpl_accel_max_rank"));
+        PetscCall(PetscOptionsClearValue(NULL, "-cpl_accel_max_columns"));
+        if (!z) {
+          Report((PetscBool)(rank == 3), "iqnimvj: a state file of rank 100 read with max_rank 3, max_columns 2: rank", rank, 3);
+        } else {
+          for (PetscInt s = CUT; s < STEPS; s++) cmax = Worse(cmax, cont.err[s]);
+          PetscCall(PetscSNPrintf(what, sizeof what, "iqnimvj: continued with max_rank 30, max_columns 40: rank %d, every step converged; error", (int)rank));
+          Report((PetscBool)(rank == 30 && cont.ok && cmax < 1e-8), what, cmax, 1e-8);
+        }
       }
     }
   }
   {
     PetscReal d = 0;
-    for (int t = 1; t < 3; t++)
-      for (int i = 0; i < N; i++) d = PetscMax(d, PetscAbsReal(run[t].x[0][i] - run[0].x[0][i]));
-    Report(run[1].its[0] == run[0].its[0] && run[2].its[0] == run[0].its[0] && d < 1e-12,
-           "the first step: the same evaluations and x for all three, x to", d, 1e-12);
+    PetscBool same = PETSC_TRUE;
+    for (int t = 1; t < 4; t++) {
+      same = (PetscBool)(same && run[t].its[0] == run[0].its[0]);
+      for (int i = 0; i < N; i++) d = Worse(d, PetscAbsReal(run[t].x[0][i] - run[0].x[0][i]));
+    }
+    Report((PetscBool)(same && d < 1e-12), "the first step: the same evaluations and x for all four, x to", d, 1e-12);
   }
-  PetscCall(PetscSNPrintf(what, sizeof what, "iqnimvj: steps %d-%d against iqnils reuse 0: %.2f against %.2f evaluations per step, ratio", CUT,
-                          STEPS - 1, late[2] / (double)(STEPS - CUT), late[1] / (double)(STEPS - CUT)));
-  Report(late[2] < 0.4 * late[1], what, late[2] / (double)late[1], 0.4);
+  for (int r = 0; r < 2; r++) {
+    PetscReal bound = r ? 0.8 : 0.75, ratio = late[2 + r] / (double)late[r];
+    PetscCall(PetscSNPrintf(what, sizeof what, "%s against %s, steps %d-%d: %.2f against %.2f evaluations per step, ratio", name[2 + r], name[r], CUT,
+                            STEPS - 1, late[2 + r] / (double)(STEPS - CUT), late[r] / (double)(STEPS - CUT)));
+    Report((PetscBool)(ratio < bound), what, ratio, bound);
+  }
   PetscCall(PetscFinalize());
   return fails ? 1 : 0;
 }

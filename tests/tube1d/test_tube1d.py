@@ -98,7 +98,7 @@ def aitken_vs_iqnils():
 def iqnimvj():
     # IQN-IMVJ (coupler/cplaccel_iqn.c) across processes: the same solution as the monolithic one
     # within the tolerance's 1e-4 (as `standard`), every step converged, and no more iterations than
-    # preCICE's IQN-ILS on this tube (8.59 per step; measured 7.39, IQN-ILS 7.08 with its 8 reused steps)
+    # preCICE's IQN-ILS on this tube (8.59 per step; measured 7.00, ours 7.08; 7.39 without reuse)
     r = coupled("-cpl_accel_type", "iqnimvj")
     e = rel_error(fields(r.outdir, "tube1d-fluid-fields.csv"), monolithic())
     check(e["p"] < 1e-4 and e["a"] < 1e-4, f"IQN-IMVJ within 1e-4 of monolithic: pressure {e['p']:.2e}, area {e['a']:.2e}")
