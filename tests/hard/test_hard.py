@@ -95,6 +95,16 @@ def added_mass():
     converged(r, steps)
     mass_balance(r, 0.01)
     print(f"figures: coupling iterations mean {r.summary['coupling_iterations_mean']:.2f} max {r.summary['coupling_iterations_max']:.0f}, wall {r.seconds:.1f} s")
+    # IQN-IMVJ (coupler/cplaccel_iqn.c) in the same regime: every step converged, and the same lumen
+    # (measured: 84 block iterations against IQN-ILS's 90). Both stop at a relative change of 1e-4 of
+    # the interface data, so their walls, and the lumen's growth, may differ by a few 1e-4 of it: bound 1e-3
+    m = fsirun(PULSE, *meshes(), "-solid_rho", "120", "-time_steps", str(steps), "-cpl_accel_type", "iqnimvj", timeout=360)
+    converged(m, steps)
+    mass_balance(m, 0.01)
+    vi, vm = float(r.csv("fluid.csv")[-1]["volume_m3"]), float(m.csv("fluid.csv")[-1]["volume_m3"])
+    grow = abs(vi - r.summary["fluid_volume_initial_m3"])
+    check(abs(vm - vi) < 1e-3 * grow, f"IQN-IMVJ gives IQN-ILS's lumen within {abs(vm - vi) / grow:.1e} of its growth (bound 1e-3); "
+          f"{m.summary['coupling_iterations_total']:.0f} block iterations against {r.summary['coupling_iterations_total']:.0f}")
     c = fsirun(PULSE, *meshes(), "-solid_rho", "120", "-time_steps", "1", "-cpl_accel_type", "aitken", timeout=240)
     check(c.rc != 0 and c.summary and c.summary["status"] == "failed" and "did not converge" in c.summary.get("reason", ""),
           f"control: Aitken's relaxation does not converge in the first step ({c.summary and c.summary.get('reason', '')[:120]})")
