@@ -6,6 +6,8 @@
    iteration is coupler -> fluid -> coupler -> solid -> coupler, so its time is the round trip.
 2. The coupler's share of a step of the 1D tube (cases/tube1d): its own CPU time in the time loop
    (packing, convergence, IQN-ILS) against the wall time.
+3. IQN-IMVJ's cost beside IQN-ILS's on the round trip's runs (its Jacobian's update at each step's
+   end included).
 
 Usage: python3 bench/roundtrip.py [BUILD_BIN]   (default build/bin). Prints a markdown table."""
 import json
@@ -29,15 +31,18 @@ def run(case, *opts):
 
 print(f"machine: {cpu_name()}, {os.cpu_count()} cores")
 print()
-print("| interface nodes | iterations | round trip per iteration | IQN-ILS per iteration |")
-print("|---:|---:|---:|---:|")
+print("| interface nodes | iterations | round trip per iteration | IQN-ILS per iteration | IQN-IMVJ per iteration (its iterations) |")
+print("|---:|---:|---:|---:|---:|")
 toy = os.path.join(top, "cases", "toy", "toy.yaml")
 for n in (1000, 10000, 100000):
     s = run(toy, "-fluid_nodes", str(n), "-solid_nodes", str(n), "-time_steps", "20", "-cpl_rtol", "1e-8")
+    m = run(toy, "-fluid_nodes", str(n), "-solid_nodes", str(n), "-time_steps", "20", "-cpl_rtol", "1e-8", "-cpl_accel_type", "iqnimvj")
     its = s["coupling_iterations_total"]
     rt = (s["coupler_exchange_seconds"]) / its
-    acc = s["coupler_accel_seconds"] / max(its - s["steps"], 1)
-    print(f"| {n} | {its} | {1e3 * rt:.2f} ms | {1e3 * acc:.2f} ms |")
+    # the acceleration's time (its steps within a step and at a step's end) per iteration
+    acc = s["coupler_accel_seconds"] / its
+    macc = m["coupler_accel_seconds"] / m["coupling_iterations_total"]
+    print(f"| {n} | {its} | {1e3 * rt:.2f} ms | {1e3 * acc:.2f} ms | {1e3 * macc:.2f} ms ({m['coupling_iterations_total']}) |")
 print()
 tube = os.path.join(top, "cases", "tube1d", "tube1d.yaml")
 s = run(tube)

@@ -409,7 +409,13 @@ PetscErrorCode CplRun(void)
               " iterations with acceleration %s at t = %g s (relative residuals %s; tolerance %g)",
               max_its, acc->type, (double)(t + dt), res, (double)rtol);
     }
-    PetscCall(CplAccelEndStep(acc, PetscMin(k, max_its - 1), x, xt)); /* the converged iteration's pair */
+    {
+      double t1 = MPI_Wtime();
+      PetscCall(PetscLogEventBegin(cpl.ev_accel, 0, 0, 0, 0));
+      PetscCall(CplAccelEndStep(acc, PetscMin(k, max_its - 1), x, xt)); /* the converged iteration's pair; IQN-IMVJ's update */
+      PetscCall(PetscLogEventEnd(cpl.ev_accel, 0, 0, 0, 0));
+      cpl.accel_seconds += MPI_Wtime() - t1;
+    }
     k = PetscMin(k + 1, max_its);
     PetscCall(CplBroadcast(FSI_CMD_ACCEPT, step, t, dt, k));
     /* history for the predictor: the solid's output of the converged iteration */
