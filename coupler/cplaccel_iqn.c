@@ -27,7 +27,7 @@
  * columns takes x_1 = x~_0 - J r_0. So IQN-ILS's step stands on the span of the columns, and J acts on
  * the part of r_k they do not explain, where IQN-ILS takes x~_k as it is. Lindner et al.'s IMVJ has
  * this step's columns only (-cpl_accel_reuse 0); here the `reuse` steps' columns stay by default, as
- * in IQN-ILS, and each step's end fits J to all of them. With J = 0 this is IQN-ILS. J is n x n, so it is
+ * in IQN-ILS, and each step's end fits J to all of them. With J = 0 its steps are IQN-ILS's. J is n x n, so it is
  * kept as a truncated SVD, J = U diag(s) Phi^T, updated at the end of each step by the rank-k term
  * (W - J V) R^-1 Q^T (V = Q R) with Brand's method (2006): the new columns are orthogonalised
  * against U and Phi, a (rank + k) square matrix is decomposed by LAPACK, and the singular values
@@ -36,14 +36,14 @@
  * -cpl_accel_max_rank (100), -cpl_accel_truncation (1e-3), and the four above (keep_last true by
  * default here: the converged pair updates J). Memory: 3 n (max_rank + max_columns) values besides
  * the columns, allocated at the start (a max_rank above n only wastes it).
- * Measured (2026-12-24, block iterations; README, "Verification" has the table): IQN-ILS against
- * IQN-IMVJ with its 8 reused steps against IMVJ without reuse: tube1d 7.08 / 7.00 / 7.39 per step; the
- * pulse tube's ctest pair in 40 steps 273 / 223 / 261 (10 steps: 76 / 73 / 86); with a wall 10 times
- * lighter, 6 steps, 90 / 84 / 103; the toy 3.6 / 3.2 / 5.8; the ICA demo 2.15 / 2.15 / 2.20 per step.
- * Without reuse the update makes J exact on each step's columns and leaves it on their complement,
- * so what earlier steps taught in directions the new columns share is rewritten (on the linear map of
- * tests/coupler/test_accel.c J's error stays at 0.5); the reused columns keep it. The update at a
- * step's end costs 0.14 s at most at the seed's size (12,720 values, 50 columns, rank 100). */
+ * Measured (2026-12-24, block iterations; README, "Verification" has the table): IQN-ILS / IQN-ILS
+ * with keep_last / IQN-IMVJ / IQN-IMVJ without reuse: tube1d 7.08 / 7.01 / 7.00 / 7.39 per step; the
+ * pulse tube's ctest pair in 40 steps 273 / 268 / 221 / 261 (200 steps: 1,147 against 786 for IQN-IMVJ);
+ * with a wall 10 times lighter, 6 steps, 90 / 93 / 84 / 103; the ICA demo 2.15 / - / 2.15 / 2.20 per
+ * step. J acts on the part of the residual the columns do not explain, where IQN-ILS takes x~ as it
+ * comes; without reuse J alone (exact on each step's columns, unchanged on their complement) lacks
+ * the least-squares step on the earlier columns. The update at a step's end costs 0.14 s at most at
+ * the seed's size (12,720 values, 50 columns, rank 100). */
 #include "coupler.h"
 #include <petscblaslapack.h>
 #include <math.h>
@@ -266,7 +266,9 @@ static PetscErrorCode CplIQNJacobianUpdate(CplAccel a, CplIQN *q)
   for (PetscInt l = 0; l < r; l++) q->K[l * m + l] += q->S[l];
   PetscCallBLAS("LAPACKgesvd", LAPACKgesvd_("S", "S", &bm, &bm, q->K, &bm, sv, q->Uk, &bm, q->VTk, &bm, q->work, &q->lwork, &info));
   PetscCheck(!info, PETSC_COMM_SELF, PETSC_ERR_LIB, "LAPACK gesvd failed with info %d in the IQN-IMVJ update", (int)info);
-  while (keep < PetscMin(m, q->max_rank) && sv[keep] > q->truncation * sv[0]) keep++;
+  /* the cut: truncation times the largest, and never below round-off (m eps of it), so that
+     truncation 0 keeps no noise directions */
+  while (keep < PetscMin(m, q->max_rank) && sv[keep] > PetscMax(q->truncation, m * PETSC_MACHINE_EPSILON) * sv[0]) keep++;
   if (keep) {
     PetscCall(PetscBLASIntCast(keep, &bkeep));
     PetscCallBLAS("BLASgemm", BLASgemm_("N", "N", &bn, &bkeep, &bm, &unit, q->U, &bn, q->Uk, &bm, &zero, q->T, &bn));

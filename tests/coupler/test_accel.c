@@ -4,37 +4,44 @@
  *
  * 1. IQN-IMVJ's update. Its Jacobian is a truncated SVD updated by Brand's method; the reference
  *    is the formula itself on dense n x n matrices, J <- J + (W - J V) (V^T V)^-1 V^T, then truncated
- *    by a dense SVD, over eight random steps of 1 to 5 columns (n = 30): without truncation, with
- *    max_rank 4, and with truncation 0.3 (singular values below 0.3 times the largest dropped). Bound
- *    1e-12 relative: both ways are backward stable, the matrices are of norm ~1 and (V^T V) is far from
- *    singular (random columns), and the singular values at each cut are well apart; round-off gives
- *    1e-15 (measured 4.3e-15 untruncated). A lost column, a transposed factor, a wrong orthogonalisation
- *    or a wrong cut gives order 1. Then the first iteration of a step without columns: x = x~ - J r
- *    with that J, to 1e-12.
+ *    by a dense SVD with the same rule, over eight random steps of 1 to 5 columns (n = 30): without
+ *    truncation, with max_rank 4, and with truncation 0.3 (singular values below 0.3 times the largest
+ *    dropped). Bound 1e-12 relative: both ways are backward stable, the matrices are of norm ~1 and
+ *    (V^T V) is far from singular (random columns); round-off gives 1e-14 (measured 5.75e-15
+ *    untruncated, 2.5e-14 truncated). The cuts must fall where the singular values are apart (else
+ *    round-off may put one on either side): asserted, at least 1e-3 of the largest (measured 0.027). A
+ *    lost column, a transposed factor, a wrong orthogonalisation or a wrong cut gives order 1. Then
+ *    the first iteration of a step without columns: x = x~ - J r with that J, to 1e-12.
  *
  * 2. A linear interface map, x~ = H(x) = A x + b_s, whose fixed point x* = (I - A)^-1 b_s is known.
- *    A = -Q diag(lambda) Q^T (+ a skew part of norm ~0.1), lambda from 0.02 to 4 on a log scale over n = 400
- *    unknowns, many more than the 50 columns a model keeps (as on an artery's interface): the strong
- *    added-mass regime, where plain Gauss-Seidel (x_{k+1} = x~_k) diverges since lambda_max > 1. b_s
- *    turns and grows with the step s, so every step has its own fixed point. The loop is the scheme's
- *    (cplscheme.c): x~_k = H(x_k); converged when |x~_k - x_k| <= 1e-10 |x~_k|; else CplAccelApply;
- *    at convergence CplAccelEndStep; the next step starts from the converged x~.
- *    For iqnils and iqnimvj, each with its 8 reused steps and without reuse, it asserts
- *    - that every step converges and its x~ is within 1e-8 of x*, relative: x~ - x* = A (A - I)^-1 r
- *      with |A| <= 4 and |(A - I)^-1| <= 1 / 1.02 (the eigenvalues of I - A are 1 + lambda), so the
- *      stopping test's |r| <= 1e-10 |x~| bounds the error by 4e-10, with a factor 25 to spare;
+ *    A = -Q diag(lambda) Q^T + a skew part of norm 0.127, lambda from 0.02 to 4 on a log scale over
+ *    n = 400 unknowns, many more than the 50 columns a model keeps (as on an artery's interface): the
+ *    strong added-mass regime, where plain Gauss-Seidel (x_{k+1} = x~_k) diverges since lambda_max > 1.
+ *    b_s turns and grows with the step s, so every step has its own fixed point. The loop is the
+ *    scheme's (cplscheme.c): x~_k = H(x_k); converged when |x~_k - x_k| <= 1e-10 |x~_k|; else
+ *    CplAccelApply; at convergence CplAccelEndStep; the next step starts from the converged x~.
+ *    Five runs: iqnils (reuse 8), iqnils with keep_last, iqnils reuse 0, iqnimvj (reuse 8, keep_last
+ *    by default), iqnimvj reuse 0 (Lindner et al.'s form). For each it asserts
+ *    - that every step converges and its x~ is within 1e-8 of x*, relative. This checks that the
+ *      stopping test and the end of a step work (a step that ends unconverged fails it): x~ - x* =
+ *      A (A - I)^-1 r with |A| <= 4.13 and |(I - A)^-1| <= 1 / 1.02 (the symmetric part of I - A is at
+ *      least 1.02), so a converged step is within 4e-10 (measured 7e-11);
  *    - that a run continued from a state file written after step 20 repeats the uninterrupted run's
  *      steps 20..59 bit for bit (the state file carries the whole model); with its unknowns numbered
  *      in another order (the vperm of CplAccelReadState) it repeats step 20 to the evaluation and to
  *      1e-12 and converges to x* at every step (its sums run in another order, so a singular value at
  *      the truncation or a column at the filter can fall the other way later on);
- *    - that the first step, which has nothing from earlier steps, is the same for all four;
- *    - that IQN-IMVJ needs fewer evaluations of H than IQN-ILS over steps 20..59: under 0.75 times
- *      with reuse (measured 2.70 against 4.85 per step), under 0.8 times without (measured 15.85
- *      against 26.0). Were its J not updated, or not used, it would need as many.
- *    IQN-IMVJ without reuse is Lindner et al.'s: its J's error against H's exact inverse Jacobian
- *    A (A - I)^-1 is printed (0.51 after step 59: each update leaves J as it was on the complement of
- *    the step's columns and rewrites what earlier steps taught in the directions the two share).
+ *    and for all of them
+ *    - that the first step, which has nothing from earlier steps, is the same for all five;
+ *    - that IQN-IMVJ continued from IQN-ILS's state file (its columns, J = 0) repeats IQN-ILS's step 20
+ *      bit for bit and converges; IQN-ILS from IQN-IMVJ's (the columns, J left) converges;
+ *    - that IQN-IMVJ needs fewer evaluations of H over steps 20..59 than IQN-ILS (under 0.75 times:
+ *      measured 2.70 against 4.85 per step), than IQN-ILS with the converged pair kept as IQN-IMVJ
+ *      keeps it (under 0.8 times: 4.08; so this is J's own part: with J unused or never updated
+ *      IQN-IMVJ is that IQN-ILS), and without reuse than IQN-ILS without (under 0.8: 15.85 against 26.0).
+ *    The J of the IQN-IMVJ runs is printed against H's exact inverse Jacobian A (A - I)^-1 (0.53 with
+ *    reuse, 0.51 without, relative in the Frobenius norm), beside the best any J of rank 100 can do,
+ *    that matrix's own truncated SVD (0.508): on this map the cap max_rank = 100 sets how close J gets.
  *    And runs continued with a smaller max_rank and max_columns than the state file's: they read the
  *    largest singular values into their smaller arrays (ctest runs this test with -malloc_debug, which
  *    catches a write past an array), and with rank 30 and 40 columns the run converges at every step.
@@ -73,6 +80,8 @@ static PetscReal Rand(PetscRandom rnd)
 #define NS 30
 
 /* J = its best approximation of rank <= maxrank without the singular values below trunc times the largest */
+static PetscReal gap_min = PETSC_INFINITY; /* the smallest relative gap of singular values at a cut */
+
 static PetscErrorCode DenseTruncate(PetscReal J[], PetscInt maxrank, PetscReal trunc)
 {
   PetscReal M[NS * NS], U[NS * NS], VT[NS * NS], s[NS], work[10 * NS];
@@ -83,6 +92,7 @@ static PetscErrorCode DenseTruncate(PetscReal J[], PetscInt maxrank, PetscReal t
   PetscCall(PetscArraycpy(M, J, NS * NS));
   PetscCallBLAS("LAPACKgesvd", LAPACKgesvd_("A", "A", &n, &n, M, &n, s, U, &n, VT, &n, work, &lw, &info));
   while (keep < PetscMin(NS, maxrank) && s[keep] > trunc * s[0]) keep++;
+  if (keep > 0 && keep < NS && s[keep] > 1e-12 * s[0]) gap_min = PetscMin(gap_min, (s[keep - 1] - s[keep]) / s[0]);
   for (int i = 0; i < NS; i++)
     for (int j = 0; j < NS; j++) {
       PetscReal v = 0;
@@ -164,6 +174,8 @@ static PetscErrorCode UpdateTest(PetscRandom rnd)
     PetscCall(PetscSNPrintf(what, sizeof what, "iqnimvj, %s: the SVD-updated J is the dense J + (W - J V) V^+ over 8 steps (rank %d)",
                             label[pass], (int)maxrank));
     Report(worst < 1e-12 && (pass != 1 || maxrank == 4), what, worst, 1e-12);
+    if (pass == 2) /* both cut where the singular values are apart, or round-off could pick the other side */
+      Report(gap_min > 1e-3, "iqnimvj: the truncated runs' singular values at the cuts are apart by at least, of the largest", gap_min, 1e-3);
     if (!pass) { /* a step's first iteration: x = x~ - J (x~ - x) */
       PetscReal x[NS], xt[NS], ref[NS], d = 0;
       for (int i = 0; i < NS; i++) x[i] = Rand(rnd), xt[i] = Rand(rnd);
@@ -312,13 +324,15 @@ static PetscErrorCode Continue(const Map *m, const PetscInt perm[], const char p
 
 int main(int argc, char **argv)
 {
-  const char *name[] = {"iqnils", "iqnils reuse 0", "iqnimvj", "iqnimvj reuse 0"};
-  const char *type[] = {"iqnils", "iqnils", "iqnimvj", "iqnimvj"}, *reuse[] = {"8", "0", "8", "0"};
+  enum { ILS, ILS_KEEP, ILS_0, MVJ, MVJ_0, NRUN };
+  const char *name[] = {"iqnils", "iqnils keep_last", "iqnils reuse 0", "iqnimvj", "iqnimvj reuse 0"};
+  const char *type[] = {"iqnils", "iqnils", "iqnils", "iqnimvj", "iqnimvj"}, *reuse[] = {"8", "8", "0", "8", "0"};
+  const char *keep[] = {"0", "1", "0", NULL, NULL}; /* NULL: the acceleration's default */
   char tmpdir[PETSC_MAX_PATH_LEN] = ".", path[PETSC_MAX_PATH_LEN], what[256];
   static Map m;
-  static Run run[4], cont;
+  static Run run[NRUN], cont;
   static PetscInt id[N], vperm[N];
-  PetscInt late[4] = {0, 0, 0, 0};
+  PetscInt late[NRUN] = {0};
   PetscRandom rnd;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
@@ -331,12 +345,14 @@ int main(int argc, char **argv)
   PetscCall(PetscRandomDestroy(&rnd));
   /* the reordered continuation's entry i is the first run's vperm[i] */
   for (int i = 0; i < N; i++) id[i] = i, vperm[i] = (7 * i + 3) % N;
-  for (int t = 0; t < 4; t++) {
+  for (int t = 0; t < NRUN; t++) {
     CplAccel acc;
     PetscReal x[N] = {0}, x20[N], emax = 0;
 
     PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_type", type[t]));
     PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_reuse", reuse[t]));
+    if (keep[t]) PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_keep_last", keep[t]));
+    else PetscCall(PetscOptionsClearValue(NULL, "-cpl_accel_keep_last"));
     PetscCall(PetscSNPrintf(path, sizeof path, "%s/accel-%d.h5", tmpdir, t));
     PetscCall(CplAccelCreate(N, &acc));
     PetscCall(Steps(&m, id, acc, 0, CUT, x, &run[t], path));
@@ -346,9 +362,9 @@ int main(int argc, char **argv)
       PetscCall(Steps(&m, id, acc, CUT, STEPS, x, &run[t], NULL));
       run[t].ok = (PetscBool)(ok && run[t].ok);
     }
-    if (t == 3)
-      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "iqnimvj reuse 0: J against H's inverse Jacobian after step %d: %.3f relative (Frobenius)\n", STEPS - 1,
-                            (double)JacobianError((CplIQN *)acc->data, N, m.Jstar)));
+    if (t >= MVJ)
+      PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s: J (rank %d) against H's inverse Jacobian after step %d: %.3f relative (Frobenius)\n", name[t],
+                            (int)((CplIQN *)acc->data)->rank, STEPS - 1, (double)JacobianError((CplIQN *)acc->data, N, m.Jstar)));
     PetscCall(CplAccelDestroy(&acc));
     for (PetscInt s = 0; s < STEPS; s++) emax = Worse(emax, run[t].err[s]);
     for (PetscInt s = CUT; s < STEPS; s++) late[t] += run[t].its[s];
@@ -383,7 +399,7 @@ int main(int argc, char **argv)
         Report((PetscBool)(cont.ok && cmax < 1e-8), what, cmax, 1e-8);
       }
     }
-    if (t == 2) { /* continued with smaller arrays than the run that wrote the file (rank 100, 50 columns) */
+    if (t == MVJ) { /* continued with smaller arrays than the run that wrote the file (rank 100, 50 columns) */
       const char *sizes[][2] = {{"3", "2"}, {"30", "40"}};
       for (int z = 0; z < 2; z++) {
         PetscInt rank = -1;
@@ -406,17 +422,54 @@ int main(int argc, char **argv)
   {
     PetscReal d = 0;
     PetscBool same = PETSC_TRUE;
-    for (int t = 1; t < 4; t++) {
+    for (int t = 1; t < NRUN; t++) {
       same = (PetscBool)(same && run[t].its[0] == run[0].its[0]);
       for (int i = 0; i < N; i++) d = Worse(d, PetscAbsReal(run[t].x[0][i] - run[0].x[0][i]));
     }
-    Report((PetscBool)(same && d < 1e-12), "the first step: the same evaluations and x for all four, x to", d, 1e-12);
+    Report((PetscBool)(same && d < 1e-12), "the first step: the same evaluations and x for all five, x to", d, 1e-12);
   }
-  for (int r = 0; r < 2; r++) {
-    PetscReal bound = r ? 0.8 : 0.75, ratio = late[2 + r] / (double)late[r];
-    PetscCall(PetscSNPrintf(what, sizeof what, "%s against %s, steps %d-%d: %.2f against %.2f evaluations per step, ratio", name[2 + r], name[r], CUT,
-                            STEPS - 1, late[2 + r] / (double)(STEPS - CUT), late[r] / (double)(STEPS - CUT)));
-    Report((PetscBool)(ratio < bound), what, ratio, bound);
+  /* each acceleration continued from the other's state file: IQN-IMVJ from IQN-ILS's has its columns
+     and J = 0, so its step 20 is IQN-ILS's own, bit for bit; IQN-ILS from IQN-IMVJ's has the columns */
+  {
+    PetscReal x20[N], d0 = 0, cmax = 0;
+    for (int i = 0; i < N; i++) x20[i] = run[ILS].x[CUT - 1][i];
+    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_type", "iqnimvj"));
+    PetscCall(PetscOptionsClearValue(NULL, "-cpl_accel_keep_last"));
+    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_reuse", "8"));
+    PetscCall(PetscSNPrintf(path, sizeof path, "%s/accel-%d.h5", tmpdir, (int)ILS));
+    PetscCall(Continue(&m, id, path, x20, &cont, NULL, STEPS));
+    for (int i = 0; i < N; i++) d0 = Worse(d0, PetscAbsReal(cont.x[CUT][i] - run[ILS].x[CUT][i]));
+    for (PetscInt s = CUT; s < STEPS; s++) cmax = Worse(cmax, cont.err[s]);
+    PetscCall(PetscSNPrintf(what, sizeof what, "iqnimvj from iqnils's state file: step %d the same (%s), x to", CUT, cont.its[CUT] == run[ILS].its[CUT] ? "yes" : "no"));
+    Report((PetscBool)(cont.its[CUT] == run[ILS].its[CUT] && d0 == 0 && cont.ok && cmax < 1e-8), what, d0, 0);
+    for (int i = 0; i < N; i++) x20[i] = run[MVJ].x[CUT - 1][i];
+    PetscCall(PetscOptionsSetValue(NULL, "-cpl_accel_type", "iqnils"));
+    PetscCall(PetscSNPrintf(path, sizeof path, "%s/accel-%d.h5", tmpdir, (int)MVJ));
+    PetscCall(Continue(&m, id, path, x20, &cont, NULL, STEPS));
+    cmax = 0;
+    for (PetscInt s = CUT; s < STEPS; s++) cmax = Worse(cmax, cont.err[s]);
+    Report((PetscBool)(cont.ok && cmax < 1e-8), "iqnils from iqnimvj's state file: every step converged; error against x*", cmax, 1e-8);
+  }
+  {
+    /* the best that a J of rank 100 can be: J*'s own truncated SVD */
+    static PetscReal M[N * N], sv[N], work[10 * N];
+    PetscBLASInt n = N, lw = 10 * N, info, one = 1;
+    PetscReal all = 0, tail = 0;
+    PetscCall(PetscArraycpy(M, m.Jstar, N * N));
+    PetscCallBLAS("LAPACKgesvd", LAPACKgesvd_("N", "N", &n, &n, M, &n, sv, NULL, &one, NULL, &one, work, &lw, &info));
+    for (int l = 0; l < N; l++) all += sv[l] * sv[l], tail += l >= 100 ? sv[l] * sv[l] : 0;
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "H's inverse Jacobian's best rank-100 approximation: %.3f relative (Frobenius)\n", (double)PetscSqrtReal(tail / all)));
+  }
+  {
+    const int pair[][2] = {{MVJ, ILS}, {MVJ, ILS_KEEP}, {MVJ_0, ILS_0}};
+    const PetscReal bound[] = {0.75, 0.8, 0.8};
+    for (int r = 0; r < 3; r++) {
+      int a = pair[r][0], b = pair[r][1];
+      PetscReal ratio = late[a] / (double)late[b];
+      PetscCall(PetscSNPrintf(what, sizeof what, "%s against %s, steps %d-%d: %.2f against %.2f evaluations per step, ratio", name[a], name[b], CUT,
+                              STEPS - 1, late[a] / (double)(STEPS - CUT), late[b] / (double)(STEPS - CUT)));
+      Report((PetscBool)(ratio < bound[r]), what, ratio, bound[r]);
+    }
   }
   PetscCall(PetscFinalize());
   return fails ? 1 : 0;
