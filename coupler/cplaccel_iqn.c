@@ -345,9 +345,30 @@ static PetscErrorCode CplAccelWriteState_IQN(CplAccel a, FsiState st)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* k columns of n values in each of the datasets na and nb, and k values in nc (into c, of k + 1):
+   the first `keep` columns into A and B, their rows in this run's order (vperm) */
+static PetscErrorCode CplIQNReadColumns(FsiState st, const char na[], const char nb[], const char nc[], PetscInt k, PetscInt keep, PetscInt n,
+                                        const PetscInt vperm[], PetscReal A[], PetscReal B[], PetscReal c[])
+{
+  PetscReal *a, *b;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc2(k * n + 1, &a, k * n + 1, &b));
+  PetscCall(FsiStateReadArray(st, na, k * n, a));
+  PetscCall(FsiStateReadArray(st, nb, k * n, b));
+  PetscCall(FsiStateReadArray(st, nc, k, c));
+  for (PetscInt j = 0; j < keep; j++)
+    for (PetscInt i = 0; i < n; i++) {
+      A[j * n + i] = a[j * n + vperm[i]];
+      B[j * n + i] = b[j * n + vperm[i]];
+    }
+  PetscCall(PetscFree2(a, b));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode CplIQNReadJacobian(CplAccel a, CplIQN *q, FsiState st, const PetscInt vperm[])
 {
-  PetscReal info[2], *U, *Phi, *S;
+  PetscReal info[2], *S;
   PetscInt len, rk, n = a->n;
 
   PetscFunctionBeginUser;
@@ -358,27 +379,19 @@ static PetscErrorCode CplIQNReadJacobian(CplAccel a, CplIQN *q, FsiState st, con
   PetscCheck((PetscInt)info[1] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
              "the coupler's state file has an IQN-IMVJ Jacobian of %" PetscInt_FMT " rows, this run's interface needs %" PetscInt_FMT,
              (PetscInt)info[1], n);
-  PetscCall(PetscMalloc3(rk * n + 1, &U, rk * n + 1, &Phi, rk + 1, &S));
-  PetscCall(FsiStateReadArray(st, "iqnimvj_U", rk * n, U));
-  PetscCall(FsiStateReadArray(st, "iqnimvj_Phi", rk * n, Phi));
-  PetscCall(FsiStateReadArray(st, "iqnimvj_S", rk, S));
   /* a smaller -cpl_accel_max_rank than the run before's keeps the largest singular values */
   q->rank = PetscMin(rk, q->max_rank);
-  for (PetscInt j = 0; j < q->rank; j++) {
-    for (PetscInt i = 0; i < n; i++) {
-      q->U[j * n + i]   = U[j * n + vperm[i]];
-      q->Phi[j * n + i] = Phi[j * n + vperm[i]];
-    }
-    q->S[j] = S[j];
-  }
-  PetscCall(PetscFree3(U, Phi, S));
+  PetscCall(PetscMalloc1(rk + 1, &S));
+  PetscCall(CplIQNReadColumns(st, "iqnimvj_U", "iqnimvj_Phi", "iqnimvj_S", rk, q->rank, n, vperm, q->U, q->Phi, S));
+  PetscCall(PetscArraycpy(q->S, S, q->rank));
+  PetscCall(PetscFree(S));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 static PetscErrorCode CplAccelReadState_IQN(CplAccel a, FsiState st, const PetscInt vperm[])
 {
   CplIQN *q = (CplIQN *)a->data;
-  PetscReal info[3], *V, *W, *cs;
+  PetscReal info[3], *cs;
   PetscInt len, nc, n = a->n;
 
   PetscFunctionBeginUser;
@@ -390,23 +403,15 @@ static PetscErrorCode CplAccelReadState_IQN(CplAccel a, FsiState st, const Petsc
   PetscCheck((PetscInt)info[2] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
              "the coupler's state file has IQN-ILS columns of %" PetscInt_FMT " values, this run's interface needs %" PetscInt_FMT,
              (PetscInt)info[2], n);
-  PetscCall(PetscMalloc3(nc * n + 1, &V, nc * n + 1, &W, nc + 1, &cs));
-  PetscCall(FsiStateReadArray(st, "iqnils_V", nc * n, V));
-  PetscCall(FsiStateReadArray(st, "iqnils_W", nc * n, W));
-  PetscCall(FsiStateReadArray(st, "iqnils_column_steps", nc, cs));
   q->ncols = PetscMin(nc, q->max_cols);
-  for (PetscInt j = 0; j < q->ncols; j++) {
-    for (PetscInt i = 0; i < n; i++) {
-      q->V[j * n + i] = V[j * n + vperm[i]];
-      q->W[j * n + i] = W[j * n + vperm[i]];
-    }
-    q->col_step[j] = (PetscInt)cs[j];
-  }
+  PetscCall(PetscMalloc1(nc + 1, &cs));
+  PetscCall(CplIQNReadColumns(st, "iqnils_V", "iqnils_W", "iqnils_column_steps", nc, q->ncols, n, vperm, q->V, q->W, cs));
+  for (PetscInt j = 0; j < q->ncols; j++) q->col_step[j] = (PetscInt)cs[j];
   q->step = (PetscInt)info[1];
   /* a smaller -cpl_accel_reuse than the run before's: drop what this run would no longer keep */
   for (PetscInt j = q->ncols - 1; j >= 0; j--)
     if (q->col_step[j] < q->step - q->reuse) PetscCall(CplIQNDeleteColumn(a, q, j));
-  PetscCall(PetscFree3(V, W, cs));
+  PetscCall(PetscFree(cs));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

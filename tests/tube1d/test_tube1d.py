@@ -66,17 +66,24 @@ def tight():
     check(e["p"] < 1e-8 and e["a"] < 1e-8, f"coupled (tolerance 1e-10) = monolithic at every step: pressure {e['p']:.2e}, area {e['a']:.2e} < 1e-8")
 
 
-def standard():
-    r = coupled()
+def at_tolerance(label, bound, *opts):
+    """A run at the case's tolerance (1e-5): within 1e-4 of the monolithic solution at every step, every
+    step converged on both fields, and a mean of at most `bound` iterations per step. Returns (run, mean)."""
+    r = coupled(*opts)
     e = rel_error(fields(r.outdir, "tube1d-fluid-fields.csv"), monolithic())
     # a relative stopping tolerance of 1e-5 on the change per iteration leaves an error of a few
     # times that (the fixed point's contraction): the issue allows 1e-4, per step in the 2-norm
-    check(e["p"] < 1e-4 and e["a"] < 1e-4, f"coupled (tolerance 1e-5) within 1e-4 of monolithic: pressure {e['p']:.2e}, area {e['a']:.2e}")
+    check(e["p"] < 1e-4 and e["a"] < 1e-4, f"{label} (tolerance 1e-5) within 1e-4 of monolithic: pressure {e['p']:.2e}, area {e['a']:.2e}")
     m = r.summary["coupling_iterations_mean"]
-    print(f"IQN-ILS: {m} iterations per step on average, at most {r.summary['coupling_iterations_max']} (preCICE 3.4.1: 8.59, at most 20)")
-    check(m <= 8, f"IQN-ILS mean {m} <= 8 over the 100 steps")
+    print(f"{label}: {m} iterations per step on average, at most {r.summary['coupling_iterations_max']} (preCICE 3.4.1 IQN-ILS: 8.59, at most 20)")
+    check(m <= bound, f"{label} mean {m} <= {bound} over the 100 steps")
     rows = r.csv("coupling.csv")
     check(len(rows) == 100 and all(float(x["pressure_residual_rel"]) < 1e-5 and float(x["area_residual_rel"]) < 1e-5 for x in rows), "every step converged on both fields")
+    return r, m
+
+
+def standard():
+    r, m = at_tolerance("IQN-ILS", 8)
     # preCICE's variant, the converged iteration's pair a column too (cpl: accel_keep_last): the same solution,
     # and on this tube about as many iterations (7.01 against 7.08 per step); a model the extra column spoiled
     # would take many more (the bound leaves 5% for round-off to move a step's count)
@@ -96,17 +103,9 @@ def aitken_vs_iqnils():
 
 
 def iqnimvj():
-    # IQN-IMVJ (coupler/cplaccel_iqn.c) across processes: the same solution as the monolithic one
-    # within the tolerance's 1e-4 (as `standard`), every step converged, and no more iterations than
+    # IQN-IMVJ (coupler/cplaccel_iqn.c) across processes, as `standard`, with no more iterations than
     # preCICE's IQN-ILS on this tube (8.59 per step; measured 7.00, ours 7.08; 7.39 without reuse)
-    r = coupled("-cpl_accel_type", "iqnimvj")
-    e = rel_error(fields(r.outdir, "tube1d-fluid-fields.csv"), monolithic())
-    check(e["p"] < 1e-4 and e["a"] < 1e-4, f"IQN-IMVJ within 1e-4 of monolithic: pressure {e['p']:.2e}, area {e['a']:.2e}")
-    m = r.summary["coupling_iterations_mean"]
-    print(f"IQN-IMVJ: {m} iterations per step on average, at most {r.summary['coupling_iterations_max']} (preCICE 3.4.1 IQN-ILS: 8.59, at most 20)")
-    check(m <= 8.59, f"IQN-IMVJ mean {m} <= 8.59 over the 100 steps")
-    rows = r.csv("coupling.csv")
-    check(len(rows) == 100 and all(float(x["pressure_residual_rel"]) < 1e-5 and float(x["area_residual_rel"]) < 1e-5 for x in rows), "every step converged on both fields")
+    at_tolerance("IQN-IMVJ", 8.59, "-cpl_accel_type", "iqnimvj")
 
 
 def gauss_seidel():
