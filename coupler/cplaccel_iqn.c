@@ -189,7 +189,7 @@ static PetscErrorCode CplAccelApply_IQN(CplAccel a, PetscInt k, PetscReal x[], c
     for (PetscInt j = 0; j < q->ncols; j++) s += q->W[j * n + i] * q->c[j];
     x[i] = s;
   }
-  if (q->rank) { /* IQN-IMVJ: minus J (r + V c), the part of r this step's columns do not explain */
+  if (q->rank) { /* IQN-IMVJ: minus J (r + V c), the part of r the columns do not explain */
     for (PetscInt i = 0; i < n; i++) {
       PetscReal s = q->r[i];
       for (PetscInt l = 0; l < q->ncols; l++) s += q->Q[l * n + i] * q->rhs[l];
@@ -296,8 +296,8 @@ static PetscErrorCode CplAccelEndStep_IQN(CplAccel a, PetscInt k, const PetscRea
     /* keep the columns of the last `reuse` steps that gave columns for the next one */
     for (PetscInt j = q->ncols - 1; j >= 0; j--)
       if (q->col_step[j] <= q->step - q->reuse) PetscCall(CplIQNDeleteColumn(a, q, j));
+    q->step++;
   }
-  if (q->added) q->step++;
   q->have_prev = PETSC_FALSE;
   q->added     = PETSC_FALSE;
   PetscFunctionReturn(PETSC_SUCCESS);
