@@ -366,19 +366,33 @@ static PetscErrorCode CplIQNReadColumns(FsiState st, const char na[], const char
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The info array `name` of len values, its last the interface length the file was written for: has
+   is false when the file holds none (another acceleration wrote it), an error when it is not n */
+static PetscErrorCode CplIQNReadInfo(FsiState st, const char name[], PetscInt len, PetscInt n, const char what[], PetscReal info[], PetscBool *has)
+{
+  PetscInt l;
+
+  PetscFunctionBeginUser;
+  PetscCall(FsiStateGetArrayLength(st, name, &l));
+  *has = (PetscBool)(l == len);
+  if (!*has) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(FsiStateReadArray(st, name, len, info));
+  PetscCheck((PetscInt)info[len - 1] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
+             "the coupler's state file has %s %" PetscInt_FMT " values, this run's interface needs %" PetscInt_FMT, what,
+             (PetscInt)info[len - 1], n);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 static PetscErrorCode CplIQNReadJacobian(CplAccel a, CplIQN *q, FsiState st, const PetscInt vperm[])
 {
   PetscReal info[2], *S;
-  PetscInt len, rk, n = a->n;
+  PetscInt rk, n = a->n;
+  PetscBool has;
 
   PetscFunctionBeginUser;
-  PetscCall(FsiStateGetArrayLength(st, "iqnimvj_info", &len));
-  if (len != 2) PetscFunctionReturn(PETSC_SUCCESS); /* written by IQN-ILS: J starts at 0 */
-  PetscCall(FsiStateReadArray(st, "iqnimvj_info", 2, info));
+  PetscCall(CplIQNReadInfo(st, "iqnimvj_info", 2, n, "an IQN-IMVJ Jacobian of", info, &has));
+  if (!has) PetscFunctionReturn(PETSC_SUCCESS); /* written by IQN-ILS: J starts at 0 */
   rk = (PetscInt)info[0];
-  PetscCheck((PetscInt)info[1] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
-             "the coupler's state file has an IQN-IMVJ Jacobian of %" PetscInt_FMT " rows, this run's interface needs %" PetscInt_FMT,
-             (PetscInt)info[1], n);
   /* a smaller -cpl_accel_max_rank than the run before's keeps the largest singular values */
   q->rank = PetscMin(rk, q->max_rank);
   PetscCall(PetscMalloc1(rk + 1, &S));
@@ -392,17 +406,14 @@ static PetscErrorCode CplAccelReadState_IQN(CplAccel a, FsiState st, const Petsc
 {
   CplIQN *q = (CplIQN *)a->data;
   PetscReal info[3], *cs;
-  PetscInt len, nc, n = a->n;
+  PetscInt nc, n = a->n;
+  PetscBool has;
 
   PetscFunctionBeginUser;
   if (q->imvj) PetscCall(CplIQNReadJacobian(a, q, st, vperm));
-  PetscCall(FsiStateGetArrayLength(st, "iqnils_info", &len));
-  if (len != 3) PetscFunctionReturn(PETSC_SUCCESS); /* written with another acceleration: no columns */
-  PetscCall(FsiStateReadArray(st, "iqnils_info", 3, info));
+  PetscCall(CplIQNReadInfo(st, "iqnils_info", 3, n, "IQN-ILS columns of", info, &has));
+  if (!has) PetscFunctionReturn(PETSC_SUCCESS); /* written with another acceleration: no columns */
   nc = (PetscInt)info[0];
-  PetscCheck((PetscInt)info[2] == n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED,
-             "the coupler's state file has IQN-ILS columns of %" PetscInt_FMT " values, this run's interface needs %" PetscInt_FMT,
-             (PetscInt)info[2], n);
   q->ncols = PetscMin(nc, q->max_cols);
   PetscCall(PetscMalloc1(nc + 1, &cs));
   PetscCall(CplIQNReadColumns(st, "iqnils_V", "iqnils_W", "iqnils_column_steps", nc, q->ncols, n, vperm, q->V, q->W, cs));
