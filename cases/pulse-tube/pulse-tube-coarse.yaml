@@ -40,5 +40,9 @@ solid:
   rho: 1200
   fixed: fixed_inlet,fixed_outlet
   interface: interface
+  # as in pulse-tube.yaml: the tangent factorised once and kept, Newton to 1e-6 relative (on the ctest
+  # pair the 6 first steps take the same 49 block iterations and 24% less time than with full Newton)
+  newton_tangent: frozen
+  newton_rtol: 1.0e-6
 meshmotion:
   output_interval: 0
