@@ -10,15 +10,16 @@ demands, not only for a run that ends.
                 (measured at 1x / 10x / 100x: velocity 1.20 / 1.45 / 1.51%, WSS 0.69 / 1.75 / 2.17%),
                 with Newton converging in at most 3 steps per slab (2.17 measured at every factor).
                 An unstable or over-diffusive stabilisation at high cell Reynolds numbers fails this.
-                Then the curved ICA (cases/ica/rigid.yaml, coarse mesh) at 3 times its flow (Re 954
-                mean, t = 0 to 0.15 s, the ramp into the first systole) with the outlet's backflow
-                stabilisation (the fluid's backflow_beta, default 0.2): Newton converges at every slab and the
-                rigid tube passes on what enters (outflow = inflow within 1e-4). Without the
-                stabilisation Newton fails at t = 0.14 s (measured; in a trial with sub-slabs of
-                dt / 8 as well: not a too long slab): flow enters through the outlet there (the
-                stabilisation, which acts only where it does, leaves the Newton steps of the first
-                13 slabs as they were). At 5 times the flow it still fails at t = 0.1 s with 0.2, and
-                runs through systole at dt = 0.005 s.
+                Then the curved ICA (cases/ica/rigid.yaml on its demo mesh, hex-demo-fluid.msh) at
+                8 times its flow (Re 2,544 mean, t = 0 to 0.15 s, the ramp into the first systole) with
+                the outlet's backflow stabilisation (the fluid's backflow_beta, default 0.2): Newton
+                converges at every slab (at most 6 steps measured) and the rigid tube passes on what
+                enters (outflow = inflow within 1e-4; 6e-8 measured). The control, without the
+                stabilisation, fails at t = 0.08 s (Newton stalls at 20 steps), after the same Newton
+                steps for 7 slabs: the stabilisation acts only where flow enters through the outlet.
+                (On the coarse mesh, 4x the nodes and 5x the time, the same happens at 3 times the
+                flow, without it at t = 0.14 s; at 5 times it fails at t = 0.1 s with 0.2 as well,
+                and runs through systole at dt = 0.005 s.)
   added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
                 tests/fsi) with a wall 10 times lighter (rho_s = 120 kg/m^3): the added-mass ratio
                 rho_f R / (rho_s h) is 42 instead of 4.2. IQN-ILS converges at every step of the
@@ -79,14 +80,21 @@ def high_re():
         check(s["wss_error_rel"] < 0.05, f"Re {318 * k}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
         newton = [int(float(x["newton_iterations"])) for x in r.csv("fluid.csv")]
         check(max(newton) <= 3, f"Re {318 * k}: Newton converges in at most 3 steps per slab ({newton})")
-    steps, k = 15, 3
-    r = fsirun(case("ica", "rigid.yaml"), "-fluid_inlet_flow", repr(4.0e-6 * k), "-fluid_outlet_resistance", repr(3.4e9 / k),
-               "-fluid_backflow_beta", "0.2", "-time_steps", str(steps), timeout=360)
+    # the curved ICA on its demo mesh at 8 times its flow, through the ramp into the first systole: with
+    # the outlet's backflow stabilisation every slab converges; the control, without it, does not
+    steps, k = 15, 8
+    ica = (case("ica", "rigid.yaml"), "-fluid_mesh", case("ica", "hex-demo-fluid.msh"),
+           "-fluid_inlet_flow", repr(4.0e-6 * k), "-fluid_outlet_resistance", repr(3.4e9 / k), "-time_steps", str(steps))
+    r = fsirun(*ica, "-fluid_backflow_beta", "0.2", timeout=360)
     check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the ICA at {k} times its flow (Re {318 * k} mean) runs {steps} slabs with backflow stabilisation ({r.summary and r.summary.get('reason', '')})")
     rows = r.csv("fluid.csv")
     check(len(rows) == steps, f"{steps} slabs, Newton steps {[int(float(x['newton_iterations'])) for x in rows]}")
     worst = max(abs(float(x["inlet_flow"]) - float(x["outlet_flow"])) / float(x["inlet_flow"]) for x in rows[2:])
     check(worst < 1e-4, f"the rigid tube passes on what enters: |Q_in - Q_out| / Q_in = {worst:.1e} < 1e-4 from the third slab on")
+    c = fsirun(*ica, "-fluid_backflow_beta", "0", timeout=360)
+    reason = (c.summary or {}).get("reason", "")
+    check(c.rc != 0 and c.summary and c.summary["status"] == "failed" and "did not converge" in reason,
+          f"control: without the stabilisation Newton fails ({reason[:120]})")
 
 
 def added_mass():
