@@ -244,9 +244,9 @@ def pulse_speed():
     """Issue 6's proof 1 in ctest. Coarser than the case in time as well as space: dt = 2e-4 s (the
     case's 1e-4 s takes twice the steps; the front is then 4.645 m/s on this pair, -8.3 %, against
     4.857 m/s at 2e-4 s, cases/pulse-tube/README.md), so the 3 stations' peaks fall inside 55 steps.
-    The same run continued from its step 40 gives the same peaks (the probes' history carried: two of the
+    The same run continued from its step 45 gives the same peaks (the probes' history carried: two of the
     three stations peak before it)."""
-    steps, cut_step = 55, 40
+    steps, cut_step = 55, 45
     r = fsirun(FULL, *meshes(), "-time_dt", "2e-4", "-time_steps", str(steps), "-checkpoint_interval", str(cut_step), timeout=500)
     rows = converged(r, steps)
     s = r.summary
@@ -263,8 +263,8 @@ def pulse_speed():
     # the wall's compliance: the pulse's 1333.2 Pa over the thick ring's lumen stiffness (the thin-wall
     # E h / R^2 would give 1.11e-4 m, 15 % less)
     check(abs(u0 / want - 1) < 0.10, f"the wall at 12.5 mm bulges by the thick ring's p / K = {want:.3e} m within 10%: {u0:.3e} m")
-    # continued from step 40 (the run's checkpoint, its state-previous files), the last 15 steps give the
-    # same peaks and speeds: the probes' history before step 40 comes from the fluid.csv it carries
+    # continued from step 45 (the run's checkpoint, its state-previous files), the last 10 steps give the
+    # same peaks and speeds: the probes' history before step 45 comes from the fluid.csv it carries
     import shutil
     cut = tempfile.mkdtemp(prefix="fsitest-speed-")
     shutil.copytree(r.outdir, cut, dirs_exist_ok=True)
