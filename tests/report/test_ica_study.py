@@ -1,7 +1,8 @@
 """The seed's study pipeline on the real ICA case (issue 6): cases/ica/study, shortened to fit ctest.
 
-The default case (`bash quickstart run`) is this script on the same committed hex-demo pair, with a
-rigid start-up cycle and a whole compared cycle (1.5-3 minutes on 2 idle cores). Here: no start-up
+The default case (`bash quickstart run`) is this script on the committed hex-coarse pair, with a
+rigid start-up cycle and a whole compared cycle (about 8 minutes on 2 cores). Here, on the hex-demo pair
+(a quarter of the nodes; its report has the same figures and checks): no start-up
 (both walls from rest, the inflow ramped in over 0.1 s, the Windkessel started at its periodic
 state 11525 Pa as in rigid.yaml) and 0.2 cycles (19 steps of 0.01 s, through the inflow's peak),
 rigid and elastic, then the report. The runs start at time_start = T = 0.951 s (the waveform and the
