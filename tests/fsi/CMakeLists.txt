@@ -19,9 +19,9 @@ if(GMSH)
       ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};GMSH=${GMSH};FSI_WORK=${CMAKE_CURRENT_BINARY_DIR}/work"
       PROCESSORS 2 TIMEOUT 300)
   endforeach()
-  # 55 coupled steps and the last 10 again (continued), 100-170 s on 2 idle cores: the time-out leaves room for a loaded machine
+  # 55 coupled steps and the last 10 again (continued), 100-140 s on 2 idle cores: the time-out leaves room for a loaded machine
   set_tests_properties(fsi-pulse_speed PROPERTIES TIMEOUT 900)
-  # about 20 coupled runs, 60-160 s (160 s in a fresh-clone CI on a machine 1.5x slower than usual, 24 Dec 2026)
+  # about 20 coupled runs, 60-120 s alone (146-186 s in fresh-clone CIs on a machine 1.6x slower than usual, 24 Dec 2026)
   set_tests_properties(fsi-continued PROPERTIES TIMEOUT 900)
 else()
   message(STATUS "gmsh not found: the fsi tests are not registered")
