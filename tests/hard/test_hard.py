@@ -17,7 +17,7 @@ demands, not only for a run that ends.
                 enters (outflow = inflow within 1e-4; 6e-8 measured). The control, without the
                 stabilisation, fails at t = 0.08 s (Newton stalls at 20 steps), after the same Newton
                 steps for 7 slabs: the stabilisation acts only where flow enters through the outlet.
-                (On the coarse mesh, 4x the nodes and 5x the time, the same happens at 3 times the
+                (On the coarse mesh, 3.8x the fluid nodes and 5x the time, the same happens at 3 times the
                 flow, without it at t = 0.14 s; at 5 times it fails at t = 0.1 s with 0.2 as well,
                 and runs through systole at dt = 0.005 s.)
   added_mass    The pressure-pulse tube (cases/pulse-tube, all four executables, the ctest pair of
@@ -95,6 +95,12 @@ def high_re():
     reason = (c.summary or {}).get("reason", "")
     check(c.rc != 0 and c.summary and c.summary["status"] == "failed" and "did not converge" in reason,
           f"control: without the stabilisation Newton fails ({reason[:120]})")
+    # and only where the stabilisation acts: the slabs before, without inflow at the outlet, take the
+    # stabilised run's Newton steps (measured: the first 7, then 6 against 4, then the failure)
+    newton = lambda rs: [int(float(x["newton_iterations"])) for x in rs]  # noqa: E731
+    cn = newton(c.csv("fluid.csv") if os.path.exists(os.path.join(c.outdir, "fluid.csv")) else [])
+    same = next((i for i, (a, b) in enumerate(zip(cn, newton(rows))) if a != b), len(cn))
+    check(5 <= same and len(cn) < steps, f"control: {len(cn)} slabs before the failure, the first {same} with the stabilised run's Newton steps ({cn})")
 
 
 def added_mass():
