@@ -69,6 +69,11 @@ def mass_balance(r, tol):
     check(worst < tol, f"the lumen's volume change per step is the inflow less the outflow within {100 * tol:g}% of the inflow ({100 * worst:.2f}% at worst; stored {v[-1] - v[0]:.3e} m^3, {100 * (v[-1] / v[0] - 1):.1f}% of the lumen)")
 
 
+def newton_steps(rows):
+    """fluid.csv's Newton steps per slab"""
+    return [int(float(x["newton_iterations"])) for x in rows]
+
+
 def high_re():
     wom = case("womersley", "womersley.yaml")
     mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
@@ -78,7 +83,7 @@ def high_re():
         s = r.summary
         check(s["velocity_error_rel"] < 0.03, f"Re {318 * k}: velocity within 3% of the peak ({100 * s['velocity_error_rel']:.2f}%)")
         check(s["wss_error_rel"] < 0.05, f"Re {318 * k}: WSS within 5% of Womersley's ({100 * s['wss_error_rel']:.2f}% max over the wall nodes)")
-        newton = [int(float(x["newton_iterations"])) for x in r.csv("fluid.csv")]
+        newton = newton_steps(r.csv("fluid.csv"))
         check(max(newton) <= 3, f"Re {318 * k}: Newton converges in at most 3 steps per slab ({newton})")
     # the curved ICA on its demo mesh at 8 times its flow, through the ramp into the first systole: with
     # the outlet's backflow stabilisation every slab converges; the control, without it, does not
@@ -88,7 +93,7 @@ def high_re():
     r = fsirun(*ica, "-fluid_backflow_beta", "0.2", timeout=360)
     check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"the ICA at {k} times its flow (Re {318 * k} mean) runs {steps} slabs with backflow stabilisation ({r.summary and r.summary.get('reason', '')})")
     rows = r.csv("fluid.csv")
-    check(len(rows) == steps, f"{steps} slabs, Newton steps {[int(float(x['newton_iterations'])) for x in rows]}")
+    check(len(rows) == steps, f"{steps} slabs, Newton steps {newton_steps(rows)}")
     worst = max(abs(float(x["inlet_flow"]) - float(x["outlet_flow"])) / float(x["inlet_flow"]) for x in rows[2:])
     check(worst < 1e-4, f"the rigid tube passes on what enters: |Q_in - Q_out| / Q_in = {worst:.1e} < 1e-4 from the third slab on")
     c = fsirun(*ica, "-fluid_backflow_beta", "0", timeout=360)
@@ -97,9 +102,8 @@ def high_re():
           f"control: without the stabilisation Newton fails ({reason[:120]})")
     # and only where the stabilisation acts: the slabs before, without inflow at the outlet, take the
     # stabilised run's Newton steps (measured: the first 7, then 6 against 4, then the failure)
-    newton = lambda rs: [int(float(x["newton_iterations"])) for x in rs]  # noqa: E731
-    cn = newton(c.csv("fluid.csv") if os.path.exists(os.path.join(c.outdir, "fluid.csv")) else [])
-    same = next((i for i, (a, b) in enumerate(zip(cn, newton(rows))) if a != b), len(cn))
+    cn = newton_steps(c.csv("fluid.csv") if os.path.exists(os.path.join(c.outdir, "fluid.csv")) else [])
+    same = next((i for i, (a, b) in enumerate(zip(cn, newton_steps(rows))) if a != b), len(cn))
     check(5 <= same and len(cn) < steps, f"control: {len(cn)} slabs before the failure, the first {same} with the stabilised run's Newton steps ({cn})")
 
 
