@@ -46,6 +46,8 @@ struct _p_FsiSolid {
   PetscInt niface, *iface_vertex, *iface_gid;
   PetscBool iface_prestress, have_f0; /* interface_prestress: the first interface load is carried by a prestress */
   PetscReal *f0;
+  PetscBool prestress_stiffness; /* the prestress as a stress field with its geometric stiffness (svk) */
+  Vec U0loc;                     /* its displacement u0 (local; NULL until the first step is accepted) */
   PetscInt npface, *pface; /* faces of the pressure group and the wall's side of each */
   PetscReal *psign;
   PetscBool follower;
@@ -71,6 +73,7 @@ PetscErrorCode FsiSolidCreate(MPI_Comm comm, FsiSolid *sp)
   s->rho             = 1000.0;
   s->beta            = 0.3225;
   s->gamma           = 0.6;
+  s->prestress_stiffness = PETSC_TRUE;
   s->newton_rtol     = 1e-9;
   s->newton_atol     = -1; /* default: the round-off level of the residual, at setup */
   s->newton_max_it   = 25;
@@ -134,6 +137,9 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
   PetscCall(PetscOptionsBool("-interface_prestress",
                              "the reference geometry is in equilibrium with the first step's interface load (a prestress)",
                              NULL, s->iface_prestress, &s->iface_prestress, NULL));
+  PetscCall(PetscOptionsBool("-interface_prestress_stiffness",
+                             "svk: the prestress is a stress field with its geometric stiffness (false: a constant nodal force only)",
+                             NULL, s->prestress_stiffness, &s->prestress_stiffness, NULL));
   PetscCall(PetscOptionsString("-interface", "Surface group of the fluid-solid interface", NULL, s->interface_group,
                                s->interface_group, sizeof(s->interface_group), NULL));
   PetscCall(PetscOptionsReal("-newton_rtol", "Newton: relative residual tolerance", NULL, s->newton_rtol,
@@ -326,22 +332,33 @@ static void FsiSolidCellData(FsiSolid s, PetscInt c, const PetscScalar *y, Petsc
       for (PetscInt k = 0; k < s->ndof; k++) u[a * s->ndof + k] = PetscRealPart(y[off[a] + k]);
 }
 
-static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[], PetscReal R[], PetscReal K[],
-                            SolidElementInfo *info)
+static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[], const PetscReal u0[], PetscReal R[],
+                            PetscReal K[], SolidElementInfo *info)
 {
   if (s->ectx.form == SOLID_FORM_MIXED)
-    SolidElementMixedTet(&s->ectx, X, u, R, K, info);
+    SolidElementMixedTet(&s->ectx, X, u, u0, R, K, info);
   else
-    SolidElementDisplacement(&s->ectx, s->nen, X, u, R, K, info);
+    SolidElementDisplacement(&s->ectx, s->nen, X, u, u0, R, K, info);
+}
+
+/* Cell c's prestress displacement (nen x ndof) from the local array y0, or NULL where there is none. */
+static const PetscReal *FsiSolidCellPrestress(FsiSolid s, PetscInt c, const PetscScalar *y0, PetscReal u0[])
+{
+  const PetscInt *off = &s->cell_off[(c - s->cStart) * s->nen];
+
+  if (!y0) return NULL;
+  for (PetscInt a = 0; a < s->nen; a++)
+    for (PetscInt k = 0; k < s->ndof; k++) u0[a * s->ndof + k] = PetscRealPart(y0[off[a] + k]);
+  return u0;
 }
 
 /* Internal force vector Fint(Y) (global) and, if K, the tangent stiffness; energy if wanted. */
 static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, PetscReal *energy)
 {
-  PetscReal X[3 * SOLID_MAX_NEN], u[SOLID_MAX_EDOF], Re[SOLID_MAX_EDOF], *Ke = NULL, minJ = PETSC_MAX_REAL, e = 0;
+  PetscReal X[3 * SOLID_MAX_NEN], u[SOLID_MAX_EDOF], u0[SOLID_MAX_EDOF], Re[SOLID_MAX_EDOF], *Ke = NULL, minJ = PETSC_MAX_REAL, e = 0;
   PetscInt badcell = PETSC_MAX_INT, gbad;
   const PetscInt *cgid;
-  const PetscScalar *y;
+  const PetscScalar *y, *y0 = NULL;
   PetscScalar *g = NULL;
 
   PetscFunctionBeginUser;
@@ -355,11 +372,12 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
     PetscCall(PetscMalloc1(SOLID_MAX_EDOF * SOLID_MAX_EDOF, &Ke));
   }
   PetscCall(VecGetArrayRead(s->Yloc, &y));
+  if (s->U0loc) PetscCall(VecGetArrayRead(s->U0loc, &y0));
   if (Fint) PetscCall(VecGetArray(s->Gloc, &g));
   for (PetscInt c = s->cStart; c < s->cEnd; c++) {
     SolidElementInfo info;
     FsiSolidCellData(s, c, y, X, u);
-    FsiSolidElement(s, X, u, Fint ? Re : NULL, Ke, &info);
+    FsiSolidElement(s, X, u, FsiSolidCellPrestress(s, c, y0, u0), Fint ? Re : NULL, Ke, &info);
     e += info.energy;
     if (s->ectx.model == SOLID_MODEL_SVK && !(info.min_detF > 0) && cgid[c - s->cStart] < badcell) {
       badcell = cgid[c - s->cStart];
@@ -373,6 +391,7 @@ static PetscErrorCode FsiSolidAssemble(FsiSolid s, Vec Y, Vec Fint, Mat K, Petsc
     if (K) PetscCall(DMPlexMatSetClosure(s->dm, s->section, NULL, K, c, Ke, ADD_VALUES));
   }
   if (Fint) PetscCall(VecRestoreArray(s->Gloc, &g));
+  if (s->U0loc) PetscCall(VecRestoreArrayRead(s->U0loc, &y0));
   PetscCall(VecRestoreArrayRead(s->Yloc, &y));
   PetscCall(PetscFree(Ke));
   PetscCall(MPIU_Allreduce(&badcell, &gbad, 1, MPIU_INT, MPI_MIN, s->comm));
@@ -857,6 +876,77 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* interface_prestress with its stiffness (svk): the prestress displacement u0, the linear response of
+   the wall alone to the load of the reference configuration f0 (no inertia; the support only where no
+   group is fixed, so that the solve has a solution: the support carries nothing at u = 0), from which
+   the elements take the prestress S0 = C:eps(u0) (solidelement.h). S0 holds the wall's hoop and axial
+   tension under that load; a constant nodal force in its place (interface_prestress_stiffness false)
+   balances the load as well but gives no geometric stiffness, and the follower part of the fluid's
+   force then acts on a wall without the tension that resists it (cases/ica/README.md). Collective. */
+static PetscErrorCode FsiSolidComputePrestress(FsiSolid s)
+{
+  Mat          K;
+  KSP          ksp;
+  Vec          b, u0;
+  MatNullSpace nsp;
+  PetscScalar *g;
+  PetscInt     nfix = 0, its;
+  PetscReal    umax;
+  SolidModel   model = s->ectx.model;
+  KSPConvergedReason reason;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecDestroy(&s->U0loc));
+  PetscCall(VecZeroEntries(s->Gloc));
+  PetscCall(VecGetArray(s->Gloc, &g));
+  for (PetscInt i = 0; i < s->niface; i++) {
+    PetscInt off;
+    PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
+    for (PetscInt d = 0; d < 3; d++) g[off + d] = s->f0[3 * i + d];
+  }
+  PetscCall(VecRestoreArray(s->Gloc, &g));
+  PetscCall(VecDuplicate(s->Y, &b));
+  PetscCall(VecZeroEntries(b));
+  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, b));
+  PetscCall(VecDuplicate(s->Y, &u0));
+  PetscCall(VecZeroEntries(u0));
+  PetscCall(MatDuplicate(s->J, MAT_DO_NOT_COPY_VALUES, &K));
+  s->ectx.model = SOLID_MODEL_LINEAR;
+  PetscCall(FsiSolidAssemble(s, u0, NULL, K, NULL));
+  s->ectx.model = model;
+  PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc)); /* Yloc holds Y again */
+  for (PetscInt k = 0; k < 4; k++) nfix += s->nfixed[k];
+  if (!nfix && s->support) PetscCall(MatDiagonalSet(K, s->support, ADD_VALUES));
+  PetscCall(MatGetNearNullSpace(s->J, &nsp));
+  if (nsp) PetscCall(MatSetNearNullSpace(K, nsp));
+  PetscCall(FsiSolidCreateKSP(s, "solid_prestress_", &ksp));
+  PetscCall(KSPSetOperators(ksp, K, K));
+  PetscCall(KSPSolve(ksp, b, u0));
+  PetscCall(KSPGetConvergedReason(ksp, &reason));
+  PetscCall(KSPGetIterationNumber(ksp, &its));
+  PetscCheck(reason >= 0, s->comm, PETSC_ERR_NOT_CONVERGED,
+             "solid: the prestress of the first interface load (interface_prestress): its linear solve failed (%s); the "
+             "wall needs a fixed group or a support to carry that load (or set interface_prestress_stiffness: false)",
+             KSPConvergedReasons[reason]);
+  PetscCall(DMCreateLocalVector(s->dm, &s->U0loc));
+  PetscCall(VecZeroEntries(s->U0loc));
+  PetscCall(DMGlobalToLocal(s->dm, u0, INSERT_VALUES, s->U0loc));
+  PetscCall(VecNorm(u0, NORM_INFINITY, &umax));
+  PetscCall(PetscInfo(NULL, "solid: prestress displacement of the first interface load: max component %g m (%" PetscInt_FMT " iterations)\n",
+                      (double)umax, its));
+  s->have_factor = PETSC_FALSE; /* the tangent gains the geometric stiffness */
+  PetscCall(KSPDestroy(&ksp));
+  PetscCall(MatDestroy(&K));
+  PetscCall(VecDestroy(&b));
+  PetscCall(VecDestroy(&u0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscBool FsiSolidWantsPrestress(FsiSolid s)
+{
+  return s->iface_prestress && s->have_f0 && s->prestress_stiffness && s->ectx.model == SOLID_MODEL_SVK ? PETSC_TRUE : PETSC_FALSE;
+}
+
 PetscErrorCode FsiSolidGetInterface(FsiSolid s, PetscInt *n, const PetscInt **gids, const PetscReal **coords)
 {
   PetscFunctionBeginUser;
@@ -1052,6 +1142,7 @@ PetscErrorCode FsiSolidAcceptStep(FsiSolid s)
   PetscCall(VecCopy(s->V, s->Vn));
   PetscCall(VecCopy(s->A, s->An));
   s->step++;
+  if (s->step == 1 && !s->U0loc && FsiSolidWantsPrestress(s)) PetscCall(FsiSolidComputePrestress(s)); /* f0 is final */
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -1211,7 +1302,7 @@ PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, Pe
   if (fields) {
     PetscInt nv = s->vEnd - s->vStart, nc = s->cEnd - s->cStart;
     PetscReal *u, *vel, *p = NULL, *stress, *mean;
-    const PetscScalar *y;
+    const PetscScalar *y, *y0 = NULL;
     PetscCall(PetscMalloc4(3 * nv, &u, 3 * nv, &vel, 6 * nc + 1, &stress, nc + 1, &mean));
     if (s->ndof == 4) PetscCall(PetscMalloc1(nv, &p));
     PetscCall(VecZeroEntries(s->Gloc));
@@ -1232,14 +1323,16 @@ PetscErrorCode FsiSolidWriteOutput(FsiSolid s, PetscInt step, PetscReal time, Pe
       for (PetscInt d = 0; d < 3; d++) u[3 * v + d] = PetscRealPart(y[off + d]);
       if (p) p[v] = s->ectx.pscale * PetscRealPart(y[off + 3]);
     }
+    if (s->U0loc) PetscCall(VecGetArrayRead(s->U0loc, &y0));
     for (PetscInt c = s->cStart; c < s->cEnd; c++) {
-      PetscReal X[3 * SOLID_MAX_NEN], ue[SOLID_MAX_EDOF];
+      PetscReal X[3 * SOLID_MAX_NEN], ue[SOLID_MAX_EDOF], u0[SOLID_MAX_EDOF];
       SolidElementInfo info;
       FsiSolidCellData(s, c, y, X, ue);
-      FsiSolidElement(s, X, ue, NULL, NULL, &info);
+      FsiSolidElement(s, X, ue, FsiSolidCellPrestress(s, c, y0, u0), NULL, NULL, &info);
       for (PetscInt k = 0; k < 6; k++) stress[6 * (c - s->cStart) + k] = info.stress[k];
       mean[c - s->cStart] = (info.stress[0] + info.stress[1] + info.stress[2]) / 3.0;
     }
+    if (s->U0loc) PetscCall(VecRestoreArrayRead(s->U0loc, &y0));
     PetscCall(VecRestoreArrayRead(s->Yloc, &y));
     PetscCall(FsiOutputBeginStep(s->out, step < 0 ? s->step - s->step0 : step, time)); /* this run's numbering (FsiOutput numbers on from a continued history) */
     PetscCall(FsiOutputAddNodalField(s->out, "displacement", 3, u));
@@ -1346,6 +1439,7 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(VecDestroy(&s->Fext));
   PetscCall(VecDestroy(&s->Fif));
   PetscCall(VecDestroy(&s->support));
+  PetscCall(VecDestroy(&s->U0loc));
   PetscCall(VecDestroy(&s->G));
   PetscCall(VecDestroy(&s->dY));
   PetscCall(VecDestroy(&s->Yloc));
@@ -1451,6 +1545,7 @@ PetscErrorCode FsiSolidReadState(FsiSolid s, const char path[])
     if (!s->have_f0) PetscCall(PetscMalloc1(3 * s->niface + 1, &s->f0));
     PetscCall(FsiStateReadNodal(f, "interface_prestress_force", ng, s->niface, s->iface_gid, 3, s->f0));
     s->have_f0 = PETSC_TRUE;
+    if (FsiSolidWantsPrestress(s)) PetscCall(FsiSolidComputePrestress(s)); /* the same f0, the same u0 */
   }
   s->step  = PetscMax(steps, 1); /* not the first step: the prestress is not taken again */
   s->step0 = s->step;            /* the state file's step: this run's steps (fsistate.h) */

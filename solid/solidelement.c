@@ -187,6 +187,55 @@ static void Sym6(const PetscReal s[9], PetscReal v[6])
   v[0] = s[0], v[1] = s[4], v[2] = s[8], v[3] = s[1], v[4] = s[5], v[5] = s[2];
 }
 
+/* The prestress S0 at a point: the small-strain stress of the prestress displacement u0 (H0 = grad_X u0)
+   with the point's part (lam, mu) of the material, plus extra I (the mixed form's pressure). */
+static void PrestressAt(PetscReal lam, PetscReal mu, PetscReal extra, const PetscReal H0[9], PetscReal S0[9])
+{
+  PetscReal tr = H0[0] + H0[4] + H0[8];
+  for (PetscInt i = 0; i < 3; i++)
+    for (PetscInt j = 0; j < 3; j++) S0[i * 3 + j] = mu * (H0[i * 3 + j] + H0[j * 3 + i]) + (i == j ? lam * tr + extra : 0.0);
+}
+
+/* The prestress's part of one point: P gains F S0 - S0 = H S0 (the constant S0 : grad dv, which the
+   reference configuration's load balances, is left out with that load; solidelement.h), the tangent
+   its geometric stiffness delta_ik g_a . S0 . g_b, the energy (1/2) S0 : (H^T H). */
+static void AddPrestress(PetscInt nen, PetscInt ndof, const PetscReal g[][3], PetscReal w, const PetscReal S0[9],
+                         const PetscReal H[9], PetscReal R[], PetscReal K[], SolidElementInfo *info)
+{
+  PetscInt n = nen * ndof;
+  if (R || info) {
+    PetscReal HS[9];
+    for (PetscInt i = 0; i < 3; i++)
+      for (PetscInt J = 0; J < 3; J++) HS[i * 3 + J] = H[i * 3 + 0] * S0[0 * 3 + J] + H[i * 3 + 1] * S0[1 * 3 + J] + H[i * 3 + 2] * S0[2 * 3 + J];
+    if (R)
+      for (PetscInt a = 0; a < nen; a++)
+        for (PetscInt i = 0; i < 3; i++) R[a * ndof + i] += w * (HS[i * 3 + 0] * g[a][0] + HS[i * 3 + 1] * g[a][1] + HS[i * 3 + 2] * g[a][2]);
+    if (info)
+      for (PetscInt k = 0; k < 9; k++) info->energy += 0.5 * w * HS[k] * H[k];
+  }
+  if (K)
+    for (PetscInt a = 0; a < nen; a++) {
+      PetscReal gS[3];
+      for (PetscInt L = 0; L < 3; L++) gS[L] = g[a][0] * S0[0 * 3 + L] + g[a][1] * S0[1 * 3 + L] + g[a][2] * S0[2 * 3 + L];
+      for (PetscInt b = 0; b < nen; b++) {
+        PetscReal kab = w * (gS[0] * g[b][0] + gS[1] * g[b][1] + gS[2] * g[b][2]);
+        for (PetscInt i = 0; i < 3; i++) K[(a * ndof + i) * n + b * ndof + i] += kab;
+      }
+    }
+}
+
+/* sigma += F S0 F^T / det F: the prestress in the Cauchy stress */
+static void AddPrestressCauchy(const PetscReal H[9], const PetscReal S0[9], PetscReal sigma[9])
+{
+  PetscReal F[9], FS[9], d;
+  for (PetscInt i = 0; i < 9; i++) F[i] = H[i] + ((i % 4) == 0 ? 1.0 : 0.0);
+  d = Det3(F);
+  for (PetscInt i = 0; i < 3; i++)
+    for (PetscInt J = 0; J < 3; J++) FS[i * 3 + J] = F[i * 3 + 0] * S0[0 * 3 + J] + F[i * 3 + 1] * S0[1 * 3 + J] + F[i * 3 + 2] * S0[2 * 3 + J];
+  for (PetscInt i = 0; i < 3; i++)
+    for (PetscInt j = 0; j < 3; j++) sigma[i * 3 + j] += (FS[i * 3 + 0] * F[j * 3 + 0] + FS[i * 3 + 1] * F[j * 3 + 1] + FS[i * 3 + 2] * F[j * 3 + 2]) / d;
+}
+
 /* Adds the contribution of one point with material part (lam, mu) to R and K; dof stride ndof. */
 static void AddPoint(const SolidElementCtx *ctx, PetscInt nen, PetscInt ndof, const PetscReal g[][3], PetscReal w,
                      PetscReal lam, PetscReal mu, PetscReal extraS, const PetscReal H[9], PetscReal R[], PetscReal K[],
@@ -222,7 +271,7 @@ static void AddPoint(const SolidElementCtx *ctx, PetscInt nen, PetscInt ndof, co
 }
 
 void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const PetscReal X[], const PetscReal u[],
-                              PetscReal R[], PetscReal K[], SolidElementInfo *info)
+                              const PetscReal u0[], PetscReal R[], PetscReal K[], SolidElementInfo *info)
 {
   SolidQPoint q[9];
   PetscInt nq = Quadrature(ctx, nen, X, q), n = 3 * nen;
@@ -240,6 +289,12 @@ void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const Pe
     PetscReal H[9];
     GradU(nen, 3, u, (const PetscReal(*)[3])q[k].g, H);
     AddPoint(ctx, nen, 3, (const PetscReal(*)[3])q[k].g, q[k].w, q[k].lambda, q[k].mu, 0.0, H, R, K, info);
+    if (u0 && ctx->model == SOLID_MODEL_SVK) {
+      PetscReal H0[9], S0[9];
+      GradU(nen, 3, u0, (const PetscReal(*)[3])q[k].g, H0);
+      PrestressAt(q[k].lambda, q[k].mu, 0.0, H0, S0);
+      AddPrestress(nen, 3, (const PetscReal(*)[3])q[k].g, q[k].w, S0, H, R, K, info);
+    }
     if (info && q[k].mu > 0) info->volume += q[k].w;
   }
   if (info) { /* Cauchy stress at the centre with the whole material */
@@ -248,15 +303,21 @@ void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const Pe
     ShapeAt(nen, X, xi, N, g);
     GradU(nen, 3, u, (const PetscReal(*)[3])g, H);
     PointMaterial(ctx->model, ctx->lambda, ctx->mu, 0.0, H, P, NULL, NULL, sigma, NULL);
+    if (u0 && ctx->model == SOLID_MODEL_SVK) {
+      PetscReal H0[9], S0[9];
+      GradU(nen, 3, u0, (const PetscReal(*)[3])g, H0);
+      PrestressAt(ctx->lambda, ctx->mu, 0.0, H0, S0);
+      AddPrestressCauchy(H, S0, sigma);
+    }
     Sym6(sigma, info->stress);
   }
 }
 
-void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], PetscReal R[],
-                          PetscReal K[], SolidElementInfo *info)
+void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], const PetscReal uq0[],
+                          PetscReal R[], PetscReal K[], SolidElementInfo *info)
 {
   PetscReal xi[3] = {0.25, 0.25, 0.25}, N[4], g[4][3], V, H[9], F[9], pbar = 0, tr = 0, h, tau, s = ctx->pscale;
-  PetscReal E[9], P[9], sigma[9], detF, psi;
+  PetscReal E[9], P[9], sigma[9], detF, psi, S0[9];
   const PetscInt n = 16;
 
   V   = ShapeAt(4, X, xi, N, g) / 6.0;
@@ -288,6 +349,13 @@ void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const
   }
   /* displacement block: mu part plus the pressure in S */
   AddPoint(ctx, 4, 4, (const PetscReal(*)[3])g, V, 0.0, ctx->mu, pbar, H, R, K, info);
+  if (uq0 && ctx->model == SOLID_MODEL_SVK) { /* the prestress: 2 mu eps(u0) + p0 I, p0 the mean of its pressure */
+    PetscReal H0[9], pbar0 = 0;
+    for (PetscInt a = 0; a < 4; a++) pbar0 += 0.25 * s * uq0[a * 4 + 3];
+    GradU(4, 4, uq0, (const PetscReal(*)[3])g, H0);
+    PrestressAt(0.0, ctx->mu, pbar0, H0, S0);
+    AddPrestress(4, 4, (const PetscReal(*)[3])g, V, S0, H, R, K, NULL);
+  }
   for (PetscInt a = 0; a < 4; a++) {
     PetscReal Fg[3];
     for (PetscInt i = 0; i < 3; i++) Fg[i] = F[i * 3 + 0] * g[a][0] + F[i * 3 + 1] * g[a][1] + F[i * 3 + 2] * g[a][2];
@@ -313,6 +381,14 @@ void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const
   if (info) {
     PointMaterial(ctx->model, 0.0, ctx->mu, pbar, H, P, NULL, &psi, sigma, &detF);
     info->energy = V * (psi + pbar * tr - pbar * pbar / (2 * ctx->lambda));
+    if (uq0 && ctx->model == SOLID_MODEL_SVK) {
+      for (PetscInt k = 0; k < 9; k++) { /* (1/2) S0 : (H^T H) */
+        PetscReal c = 0;
+        for (PetscInt i = 0; i < 3; i++) c += H[i * 3 + k / 3] * H[i * 3 + k % 3];
+        info->energy += 0.5 * V * S0[k] * c;
+      }
+      AddPrestressCauchy(H, S0, sigma);
+    }
     Sym6(sigma, info->stress);
   }
 }

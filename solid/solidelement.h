@@ -15,6 +15,14 @@
  *    energy mu E:E + p tr(E) - p^2/(2 lambda) - (tau/2) |grad p|^2, tau = alpha h^2 / (2 mu); the
  *    pressure dof is scaled, p = pscale * q, so that the blocks of the saddle-point system have
  *    comparable size. At equilibrium p = lambda tr(E) up to the stabilisation (exactly where grad p = 0).
+ *
+ * Prestress (svk only; u0 != NULL): S = S0 + C:E with S0 = C:eps(u0), the small-strain stress of a
+ * prestress displacement u0 (the wall's linear response to the load its reference configuration
+ * carries, solid.c), each quadrature point's S0 with that point's part of the material (the mixed
+ * form: 2 mu eps(u0) + p0 I). The element gives P = F S + (F - I) S0: the constant int S0 : grad dv
+ * is left out, since it is balanced by the reference configuration's load, which the solid leaves
+ * out of its load as well; what stays is the prestress's geometric stiffness, int grad du S0 . grad dv
+ * (a tensioned wall resists bending and lateral motion).
  */
 #pragma once
 #include <petscsys.h>
@@ -43,14 +51,15 @@ typedef struct {
 } SolidElementInfo;
 
 /* Displacement element (STANDARD or SRI), nen = 4 (tetrahedron) or 8 (hexahedron) in DMPlex closure
-   order. X: reference coordinates (3 per node), u: displacement (3 per node). R (3 nen) and K
-   ((3 nen)^2, row-major) are overwritten when not NULL; info when not NULL. */
+   order. X: reference coordinates (3 per node), u: displacement (3 per node), u0: the prestress
+   displacement (NULL: none). R (3 nen) and K ((3 nen)^2, row-major) are overwritten when not NULL;
+   info when not NULL (its stress includes the prestress). */
 void SolidElementDisplacement(const SolidElementCtx *ctx, PetscInt nen, const PetscReal X[], const PetscReal u[],
-                              PetscReal R[], PetscReal K[], SolidElementInfo *info);
+                              const PetscReal u0[], PetscReal R[], PetscReal K[], SolidElementInfo *info);
 
-/* Mixed tetrahedron: dofs per node (ux, uy, uz, q); R (16) and K (256). */
-void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], PetscReal R[],
-                          PetscReal K[], SolidElementInfo *info);
+/* Mixed tetrahedron: dofs per node (ux, uy, uz, q), uq0 the prestress's (NULL: none); R (16) and K (256). */
+void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const PetscReal uq[], const PetscReal uq0[],
+                          PetscReal R[], PetscReal K[], SolidElementInfo *info);
 
 /* Consistent mass matrix for one displacement component, nen x nen (the same for x, y, z). */
 void SolidElementMass(PetscInt nen, PetscReal rho, const PetscReal X[], PetscReal Me[]);

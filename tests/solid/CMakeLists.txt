@@ -120,7 +120,7 @@ endforeach()
 # fsi-solid coupled through the real coupler to a stand-in fluid (force = 0.01 N - k d per node).
 add_executable(standin-fluid standin_fluid.c)
 target_link_libraries(standin-fluid PRIVATE fsicommon)
-foreach(t coupled coupled_ranks prestress)
+foreach(t coupled coupled_ranks prestress prestress_stiffness)
   add_test(NAME solid_case_${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_solid_cases.py ${t})
   set_tests_properties(solid_case_${t} PROPERTIES
     ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};SOLID_RUN=$<TARGET_FILE:solid_run>;SOLID_MESHES=${SOLID_TEST_DIR}"

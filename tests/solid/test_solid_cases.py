@@ -2,6 +2,7 @@
 tetrahedra, the vibrating bar, 1 against 2 ranks, and bad input. Usage: test_solid_cases.py NAME
 (FSI_BIN, FSI_SOURCE from the environment; SOLID_RUN = the library driver, SOLID_MESHES = the
 folder of the generated test meshes)."""
+import math
 import os
 import re
 import subprocess
@@ -202,6 +203,51 @@ def prestress():
         check(abs(u - expect) <= 1e-9 * expect, f"interface_prestress {pre}: second step u = {u:.10g} m (expected {expect:g})")
 
 
+def prestress_stiffness():
+    """interface_prestress's geometric stiffness against the beam-column of Euler (analytic): the bar of
+    cases/bar-vibration (L 0.1 m, 10 mm square, E 1 MPa, nu 0) on 40 x 4 x 4 hexahedra, clamped, static,
+    St.Venant-Kirchhoff. The stand-in fluid's first load is an axial force P on the free end (25 nodes),
+    carried as the prestress; the second step adds a transverse tip force Q = 2.5e-4 N (a tip deflection
+    of L / 1000). A dead axial load P keeps its direction, so the tip moves by
+        tension P:      w = Q / (P k) (k L - tanh k L),   k = sqrt(P / EI)
+        compression P:  w = Q / (P k) (tan k L - k L)
+    against Q L^3 / (3 EI) without it. EI is the mesh's own, taken from the run without the geometric
+    stiffness (interface_prestress_stiffness false, whose answer does not depend on P: 2.2% stiffer than
+    the beam's E b^4 / 12, the elements' shear), so the bound measures only the prestress's part.
+    Tension k L = 2 (the tip moves 0.39 times as far), compression k L = 1 (1.67 times); measured
+    within 0.2% of the formulas; bound 1%, where a missing geometric stiffness is 61% and 40% off."""
+    d = tempfile.mkdtemp(prefix="solid-beamcol-")
+    mesh = os.path.join(d, "bar.msh")
+    subprocess.run(["gmsh", "-3", "-format", "msh41", "-v", "0", "-setnumber", "nx", "40", "-setnumber", "ny", "4",
+                    "-o", mesh, case("bar-vibration", "bar.geo")], check=True, timeout=120)
+    here = os.path.dirname(os.path.abspath(__file__))
+    E, b, L, Q, nodes = 1.0e6, 0.01, 0.1, 2.5e-4, 25
+    EI_beam = E * b**4 / 12
+
+    def tip(P, stiffness):
+        r = fsirun(os.path.join(here, "coupled-bar.yaml"), "-fluid_mesh", mesh, "-solid_mesh", mesh, "-fluid_stiffness", "0",
+                   "-solid_model", "svk", "-solid_interface_prestress", "true",
+                   "-solid_interface_prestress_stiffness", stiffness, "-fluid_force", f"{P / nodes!r},0,0",
+                   "-fluid_force_after", f"0,{Q / nodes!r},0")
+        check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"P = {P:.4g} N, prestress stiffness {stiffness}: status ok")
+        return float(r.csv("solid.csv")[-1]["max_displacement_m"])
+
+    P_t, P_c = 4 * EI_beam / L**2, -EI_beam / L**2
+    plain = tip(P_t, "false")
+    plain_c = tip(P_c, "false")
+    check(abs(plain_c / plain - 1) < 1e-6, f"without the geometric stiffness P does not matter ({plain:.6e} / {plain_c:.6e} m)")
+    EI = Q * L**3 / (3 * plain)
+    print(f"without the prestress's stiffness: tip {plain:.6e} m, EI {EI:.6e} N m^2 ({100 * (EI / EI_beam - 1):+.2f}% against E b^4/12)")
+    for P in (P_t, P_c):
+        k = (abs(P) / EI) ** 0.5
+        want = Q / (abs(P) * k) * ((k * L - math.tanh(k * L)) if P > 0 else (math.tan(k * L) - k * L))
+        got = tip(P, "true")
+        kind = "tension" if P > 0 else "compression"
+        print(f"{kind} P = {P:.6g} N (k L = {k * L:.4f}): tip {got:.6e} m, beam-column {want:.6e} m ({100 * (got / want - 1):+.3f}%), "
+              f"{got / plain:.4f} of the unstressed bar's")
+        check(abs(got / want - 1) < 0.01, f"{kind}: the tip deflection within 1% of the beam-column's")
+
+
 def support():
     """The elastic support (support_group, support_stiffness k): Lame's cylinder (cases/lame, a 2 mm,
     b 2.5 mm, E 1 MPa, nu 0.49, plane strain, small strain, 133.32 Pa inside) with the traction -k u
@@ -266,6 +312,8 @@ if __name__ == "__main__":
         support()
     elif name == "prestress":
         prestress()
+    elif name == "prestress_stiffness":
+        prestress_stiffness()
     elif name == "tiny_load":
         tiny_load()
     elif name == "coupled":
