@@ -35,7 +35,9 @@ clock this way). Checked:
   7. the study on another case folder (--case cases/bifurcation, two outlets), 3 steps each: its
      report's pressure range spans both outlets and its checks are met; --mesh with --case is refused;
   8. the study stopped by SIGTERM in its elastic stage and run again with --resume goes on from the
-     stage's last checkpoint, and its report is the uninterrupted study's (resumed).
+     stage's last checkpoint, and its report is the uninterrupted study's (resumed);
+  9. the seed's wall, held at its fixed ends only (--wall ends, then --resume: the rigid stage kept),
+     runs the same 19 steps, and moves as the seed's does (ends_only).
 """
 import csv
 import json
@@ -362,6 +364,60 @@ def resumed(out):
     check(worst < 1e-6 and b["elastic"]["steps"] == STEPS, f"the report's figures are the uninterrupted study's within {worst:.1e} (largest: {what})")
 
 
+def ends_only(out):
+    """The seed's wall: held at its fixed ends only (--wall ends: the elastic stage without the tissue
+    support), prestressed by the first step's load as before. The prestress is a stress field with its
+    geometric stiffness (solid/solidelement.h): the wall's tension under the mean pressure, which
+    resists the beam-like motion that the pressure's follower force on the bends drives. Measured on
+    these 19 steps: every step converged (2-3 block iterations), the largest displacement 0.167 mm,
+    7.3 times the supported wall's 0.023 mm, and there mostly a motion of the axis (the section's
+    centroid moves 0.101 mm, its mean radius 0.011 mm; with the support 0.005 and 0.018 mm), as in the
+    seed ("mostly a motion of the centreline"); the max WSS at peak systole 0.80 of the rigid wall's
+    (0.97 with the support; the seed 0.75). Bounds: the displacement at least 3 times the supported
+    wall's and below R / 4, the centroid shift above the radius change, the ratio at least 0.05 below
+    the supported wall's. Control: with the prestress as a constant nodal force only
+    (interface_prestress_stiffness false, the model before) an element turns inside out in the fourth
+    step (measured), so within 8 steps the run must stop, with the solid's line."""
+    with_support = json.load(open(os.path.join(out, "report", "report.json")))
+    env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
+    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles",
+           str(STEPS * 0.01 / T), "--out", out, "--resume", "--wall", "ends", "--",
+           "-fluid_outlet_initial_pressure", P0, "-time_start", str(T)]
+    print("$ " + " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1500)
+    print("\n".join(p.stdout.strip().splitlines()[-3:]))
+    check(p.returncode == 0 and "rigid wall: done before" in p.stdout,
+          f"--wall ends --resume: exit 0 ({p.returncode}), the rigid stage kept, the elastic one run again")
+    el = os.path.join(out, "elastic")
+    stage = json.load(open(os.path.join(el, "study-stage.json")))["options"]
+    check(stage[-2:] == ["-solid_support_stiffness", "0"], f"the elastic stage ran without the support ({stage[-2:]})")
+    s = summary(el)
+    check(s.get("solid_support_stiffness_pa_m") == 0, f"its summary.json: support {s.get('solid_support_stiffness_pa_m')} Pa/m")
+    coupling(el, s)
+    r = json.load(open(os.path.join(out, "report", "report.json")))
+    d, d0 = r["max_wall_displacement_field_m"], with_support["max_wall_displacement_field_m"]
+    sec = r["max_displacement_section"]
+    ratio, ratio0 = r["wss_ratio_peak"], with_support["wss_ratio_peak"]
+    print(f"ends only: max displacement {d:.4e} m ({d / d0:.2f} times the supported wall's {d0:.4e} m), there the "
+          f"centroid moves {sec['centroid_shift_m']:.4e} m, the radius {sec['radius_change_m']:.4e} m; max WSS at peak "
+          f"systole elastic / rigid {ratio:.4f} (supported {ratio0:.4f})")
+    check(3 * d0 < d < A / 4, "the wall held at its ends moves at least 3 times as far as the supported one, less than R / 4")
+    check(sec["centroid_shift_m"] > sec["radius_change_m"], "where it moves most, its axis moves more than its radius changes")
+    check(ratio < ratio0 - 0.05, "its max WSS at peak systole falls further below the rigid wall's than the supported wall's")
+    ctl = os.path.join(os.path.dirname(out), "ends-only-control")
+    shutil.rmtree(ctl, ignore_errors=True)
+    os.makedirs(ctl)
+    cmd = [os.path.join(os.environ["FSI_BIN"], "fsirun"), case("ica", "elastic.yaml"), "-output", ctl, *stage,
+           "-time_steps", "8", "-time_dt", "0.01", "-solid_interface_prestress_stiffness", "false"]
+    print("$ " + " ".join(cmd), flush=True)
+    q = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    lines = [l for l in q.stderr.splitlines() if l.startswith("error:")]
+    print("\n".join(lines))
+    check(q.returncode != 0 and any("fsi-solid" in l for l in lines),
+          "control: the prestress without its geometric stiffness, the wall held at its ends only, stops within 8 steps "
+          "with the solid's error line")
+
+
 def main():
     out = work()
     run_study(out)
@@ -377,6 +433,7 @@ def main():
     other_case(out)
     clock_mismatch(out)
     resumed(out)
+    ends_only(out)
 
 
 if __name__ == "__main__":
