@@ -99,15 +99,19 @@ solid:
   # The wall of the mesh is the wall under the developed flow's pressure: it carries the first load it
   # gets as a prestress and moves with the change of load since then (the pulse pressure). Without it,
   # starting the elastic wall under ~80 mmHg is a step load of the whole pressure: 0.3 mm in the first
-  # step, then the block iterations fail (cases/ica/README.md).
+  # step, then the block iterations fail (cases/ica/README.md). The prestress is a stress field, the
+  # wall's tension under that load, with its geometric stiffness (solid/README.md,
+  # interface_prestress_stiffness): as a constant nodal force only (the model before 2a481d7) the wall
+  # held at its ends turned an element inside out in the fourth step (demo mesh).
   interface_prestress: true
   # Surrounding tissue: traction -k u on the outer surface, k = 1e7 Pa/m, 10% of the wall's own radial
-  # stiffness E h / R^2 = 1e8 Pa/m. Held only at its ends, this 50 mm vessel is a floppy beam
-  # (EI = E pi R^3 h = 1e-5 N m^2) under a pressure force p A ~ 0.13 N on its bends: without support
-  # (with the prestress, which has no geometric stiffness) its displacement grew 3x per step (0.9 mm
-  # after 5 steps); with k = 1e6 it grew ~10% per step after systole and turned an element inside out
-  # at step 63; with k = 1e7 it follows the pressure through the whole cycle (its largest displacement
-  # at the pressure peak, back to a few um at the cycle's end; the figures per mesh: cases/ica/README.md).
+  # stiffness E h / R^2 = 1e8 Pa/m: a tethered artery, which moves little but its radius (0.040 mm at
+  # most on the demo mesh, max WSS at peak systole 0.96 of the rigid wall's). The seed's wall is held at
+  # its ends only: `cases/ica/study --wall ends` (or -solid_support_stiffness 0) runs it, stable with
+  # the prestress's stiffness, and there the vessel swings as a beam (0.18 mm, mostly a motion of its
+  # axis; max WSS at peak systole 0.85 of the rigid wall's; cases/ica/README.md, "Against the seed").
+  # Before the prestress had its stiffness the support was what kept the wall stable: without it the
+  # displacement grew 3x per step, with k = 1e6 ~10% per step after systole.
   support_group: outer
   support_stiffness: 1.0e7
   # Newton to 1e-6 relative (the solid's default 1e-9 is for its verification cases): the coupling

@@ -19,8 +19,9 @@ clock this way). Checked:
      thick cylinder with the tissue support (plane strain: the wall's ends are fixed; E, nu, k of
      elastic.yaml) under the change of the fluid's wall pressure there since the first step (the
      prestress carries the first step's load: no displacement then). Measured: the least-squares
-     displacement per pascal 4.5% above Lame's, every step within 4% of the largest displacement
-     (the wall lags the fast systolic rise by about a third of a step: Newmark gamma = 0.6); bounds
+     displacement per pascal 0.9% below Lame's, every step within 0.9% of the largest displacement
+     (4.5% above and 4% with the prestress as a constant nodal force, before 2a481d7: the fluid's
+     follower force, p/R softer, without the tension's geometric stiffness, p/R stiffer); bounds
      10% each: the segment is 6 diameters of a curved vessel, not an infinite straight tube, the
      section a 12-sided polygon with two elements through the wall;
   4. one clock: every component's CSV and field index (fluid, solid, mesh motion, coupler) runs from
