@@ -38,7 +38,7 @@ struct _p_FsiSolid {
   PetscReal *cell_X;    /* per cell, nen x 3 reference coordinates (the same order) */
   DMPolytopeType ct;
   Mat J, M;
-  KSP ksp, ksp_mass;
+  KSP ksp, ksp_mass, ksp_prestress; /* ksp_prestress: made at set-up (its options are read there), used once */
   PetscInt lu_max_size; /* default tangent solver: LU up to this many unknowns, AMG above */
   IS is_u, is_p;        /* mixed form: displacement and pressure dofs (for fieldsplit) */
   Vec Y, Yn, V, Vn, A, An, Fext, Fif, G, dY, Yloc, Gloc;
@@ -872,6 +872,8 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscCall(FsiSolidSetUpNullSpace(s));
   PetscCall(FsiSolidCreateKSP(s, "solid_", &s->ksp));
   if (!s->is_static) PetscCall(FsiSolidCreateKSP(s, "solid_mass_", &s->ksp_mass));
+  if (s->iface_prestress && s->prestress_stiffness && s->ectx.model == SOLID_MODEL_SVK)
+    PetscCall(FsiSolidCreateKSP(s, "solid_prestress_", &s->ksp_prestress));
   s->setup = PETSC_TRUE;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -890,7 +892,7 @@ static PetscErrorCode FsiSolidComputePrestress(FsiSolid s)
   Vec          b, u0;
   MatNullSpace nsp;
   PetscScalar *g;
-  PetscInt     nfix = 0, its;
+  PetscInt     its;
   PetscReal    umax;
   SolidModel   model = s->ectx.model;
   KSPConvergedReason reason;
@@ -915,18 +917,19 @@ static PetscErrorCode FsiSolidComputePrestress(FsiSolid s)
   PetscCall(FsiSolidAssemble(s, u0, NULL, K, NULL));
   s->ectx.model = model;
   PetscCall(DMGlobalToLocal(s->dm, s->Y, INSERT_VALUES, s->Yloc)); /* Yloc holds Y again */
-  for (PetscInt k = 0; k < 4; k++) nfix += s->nfixed[k];
-  if (!nfix && s->support) PetscCall(MatDiagonalSet(K, s->support, ADD_VALUES));
+  if (!s->nfixed[0] && s->support) PetscCall(MatDiagonalSet(K, s->support, ADD_VALUES)); /* no group held in all components */
   PetscCall(MatGetNearNullSpace(s->J, &nsp));
   if (nsp) PetscCall(MatSetNearNullSpace(K, nsp));
-  PetscCall(FsiSolidCreateKSP(s, "solid_prestress_", &ksp));
+  if (!s->ksp_prestress) PetscCall(FsiSolidCreateKSP(s, "solid_prestress_", &s->ksp_prestress));
+  ksp = s->ksp_prestress;
   PetscCall(KSPSetOperators(ksp, K, K));
   PetscCall(KSPSolve(ksp, b, u0));
   PetscCall(KSPGetConvergedReason(ksp, &reason));
   PetscCall(KSPGetIterationNumber(ksp, &its));
   PetscCheck(reason >= 0, s->comm, PETSC_ERR_NOT_CONVERGED,
              "solid: the prestress of the first interface load (interface_prestress): its linear solve failed (%s); the "
-             "wall needs a fixed group or a support to carry that load (or set interface_prestress_stiffness: false)",
+             "wall needs a group fixed in all components (solid_fixed), or a support, to carry that load (or set "
+             "interface_prestress_stiffness: false)",
              KSPConvergedReasons[reason]);
   PetscCall(DMCreateLocalVector(s->dm, &s->U0loc));
   PetscCall(VecZeroEntries(s->U0loc));
@@ -935,7 +938,7 @@ static PetscErrorCode FsiSolidComputePrestress(FsiSolid s)
   PetscCall(PetscInfo(NULL, "solid: prestress displacement of the first interface load: max component %g m (%" PetscInt_FMT " iterations)\n",
                       (double)umax, its));
   s->have_factor = PETSC_FALSE; /* the tangent gains the geometric stiffness */
-  PetscCall(KSPDestroy(&ksp));
+  PetscCall(KSPDestroy(&s->ksp_prestress)); /* its factorisation is not kept beside the tangent's */
   PetscCall(MatDestroy(&K));
   PetscCall(VecDestroy(&b));
   PetscCall(VecDestroy(&u0));
@@ -963,9 +966,10 @@ PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[])
   PetscFunctionBeginUser;
   /* interface_prestress: the wall of the mesh file is taken to be in equilibrium with the load of the
      first step (the flow's force on the wall at rest), as if a prestress carried it; the wall then
-     moves with the change of the load since then. The prestress is held as that constant nodal force
-     in the reference configuration, the linearisation of a prestress field (its geometric stiffness
-     left out). Every coupling iteration of the first step sets it anew, so that the first step's
+     moves with the change of the load since then. That nodal force is subtracted from the load here; with
+     svk and interface_prestress_stiffness the elements add the prestress's geometric stiffness, from the
+     stress field that carries it (FsiSolidComputePrestress, once the first step is accepted). Every
+     coupling iteration of the first step sets it anew, so that the first step's
      displacement is zero exactly: taken from the first iteration only, the next iterations' loads
      differ from it by the fluid's Newton tolerance (a solve that starts from the last iterate is not
      bitwise the one before), and the coupler's relative displacement residual, noise over noise,
@@ -1428,6 +1432,7 @@ PetscErrorCode FsiSolidDestroy(FsiSolid *sp)
   PetscCall(MatDestroy(&s->M));
   PetscCall(KSPDestroy(&s->ksp));
   PetscCall(KSPDestroy(&s->ksp_mass));
+  PetscCall(KSPDestroy(&s->ksp_prestress));
   PetscCall(ISDestroy(&s->is_u));
   PetscCall(ISDestroy(&s->is_p));
   PetscCall(VecDestroy(&s->Y));

@@ -52,7 +52,9 @@ PetscErrorCode FsiSolidGetInterfaceDisplacement(FsiSolid s, PetscReal d[]);
 /* Solves the step from the accepted state at t_n to t_n + dt (static: equilibrium at t_n + dt).
    May be called again for the same step (coupling iterations); starts from the state at t_n. */
 PetscErrorCode FsiSolidSolveStep(FsiSolid s, PetscReal t, PetscReal dt);
-/* The last solution becomes the state at t_{n+1}. */
+/* The last solution becomes the state at t_{n+1}. The first accepted step of a run with
+   interface_prestress (svk, interface_prestress_stiffness) also solves for the prestress that carries
+   that step's interface load (one linear solve; it fails when nothing holds the wall). Collective. */
 PetscErrorCode FsiSolidAcceptStep(FsiSolid s);
 PetscErrorCode FsiSolidGetStats(FsiSolid s, FsiSolidStats *st);
 /* The state file (common/fsistate.h): the accepted u, v, a at every vertex (ndof per vertex, in

@@ -16,7 +16,8 @@ if(FSI_REPORT_PYTHON)
     set_tests_properties(report-${t} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
   endforeach()
   # The study script on the real ICA (cases/ica/study, hex-demo pair), 19 steps rigid and elastic through the
-  # inflow's peak, and its report (test_ica_study.py): about 60 s on 2 idle cores, 4 processes.
+  # inflow's peak, its report, a stopped and resumed study, and the wall held at its ends only with its
+  # control (test_ica_study.py): 210 s on 2 cores beside other runs (24 Dec 2026), 4 processes.
   add_test(NAME report-ica_study COMMAND ${FSI_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_ica_study.py)
   set_tests_properties(report-ica_study PROPERTIES ENVIRONMENT "${env}" PROCESSORS 2 TIMEOUT 900)
   # A user's own case from meshes and a measured inflow (tools/newcase), and the study on it: about 30 s.

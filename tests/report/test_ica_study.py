@@ -370,7 +370,7 @@ def ends_only(out):
     support), prestressed by the first step's load as before. The prestress is a stress field with its
     geometric stiffness (solid/solidelement.h): the wall's tension under the mean pressure, which
     resists the beam-like motion that the pressure's follower force on the bends drives. Measured on
-    these 19 steps: every step converged (2-3 block iterations), the largest displacement 0.167 mm,
+    these 19 steps: every step converged (2.9 block iterations per step, at most 6), the largest displacement 0.167 mm,
     7.3 times the supported wall's 0.023 mm, and there mostly a motion of the axis (the section's
     centroid moves 0.101 mm, its mean radius 0.011 mm; with the support 0.005 and 0.018 mm), as in the
     seed ("mostly a motion of the centreline"); the max WSS at peak systole 0.80 of the rigid wall's
@@ -414,9 +414,9 @@ def ends_only(out):
     q = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     lines = [l for l in q.stderr.splitlines() if l.startswith("error:")]
     print("\n".join(lines))
-    check(q.returncode != 0 and any("fsi-solid" in l for l in lines),
-          "control: the prestress without its geometric stiffness, the wall held at its ends only, stops within 8 steps "
-          "with the solid's error line")
+    check(q.returncode != 0 and any("fsi-solid" in l and "turned inside out" in l for l in lines),
+          "control: the prestress without its geometric stiffness, the wall held at its ends only, stops within 8 steps: "
+          "the solid's line says an element turned inside out")
 
 
 def main():

@@ -123,6 +123,6 @@ target_link_libraries(standin-fluid PRIVATE fsicommon)
 foreach(t coupled coupled_ranks prestress prestress_stiffness)
   add_test(NAME solid_case_${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_solid_cases.py ${t})
   set_tests_properties(solid_case_${t} PROPERTIES
-    ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};SOLID_RUN=$<TARGET_FILE:solid_run>;SOLID_MESHES=${SOLID_TEST_DIR}"
+    ENVIRONMENT "FSI_BIN=${CMAKE_BINARY_DIR}/bin;FSI_SOURCE=${CMAKE_SOURCE_DIR};SOLID_RUN=$<TARGET_FILE:solid_run>;SOLID_MESHES=${SOLID_TEST_DIR};GMSH=${GMSH_EXE}"
     TIMEOUT 120 PROCESSORS 2)
 endforeach()

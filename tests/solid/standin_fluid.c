@@ -16,6 +16,7 @@ static PetscErrorCode StandinRun(void)
   char mesh[PETSC_MAX_PATH_LEN] = "", group[256] = "";
   PetscReal f0[3] = {0, 0, 0}, f1[3] = {0, 0, 0}, k = 0, growth = 0, *xyz, *d, *f;
   PetscInt n, *gids, nf = 3, nf1 = 3;
+  PetscBool set;
 
   PetscFunctionBeginUser;
   PetscCall(FsiParticipantCreate(PETSC_COMM_WORLD, &p));
@@ -24,7 +25,8 @@ static PetscErrorCode StandinRun(void)
   PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-fluid_force", f0, &nf, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-fluid_stiffness", &k, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-fluid_force_growth", &growth, NULL));
-  PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-fluid_force_after", f1, &nf1, NULL));
+  PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-fluid_force_after", f1, &nf1, &set));
+  PetscCheck(!set || nf1 == 3, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "fluid_force_after takes 3 values fx,fy,fz (%" PetscInt_FMT " given)", nf1);
   PetscCall(FsiMeshLoad(PETSC_COMM_WORLD, mesh, 1, (const char *[]){group}, &dm));
   PetscCall(FsiMeshGetGroupNodes(dm, group, &n, NULL, &gids, &xyz));
   PetscCall(PetscMalloc2(3 * n + 1, &d, 3 * n + 1, &f));

@@ -5,6 +5,7 @@ folder of the generated test meshes)."""
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -204,48 +205,73 @@ def prestress():
 
 
 def prestress_stiffness():
-    """interface_prestress's geometric stiffness against the beam-column of Euler (analytic): the bar of
-    cases/bar-vibration (L 0.1 m, 10 mm square, E 1 MPa, nu 0) on 40 x 4 x 4 hexahedra, clamped, static,
-    St.Venant-Kirchhoff. The stand-in fluid's first load is an axial force P on the free end (25 nodes),
-    carried as the prestress; the second step adds a transverse tip force Q = 2.5e-4 N (a tip deflection
-    of L / 1000). A dead axial load P keeps its direction, so the tip moves by
+    """interface_prestress's geometric stiffness against the beam-column of Euler (analytic): a bar
+    (L 0.1 m, 10 mm square, E 1 MPa, nu 0.3, so that both parts of the material, lambda and mu, carry
+    the prestress), clamped, static, St.Venant-Kirchhoff, on 40 x 4 x 4 hexahedra (cases/bar-vibration's
+    bar.geo, selective reduced integration) and on unstructured tetrahedra of 2.5 mm (the mixed form).
+    The stand-in fluid's first load is an axial force P on the free end, carried as the prestress; the
+    second step adds a transverse tip force Q = 2.5e-4 N (a tip deflection of about L / 1000). A dead
+    axial load P keeps its direction, so the tip moves by
         tension P:      w = Q / (P k) (k L - tanh k L),   k = sqrt(P / EI)
         compression P:  w = Q / (P k) (tan k L - k L)
     against Q L^3 / (3 EI) without it. EI is the mesh's own, taken from the run without the geometric
-    stiffness (interface_prestress_stiffness false, whose answer does not depend on P: 2.2% stiffer than
-    the beam's E b^4 / 12, the elements' shear), so the bound measures only the prestress's part.
-    Tension k L = 2 (the tip moves 0.39 times as far), compression k L = 1 (1.67 times); measured
-    within 0.2% of the formulas; bound 1%, where a missing geometric stiffness is 61% and 40% off."""
+    stiffness (interface_prestress_stiffness false, whose answer does not depend on P: 1.3% stiffer than
+    the beam's E b^4 / 12 on the hexahedra, 15% on the tetrahedra, the elements' shear), so the bound
+    measures only the prestress's part. Tension k L = 2 (the tip moves 0.39 times as far), compression
+    k L = 1 (1.66 times); measured within 0.1% of the formulas on both meshes; bound 1%, where a missing
+    geometric stiffness is 61% and 40% off. Newton keeps its quadratic convergence (at most 3 iterations:
+    measured 2-3; the tangent is the residual's exact derivative), and the hexahedral tension case on
+    2 ranks gives the 1-rank tip within 1e-6 (the prestress's solve and elements across a partition)."""
     d = tempfile.mkdtemp(prefix="solid-beamcol-")
-    mesh = os.path.join(d, "bar.msh")
-    subprocess.run(["gmsh", "-3", "-format", "msh41", "-v", "0", "-setnumber", "nx", "40", "-setnumber", "ny", "4",
-                    "-o", mesh, case("bar-vibration", "bar.geo")], check=True, timeout=120)
+    gmsh = os.environ.get("GMSH", "gmsh")
+    hexes, tets = os.path.join(d, "bar-hex.msh"), os.path.join(d, "bar-tet.msh")
+    subprocess.run([gmsh, "-3", "-format", "msh41", "-v", "0", "-setnumber", "nx", "40", "-setnumber", "ny", "4",
+                    "-o", hexes, case("bar-vibration", "bar.geo")], check=True, timeout=120)
+    geo = os.path.join(d, "bar-tet.geo")
+    with open(geo, "w") as f:  # the same bar, unstructured tetrahedra (OpenCASCADE box: surface 1 at x = 0, 2 at x = L)
+        f.write('SetFactory("OpenCASCADE");\nBox(1) = {0, 0, 0, 0.1, 0.01, 0.01};\nPhysical Volume("wall") = {1};\n'
+                'Physical Surface("clamped") = {1};\nPhysical Surface("free") = {2};\nMesh.CharacteristicLengthMax = 0.0025;\n')
+    subprocess.run([gmsh, "-3", "-format", "msh41", "-v", "0", "-o", tets, geo], check=True, timeout=120)
     here = os.path.dirname(os.path.abspath(__file__))
-    E, b, L, Q, nodes = 1.0e6, 0.01, 0.1, 2.5e-4, 25
+    E, b, L, Q = 1.0e6, 0.01, 0.1, 2.5e-4
     EI_beam = E * b**4 / 12
-
-    def tip(P, stiffness):
-        r = fsirun(os.path.join(here, "coupled-bar.yaml"), "-fluid_mesh", mesh, "-solid_mesh", mesh, "-fluid_stiffness", "0",
-                   "-solid_model", "svk", "-solid_interface_prestress", "true",
-                   "-solid_interface_prestress_stiffness", stiffness, "-fluid_force", f"{P / nodes!r},0,0",
-                   "-fluid_force_after", f"0,{Q / nodes!r},0")
-        check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"P = {P:.4g} N, prestress stiffness {stiffness}: status ok")
-        return float(r.csv("solid.csv")[-1]["max_displacement_m"])
-
     P_t, P_c = 4 * EI_beam / L**2, -EI_beam / L**2
-    plain = tip(P_t, "false")
-    plain_c = tip(P_c, "false")
-    check(abs(plain_c / plain - 1) < 1e-6, f"without the geometric stiffness P does not matter ({plain:.6e} / {plain_c:.6e} m)")
-    EI = Q * L**3 / (3 * plain)
-    print(f"without the prestress's stiffness: tip {plain:.6e} m, EI {EI:.6e} N m^2 ({100 * (EI / EI_beam - 1):+.2f}% against E b^4/12)")
-    for P in (P_t, P_c):
-        k = (abs(P) / EI) ** 0.5
-        want = Q / (abs(P) * k) * ((k * L - math.tanh(k * L)) if P > 0 else (math.tan(k * L) - k * L))
-        got = tip(P, "true")
-        kind = "tension" if P > 0 else "compression"
-        print(f"{kind} P = {P:.6g} N (k L = {k * L:.4f}): tip {got:.6e} m, beam-column {want:.6e} m ({100 * (got / want - 1):+.3f}%), "
-              f"{got / plain:.4f} of the unstressed bar's")
-        check(abs(got / want - 1) < 0.01, f"{kind}: the tip deflection within 1% of the beam-column's")
+
+    def tip_nodes(mesh):
+        lines = open(mesh).read().split("\n")
+        nodes = lines[lines.index("$Nodes") + 1:lines.index("$EndNodes")]
+        return sum(1 for l in nodes if len(l.split()) == 3 and abs(float(l.split()[0]) - L) < 1e-9)
+
+    def tip(mesh, P, stiffness, *more):
+        n = tip_nodes(mesh)
+        r = fsirun(os.path.join(here, "coupled-bar.yaml"), "-fluid_mesh", mesh, "-solid_mesh", mesh, "-fluid_stiffness", "0",
+                   "-solid_model", "svk", "-solid_nu", "0.3", "-solid_interface_prestress", "true",
+                   "-solid_interface_prestress_stiffness", stiffness, "-fluid_force", f"{P / n!r},0,0",
+                   "-fluid_force_after", f"0,{Q / n!r},0", *more)
+        check(r.rc == 0 and r.summary and r.summary["status"] == "ok", f"P = {P:.4g} N, prestress stiffness {stiffness}: status ok")
+        last = r.csv("solid.csv")[-1]
+        return float(last["max_displacement_m"]), int(last["newton_iterations"])
+
+    for name, mesh in (("hexahedra", hexes), ("tetrahedra", tets)):
+        plain, _ = tip(mesh, P_t, "false")
+        plain_c, _ = tip(mesh, P_c, "false")
+        check(abs(plain_c / plain - 1) < 1e-6, f"{name}: without the geometric stiffness P does not matter ({plain:.6e} / {plain_c:.6e} m)")
+        EI = Q * L**3 / (3 * plain)
+        print(f"{name}: without the prestress's stiffness the tip moves {plain:.6e} m: EI {EI:.6e} N m^2 "
+              f"({100 * (EI / EI_beam - 1):+.2f}% against E b^4/12)")
+        for P in (P_t, P_c):
+            k = (abs(P) / EI) ** 0.5
+            want = Q / (abs(P) * k) * ((k * L - math.tanh(k * L)) if P > 0 else (math.tan(k * L) - k * L))
+            got, its = tip(mesh, P, "true")
+            kind = "tension" if P > 0 else "compression"
+            print(f"{name}, {kind} P = {P:.6g} N (k L = {k * L:.4f}): tip {got:.6e} m, beam-column {want:.6e} m "
+                  f"({100 * (got / want - 1):+.3f}%), {got / plain:.4f} of the unstressed bar's; {its} Newton iterations")
+            check(abs(got / want - 1) < 0.01, f"{name}, {kind}: the tip deflection within 1% of the beam-column's")
+            check(its <= 3, f"{name}, {kind}: Newton in at most 3 iterations ({its})")
+            if name == "hexahedra" and P > 0:
+                two, _ = tip(mesh, P, "true", "-launch_solid_ranks", "2")
+                check(abs(two / got - 1) < 1e-6, f"hexahedra, tension on 2 ranks: the same tip ({two:.9e} m)")
+    shutil.rmtree(d, ignore_errors=True)
 
 
 def support():
