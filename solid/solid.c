@@ -320,13 +320,14 @@ static PetscErrorCode FsiSolidCellCache(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* Cell c's reference coordinates X (nen x 3) and, if u, its nodal unknowns (nen x ndof) from the local array y. */
+/* Cell c's reference coordinates X (nen x 3), if X, and, if u, its nodal unknowns (nen x ndof) from the local array y. */
 static void FsiSolidCellData(FsiSolid s, PetscInt c, const PetscScalar *y, PetscReal X[], PetscReal u[])
 {
   const PetscInt  *off = &s->cell_off[(c - s->cStart) * s->nen];
   const PetscReal *x   = &s->cell_X[(c - s->cStart) * s->nen * 3];
 
-  for (PetscInt i = 0; i < 3 * s->nen; i++) X[i] = x[i];
+  if (X)
+    for (PetscInt i = 0; i < 3 * s->nen; i++) X[i] = x[i];
   if (u)
     for (PetscInt a = 0; a < s->nen; a++)
       for (PetscInt k = 0; k < s->ndof; k++) u[a * s->ndof + k] = PetscRealPart(y[off[a] + k]);
@@ -344,11 +345,8 @@ static void FsiSolidElement(FsiSolid s, const PetscReal X[], const PetscReal u[]
 /* Cell c's prestress displacement (nen x ndof) from the local array y0, or NULL where there is none. */
 static const PetscReal *FsiSolidCellPrestress(FsiSolid s, PetscInt c, const PetscScalar *y0, PetscReal u0[])
 {
-  const PetscInt *off = &s->cell_off[(c - s->cStart) * s->nen];
-
   if (!y0) return NULL;
-  for (PetscInt a = 0; a < s->nen; a++)
-    for (PetscInt k = 0; k < s->ndof; k++) u0[a * s->ndof + k] = PetscRealPart(y0[off[a] + k]);
+  FsiSolidCellData(s, c, y0, NULL, u0);
   return u0;
 }
 
@@ -878,6 +876,25 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* The global load vector of nodal interface forces f (3 per interface node), less sub where given. */
+static PetscErrorCode FsiSolidInterfaceLoad(FsiSolid s, const PetscReal f[], const PetscReal sub[], Vec load)
+{
+  PetscScalar *g;
+
+  PetscFunctionBeginUser;
+  PetscCall(VecZeroEntries(s->Gloc));
+  PetscCall(VecGetArray(s->Gloc, &g));
+  for (PetscInt i = 0; i < s->niface; i++) {
+    PetscInt off;
+    PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
+    for (PetscInt d = 0; d < 3; d++) g[off + d] = f[3 * i + d] - (sub ? sub[3 * i + d] : 0.0);
+  }
+  PetscCall(VecRestoreArray(s->Gloc, &g));
+  PetscCall(VecZeroEntries(load));
+  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, load));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 /* interface_prestress with its stiffness (svk): the prestress displacement u0, the linear response of
    the wall alone to the load of the reference configuration f0 (no inertia; the support only where no
    group is fixed, so that the solve has a solution: the support carries nothing at u = 0), from which
@@ -891,7 +908,6 @@ static PetscErrorCode FsiSolidComputePrestress(FsiSolid s)
   KSP          ksp;
   Vec          b, u0;
   MatNullSpace nsp;
-  PetscScalar *g;
   PetscInt     its;
   PetscReal    umax;
   SolidModel   model = s->ectx.model;
@@ -899,17 +915,8 @@ static PetscErrorCode FsiSolidComputePrestress(FsiSolid s)
 
   PetscFunctionBeginUser;
   PetscCall(VecDestroy(&s->U0loc));
-  PetscCall(VecZeroEntries(s->Gloc));
-  PetscCall(VecGetArray(s->Gloc, &g));
-  for (PetscInt i = 0; i < s->niface; i++) {
-    PetscInt off;
-    PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
-    for (PetscInt d = 0; d < 3; d++) g[off + d] = s->f0[3 * i + d];
-  }
-  PetscCall(VecRestoreArray(s->Gloc, &g));
   PetscCall(VecDuplicate(s->Y, &b));
-  PetscCall(VecZeroEntries(b));
-  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, b));
+  PetscCall(FsiSolidInterfaceLoad(s, s->f0, NULL, b));
   PetscCall(VecDuplicate(s->Y, &u0));
   PetscCall(VecZeroEntries(u0));
   PetscCall(MatDuplicate(s->J, MAT_DO_NOT_COPY_VALUES, &K));
@@ -961,8 +968,6 @@ PetscErrorCode FsiSolidGetInterface(FsiSolid s, PetscInt *n, const PetscInt **gi
 
 PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[])
 {
-  PetscScalar *g;
-
   PetscFunctionBeginUser;
   /* interface_prestress: the wall of the mesh file is taken to be in equilibrium with the load of the
      first step (the flow's force on the wall at rest), as if a prestress carried it; the wall then
@@ -979,16 +984,7 @@ PetscErrorCode FsiSolidSetInterfaceForce(FsiSolid s, const PetscReal f[])
     PetscCall(PetscArraycpy(s->f0, f, 3 * s->niface));
     s->have_f0 = PETSC_TRUE;
   }
-  PetscCall(VecZeroEntries(s->Gloc));
-  PetscCall(VecGetArray(s->Gloc, &g));
-  for (PetscInt i = 0; i < s->niface; i++) {
-    PetscInt off;
-    PetscCall(PetscSectionGetOffset(s->section, s->iface_vertex[i], &off));
-    for (PetscInt d = 0; d < 3; d++) g[off + d] = f[3 * i + d] - (s->have_f0 ? s->f0[3 * i + d] : 0.0);
-  }
-  PetscCall(VecRestoreArray(s->Gloc, &g));
-  PetscCall(VecZeroEntries(s->Fif));
-  PetscCall(DMLocalToGlobal(s->dm, s->Gloc, ADD_VALUES, s->Fif));
+  PetscCall(FsiSolidInterfaceLoad(s, f, s->have_f0 ? s->f0 : NULL, s->Fif));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -382,11 +382,7 @@ void SolidElementMixedTet(const SolidElementCtx *ctx, const PetscReal X[], const
     PointMaterial(ctx->model, 0.0, ctx->mu, pbar, H, P, NULL, &psi, sigma, &detF);
     info->energy = V * (psi + pbar * tr - pbar * pbar / (2 * ctx->lambda));
     if (uq0 && ctx->model == SOLID_MODEL_SVK) {
-      for (PetscInt k = 0; k < 9; k++) { /* (1/2) S0 : (H^T H) */
-        PetscReal c = 0;
-        for (PetscInt i = 0; i < 3; i++) c += H[i * 3 + k / 3] * H[i * 3 + k % 3];
-        info->energy += 0.5 * V * S0[k] * c;
-      }
+      AddPrestress(4, 4, (const PetscReal(*)[3])g, V, S0, H, NULL, NULL, info); /* its energy */
       AddPrestressCauchy(H, S0, sigma);
     }
     Sym6(sigma, info->stress);
