@@ -8,7 +8,7 @@
 Rigid scene (fsi-fluid alone), blood (rho 1000, mu 4 mPa s), Womersley inflow of the ICA waveform
 (cases/womersley/ica-flow-fourier.txt, 20 modes, Q_mean 4 mL/s), started from the analytic
 Womersley field at t = 0.06 s (initial: inflow), zero-traction outlet, dt = 0.01 s, Newton to
-1e-5 relative / 1e-9 absolute (cases/ica/rigid.yaml's tolerances), every other option the
+1e-5 relative / 1e-9 absolute (cases/ica/rigid.yaml's before 2026-12-24, now 3e-8 absolute), every other option the
 fluid's default (exact Jacobian, GMRES(200), linear_solver amg). --geometry poiseuille: the straight
 meshes with the Poiseuille test's quasi-steady slabs (POISEUILLE below; use --steps 3).
 Per run: -log_view of fsi-fluid, fluid.csv (Newton and GMRES iterations, seconds per slab),

@@ -1,8 +1,8 @@
 # The branching artery of rigid.yaml with an elastic wall: fsirun starts fsi-coupler, fsi-fluid,
 # fsi-solid and fsi-meshmotion. The same fluid, inflow and two RC outlets as rigid.yaml; the wall as in
 # cases/ica/elastic.yaml (Total-Lagrangian St.Venant-Kirchhoff, E = 1.0 MPa, Poisson 0.49, rho = 1000
-# kg/m^3, Newmark 0.3225/0.6, the first load as a prestress, tissue support 1e7 Pa/m on the outer
-# surface), 0.3 mm thick (two layers), its three end rings fixed (stl2meshes' fixed_inlet and
+# kg/m^3, Newmark 0.3225/0.6, the first load as a prestress) with the tissue support of the ICA
+# study's --wall tissue (1e7 Pa/m on the outer surface; the ICA's own wall is held at its ends only), 0.3 mm thick (two layers), its three end rings fixed (stl2meshes' fixed_inlet and
 # fixed_outlet, the latter both daughters' rings). The mesh motion moves the fluid's mesh with the
 # wall; the inlet's and each outlet's nodes slide in their own planes (slip: the default, inlet and
 # outlet, would take the two daughters' ends as one group, which is not planar).
@@ -41,7 +41,8 @@ fluid:
     capacitance: 0.6667e-10
     initial_pressure: 11525
   initial: zero
-  # the solver settings of cases/ica/elastic.yaml (see there for what each buys)
+  # the solver settings of cases/ica/elastic.yaml (see there for what each buys; Newton's absolute
+  # tolerance as it was there before 2026-12-24: 3e-8 is measured on the ICA's meshes only)
   snes_rtol: 1.0e-5
   snes_linesearch_type: basic
   snes_atol: 1.0e-9

@@ -1,7 +1,7 @@
 # The seed's example (Torii et al. 2006, section 3) on the siphon-like ICA of this folder (README.md),
 # elastic wall: fsirun starts fsi-coupler, fsi-fluid, fsi-solid and fsi-meshmotion. Wall (seed 2.2,
 # 3.3): Total-Lagrangian St.Venant-Kirchhoff, E = 1.0 MPa, Poisson 0.49, rho = 1000 kg/m^3, Newmark
-# beta = 0.3225, gamma = 0.6, both end rings fixed, the tissue support and the prestress below; mesh
+# beta = 0.3225, gamma = 0.6, both end rings fixed and nothing else (the seed's), the prestress below; mesh
 # motion chi = 1 (seed 2.3). Alone this file starts from rest (Windkessel initial_pressure 0: the
 # pressure builds up over R C = 0.68 s); cases/ica/study starts it, as the seed does, from the rigid
 # wall's developed flow (-fluid_initial file). Blood: rho = 1000 kg/m^3, nu = 4.0e-6 m^2/s (mu = 4 mPa s).
@@ -62,15 +62,24 @@ fluid:
     capacitance: 2.0e-10
     initial_pressure: 0
   initial: zero
-  # Newton to 1e-5 relative or 1e-9 absolute: from rest the first steps' residuals are small, and
-  # GMRES/ILU cannot reduce them by 1e-6 more (breakdown near round-off)
+  # Newton to 1e-5 relative or 3e-8 absolute (newtons: the norm of the slab's residual). In this case's
+  # runs the absolute test is the one that ends a solve: from the extrapolated guess a slab starts at
+  # 3e-8 to 8e-7, and from rest the first steps' residuals are small, which GMRES/ILU cannot reduce by
+  # 1e-5 more (breakdown near round-off). 3e-8 instead of 1e-9 spares the third Newton step that a
+  # slab's first solve took in systole (seed size: 7.6e-7 -> 1.9e-7 -> 1.6e-8 -> 1.8e-10, Newton's
+  # quadratic convergence from a guess far from its answer). The seed-size elastic cycle, ends only
+  # (bench/ica/README.md, back to back): 2.29 instead of 2.44 Newton steps per step, fluid busy 6.49
+  # instead of 7.57 s per step, the same block iterations (2.21 / 2.20); the cycle's max WSS 5e-5 and
+  # max displacement 8e-4 apart, at any step within 1.2e-3 and 8e-4 of their peaks (the block
+  # iterations' rtol 1e-3 gives 4.2e-4 and 8.9e-4). The coarse cycle: 2.26 instead of 2.52, the max
+  # WSS 3e-4 and the max displacement 6e-4 apart
   snes_rtol: 1.0e-5
   # Exact Newton Jacobian (freeze_tau: false, the default). The former workaround freeze_tau: true is
   # no longer needed: the stall it avoided came from h_RGN's direction r = grad|u|/|grad|u||, which made
   # the residual non-smooth on the curved vessel; r now comes from the previous slab (fluid/stkernel.h),
   # and Newton with an exact LU solve goes 9.5e-5 -> 7.9e-11 -> 9.2e-16 in the first slab from rest.
   snes_linesearch_type: basic
-  snes_atol: 1.0e-9
+  snes_atol: 3.0e-8
   # GMRES to 1e-4 of each Newton step's initial residual (the fluid's default 1e-6 is for its
   # verification cases). One Newton step from the extrapolated guess leaves ~1e-2 of its initial
   # residual (3.5e-8 -> 2.8e-10 on the coarse mesh), so the last two digits of 1e-6 bought nothing, and
@@ -104,16 +113,16 @@ solid:
   # interface_prestress_stiffness): as a constant nodal force only (the model before 2a481d7) the wall
   # held at its ends turned an element inside out in the fourth step (demo mesh).
   interface_prestress: true
-  # Surrounding tissue: traction -k u on the outer surface, k = 1e7 Pa/m, 10% of the wall's own radial
-  # stiffness E h / R^2 = 1e8 Pa/m: a tethered artery, which moves little but its radius (0.040 mm at
-  # most on the demo mesh, max WSS at peak systole 0.96 of the rigid wall's). The seed's wall is held at
-  # its ends only: `cases/ica/study --wall ends` (or -solid_support_stiffness 0) runs it, stable with
-  # the prestress's stiffness, and there the vessel swings as a beam (0.18 mm, mostly a motion of its
-  # axis; max WSS at peak systole 0.85 of the rigid wall's; cases/ica/README.md, "Against the seed").
-  # Before the prestress had its stiffness the support was what kept the wall stable: without it the
-  # displacement grew 3x per step, with k = 1e6 ~10% per step after systole.
-  support_group: outer
-  support_stiffness: 1.0e7
+  # Held at its two fixed end rings only, as the seed's wall (issue 6: "both wall ends fixed"): the
+  # vessel swings as a beam, its axis moving more than its radius (0.18 mm at most on the demo mesh,
+  # max WSS at peak systole 0.85 of the rigid wall's; cases/ica/README.md, "Against the seed"). It is
+  # stable with the prestress's geometric stiffness above; with the prestress as a constant nodal force
+  # only, an element turned inside out in the fourth step. Surrounding tissue, for a tethered artery:
+  # `cases/ica/study --wall tissue`, or -solid_support_group outer -solid_support_stiffness 1e7, a
+  # traction -k u on the outer surface with k = 1e7 Pa/m, 10% of the wall's own radial stiffness
+  # E h / R^2 = 1e8 Pa/m; it moves little but its radius (0.040 mm on the demo mesh, max WSS at peak
+  # systole 0.96 of the rigid wall's). This file had the support until 2026-12-24, when it was what
+  # kept the wall stable.
   # Newton to 1e-6 relative (the solid's default 1e-9 is for its verification cases): the coupling
   # converges to 1e-3 (cpl: rtol above; 1e-4 when this was measured), and on the demo's 19 steps
   # through the inflow peak the wall takes 2 solves per block iteration instead of 3 with the same

@@ -33,14 +33,23 @@ fluid:
     capacitance: 2.0e-10
     initial_pressure: 11525
   initial: zero
-  # Newton to 1e-5 relative or 1e-9 absolute: from rest the first steps' residuals are small, and
-  # GMRES/ILU cannot reduce them by 1e-6 more (breakdown near round-off)
+  # Newton to 1e-5 relative or 3e-8 absolute (newtons: the norm of the slab's residual). In this case's
+  # runs the absolute test is the one that ends a solve: from the extrapolated guess a slab starts at
+  # 3e-8 to 8e-7, and from rest the first steps' residuals are small, which GMRES/ILU cannot reduce by
+  # 1e-5 more (breakdown near round-off). 3e-8 instead of 1e-9 spares the third Newton step that a
+  # slab's first solve took in systole (seed size: 7.6e-7 -> 1.9e-7 -> 1.6e-8 -> 1.8e-10, Newton's
+  # quadratic convergence from a guess far from its answer). The seed-size elastic cycle, ends only
+  # (bench/ica/README.md, back to back): 2.29 instead of 2.44 Newton steps per step, fluid busy 6.49
+  # instead of 7.57 s per step, the same block iterations (2.21 / 2.20); the cycle's max WSS 5e-5 and
+  # max displacement 8e-4 apart, at any step within 1.2e-3 and 8e-4 of their peaks (the block
+  # iterations' rtol 1e-3 gives 4.2e-4 and 8.9e-4). The coarse cycle: 2.26 instead of 2.52, the max
+  # WSS 3e-4 and the max displacement 6e-4 apart
   snes_rtol: 1.0e-5
   # Exact Newton Jacobian (freeze_tau: false, the default). The former workaround freeze_tau: true is
   # no longer needed: the stall it avoided came from h_RGN's direction r = grad|u|/|grad|u||, which made
   # the residual non-smooth on the curved vessel; r now comes from the previous slab (fluid/stkernel.h),
   # and Newton with an exact LU solve goes 9.5e-5 -> 7.9e-11 -> 9.2e-16 in the first slab from rest.
-  snes_atol: 1.0e-9
+  snes_atol: 3.0e-8
   # GMRES to 1e-4 of each Newton step's initial residual (the fluid's default 1e-6 is for its
   # verification cases). One Newton step from the extrapolated guess leaves ~1e-2 of its initial
   # residual (3.5e-8 -> 2.8e-10 on the coarse mesh), so the last two digits of 1e-6 bought nothing, and

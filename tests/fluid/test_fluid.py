@@ -454,7 +454,7 @@ def rc_periodic_pressure(t, q_mean=4.0e-6, R=3.4e9, C=2.0e-10, Rp=0.0):
 
 def ica_tolerance_slabs(start):
     """The Womersley case and the options of 10 slabs of 0.01 s from t = start on a hexahedral pipe
-    (2057 nodes) with the ICA case's Newton tolerances (1e-5 relative, 1e-9 absolute)."""
+    (2057 nodes) with Newton to 1e-5 relative and 1e-9 absolute (the ICA case's before 2026-12-24; it now stops at 3e-8 absolute)."""
     mesh = gmsh(PIPE_GEO, hex=1, n=6, nr=3, nz=16)
     return case("womersley", "womersley.yaml"), ("-fluid_mesh", mesh, "-time_dt", "0.01", "-time_steps", "10", "-fluid_start_time", str(start),
                                                  "-fluid_verify", "none", "-fluid_snes_rtol", "1e-5", "-fluid_snes_atol", "1e-9")
@@ -463,8 +463,8 @@ def ica_tolerance_slabs(start):
 def predictor():
     """Newton's initial guess on a new slab (fluid/fluidsolver.c, FluidInitialGuess). The Womersley pipe
     (hexahedra, 2057 nodes) from the analytic field at t = 0.06 s through the systolic upstroke, 10 slabs
-    of 0.01 s (the ICA case's step) with the ICA case's Newton tolerances (1e-5 relative, 1e-9
-    absolute), once with the constant guess (both levels = u_n^-) and once with the default quadratic
+    of 0.01 s (the ICA case's step) with Newton to 1e-5 relative and 1e-9
+    absolute, the ICA case's before 2026-12-24), once with the constant guess (both levels = u_n^-) and once with the default quadratic
     extrapolation (linear on slabs 2-3, which have a shorter history). The two must give the same slabs
     within what the Newton tolerance leaves: the converged residual is <= 1e-9 against ~1e-7 at the
     start of a slab, so either solution may be off by ~1% of the slab's change, which for the maximum

@@ -5,7 +5,8 @@ rigid start-up cycle and a whole compared cycle (about 8 minutes on 2 cores). He
 (a quarter of the nodes; its report has the same figures and checks): no start-up
 (both walls from rest, the inflow ramped in over 0.1 s, the Windkessel started at its periodic
 state 11525 Pa as in rigid.yaml) and 0.2 cycles (19 steps of 0.01 s, through the inflow's peak),
-rigid and elastic, then the report. The runs start at time_start = T = 0.951 s (the waveform and the
+rigid and elastic (the elastic wall with the tissue support, --wall tissue: a tethered cylinder, which
+check 3 compares with Lame's), then the report. The runs start at time_start = T = 0.951 s (the waveform and the
 Windkessel state are periodic, so the flow is that of t = 0; the study itself continues its start-up's
 clock this way). Checked:
   1. the study ends with exit 0 and names its report; both runs ok with 19 steps;
@@ -16,8 +17,8 @@ clock this way). Checked:
      more than 1.7 diameters from the fixed inlet ring, where the end's bending layer of length
      sqrt(R h) = 0.9 mm has decayed, and 4 mm before the first bend) the mean radial displacement of
      the interface nodes (their ring's mean shift removed: the vessel also bends as a beam) is Lame's
-     thick cylinder with the tissue support (plane strain: the wall's ends are fixed; E, nu, k of
-     elastic.yaml) under the change of the fluid's wall pressure there since the first step (the
+     thick cylinder with the tissue support (plane strain: the wall's ends are fixed; E, nu of
+     elastic.yaml, k of the study's --wall tissue) under the change of the fluid's wall pressure there since the first step (the
      prestress carries the first step's load: no displacement then). Measured: the least-squares
      displacement per pascal 0.9% below Lame's, every step within 0.9% of the largest displacement
      (4.5% above and 4% with the prestress as a constant nodal force, before 2a481d7: the fluid's
@@ -37,8 +38,8 @@ clock this way). Checked:
      report's pressure range spans both outlets and its checks are met; --mesh with --case is refused;
   8. the study stopped by SIGTERM in its elastic stage and run again with --resume goes on from the
      stage's last checkpoint, and its report is the uninterrupted study's (resumed);
-  9. the seed's wall, held at its fixed ends only (--wall ends, then --resume: the rigid stage kept),
-     runs the same 19 steps, and moves as the seed's does (ends_only).
+  9. the case file's wall, the seed's, held at its fixed ends only (the study's default wall, then
+     --resume: the rigid stage kept), runs the same 19 steps, and moves as the seed's does (ends_only).
 """
 import csv
 import json
@@ -57,7 +58,7 @@ from fsitest import ExitCaught, case, check, lame_supported  # noqa: E402
 
 STEPS = 19
 A, H = 2.0e-3, 0.4e-3  # lumen radius, wall thickness (cases/ica/README.md)
-E, NU, K = 1.0e6, 0.49, 1.0e7  # cases/ica/elastic.yaml: E, nu, support_stiffness
+E, NU, K = 1.0e6, 0.49, 1.0e7  # cases/ica/elastic.yaml: E, nu; cases/ica/study --wall tissue: the support's k
 
 
 def case_rtol():
@@ -70,6 +71,13 @@ def case_rtol():
 RTOL = case_rtol()
 P0 = "11525"  # rigid.yaml's initial_pressure (the RC's periodic state at t = 0)
 T = 0.951  # the waveform's period (cases/womersley/ica-flow-fourier.txt)
+# Every study here solves the fluid's slabs to 1e-9 absolute instead of the case files' 3e-8, so that
+# check 8 (resumed) can ask for the uninterrupted study's figures to 1e-6: the fluid's kept Jacobian
+# and preconditioner (slab_jacobian_keep, the preconditioner's lag) are not in its state file, so a
+# resumed stage's solves take another path to their tolerance. At 3e-8 that path shows (measured: the
+# figures within 5e-5 and one block iteration more in one of the 19 steps), at 1e-9 it does not (2e-8),
+# while a lost predictor or IQN-ILS history gives 1e-2 either way.
+NEWTON = ["-fluid_snes_atol", "1e-9"]
 
 
 def work():
@@ -81,8 +89,8 @@ def work():
 
 def run_study(out):
     env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
-    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles",
-           str(STEPS * 0.01 / T), "--out", out, "--", "-fluid_outlet_initial_pressure", P0, "-time_start", str(T)]
+    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--wall", "tissue", "--startup-cycles", "0", "--cycles",
+           str(STEPS * 0.01 / T), "--out", out, "--", "-fluid_outlet_initial_pressure", P0, "-time_start", str(T), *NEWTON]
     print("$ " + " ".join(cmd), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1500)
     tail = p.stdout.strip().splitlines()[-3:]
@@ -201,8 +209,8 @@ def report(out):
     print("\n".join(f"  {what}: {met}" for what, met in rows))
     check("## Checks" in md and len(rows) == 5 and all(met == "yes" for _, met in rows),
           "report.md's Checks: every step ran and the outlet pressure stayed in 80-120 mmHg for both walls, the summary.json figures are there")
-    # the study's wall is held by the tissue support and prestressed (cases/ica/elastic.yaml): the report says
-    # so beside the seed's figures, from the solid's summary.json
+    # this study's wall is held by the tissue support (--wall tissue) and prestressed (cases/ica/elastic.yaml):
+    # the report says so beside the seed's figures, from the solid's summary.json
     s = json.load(open(os.path.join(out, "elastic", "summary.json")))
     check(s.get("solid_support_stiffness_pa_m") == 1e7 and s.get("solid_interface_prestress") == 1,
           f"the elastic summary.json names the wall model: support {s.get('solid_support_stiffness_pa_m')} Pa/m, prestress {s.get('solid_interface_prestress')}")
@@ -323,8 +331,8 @@ def resumed(out):
     env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
     again = out + "-resumed"
     shutil.rmtree(again, ignore_errors=True)
-    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles", str(STEPS * 0.01 / T),
-           "--checkpoint", "4", "--out", again, "--", "-fluid_outlet_initial_pressure", P0, "-time_start", str(T)]
+    cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--wall", "tissue", "--startup-cycles", "0", "--cycles", str(STEPS * 0.01 / T),
+           "--checkpoint", "4", "--out", again, "--", "-fluid_outlet_initial_pressure", P0, "-time_start", str(T), *NEWTON]
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, start_new_session=True)
     log, t0 = os.path.join(again, "elastic", "coupling.csv"), time.time()
     while p.poll() is None and time.time() - t0 < 600 and (not os.path.exists(log) or len(open(log).readlines()) < 7):
@@ -366,8 +374,8 @@ def resumed(out):
 
 
 def ends_only(out):
-    """The seed's wall: held at its fixed ends only (--wall ends: the elastic stage without the tissue
-    support), prestressed by the first step's load as before. The prestress is a stress field with its
+    """The seed's wall: held at its fixed ends only (the case file's wall, the study's default: the elastic
+    stage without the tissue support), prestressed by the first step's load as before. The prestress is a stress field with its
     geometric stiffness (solid/solidelement.h): the wall's tension under the mean pressure, which
     resists the beam-like motion that the pressure's follower force on the bends drives. Measured on
     these 19 steps: every step converged (2.9 block iterations per step, at most 6), the largest displacement 0.167 mm,
@@ -382,16 +390,16 @@ def ends_only(out):
     with_support = json.load(open(os.path.join(out, "report", "report.json")))
     env = dict(os.environ, FSIRUN=os.path.join(os.environ["FSI_BIN"], "fsirun"))
     cmd = [sys.executable, case("ica", "study"), "--mesh", "demo", "--startup-cycles", "0", "--cycles",
-           str(STEPS * 0.01 / T), "--out", out, "--resume", "--wall", "ends", "--",
-           "-fluid_outlet_initial_pressure", P0, "-time_start", str(T)]
+           str(STEPS * 0.01 / T), "--out", out, "--resume", "--",
+           "-fluid_outlet_initial_pressure", P0, "-time_start", str(T), *NEWTON]
     print("$ " + " ".join(cmd), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1500)
     print("\n".join(p.stdout.strip().splitlines()[-3:]))
     check(p.returncode == 0 and "rigid wall: done before" in p.stdout,
-          f"--wall ends --resume: exit 0 ({p.returncode}), the rigid stage kept, the elastic one run again")
+          f"the default wall, --resume: exit 0 ({p.returncode}), the rigid stage kept, the elastic one run again")
     el = os.path.join(out, "elastic")
     stage = json.load(open(os.path.join(el, "study-stage.json")))["options"]
-    check(stage[-2:] == ["-solid_support_stiffness", "0"], f"the elastic stage ran without the support ({stage[-2:]})")
+    check(not any(o.startswith("-solid_support") for o in stage), f"the elastic stage ran without the support's options ({stage})")
     s = summary(el)
     check(s.get("solid_support_stiffness_pa_m") == 0, f"its summary.json: support {s.get('solid_support_stiffness_pa_m')} Pa/m")
     coupling(el, s)

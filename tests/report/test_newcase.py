@@ -125,8 +125,13 @@ def main():
     k = keys(os.path.join(ica, "elastic.yaml"))
     check(p.returncode == 0 and k.get(("fluid", "outlets")) == "outlet" and k.get(("meshmotion", "slip")) == "inlet,outlet"
           and ("fluid", "outlet", "resistance") in k, "cases/ica as the template: one outlet, and the slip line added to its mesh motion")
-    ks, kica = float(k[("solid", "support_stiffness")]), float(keys(case("ica", "elastic.yaml"))[("solid", "support_stiffness")])
-    check(abs(ks / kica - 1) < 0.01, f"  ... and on the ICA's own meshes its own tissue support, {ks:.4g} Pa/m (cases/ica/elastic.yaml: {kica:.4g})")
+    check(("solid", "support_stiffness") not in k and ("solid", "support_group") not in k,
+          "  ... and its wall as the template's, the seed's: held at its ends only, no tissue support written")
+    # the support newcase derives (--support-fraction 0.1 of E h / R^2) on the ICA's own meshes is the ICA
+    # study's tissue support (cases/ica/study --wall tissue: 1e7 Pa/m, cases/ica/elastic.yaml says why)
+    p = newcase(os.path.join(work, "ica-tissue"), "--meshes", case("ica", "hex-coarse"), "--waveform", case("womersley", "ica-flow-fourier.txt"), "--flow", "4e-6")
+    ks = float(keys(os.path.join(work, "ica-tissue", "elastic.yaml"))[("solid", "support_stiffness")])
+    check(p.returncode == 0 and abs(ks / 1e7 - 1) < 0.01, f"  ... and on the ICA's own meshes the ICA study's tissue support, {ks:.4g} Pa/m (1e7)")
     p = newcase(os.path.join(work, "soft"), "--meshes", case("bifurcation", "lumen"), "--samples", flow, "--support-fraction", "0.05")
     k2 = float(keys(os.path.join(work, "soft", "elastic.yaml"))[("solid", "support_stiffness")])
     check(p.returncode == 0 and abs(k2 / 3.75e6 - 1) < 0.01, f"--support-fraction 0.05: {k2:.4g} Pa/m")
