@@ -35,7 +35,8 @@ fluid:
     capacitance: 0.6667e-10
     initial_pressure: 11525
   initial: zero
-  # the solver settings of cases/ica/rigid.yaml (see there)
+  # the solver settings of cases/ica/rigid.yaml (see there), Newton's absolute tolerance as it was
+  # there before 2026-12-24 (3e-8 is measured on the ICA's meshes only)
   snes_rtol: 1.0e-5
   snes_atol: 1.0e-9
   ksp_rtol: 1.0e-4

@@ -26,7 +26,9 @@ cpl:
   accel_type: iqnils
   accel_relaxation: 0.1
   # Block iterations to 1e-3 relative change of the interface displacement and force (47 nm at the
-  # cycle's largest displacement). What the tolerance costs and buys, the coarse mesh's elastic cycle
+  # tissue-supported wall's largest displacement, 0.15 um at the wall held at its ends). The figures
+  # below, as most in this file, were measured with the tissue support, the case file's wall until
+  # 2026-12-24. What the tolerance costs and buys, the coarse mesh's elastic cycle
   # (95 steps) of cases/ica/study against rtol 1e-6 (bench/ica/tolerance.py):
   #   rtol 1e-6: 3.36 block iterations per step, the reference
   #   rtol 1e-4: 2.39 per step; max WSS and max displacement within 1.2e-4 and 6.6e-5 of their peaks
@@ -144,8 +146,10 @@ meshmotion:
   # steps: 7.9 instead of 17.0 CG iterations per solve, the same coupling iterations and wall
   # displacement to 1e-10
   ksp_rtol: 1.0e-6
-  # The matrix and its preconditioner assembled every 10 steps, kept in between (the wall moves at
-  # most ~5 um in 10 steps, 0.25% of the radius, so the stiffening hardly changes). The coarse cycle:
+  # The matrix and its preconditioner assembled every 10 steps, kept in between (the supported wall
+  # moves at most ~5 um in 10 steps, 0.25% of the radius, so the stiffening hardly changes; the wall
+  # held at its ends swings up to 0.15 mm, mostly whole sections moving, and its coarse cycle takes 10.2
+  # CG iterations per solve with the lag). The coarse cycle:
   # mesh-motion CPU 10.4 instead of 18.0 s, the same CG iterations (9.6 per solve) and block
   # iterations, max WSS 70.1829 against 70.1836 Pa, max displacement the same to 2e-6
   matrix_lag: 10

@@ -649,7 +649,7 @@ def slab_jacobian_keep():
     takes the Jacobian of the slab before when that one was assembled there and its first solve took
     one Newton step (and no kept Jacobian fell short in the 4 slabs before). The Womersley pipe of the
     predictor test, 10 slabs of diastole (from t = 0.5 s: in the systolic upstroke the chord steps fall
-    short and it keeps 2 slabs, costing a Newton step each) with the ICA case's tolerances, with and
+    short and it keeps 2 slabs, costing a Newton step each) with Newton to 1e-5 / 1e-9, with and
     without: the same slabs within what the Newton tolerance
     leaves (as in the predictor test: 1e-3 relative for the maximum WSS, 1e-6 for the outlet flow),
     at least 3 slabs kept, and fewer Jacobian assemblies (-log_view event FluidJacobian) in all,

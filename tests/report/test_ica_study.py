@@ -1,7 +1,8 @@
 """The seed's study pipeline on the real ICA case (issue 6): cases/ica/study, shortened to fit ctest.
 
 The default case (`bash quickstart run`) is this script on the committed hex-coarse pair, with a
-rigid start-up cycle and a whole compared cycle (about 8 minutes on 2 cores). Here, on the hex-demo pair
+rigid start-up cycle and a whole compared cycle (about 6 minutes on 2 cores, the elastic wall the case file's:
+held at its ends only). Here, on the hex-demo pair
 (a quarter of the nodes; its report has the same figures and checks): no start-up
 (both walls from rest, the inflow ramped in over 0.1 s, the Windkessel started at its periodic
 state 11525 Pa as in rigid.yaml) and 0.2 cycles (19 steps of 0.01 s, through the inflow's peak),
@@ -302,6 +303,19 @@ def other_case(out):
     check(len(met) == 5 and all(m == "yes" for _, m in met), f"its checks are all met ({len(met)} rows)")
     check("Windkessels in their periodic state under this inflow predict 85.06 to 114.85 mmHg" in md,
           "the report gives the outlets' predicted periodic range (fsi-windkessel: 85.06-114.85 mmHg, the ICA's in parallel)")
+    # a stage is kept by --resume only with the settings it ran with, its case file's text among them:
+    # a study of an earlier version's case file (another wall, another tolerance) runs again
+    study = load_study()
+    kept = json.load(open(os.path.join(other, "elastic", "study-stage.json")))
+    again = study.stage_settings(kept["case"], kept["steps"], kept["dt"], kept["options"])
+    copy = os.path.join(other, "elastic-copy.yaml")
+    shutil.copy(case("bifurcation", "elastic.yaml"), copy)
+    same = study.stage_settings(copy, kept["steps"], kept["dt"], kept["options"])["case_sha256"]
+    with open(copy, "a") as f:
+        f.write("# one more line\n")
+    edited = study.stage_settings(copy, kept["steps"], kept["dt"], kept["options"])["case_sha256"]
+    check(again == kept and study.same_settings(os.path.join(other, "elastic"), again) and same == kept["case_sha256"] != edited,
+          "--resume keeps a stage with the settings it ran with; a case file with other text (one line more) has other settings")
     p = subprocess.run([sys.executable, case("ica", "study"), "--case", case("bifurcation"), "--mesh", "seed", "--out", other],
                        capture_output=True, text=True, env=env, timeout=60)
     lines = [l for l in p.stderr.splitlines() if l.startswith("error:")]

@@ -5,7 +5,8 @@ tools/geometry/stl2meshes, ctest geometry-stl-bifurcation); the inflow is 40 sam
 mL/s, not the ICA's. Asserted:
   1. newcase writes rigid.yaml and elastic.yaml; they differ from the template's (cases/bifurcation)
      only in the keys newcase sets (output, meshes, inflow, outlets, the mesh motion's slip, the
-     tissue support: 0.1 E h / R^2 of this wall, and on the ICA's own meshes the ICA's own 1e7 Pa/m);
+     tissue support: 0.1 E h / R^2 of this wall, and on the ICA's own meshes the 1e7 Pa/m of the ICA study's --wall tissue; cases/ica as the
+     template, whose wall is held at its ends only, writes none);
   2. their outlets are tuned: fsi-windkessel on the written rigid.yaml gives 85.00-115.00 mmHg (the
      target) to 0.01 mmHg, with the flow split by Murray's law on the outlets' areas (A^(3/2));
   3. cases/ica/study --case on it runs 3 steps of each wall on the samples' own 0.8-s cycle and its

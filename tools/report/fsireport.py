@@ -766,9 +766,11 @@ def wall_model(el):
                     "load since then, about the pulse pressure, not with the whole pressure)")
     if not held:
         return ""
-    return ("**This wall is not the seed's.** The elastic wall of these runs is " + " and ".join(held) + "; the seed's wall "
-            "was held at its ends only and took the whole pressure as its load. Expect a smaller displacement and a smaller "
-            "elastic-against-rigid change of the WSS than the seed's (cases/ica/README.md, \"Against the seed\").")
+    seed = ("the seed's wall was held at its ends only and took the whole pressure as its load" if k > 0 else
+            "the seed's wall, held at its ends only as this one is, took the whole pressure as its load")
+    return ("**This wall is not the seed's.** The elastic wall of these runs is " + " and ".join(held) + "; " + seed +
+            ". Expect a smaller displacement and a smaller elastic-against-rigid change of the WSS than the seed's "
+            "(cases/ica/README.md, \"Against the seed\" and \"The seed's wall\").")
 
 
 def plots(runs, fig, out):
