@@ -794,6 +794,17 @@ PetscErrorCode FsiResolvePath(const char path[], char out[], size_t len)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+/* Whether this process is the one to report a bad waiting option: the coupler when the job has one
+   (the components then take the default quietly and are stopped by the coupler's error, so that the
+   user reads one line, not one per process), else every process (a scene without the coupler). */
+static PetscBool FsiReportsWaitOptions(void)
+{
+  if (fsi.role == FSI_ROLE_COUPLER) return PETSC_TRUE;
+  for (int i = 0; i < fsi.world_size; i++)
+    if (fsi.table && fsi.table[i].role == FSI_ROLE_COUPLER) return PETSC_FALSE;
+  return PETSC_TRUE;
+}
+
 PetscErrorCode FsiGetPollMax(long *ns)
 {
   static long cached = -1;
@@ -802,8 +813,11 @@ PetscErrorCode FsiGetPollMax(long *ns)
   PetscFunctionBeginUser;
   if (cached < 0) {
     PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_poll_max_us", &us, NULL));
-    PetscCheck(us >= 1 && us <= 1e6, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "cpl_poll_max_us = %g must lie in [1, 1e6] microseconds", (double)us);
+    /* FsiPollAll's sleep grows to 1% of the time waited, at most 10 ms: a larger floor is no sleep */
+    if (!(us >= 1 && us <= 1e4) && !FsiReportsWaitOptions()) us = 300;
+    PetscCheck(us >= 1 && us <= 1e4, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "cpl_poll_max_us = %g (%s) must lie in [1, 10000] microseconds", (double)us,
+               FsiOptionOrigin("cpl_poll_max_us"));
     cached = (long)(us * 1000);
   }
   *ns = cached;
@@ -815,6 +829,10 @@ PetscErrorCode FsiGetTimeout(PetscReal *seconds)
   PetscFunctionBeginUser;
   *seconds = 1800;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_timeout", seconds, NULL));
+  if (!(*seconds > 0) && !FsiReportsWaitOptions()) *seconds = 1800;
+  PetscCheck(*seconds > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_timeout = %g s (%s) must be positive: the longest a process waits for another", (double)*seconds,
+             FsiOptionOrigin("cpl_timeout"));
   /* the coupler knows which peer it waits for: it must be the one to give up first */
   if (fsi.role != FSI_ROLE_COUPLER) *seconds = 2 * *seconds + 5;
   PetscFunctionReturn(PETSC_SUCCESS);

@@ -448,7 +448,7 @@ PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, Fsi
       p->info.time      = cmd.time;
       p->info.dt        = cmd.dt;
       p->info.iteration = cmd.iteration;
-    }
+    } /* at FINISH info stays the last step's, which adapters read (its end time: time + dt) */
     if (*action == FSI_ACTION_ITERATE) {
       MPI_Request reqs[FSI_MAX_FIELDS];
       int nreq = 0;
@@ -467,7 +467,7 @@ PetscErrorCode FsiParticipantNextAction(FsiParticipant p, FsiAction *action, Fsi
     p->loop_cpu1  = FsiCPUSeconds();
   }
   p->last = *action;
-  FsiSetCurrentStep(p->info.step);
+  FsiSetCurrentStep(*action == FSI_ACTION_FINISH ? FSI_STEP_END : p->info.step); /* as the coupler's "at the end of the run" */
   if (info) *info = p->info;
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -41,7 +41,8 @@
  *   - Read/Write/SetInterface copy the arrays (the caller keeps its own). A field written goes out
  *     at the next FsiParticipantNextAction(): write in ITERATE, not in ACCEPT.
  *   - At ACCEPT, info holds the step just converged (t_n, dt) and `iteration` the number of its block
- *     iterations; at FINISH, step is the number of steps run.
+ *     iterations; at FINISH, info is the last step's in a coupled run (the run ended at its time + dt),
+ *     and in a standalone run the same with step = the number of steps run.
  *
  * Waiting: a process waits for a peer at most `cpl: {timeout}` seconds (the coupler; components
  * 2 timeout + 5, so that the coupler is the one to say who hangs), then the job ends with a line

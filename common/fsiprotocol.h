@@ -10,7 +10,8 @@
  *      coupler<->meshmotion, then fluid<->meshmotion (direct, for the volume mesh displacement);
  *   5. every rank of a component sends its interface nodes (count, global ids, coordinates) to the
  *      coupler over the intercommunicator; the coupler matches the nodes of the components and
- *      answers with an FsiCommandMsg (FSI_CMD_READY or FSI_CMD_ABORT with the reason).
+ *      answers with an FsiCommandMsg FSI_CMD_READY; a mismatch is the coupler's error, which ends the
+ *      job (FsiAbort: its line, then MPI_Abort), so the components see no answer but the job's end.
  * Then each written field's initial values, and the loop of commands: the coupler sends an
  * FsiCommandMsg to every rank of a component, followed for FSI_CMD_ITERATE by that rank's part of
  * each field the component reads (in field declaration order, values in the rank's node order);
@@ -72,8 +73,11 @@ typedef struct {
 PetscErrorCode FsiGetProcTable(const FsiProcInfo **table, int *size);
 PetscErrorCode FsiGetTimeout(PetscReal *seconds);
 PetscErrorCode FsiGetPollMax(long *ns);
-/* Sleep-poll until all requests complete. If abort_comm is not MPI_COMM_NULL, an FSI_TAG_ABORT
-   message arriving there from any source ends the wait with *aborted = its reason (caller owns it). */
+/* Sleep-poll until all requests complete, or until the timeout (FsiGetTimeout) with an error naming
+   `what`. With `aborted` given, an FSI_TAG_ABORT message (a component's FSI_CMD_ABORT, sent by its
+   abort hook) arriving from any source on one of the nwatch communicators `watch` (MPI_COMM_NULL
+   entries skipped) ends the wait: *aborted = PETSC_TRUE and *abort_msg holds it, reason included;
+   the pending requests are left behind. */
 PetscErrorCode FsiPollAll(int n, MPI_Request reqs[], int nwatch, const MPI_Comm watch[], const char what[],
                           PetscBool *aborted, FsiCommandMsg *abort_msg);
 /* Called when this process is about to die: sig is 0 for an error, else the signal. */

@@ -1,9 +1,10 @@
 /* Waiting without burning a core: a coupled run has 4 to 5 processes on 2 cores, and Open MPI's
  * blocking receive busy-polls. Every wait of the framework tests its requests, then sleeps, with the
  * sleep growing from a few microseconds (quick answers stay quick) to a few milliseconds (a long wait
- * costs almost nothing). The longest sleep, -cpl_poll_max_us (default 300), bounds the latency
- * of a hand-over to a process that has waited long. Measured on the 1D tube (100 steps, 691
- * iterations, 2 cores): 1.7 s with a 1000 us cap, 0.76 s with 300 us; a process waiting through a
+ * costs almost nothing). The sleep doubles up to -cpl_poll_max_us (default 300 us, at most 10 ms)
+ * and beyond that up to 1% of the time waited so far, at most 10 ms (8f204b5): a hand-over adds
+ * at most a percent of the wait it ends. Measured on the 1D tube before the 1% rule (100 steps, 691
+ * iterations, 2 cores): 1.7 s with a fixed 1000 us cap, 0.76 s with 300 us; a process waiting through a
  * long solve then costs about 2% of a core (test spine-wait_cpu). A timeout catches a peer that hangs; an abort message
  * ends the wait. */
 #include "fsiprotocol.h"

@@ -133,6 +133,9 @@ static PetscErrorCode CplAccelApply_Aitken(CplAccel a, PetscInt k, PetscReal x[]
 
   PetscFunctionBeginUser;
   if (k == 0) {
+    /* a factor of 0 (num = 0 at the step before: the residual's change orthogonal to it) or not finite
+       would keep x where it is at every later step, each then failing at max_iterations: restart it */
+    if (ai->omega == 0 || !isfinite((double)ai->omega)) ai->omega = a->relaxation;
     ai->omega = PetscSign(ai->omega) * PetscMin(PetscAbsReal(ai->omega), a->relaxation);
   } else {
     PetscReal num = 0, den = 0;
@@ -141,7 +144,7 @@ static PetscErrorCode CplAccelApply_Aitken(CplAccel a, PetscInt k, PetscReal x[]
       num += ai->r_prev[i] * dr;
       den += dr * dr;
     }
-    if (den > 0) ai->omega = -ai->omega * num / den;
+    if (den > 0 && num != 0) ai->omega = -ai->omega * num / den; /* else keep the last factor: a zero one is no update */
   }
   for (PetscInt i = 0; i < a->n; i++) {
     ai->r_prev[i] = xt[i] - x[i];

@@ -64,8 +64,25 @@ static int CplPointCompare(const void *a, const void *b)
 
 /* Matches the nodes of component c to the canonical nodes by coordinates (the nodes of the fluid and
    the solid at the interface are the same, seed 2.4): sort by x, search a window of +-tol. */
-static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const PetscReal *xc, const long long *gc,
-                                    PetscReal tol)
+/* Global ids must be unique within a component: a node sent by two ranks would take two partners. */
+static PetscErrorCode CplCheckUniqueIds(const CplComponent *c, const long long *gc)
+{
+  long long *s;
+
+  PetscFunctionBeginUser;
+  PetscCall(PetscMalloc1(c->n, &s));
+  PetscCall(PetscArraycpy(s, gc, c->n));
+  qsort(s, (size_t)c->n, sizeof(long long), CplLongCompare);
+  for (PetscInt i = 1; i < c->n; i++)
+    PetscCheck(s[i] != s[i - 1], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "interface node id %lld appears twice in %s '%s': each node is owned by exactly one rank", s[i],
+               FsiRoleNames[c->hello.role], c->hello.name);
+  PetscCall(PetscFree(s));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+static PetscErrorCode CplMatchNodes(CplExchange *ex, FsiRole first, CplComponent *c, const PetscReal *xc,
+                                    const long long *gc, PetscReal tol)
 {
   CplPoint *pts;
   PetscBool *taken;
@@ -74,8 +91,8 @@ static PetscErrorCode CplMatchNodes(CplExchange *ex, CplComponent *c, const Pets
   PetscCheck(c->n == ex->N, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "interface mismatch: %s '%s' has %" PetscInt_FMT " interface nodes, %s '%s' has %" PetscInt_FMT
              " (the interface nodes must be the same)",
-             FsiRoleNames[c->hello.role], c->hello.name, c->n, "the first component",
-             ex->comp[FSI_ROLE_FLUID].present ? ex->comp[FSI_ROLE_FLUID].hello.name : "", ex->N);
+             FsiRoleNames[c->hello.role], c->hello.name, c->n, FsiRoleNames[first], ex->comp[first].hello.name, ex->N);
+  PetscCall(CplCheckUniqueIds(c, gc));
   PetscCall(PetscMalloc1(ex->N, &pts));
   PetscCall(PetscCalloc1(ex->N, &taken));
   for (PetscInt i = 0; i < ex->N; i++) {
@@ -184,8 +201,23 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
                  FsiRoleNames[r], c->hello.name, (int)c->hello.nranks, (int)c->nranks);
       PetscCall(CplSetupRefuse(ex, &setup, reason));
     }
+    if (c->hello.nfields < 0 || c->hello.nfields > FSI_MAX_FIELDS) {
+      snprintf(reason, sizeof reason, "%s '%s' announces %d interface fields (0 to %d allowed)", FsiRoleNames[r], c->hello.name,
+               c->hello.nfields, FSI_MAX_FIELDS);
+      PetscCall(CplSetupRefuse(ex, &setup, reason));
+    }
     for (int f = 0; f < c->hello.nfields; f++) {
+      if (c->hello.field_ncomp[f] < 1 || c->hello.field_ncomp[f] > 9) {
+        snprintf(reason, sizeof reason, "%s '%s' announces field '%.*s' with %d components (1 to 9 allowed)", FsiRoleNames[r],
+                 c->hello.name, FSI_NAME_LEN, c->hello.field_name[f], c->hello.field_ncomp[f]);
+        PetscCall(CplSetupRefuse(ex, &setup, reason));
+      }
       if (c->hello.field_dir[f] != FSI_FIELD_WRITE) continue;
+      if (ex->nfields == FSI_MAX_FIELDS) {
+        snprintf(reason, sizeof reason, "the components of this scene write more than %d interface fields between them (%s '%s' adds '%.*s')",
+                 FSI_MAX_FIELDS, FsiRoleNames[r], c->hello.name, FSI_NAME_LEN, c->hello.field_name[f]);
+        PetscCall(CplSetupRefuse(ex, &setup, reason));
+      }
       for (int g = 0; g < ex->nfields; g++)
         if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) {
           snprintf(reason, sizeof reason, "field '%s' is written by both %s and %s", ex->fields[g].name,
@@ -279,6 +311,11 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
     PetscCheck(first != FSI_ROLE_COUPLER, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "no component declares an interface field");
     ex->N = ex->comp[first].n;
+    /* no interface node (a misnamed group, a rank layout that sent none): every field's residual would be
+       0 and every step "converge" without any coupling */
+    PetscCheck(ex->N > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "%s '%s' has no interface node: check its interface group (the mesh's physical group named in %s)",
+               FsiRoleNames[first], ex->comp[first].hello.name, CaseName());
     PetscCall(PetscMalloc2(3 * ex->N, &ex->coords, ex->N, &ex->gids));
     PetscCall(PetscArraycpy(ex->coords, xs[first], 3 * ex->N));
     for (PetscInt i = 0; i < ex->N; i++) ex->gids[i] = gids[first][i];
@@ -289,26 +326,18 @@ PetscErrorCode CplExchangeSetUp(CplExchange *ex)
         hi[d] = PetscMax(hi[d], ex->coords[3 * i + d]);
       }
     }
-    /* global ids must be unique within a component */
-    {
-      long long *s;
-      PetscCall(PetscMalloc1(ex->N, &s));
-      PetscCall(PetscArraycpy(s, ex->gids, ex->N));
-      qsort(s, (size_t)ex->N, sizeof(long long), CplLongCompare);
-      for (PetscInt i = 1; i < ex->N; i++)
-        PetscCheck(s[i] != s[i - 1], PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-                   "interface node id %lld appears twice in %s '%s': each node is owned by exactly one rank", s[i],
-                   FsiRoleNames[first], ex->comp[first].hello.name);
-      PetscCall(PetscFree(s));
-    }
+    PetscCall(CplCheckUniqueIds(&ex->comp[first], ex->gids));
     for (int d = 0; d < 3; d++) diag += ex->N ? PetscSqr(hi[d] - lo[d]) : 0;
     diag = PetscSqrtReal(diag);
     PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_match_tol", &rel_tol, NULL));
+    PetscCheck(rel_tol > 0 && rel_tol < 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "cpl_match_tol = %g (%s): a fraction of the interface's bounding-box diagonal, in (0, 1)", (double)rel_tol,
+               FsiOptionOrigin("cpl_match_tol"));
     for (int r = 1; r < FSI_NUM_ROLES; r++) {
       CplComponent *c = &ex->comp[r];
       if (!c->present || (FsiRole)r == first) continue;
       if (!c->hello.nfields) continue;
-      PetscCall(CplMatchNodes(ex, c, xs[r], gids[r], rel_tol * (diag > 0 ? diag : 1.0)));
+      PetscCall(CplMatchNodes(ex, first, c, xs[r], gids[r], rel_tol * (diag > 0 ? diag : 1.0)));
     }
     for (int r = 1; r < FSI_NUM_ROLES; r++) {
       PetscCall(PetscFree(counts[r]));

@@ -260,8 +260,9 @@ PetscErrorCode CplRun(void)
              min_its, FsiOptionOrigin("cpl_min_iterations"), max_its, FsiOptionOrigin("cpl_max_iterations"));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_rtol", &rtol, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-cpl_atol", &atol, NULL));
-  PetscCheck(rtol > 0 || atol > 0, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-             "cpl_rtol = %g and cpl_atol = %g in %s: at least one must be positive", (double)rtol, (double)atol, cf);
+  PetscCheck(rtol >= 0 && atol >= 0 && (rtol > 0 || atol > 0), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+             "cpl_rtol = %g (%s) and cpl_atol = %g: neither may be negative, and at least one must be positive",
+             (double)rtol, FsiOptionOrigin("cpl_rtol"), (double)atol);
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-cpl_predictor", CplPredictorNames, (PetscEnum *)&predictor, NULL));
   PetscCall(PetscOptionsGetEnum(NULL, NULL, "-cpl_first_iteration", CplFirstIterationNames, (PetscEnum *)&first, NULL));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-cpl_quiet", &quiet, NULL));
@@ -279,6 +280,12 @@ PetscErrorCode CplRun(void)
     PetscCall(PetscOptionsGetReal(NULL, NULL, key, &f->rtol, NULL));
     snprintf(key, sizeof key, "-cpl_%s_atol", f->name);
     PetscCall(PetscOptionsGetReal(NULL, NULL, key, &f->atol, NULL));
+    /* a field whose two tolerances are both zero could never be judged converged: every step would run
+       to max_iterations and fail with a message that hides why */
+    PetscCheck(f->rtol >= 0 && f->atol >= 0 && (f->rtol > 0 || f->atol > 0), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "field '%s': rtol = %g and atol = %g (keys cpl_%s_rtol and cpl_%s_atol, or cpl_rtol and cpl_atol; %s): "
+               "neither may be negative, and at least one must be positive",
+               f->name, (double)f->rtol, (double)f->atol, f->name, f->name, cf);
     if (f->accelerated) n += ex->N * f->ncomp;
   }
   PetscCall(CplAccelCreate(n, &acc));
@@ -398,16 +405,17 @@ PetscErrorCode CplRun(void)
                    acc->type, k);
     }
     if (!converged) {
-      char res[256] = "";
+      char res[1024] = "";
       for (int g = 0; g < ex->nfields; g++) {
         size_t l = strlen(res);
-        snprintf(res + l, sizeof res - l, "%s%s %.3g", g ? ", " : "", ex->fields[g].name,
-                 (double)ex->fields[g].res_rel);
+        snprintf(res + l, sizeof res - l, "%s%s %.3g (rtol %g) / %.3g (atol %g)", g ? ", " : "", ex->fields[g].name,
+                 (double)ex->fields[g].res_rel, (double)ex->fields[g].rtol, (double)ex->fields[g].res_abs,
+                 (double)ex->fields[g].atol);
       }
       SETERRQ(PETSC_COMM_SELF, PETSC_ERR_NOT_CONVERGED,
               "the block iterations did not converge in %" PetscInt_FMT
-              " iterations with acceleration %s at t = %g s (relative residuals %s; tolerance %g)",
-              max_its, acc->type, (double)(t + dt), res, (double)rtol);
+              " iterations with acceleration %s at t = %g s (residuals relative / absolute: %s)",
+              max_its, acc->type, (double)(t + dt), res);
     }
     {
       double t1 = MPI_Wtime();
@@ -478,7 +486,7 @@ PetscErrorCode CplRun(void)
   cpl.loop_wall1 = MPI_Wtime();
   cpl.loop_cpu1  = FsiCPUSeconds();
   FsiSetCurrentStep(FSI_STEP_END); /* an error from here on is "at the end of the run" */
-  PetscCall(CplBroadcast(FSI_CMD_FINISH, nsteps, nsteps * dt, dt, 0));
+  PetscCall(CplBroadcast(FSI_CMD_FINISH, nsteps, t0 + nsteps * dt, dt, 0)); /* the end time */
   PetscCall(CplExchangeReceiveSummaries(ex, &components_json));
   CplSummaryExtra(extra, sizeof extra);
   {

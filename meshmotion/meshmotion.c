@@ -4,6 +4,7 @@
 #include <fsistate.h>
 #include <petscblaslapack.h>
 #include <petscsf.h>
+#include <limits.h>
 #include <string.h>
 
 static PetscClassId mm_classid;
@@ -467,6 +468,14 @@ PetscErrorCode MeshMotionSetUp(MeshMotion mm)
     mm->nen = nv;
     for (PetscInt a = 0; a < nv; a++) mm->cell_vertices[c * FSI_MESH_MAX_CELL_VERTICES + a] = verts[a] - mm->vStart;
   }
+  { /* one type on every rank too: a partition can put the types of a mixed mesh on different ranks */
+    int lmin = mm->nc ? (int)mm->ct : INT_MAX, lmax = mm->nc ? (int)mm->ct : -1, gmin, gmax;
+    PetscCall(MPIU_Allreduce(&lmin, &gmin, 1, MPI_INT, MPI_MIN, mm->comm));
+    PetscCall(MPIU_Allreduce(&lmax, &gmax, 1, MPI_INT, MPI_MAX, mm->comm));
+    PetscCheck(gmin == gmax, mm->comm, PETSC_ERR_USER_INPUT,
+               "mesh %s mixes %s and %s elements: the mesh motion takes one element type", mm->mesh_file,
+               DMPolytopeTypes[gmin], DMPolytopeTypes[gmax]);
+  }
   /* pack to nen per cell */
   for (PetscInt c = 0; c < mm->nc; c++)
     for (PetscInt a = 0; a < mm->nen; a++)
@@ -567,7 +576,7 @@ PetscErrorCode MeshMotionBeginStep(MeshMotion mm)
 {
   const PetscInt *cgid;
   PetscReal K[24 * 24], x[3 * FSI_MESH_MAX_CELL_VERTICES];
-  PetscInt idx[24], N;
+  PetscInt idx[24], N, inverted = -1; /* the first inverted cell of this rank, by global id */
   Vec dg;
 
   PetscFunctionBeginUser;
@@ -595,13 +604,24 @@ PetscErrorCode MeshMotionBeginStep(MeshMotion mm)
         idx[3 * a + d] = 3 * cv[a] + d;
       }
     nen = MMElementStiffness(mm->ct, &mm->elas, x, K);
-    PetscCheck(nen == mm->nen, PETSC_COMM_SELF, PETSC_ERR_PLIB,
-               "element %" PetscInt_FMT " of mesh %s is inverted at the start of the step", cgid[c], mm->mesh_file);
+    if (nen != mm->nen) { /* det J <= 0 at a quadrature point: reported below, on every rank */
+      if (inverted < 0) inverted = cgid[c];
+      continue;
+    }
     RotateElementMatrix(mm, cv, K);
     PetscCall(MatSetValuesLocal(mm->A, 3 * nen, idx, 3 * nen, idx, K, ADD_VALUES));
   }
   PetscCall(MatAssemblyBegin(mm->A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(mm->A, MAT_FINAL_ASSEMBLY));
+  {
+    PetscInt ginverted;
+    PetscCall(MPIU_Allreduce(&inverted, &ginverted, 1, MPIU_INT, MPI_MAX, mm->comm));
+    PetscCheck(ginverted < 0, mm->comm, PETSC_ERR_USER_INPUT,
+               "element %" PetscInt_FMT " of mesh %s is inverted (det J <= 0 at a quadrature point) in the mesh the "
+               "step starts from: the wall moved further than the mesh motion can follow (a smaller time step, or a "
+               "finer mesh near the wall; the stiffening exponent meshmotion_chi)",
+               ginverted, mm->mesh_file);
+  }
   /* the Dirichlet rows get the mean diagonal, so that they do not spoil the conditioning */
   PetscCall(VecDuplicate(mm->du, &dg));
   PetscCall(MatGetDiagonal(mm->A, dg));
@@ -672,6 +692,13 @@ PetscErrorCode MeshMotionSolve(MeshMotion mm, const PetscReal wall_displacement[
     }
   }
   PetscCheck(reason > 0, mm->comm, PETSC_ERR_NOT_CONVERGED, "the mesh-motion solve did not converge (%s after %" PetscInt_FMT " iterations; options -meshmotion_ksp_*, -meshmotion_pc_*)", KSPConvergedReasons[reason], its);
+  /* the Dirichlet values exactly: the Krylov method meets their rows only to its tolerance (the
+     preconditioner couples them to the free unknowns), and the fluid's wall must be the solid's */
+  PetscCall(VecGetArrayRead(mm->xbc, (const PetscScalar **)&xb));
+  PetscCall(VecGetArray(mm->du, &ub));
+  for (PetscInt i = 0; i < mm->nbc; i++) ub[mm->bc_local[i]] = xb[mm->bc_local[i]];
+  PetscCall(VecRestoreArray(mm->du, &ub));
+  PetscCall(VecRestoreArrayRead(mm->xbc, (const PetscScalar **)&xb));
   mm->last.ksp_iterations = its;
   mm->last.solve_seconds  = MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(mm->ev_solve, 0, 0, 0, 0));

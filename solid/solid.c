@@ -3,6 +3,7 @@
 #include "fsimesh.h"
 #include "fsioutput.h"
 #include "fsistate.h"
+#include "fsiparticipant.h" /* FsiOptionOrigin */
 #include <petscsf.h>
 #include <petsctime.h>
 #include <limits.h>
@@ -179,18 +180,29 @@ PetscErrorCode FsiSolidSetFromOptions(FsiSolid s)
                                   s->sine, &nsine, &s->have_sine));
   PetscOptionsEnd();
 
-  PetscCheck(s->E > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: Young's modulus E = %g must be positive", (double)s->E);
+  /* each message names the key and where it was given (FsiOptionOrigin: the case file or the command line) */
+  PetscCheck(s->E > 0, s->comm, PETSC_ERR_USER_INPUT, "solid_E = %g (%s): Young's modulus must be positive (Pa)", (double)s->E,
+             FsiOptionOrigin("solid_E"));
   PetscCheck(s->nu > -1.0 && s->nu < 0.5, s->comm, PETSC_ERR_USER_INPUT,
-             "solid: Poisson's ratio nu = %g must lie in (-1, 0.5)", (double)s->nu);
-  PetscCheck(s->rho > 0, s->comm, PETSC_ERR_USER_INPUT, "solid: density rho = %g must be positive", (double)s->rho);
-  PetscCheck(s->beta > 0 && s->gamma > 0, s->comm, PETSC_ERR_USER_INPUT,
-             "solid: Newmark beta = %g and gamma = %g must be positive", (double)s->beta, (double)s->gamma);
-  PetscCheck(s->ectx.stab_alpha >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid: stabilization %g must not be negative",
-             (double)s->ectx.stab_alpha);
+             "solid_nu = %g (%s): Poisson's ratio must lie in (-1, 0.5)", (double)s->nu, FsiOptionOrigin("solid_nu"));
+  PetscCheck(s->rho > 0, s->comm, PETSC_ERR_USER_INPUT, "solid_rho = %g (%s): the density must be positive (kg/m^3)",
+             (double)s->rho, FsiOptionOrigin("solid_rho"));
+  /* the implicit Newmark scheme is unconditionally stable for gamma >= 1/2 and beta >= (gamma + 1/2)^2 / 4
+     (the seed's 0.3225 / 0.6: 0.3025; the trapezoidal rule 0.25 / 0.5); outside, a step size that works on
+     one mesh blows up on a finer one */
+  PetscCheck(s->gamma >= 0.5 && s->beta >= 0.25 * PetscSqr(s->gamma + 0.5) * (1 - 1e-12), s->comm, PETSC_ERR_USER_INPUT,
+             "solid_newmark_beta = %g (%s) and solid_newmark_gamma = %g (%s): need gamma >= 1/2 and beta >= (gamma + 1/2)^2 / 4 = %g "
+             "for an unconditionally stable step (the seed's 0.3225 and 0.6)",
+             (double)s->beta, FsiOptionOrigin("solid_newmark_beta"), (double)s->gamma, FsiOptionOrigin("solid_newmark_gamma"),
+             (double)(0.25 * PetscSqr(s->gamma + 0.5)));
+  PetscCheck(s->ectx.stab_alpha >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid_stabilization = %g (%s): must not be negative",
+             (double)s->ectx.stab_alpha, FsiOptionOrigin("solid_stabilization"));
   PetscCheck(!s->have_sine || nsine == 3, s->comm, PETSC_ERR_USER_INPUT,
-             "solid: initial_displacement_sine takes 3 values A,L,d");
+             "solid_initial_displacement_sine (%s) takes 3 values A,L,d, not %" PetscInt_FMT,
+             FsiOptionOrigin("solid_initial_displacement_sine"), nsine);
   PetscCheck(!s->have_sine || (s->sine[1] > 0 && s->sine[2] >= 0 && s->sine[2] < 3), s->comm, PETSC_ERR_USER_INPUT,
-             "solid: initial_displacement_sine needs L > 0 and d in 0..2");
+             "solid_initial_displacement_sine = %g,%g,%g (%s): needs L > 0 and d in 0..2", (double)s->sine[0], (double)s->sine[1],
+             (double)s->sine[2], FsiOptionOrigin("solid_initial_displacement_sine"));
   PetscCheck(s->support_stiffness >= 0, s->comm, PETSC_ERR_USER_INPUT, "solid_support_stiffness = %g: must not be negative (Pa/m)",
              (double)s->support_stiffness);
   PetscCheck(s->support_stiffness == 0 || s->support_group[0], s->comm, PETSC_ERR_USER_INPUT,
@@ -439,9 +451,22 @@ static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s, PetscBool current, Ma
   PetscFunctionBeginUser;
   PetscCall(VecZeroEntries(s->Fext));
   if (!s->pressure_group[0] || s->pressure == 0) PetscFunctionReturn(PETSC_SUCCESS);
-  if (!s->pface) { /* the faces and the side the wall is on, once */
+  if (!s->psign) { /* the faces and the side the wall is on, once: psign is set on every rank, also on one
+                      without faces of the group (pface NULL there), which must not enter this collective
+                      set-up again while the others go on */
+    PetscInt interior = 0, ginterior;
     PetscCall(FsiMeshGetGroupFaces(s->dm, s->pressure_group, &s->npface, &s->pface));
     PetscCall(PetscMalloc1(s->npface + 1, &s->psign));
+    for (PetscInt i = 0; i < s->npface; i++) {
+      PetscInt nsupp;
+      PetscCall(DMPlexGetSupportSize(s->dm, s->pface[i], &nsupp));
+      if (nsupp != 1) interior++;
+    }
+    PetscCall(MPIU_Allreduce(&interior, &ginterior, 1, MPIU_INT, MPI_SUM, s->comm));
+    PetscCheck(!ginterior, s->comm, PETSC_ERR_USER_INPUT,
+               "solid: the pressure group %s (key solid_pressure_group) of mesh %s holds %" PetscInt_FMT
+               " interior faces: a pressure acts on the wall's boundary faces only",
+               s->pressure_group, s->mesh_file, ginterior);
     for (PetscInt i = 0; i < s->npface; i++) {
       PetscInt nv, nsupp, cv;
       const PetscInt *supp;
@@ -449,8 +474,6 @@ static PetscErrorCode FsiSolidAssemblePressure(FsiSolid s, PetscBool current, Ma
       PetscCall(FsiMeshGetPointVertices(s->dm, s->pface[i], &nv, NULL, X));
       PetscCall(DMPlexGetSupportSize(s->dm, s->pface[i], &nsupp));
       PetscCall(DMPlexGetSupport(s->dm, s->pface[i], &supp));
-      PetscCheck(nsupp == 1, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-                 "solid: pressure group %s contains an interior face", s->pressure_group);
       PetscCall(FsiMeshGetPointVertices(s->dm, supp[0], &cv, NULL, Xc));
       for (PetscInt a = 0; a < cv; a++)
         for (PetscInt d = 0; d < 3; d++) cc[d] += Xc[3 * a + d] / cv;
@@ -764,7 +787,7 @@ static PetscErrorCode FsiSolidCreateKSP(FsiSolid s, const char prefix[], KSP *ks
 
 PetscErrorCode FsiSolidSetUp(FsiSolid s)
 {
-  const char *groups[4 * SOLID_MAX_GROUPS + 2];
+  const char *groups[4 * SOLID_MAX_GROUPS + 3]; /* fixed groups, pressure, interface, support */
   PetscInt ngroups = 0, ct_local, ct_min, ct_max;
   PetscReal vol    = 0, gvol;
   PetscInt ncells;
@@ -1005,7 +1028,13 @@ PetscErrorCode FsiSolidGetInterfaceDisplacement(FsiSolid s, PetscReal d[])
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-/* M A0 = Fext + Fif - Fint(Y0) at the start of the first dynamic step. */
+/* M A0 = Fext + Fif - Fint(Y0) - k A Y0 (the support's springs) at the start of the first dynamic step.
+   Fif is the interface force of the step's first block iteration, the first slab's mean: the load just
+   after t0 as the coupling knows it (the pulse tube's traction switched on at t0; with interface_prestress
+   the wall carries the first step's load as its prestress, so A0 is about 0). A0 is computed once and kept for the step's
+   later iterations, whose Newmark predictor must not change within a step; the step's own load is the
+   converged one, and gamma = 0.6 damps what the first guess of A0 leaves. Fext is the reference
+   configuration's pressure, exact at Y0 = 0 (Y0 is non-zero only with initial_displacement_sine). */
 static PetscErrorCode FsiSolidInitialAcceleration(FsiSolid s)
 {
   PetscReal rnorm;
@@ -1014,6 +1043,13 @@ static PetscErrorCode FsiSolidInitialAcceleration(FsiSolid s)
   PetscCall(FsiSolidAssemble(s, s->Yn, s->G, NULL, NULL));
   PetscCall(VecAYPX(s->G, -1.0, s->Fext));
   PetscCall(VecAXPY(s->G, 1.0, s->Fif));
+  if (s->support) {
+    Vec ky;
+    PetscCall(VecDuplicate(s->G, &ky));
+    PetscCall(VecPointwiseMult(ky, s->support, s->Yn));
+    PetscCall(VecAXPY(s->G, -1.0, ky));
+    PetscCall(VecDestroy(&ky));
+  }
   PetscCall(VecNorm(s->G, NORM_2, &rnorm));
   PetscCall(VecZeroEntries(s->An));
   if (rnorm > 0) {
@@ -1155,6 +1191,12 @@ PetscErrorCode FsiSolidComputeEnergy(FsiSolid s, PetscReal *kinetic, PetscReal *
   PetscCall(VecDot(s->G, s->V, &vmv));
   *kinetic = 0.5 * vmv;
   PetscCall(FsiSolidAssemble(s, s->Y, NULL, NULL, strain));
+  if (s->support) { /* the support's springs store 1/2 Y . (k A) Y: with them kinetic + strain is the conserved total */
+    PetscReal yky;
+    PetscCall(VecPointwiseMult(s->G, s->support, s->Y));
+    PetscCall(VecDot(s->G, s->Y, &yky));
+    *strain += 0.5 * yky;
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -5,7 +5,8 @@
  * with the mixed tetrahedron's pressure); fixed groups are constrained dofs of the PetscSection, so
  * they vanish from the global system. The linear systems go to a KSP with prefix solid_, so that any
  * -solid_ksp_type / -solid_pc_type applies; default: MUMPS LU up to -solid_lu_max_size unknowns and
- * for the mixed form, GMRES + AMG (ML, else GAMG) on the rigid-body near-null space above.
+ * for the mixed form at any size; above that size the displacement forms take GMRES + AMG (ML, else
+ * GAMG) on the rigid-body near-null space (README.md, "Linear systems").
  *
  *   FsiSolidCreate(comm, &s); FsiSolidSetFromOptions(s); FsiSolidSetUp(s);
  *   loop: FsiSolidSetInterfaceForce(s, f); FsiSolidSolveStep(s, t_n, dt); FsiSolidGetInterfaceDisplacement(s, d);
@@ -14,8 +15,9 @@
  * Options (prefix solid_): mesh, E, nu, rho, model (svk|linear), formulation (auto|standard|sri|mixed),
  * stabilization, newmark_beta, newmark_gamma, static, fixed, fixed_x, fixed_y, fixed_z, pressure,
  * pressure_group, pressure_follower, interface, newton_rtol, newton_atol, newton_max_it, newton_tangent,
- * lu_max_size, initial_displacement_sine, output_every. See FsiSolidSetFromOptions() in solid.c for their
- * meaning and defaults.
+ * lu_max_size, support_group, support_stiffness, interface_prestress, interface_prestress_stiffness,
+ * initial_displacement_sine, output_every, energy. See FsiSolidSetFromOptions() in solid.c and the
+ * table in README.md for their meaning and defaults.
  * All functions are collective on the solid's communicator.
  */
 #pragma once

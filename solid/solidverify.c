@@ -1,5 +1,6 @@
 /* Verification figures (Lame cylinder, vibrating bar). See solidverify.h. */
 #include "solidverify.h"
+#include "fsiparticipant.h" /* FsiGetStartTime */
 
 #define VERIFY_MAX_FIGURES 12
 
@@ -15,6 +16,7 @@ struct _p_FsiSolidVerify {
   PetscInt steps; /* FsiSolidVerifyStep calls */
   /* bar */
   PetscReal probe_X[3], last_u, last_t, first_cross, last_cross, E0, drift, E_last, t_last;
+  PetscReal t0; /* the time of E0: the case's time_start (0 unless given) */
   PetscInt ncross;
   PetscBool have_last;
   /* figures */
@@ -63,6 +65,7 @@ PetscErrorCode FsiSolidVerifyCreate(FsiSolid s, FsiSolidVerify *vp)
       PetscReal kin, strain;
       PetscCall(FsiSolidComputeEnergy(s, &kin, &strain));
       v->E0 = kin + strain;
+      PetscCall(FsiGetStartTime(&v->t0, NULL));
     }
   }
   *vp = v;
@@ -119,7 +122,7 @@ PetscErrorCode FsiSolidVerifyStep(FsiSolidVerify v, PetscInt step, PetscReal tim
       VerifySet(v, "frequency_error_rel", PetscAbsReal(f - fexact) / fexact);
     }
     VerifySet(v, "energy_drift_rel", v->drift);
-    VerifySet(v, "energy_ratio_per_period", PetscPowReal(Et / v->E0, 1.0 / (time * fexact)));
+    VerifySet(v, "energy_ratio_per_period", PetscPowReal(Et / v->E0, 1.0 / ((time - v->t0) * fexact)));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }

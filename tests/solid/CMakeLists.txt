@@ -98,7 +98,7 @@ set_tests_properties(solid_bar_frequency solid_bar_energy PROPERTIES FIXTURES_RE
 
 # The runnable cases through fsirun / fsi-solid (summary.json), rank comparison, bad input.
 find_program(PYTHON3 python3 REQUIRED)
-foreach(t lame_hex lame_tet bar ranks tiny_load support bad_nu_half bad_nu_above bad_E_zero bad_E_negative bad_rho_zero bad_dt_zero
+foreach(t lame_hex lame_tet bar ranks tiny_load support bad_nu_half bad_nu_above bad_E_zero bad_E_negative bad_rho_zero bad_newmark bad_dt_zero
           bad_fixed_missing bad_inside_out bad_unknown_key bad_output_interval bad_inverted_mesh bad_mixed_mesh)
   add_test(NAME solid_case_${t} COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_solid_cases.py ${t})
   set_tests_properties(solid_case_${t} PROPERTIES

@@ -158,6 +158,8 @@ def bad(what):
         "E_zero": (["-solid_E", "0"], "Young"),
         "E_negative": (["-solid_E", "-1e6"], "Young"),
         "rho_zero": (["-solid_rho", "0"], "density"),
+        # gamma < 1/2: Newmark is then not unconditionally stable; the line names the key and its origin
+        "newmark": (["-solid_newmark_gamma", "0.4"], "solid_newmark_gamma = 0.4 (on the command line)"),
         "dt_zero": (["-time_dt", "0"], "time step"),
         "fixed_missing": (["-solid_fixed_z", "bottom,nosuch"], 'no physical group "nosuch"'),
         "inside_out": (["-solid_pressure", "5e6"], "turned inside out"),

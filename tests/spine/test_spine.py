@@ -358,6 +358,14 @@ def bad_cases():
     bad("unknown option with two dashes", GOOD, ["-dryrun on the command line"], options=("--dryrun",))
     bad("a coupler value on the command line", GOOD, ["cpl_rtol = -1", "on the command line", "at least one must be positive"], before_start=False,
         options=("-cpl_rtol", "-1", "-cpl_atol", "0"))
+    # a field whose tolerances are both zero could never converge: the set-up says which field and keys
+    bad("a field that cannot converge", GOOD, ["field 'pressure'", "cpl_pressure_rtol", "at least one must be positive"], before_start=False,
+        options=("-cpl_pressure_rtol", "0"))
+    # a bad waiting option: one line, the coupler's (the components take the default quietly), not "a peer hangs"
+    bad("a timeout that is no time", GOOD, ["cpl_timeout = 0", "(on the command line) must be positive"], before_start=False,
+        options=("-cpl_timeout", "0"))
+    bad("a node-matching tolerance out of range", GOOD, ["cpl_match_tol = -1", "(on the command line)", "in (0, 1)"], before_start=False,
+        options=("-cpl_match_tol", "-1"))
     bad("an unknown acceleration on the command line", GOOD, ["cpl_accel_type = iqn on the command line", "aitken"], before_start=False,
         options=("-cpl_accel_type", "iqn"))
     afile = write_case("not a folder\n", name="afile")
