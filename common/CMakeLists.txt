@@ -2,9 +2,9 @@
 # adapter API, mesh I/O and partitioning, output). Every .c file in this folder belongs to it.
 file(GLOB FSI_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 # the keys the components query, for the "did you mean" of an unknown key (knownkeys.cmake)
-set(FSI_KEY_SPECS "fluid_|${CMAKE_SOURCE_DIR}/fluid;solid_|${CMAKE_SOURCE_DIR}/solid;meshmotion_|${CMAKE_SOURCE_DIR}/meshmotion;cpl_|${CMAKE_SOURCE_DIR}/coupler")
+set(FSI_KEY_SPECS "fluid_|${CMAKE_SOURCE_DIR}/fluid;solid_|${CMAKE_SOURCE_DIR}/solid;meshmotion_|${CMAKE_SOURCE_DIR}/meshmotion;cpl_|${CMAKE_SOURCE_DIR}/coupler;cpl_|${CMAKE_SOURCE_DIR}/common|prefixed")
 file(GLOB FSI_KEY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fluid/*.c ${CMAKE_SOURCE_DIR}/solid/*.c
-     ${CMAKE_SOURCE_DIR}/meshmotion/*.c ${CMAKE_SOURCE_DIR}/coupler/*.c)
+     ${CMAKE_SOURCE_DIR}/meshmotion/*.c ${CMAKE_SOURCE_DIR}/coupler/*.c ${CMAKE_SOURCE_DIR}/common/*.c)
 # (a stamp as the output: the list is rewritten only when it changes, so that an edit which adds no
 # key does not rebuild libfsicommon, and the command does not run again at every build)
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fsiknownkeys.stamp

@@ -681,7 +681,7 @@ static void FsiKeyConsider(const char name[], const char head[], const char tail
   char cand[256];
   int  d;
 
-  snprintf(cand, sizeof cand, "%s%s", head, tail);
+  snprintf(cand, sizeof cand, "%.127s%.127s", head, tail); /* keys are short: FsiKeyDistance compares 127 letters */
   d = FsiKeyDistance(name, cand);
   if (d > 0 && d < *best) {
     *best = d;
@@ -705,6 +705,36 @@ static void FsiKeySuggestion(const char prefix[], const char name[], char out[],
   for (int s = 0; s < fsi_nkey_subs; s++) /* each run-time prefix's keys */
     if (!strncmp(fsi_key_subs[s].prefix, prefix, plen))
       for (int i = 0; fsi_key_subs[s].tails && fsi_key_subs[s].tails[i]; i++) FsiKeyConsider(name, fsi_key_subs[s].prefix, fsi_key_subs[s].tails[i], &best, out, len);
+  if (best > limit) out[0] = 0;
+}
+
+const char *FsiMissingKeyHint(const char key[])
+{
+  static char hint[400];
+  PetscInt n;
+  char **names, **values;
+  int best = 3;
+
+  hint[0] = 0;
+  while (key[0] == '-') key++;
+  if (PetscOptionsLeftGet(NULL, &n, &names, &values)) return hint;
+  for (PetscInt i = 0; i < n; i++) {
+    int d = FsiKeyDistance(names[i], key);
+    if (d > 0 && d < best) {
+      best = d;
+      snprintf(hint, sizeof hint, "; %.100s is given %.150s: a misspelling of %.60s?", names[i], FsiOptionOrigin(names[i]), key);
+    }
+  }
+  (void)PetscOptionsLeftRestore(NULL, &n, &names, &values);
+  return hint;
+}
+
+void FsiKeyNearest(const char name[], const char *const cands[], char out[], size_t len)
+{
+  int best = 9, limit = PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
+
+  out[0] = 0;
+  for (int i = 0; cands[i]; i++) FsiKeyConsider(name, "", cands[i], &best, out, len);
   if (best > limit) out[0] = 0;
 }
 

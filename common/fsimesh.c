@@ -196,18 +196,33 @@ PetscErrorCode FsiMeshHasGroup(DM dm, const char group[], PetscBool *has)
 
 static PetscErrorCode FsiMeshCheckGroupFile(DM dm, const char file[], const char group[])
 {
-  PetscBool has;
+  PetscBool has = PETSC_FALSE;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshHasGroup(dm, group, &has));
-  PetscCheck(has, PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s has no physical group \"%s\"", file,
-             group);
+  if (!has) { /* the groups the mesh has: a user's own mesh names them its own way */
+    static const char *const plex[] = {"depth", "celltype", "Cell Sets", "Face Sets", "Edge Sets", "Vertex Sets", NULL};
+    char list[1024] = "";
+    PetscInt nl;
+    PetscCall(DMGetNumLabels(dm, &nl));
+    for (PetscInt i = 0; i < nl; i++) {
+      const char *name;
+      PetscBool skip = PETSC_FALSE;
+      size_t l = strlen(list);
+      PetscCall(DMGetLabelName(dm, i, &name));
+      for (int k = 0; plex[k]; k++)
+        if (!strcmp(name, plex[k])) skip = PETSC_TRUE;
+      if (!skip && l + strlen(name) + 3 < sizeof list) snprintf(list + l, sizeof list - l, "%s%s", l ? ", " : "", name);
+    }
+    SETERRQ(PetscObjectComm((PetscObject)dm), PETSC_ERR_USER_INPUT, "mesh %s has no physical group \"%s\" (its groups: %s)", file,
+            group, list[0] ? list : "none");
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 PetscErrorCode FsiMeshCheckGroup(DM dm, const char group[])
 {
-  const char *file;
+  const char *file = NULL;
 
   PetscFunctionBeginUser;
   PetscCall(FsiMeshGetFileName(dm, &file));

@@ -128,6 +128,12 @@ PetscInt FsiGetCurrentStep(void);
 /* Reports every option under `prefix` (e.g. "fluid_") that nothing has queried, as an error naming
    the key and the case file. Call it after all objects were set up from options. */
 PetscErrorCode FsiCheckOptionsLeft(const char prefix[]);
+/* The key of cands (NULL-terminated) nearest to name, within FsiCheckOptionsLeft's edit distance
+   (1 or 2, by the name's length), into out; "" when none is that near. */
+void FsiKeyNearest(const char name[], const char *const cands[], char out[], size_t len);
+/* For a message that a required key is missing: "; KEY2 is given in CASE: a misspelling of KEY?" when
+   an unused option is within 2 edits of key (mseh for mesh), else "". A static buffer. */
+const char *FsiMissingKeyHint(const char key[]);
 /* Keys read under a prefix made at run time (an outlet's "fluid_<name>_" with its tails "model",
    "resistance", ...; tails NULL-terminated, kept, not copied): FsiCheckOptionsLeft's "did you mean"
    offers them under that prefix, and not under the component's own */

@@ -1,7 +1,7 @@
 # Writes OUT, a C file with the option keys the framework's own components query (fsiknownkeys.c, for
 # the "did you mean" of an unknown key, common/fsiinit.c), then touches STAMP. SPECS: a list of
-# PREFIX|FOLDER; every string literal "-name" in FOLDER/*.c is a key, under PREFIX unless it starts
-# with it. Left out: literals of another component's prefix (the mesh motion reads -fluid_mesh) and
+# PREFIX|FOLDER[|prefixed]; every string literal "-name" in FOLDER/*.c is a key, under PREFIX unless it
+# starts with it (with `prefixed`, only the literals that start with it). Left out: literals of another component's prefix (the mesh motion reads -fluid_mesh) and
 # the case's global keys, which a component reads without a prefix (time_dt, output, ...). Keys read
 # under a prefix made at run time (an outlet's) are told apart at run time (FsiAddKeyPrefix).
 set(others "")
@@ -10,12 +10,21 @@ foreach(spec ${SPECS})
   list(GET parts 0 prefix)
   list(APPEND others "${prefix}")
 endforeach()
+# the case's global keys: a name ending in _ is a prefix (time_dt, launch_fluid_exe), any other is
+# matched whole, so that a component's own output_interval is not taken for the global output
 set(globals "time_;output;continue_from;checkpoint_interval;launch_;scene;log_;malloc_;options_;help;info")
 set(keys "")
 foreach(spec ${SPECS})
   string(REPLACE "|" ";" parts "${spec}")
   list(GET parts 0 prefix)
   list(GET parts 1 folder)
+  # PREFIX|FOLDER|prefixed: only the literals that carry the prefix themselves (common/ reads
+  # -cpl_timeout beside PETSc's and the global keys)
+  list(LENGTH parts nparts)
+  set(prefixed_only OFF)
+  if(nparts GREATER 2)
+    set(prefixed_only ON)
+  endif()
   file(GLOB sources "${folder}/*.c")
   foreach(f ${sources})
     file(STRINGS "${f}" lines REGEX "\"-[A-Za-z][A-Za-z0-9_]*\"")
@@ -24,16 +33,25 @@ foreach(spec ${SPECS})
       foreach(k ${found})
         string(REGEX REPLACE "^\"-(.*)\"$" "\\1" k "${k}")
         set(skip OFF)
-        foreach(o ${others} ${globals})
+        foreach(o ${others})
           string(FIND "${k}" "${o}" at)
           if(at EQUAL 0 AND NOT o STREQUAL prefix)
             set(skip ON)
           endif()
         endforeach()
+        foreach(o ${globals})
+          string(FIND "${k}" "${o}" at)
+          if((o MATCHES "_$" AND at EQUAL 0) OR k STREQUAL o)
+            set(skip ON)
+          endif()
+        endforeach()
+        string(FIND "${k}" "${prefix}" at)
+        if(prefixed_only AND NOT at EQUAL 0)
+          set(skip ON)
+        endif()
         if(skip)
           continue()
         endif()
-        string(FIND "${k}" "${prefix}" at)
         if(NOT at EQUAL 0)
           set(k "${prefix}${k}")
         endif()

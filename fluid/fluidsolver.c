@@ -402,7 +402,7 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   in->radius    = 0;
   PetscOptionsBegin(fs->comm, "fluid_", "fsi-fluid", NULL);
   PetscCall(PetscOptionsString("-mesh", "Gmsh mesh file", NULL, mesh, mesh, sizeof mesh, &set));
-  PetscCheck(set && mesh[0], fs->comm, PETSC_ERR_USER_INPUT, "no fluid mesh: key fluid: {mesh: FILE} missing in %s", cf);
+  PetscCheck(set && mesh[0], fs->comm, PETSC_ERR_USER_INPUT, "no fluid mesh: key fluid: {mesh: FILE} missing in %s%s", cf, FsiMissingKeyHint("fluid_mesh"));
   PetscCall(PetscOptionsReal("-density", "rho (kg/m^3)", NULL, fs->rho, &fs->rho, NULL));
   PetscCall(PetscOptionsReal("-viscosity", "dynamic viscosity mu (Pa s)", NULL, fs->mu, &fs->mu, NULL));
   PetscCall(PetscOptionsBool("-lsic", "add the LSIC term", NULL, fs->lsic, &fs->lsic, NULL));
@@ -441,7 +441,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   if (wave_set && !wave[0]) wave_set = PETSC_FALSE;
   if (samples_set && !samples[0]) samples_set = PETSC_FALSE;
   PetscCheck(in->profile == FLUID_INLET_TRACTION || flow_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT,
-             "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s (or the flow's samples: {inlet: {samples_file: FILE}})", cf);
+             "no inflow: key fluid: {inlet: {flow: Q_MEAN}} (m^3/s) missing in %s (or the flow's samples: {inlet: {samples_file: FILE}})%s", cf,
+             FsiMissingKeyHint("fluid_inlet_flow"));
   PetscCheck(!wave_set || !samples_set, fs->comm, PETSC_ERR_USER_INPUT,
              "fluid: {inlet: {waveform_file, samples_file}} in %s: give one of them (a Fourier series or the samples of one cycle)", cf);
   PetscCall(PetscOptionsInt("-inlet_modes", "Fourier modes of the waveform to keep (default all)", NULL, in->nmodes, &in->nmodes, NULL));

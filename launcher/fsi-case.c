@@ -127,7 +127,19 @@ static void MeshHint(const char *file, char hint[], size_t len)
 }
 
 /* Every file a case names must exist before anything starts. */
-static PetscErrorCode CheckFiles(void)
+/* Whether a component the scene starts reads the file key: the keys of a component it does not start
+   are not checked (a rigid scene ignores solid: and cpl:, so that one case file serves both scenes);
+   the mesh motion reads the fluid's mesh. */
+static PetscBool FileKeyRead(const char *name, const PetscBool need[])
+{
+  if (!strncmp(name, "fluid_", 6)) return need[FSI_ROLE_FLUID] || need[FSI_ROLE_MESHMOTION];
+  if (!strncmp(name, "solid_", 6)) return need[FSI_ROLE_SOLID];
+  if (!strncmp(name, "meshmotion_", 11)) return need[FSI_ROLE_MESHMOTION];
+  if (!strncmp(name, "cpl_", 4)) return need[FSI_ROLE_COUPLER];
+  return PETSC_TRUE;
+}
+
+static PetscErrorCode CheckFiles(const PetscBool need[])
 {
   PetscInt n;
   char **names, **values;
@@ -140,7 +152,7 @@ static PetscErrorCode CheckFiles(void)
     PetscBool is_file = FsiIsFileKey(names[i]);
     char path[PETSC_MAX_PATH_LEN], hint[2200];
     struct stat st;
-    if (!is_file || !values[i] || !values[i][0]) continue;
+    if (!is_file || !values[i] || !values[i][0] || !FileKeyRead(names[i], need)) continue;
     PetscCall(FsiResolvePath(values[i], path, sizeof path));
     if (!stat(path, &st)) continue;
     MeshHint(values[i], hint, sizeof hint);
@@ -244,12 +256,75 @@ static PetscErrorCode CheckTopLevelKeys(void)
     PetscBool ok = IsGlobalKey(names[i]) || IsLauncherKey(names[i]);
     for (int j = 0; owned[j] && !ok; j++)
       ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
-    PetscCheck(ok, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
-               "unknown key %s %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
-               "steps, start}, launch: {<role>: {exe, ranks}}, continue_from, checkpoint_interval; component keys go under fluid:, solid:, meshmotion:, cpl:)",
-               names[i], FsiOptionOrigin(names[i]));
+    if (!ok) {
+      /* the nearest top-level key (-timesteps, -time_step), or the hint for -key=value */
+      char cands[32][64], near[64], hint[160] = "";
+      const char *list[34];
+      int nc = 0;
+      for (int k = 0; LauncherKeys[k] && nc < 24; k++) snprintf(cands[nc++], sizeof cands[0], "%s", LauncherKeys[k]);
+      for (int r = 0; r < FSI_NUM_ROLES && nc < 30; r++) {
+        snprintf(cands[nc++], sizeof cands[0], "launch_%s_exe", FsiRoleNames[r]);
+        snprintf(cands[nc++], sizeof cands[0], "launch_%s_ranks", FsiRoleNames[r]);
+      }
+      for (int k = 0; k < nc; k++) list[k] = cands[k];
+      list[nc] = NULL;
+      FsiKeyNearest(names[i], list, near, sizeof near);
+      if (strchr(names[i], '='))
+        snprintf(hint, sizeof hint, "; a value follows its key after a space: -%.*s VALUE", (int)(strchr(names[i], '=') - names[i]), names[i]);
+      else if (near[0])
+        snprintf(hint, sizeof hint, "; did you mean %s?", near);
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+              "unknown key %s %s: no part of the framework uses it (top-level keys: scene, output, time: {dt, "
+              "steps, start}, launch: {<role>: {exe, ranks}}, continue_from, checkpoint_interval; component keys go under fluid:, solid:, meshmotion:, cpl:)%s",
+              names[i], FsiOptionOrigin(names[i]), hint);
+    }
   }
   PetscCall(PetscOptionsLeftRestore(NULL, &n, &names, &values));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+/* Every word after the case file is an option (-key) or the value of the option before it: a word
+   without its dash (`time_steps 3`) or a second case file would otherwise pass on to the components,
+   which ignore it, and the run would go with the case's value unasked. A word that reads as a number
+   (-1e6) is a value, not a key. */
+static PetscBool IsNumber(const char *a)
+{
+  char *end;
+  if (!a[0]) return PETSC_FALSE;
+  (void)strtod(a, &end);
+  return *end == 0 ? PETSC_TRUE : PETSC_FALSE;
+}
+
+static PetscErrorCode CheckStrayArguments(int argc, char **argv)
+{
+  PetscBool after_key = PETSC_FALSE, seen_case = PETSC_FALSE;
+
+  PetscFunctionBeginUser;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    size_t len    = strlen(a);
+    PetscBool yaml = (len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"));
+    if (!seen_case && !strcmp(a, FsiCaseFile())) {
+      seen_case = PETSC_TRUE;
+      after_key = PETSC_FALSE;
+      continue;
+    }
+    if (a[0] == '-' && !IsNumber(a)) {
+      after_key = PETSC_TRUE;
+      continue;
+    }
+    if (after_key) { /* the value of the option before */
+      after_key = PETSC_FALSE;
+      continue;
+    }
+    PetscCheck(!yaml, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "a second case file %s on the command line (after %s): fsirun runs one case; give options as -key value", a,
+               i > 1 ? argv[i - 1] : FsiCaseFile());
+    PetscCheck(PETSC_FALSE, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+               "stray word \"%s\" on the command line (after %s): options start with '-' (e.g. -%s VALUE), and an option "
+               "takes one value",
+               a, i > 1 ? argv[i - 1] : FsiCaseFile(), a);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -267,6 +342,7 @@ static PetscErrorCode Run(int argc, char **argv)
   PetscFunctionBeginUser;
   PetscCheck(FsiCaseFile(), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
              "no case file: usage fsirun CASE.yaml [--dry-run] [options]");
+  PetscCall(CheckStrayArguments(argc, argv));
   l = readlink("/proc/self/exe", bindir, sizeof bindir - 1);
   PetscCheck(l > 0, PETSC_COMM_SELF, PETSC_ERR_SYS, "cannot find the folder of fsi-case");
   bindir[l]             = 0;
@@ -357,7 +433,7 @@ static PetscErrorCode Run(int argc, char **argv)
                  FsiOptionOrigin("time_start"));
     }
   }
-  PetscCall(CheckFiles());
+  PetscCall(CheckFiles(need));
 
   /* the command: mpirun [switches] -np N exe case [options] : ... */
   {

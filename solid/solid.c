@@ -793,7 +793,7 @@ PetscErrorCode FsiSolidSetUp(FsiSolid s)
   PetscInt ncells;
 
   PetscFunctionBeginUser;
-  PetscCheck(s->mesh_file[0], s->comm, PETSC_ERR_USER_INPUT, "solid: no mesh given (option solid_mesh)");
+  PetscCheck(s->mesh_file[0], s->comm, PETSC_ERR_USER_INPUT, "solid: no mesh given (key solid: {mesh: FILE}, option solid_mesh)%s", FsiMissingKeyHint("solid_mesh"));
   for (PetscInt k = 0; k < 4; k++)
     for (PetscInt g = 0; g < s->nfixed[k]; g++) groups[ngroups++] = s->fixed[k][g];
   if (s->pressure_group[0]) groups[ngroups++] = s->pressure_group;

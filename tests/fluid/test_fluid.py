@@ -260,6 +260,16 @@ def bad_input():
         check(r.rc != 0 and len(errs) >= 1 and word in errs[0] and ".c:" not in errs[0],
               f"{' '.join(opts)}: non-zero exit, one error line naming {word!r} (and no place in the source): {errs[:1]}")
         check(not os.path.exists(os.path.join(r.outdir, "fluid-velocity.csv")), "no field output left behind")
+    # a misspelt required key: the message that it is missing names the misspelling too
+    d = tempfile.mkdtemp(prefix="fsicase-")
+    typo = os.path.join(d, "typo.yaml")
+    text = open(wk).read()
+    check("  mesh: pipe-coarse.msh\n" in text, "the windkessel case names its mesh as this test expects")
+    open(typo, "w").write(text.replace("  mesh: pipe-coarse.msh\n", "  mseh: " + mesh + "\n"))
+    r = fsirun(typo, timeout=60)
+    errs = r.error_lines()
+    check(r.rc != 0 and len(errs) == 1 and "key fluid: {mesh: FILE} missing" in errs[0] and "fluid_mseh is given in " + typo + ": a misspelling of fluid_mesh?" in errs[0],
+          f"a misspelt mesh key: missing, and the misspelling named: {errs}")
     # keys far from every known one get no guess; several at once, each its own
     r = fsirun(wk, "-fluid_mesh", mesh, "-fluid_zzzz", "1", "-fluid_dencity", "1000", timeout=60)
     errs = r.error_lines()

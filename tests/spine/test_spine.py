@@ -252,6 +252,14 @@ def scenes():
         started = [w.split("/")[-1] for w in line.split() if "/bin/fsi-" in w]
         check(r.rc == 0 and started == exes, f"scene {scene} starts {exes} (got {started})")
         check(line.count(" -np ") == len(exes), f"scene {scene}: one -np per executable")
+    # a file of a component the scene does not start is not looked for (one case file serves both
+    # scenes); one that it starts is (the mesh motion reads the fluid's mesh)
+    c = write_case("scene: rigid\noutput: out\ntime: {dt: 0.1, steps: 1}\nsolid: {mesh: nothere.msh}\n")
+    r = fsirun(c, dry_run=True)
+    check(r.rc == 0, f"a rigid scene does not look for the solid's mesh: {r.error_lines()}")
+    c = write_case("scene: prescribed\noutput: out\ntime: {dt: 0.1, steps: 1}\nfluid: {mesh: nothere.msh}\n")
+    r = fsirun(c, dry_run=True)
+    check(r.rc != 0 and "fluid_mesh" in r.err and "no such file" in r.err, f"a prescribed scene looks for the fluid's mesh: {r.error_lines()}")
 
 
 def override():
@@ -356,6 +364,9 @@ def bad_cases():
     bad("wrong type on the command line", GOOD, ["time_steps = ten on the command line", "not an integer"], options=("-time_steps", "ten"))
     bad("a key without its value", GOOD, ["time_steps on the command line has no value"], options=("-time_steps",))
     bad("unknown option with two dashes", GOOD, ["-dryrun on the command line"], options=("--dryrun",))
+    # a word without its dash, or a second case file, would pass on to the components, which ignore it
+    bad("a word without its dash", GOOD, ['stray word "time_steps"', "options start with '-'"], options=("time_steps", "3"))
+    bad("a second case file", GOOD, ["a second case file", "other.yaml", "fsirun runs one case"], options=("other.yaml",))
     bad("a coupler value on the command line", GOOD, ["cpl_rtol = -1", "on the command line", "at least one must be positive"], before_start=False,
         options=("-cpl_rtol", "-1", "-cpl_atol", "0"))
     # a field whose tolerances are both zero could never converge: the set-up says which field and keys
