@@ -405,14 +405,17 @@ PetscErrorCode CplExchangeReceiveWritten(CplExchange *ex, FsiRole role, const ch
   PetscCall(PetscMalloc1(c->nranks, &rq));
   for (int f = 0; f < c->hello.nfields; f++) {
     CplField *fl = NULL;
-    char msg[256];
+    char msg[512];
     if (c->hello.field_dir[f] != FSI_FIELD_WRITE) continue;
     for (int g = 0; g < ex->nfields; g++)
       if (!strcmp(ex->fields[g].name, c->hello.field_name[f])) fl = &ex->fields[g];
     for (int k = 0; k < c->nranks; k++)
       PetscCallMPI(MPI_Irecv(c->buf + c->rank_off[k] * fl->ncomp, (int)(c->rank_n[k] * fl->ncomp), MPIU_REAL, k,
                              FSI_TAG_FIELD + f, c->inter, &rq[k]));
-    snprintf(msg, sizeof msg, "field '%s' from %s '%s' (%s)", fl->name, FsiRoleNames[role], c->hello.name, what);
+    /* the fluid solves on the mesh the mesh motion sends it directly: a mesh motion that hangs shows
+       here as a fluid that does not answer (the fluid waits for it longer than this wait lasts) */
+    snprintf(msg, sizeof msg, "field '%s' from %s '%s' (%s)%s", fl->name, FsiRoleNames[role], c->hello.name, what,
+             role == FSI_ROLE_FLUID && ex->comp[FSI_ROLE_MESHMOTION].present ? ", or for the mesh motion the fluid waits for" : "");
     PetscCall(CplWait(ex, c->nranks, rq, msg));
     PetscCall(PetscArraycpy(fl->prev, fl->values, ex->N * fl->ncomp));
     for (PetscInt i = 0; i < c->n; i++)

@@ -13,6 +13,8 @@ output: out/bifurcation-elastic
 cpl:
   accel_type: iqnils
   accel_relaxation: 0.1
+  # 1e-4, not the ICA's 1e-3: that one is measured against 1e-6 on the ICA's cycle only
+  # (bench/ica/tolerance.py); this file is newcase's template for arteries nobody has measured yet
   rtol: 1.0e-4
   first_iteration: residual
   max_iterations: 60

@@ -297,6 +297,11 @@ int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
 
+  for (int i = 1; i < argc; i++) /* --help, -h: the tool's text alone (PETSc's -help adds every option PETSc has) */
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      fputs(help, stdout);
+      return 0;
+    }
   ierr = FsiInitialize(&argc, &argv, FSI_ROLE_FLUID, "fsi-windkessel", help);
   if (!ierr) ierr = Run();
   if (ierr) FsiAbort(ierr);
