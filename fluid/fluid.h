@@ -74,8 +74,6 @@ PetscErrorCode FluidSolverGetWallNodes(FluidSolver fs, PetscInt *n, const PetscI
                                        const PetscReal **coords);
 /* Force of the fluid on each owned wall node (3 per node, in GetWallNodes' order), N, slab mean. */
 PetscErrorCode FluidSolverGetWallForce(FluidSolver fs, PetscReal force[]);
-/* Local copy of the velocity at t_{n+1}^- (3 per local vertex). Borrowed until the next solve. */
-PetscErrorCode FluidSolverGetVelocity(FluidSolver fs, Vec *U);
 
 /* The run: participant loop, CSV, HDF5 output and summary (fluidrun.c). */
 PetscErrorCode FluidRun(void);

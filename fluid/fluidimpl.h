@@ -91,6 +91,8 @@ struct _p_FluidSolver {
   Vec            Uhist[2];        /* the accepted solutions of the two slabs before the one in Uprev (local) */
   Vec            Uguess;          /* the constant guess, when the extrapolated one competes with it (global) */
   PetscInt       extrapolated;    /* slabs that started from the extrapolated guess */
+  Vec            Uretry;          /* a solve's initial guess, for its retry with a line search (global; made at the first) */
+  PetscInt       retries;         /* solves that Newton's full steps lost and the backtracking line search saved */
   PetscInt       solves_in_step;  /* FluidSolverSolveStep calls since FluidSolverBeginStep (block iterations) */
   PetscReal      backflow_beta;   /* outlet backflow stabilisation: - beta rho (u.n)_- u on the outlets (0: off) */
   PetscReal     *outlet_n, *outlet_a; /* outward unit normal (3) and area (1) of the outlet nodes at X_{n+1} */

@@ -391,7 +391,8 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
     PetscCall(PetscFree2(vel, p));
   }
   PetscCallMPI(MPI_Bcast(what, sizeof what, MPI_CHAR, 0, fs->comm));
-  PetscCheck(!what[0], fs->comm, PETSC_ERR_FILE_UNEXPECTED, "fluid_initial_file %s: %s", path, what);
+  PetscCheck(!what[0], fs->comm, PETSC_ERR_FILE_UNEXPECTED, "%s %s (%s): %s", fs->continued ? "the state file of continue_from" : "fluid_initial_file", path,
+             FsiOptionOrigin(fs->continued ? "continue_from" : "fluid_initial_file"), what);
   PetscCallMPI(MPI_Bcast(buf, (PetscMPIInt)nbuf, MPIU_REAL, 0, fs->comm));
   PetscCall(VecGetArray(fs->Uprev, &up));
   for (PetscInt v = 0; v < fs->nv; v++)

@@ -263,12 +263,16 @@ PetscErrorCode FluidRun(void)
   PetscCall(PetscOptionsGetInt(NULL, "fluid_", "-output_interval", &interval, NULL));
   PetscCall(PetscOptionsGetBool(NULL, "fluid_", "-write_velocity_csv", &write_csv, NULL));
   PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-wss_average_start", &avg_start, NULL));
-  probes.n     = FLUID_MAX_PROBES;
+  probes.n     = FLUID_MAX_PROBES + 1; /* one more than allowed: PETSc stops reading at the array's size without a word */
   probes.width = 1e-3;
   {
     PetscBool set;
-    PetscCall(PetscOptionsGetRealArray(NULL, "fluid_", "-wall_probes", probes.s, &probes.n, &set));
+    PetscReal s[FLUID_MAX_PROBES + 1];
+    PetscCall(PetscOptionsGetRealArray(NULL, "fluid_", "-wall_probes", s, &probes.n, &set));
     if (!set) probes.n = 0;
+    PetscCheck(probes.n <= FLUID_MAX_PROBES, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "fluid_wall_probes %s: at most %d stations, more given",
+               FsiOptionOrigin("fluid_wall_probes"), FLUID_MAX_PROBES);
+    for (PetscInt k = 0; k < probes.n; k++) probes.s[k] = s[k];
   }
   PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-probe_width", &probes.width, NULL));
   fs->nprobes = probes.n; /* in the state file: a continued run must keep them (its probe history is carried) */
@@ -514,6 +518,7 @@ PetscErrorCode FluidRun(void)
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_linear_iterations_per_newton", newton ? (PetscReal)linear / newton : 0));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_seconds_per_step", seconds / steps));
     PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_extrapolated_slabs", (PetscReal)fs->extrapolated));
+    PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_newton_retries", (PetscReal)fs->retries)); /* solves the line search saved (FluidSolverSolveStep) */
     if (fs->block_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_jacobians_kept", (PetscReal)fs->jacobians_kept));
     if (fs->slab_jacobian_keep) PetscCall(FsiParticipantSummaryAdd(link.p, "fluid_slab_jacobians_kept", (PetscReal)fs->slab_jacobians_kept));
     PetscCall(FsiParticipantSummaryAdd(link.p, "inlet_flow", rep.inlet_flow));

@@ -370,8 +370,8 @@ PetscErrorCode FluidSolverCreate(MPI_Comm comm, FluidSolver *fs)
 
 PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
 {
-  char        mesh[PETSC_MAX_PATH_LEN] = "", wave[PETSC_MAX_PATH_LEN] = "", samples[PETSC_MAX_PATH_LEN] = "", *outlets[FLUID_MAX_OUTLETS];
-  PetscInt    noutlets = FLUID_MAX_OUTLETS;
+  char        mesh[PETSC_MAX_PATH_LEN] = "", wave[PETSC_MAX_PATH_LEN] = "", samples[PETSC_MAX_PATH_LEN] = "", *outlets[FLUID_MAX_OUTLETS + 1];
+  PetscInt    noutlets = FLUID_MAX_OUTLETS + 1; /* one more than allowed: PETSc stops reading at the array's size without a word */
   PetscBool   set, wave_set, samples_set, flow_set = PETSC_FALSE;
   const char *cf = FsiCaseFile() ? FsiCaseFile() : "the options";
   FluidInlet *in = &fs->inlet;
@@ -478,8 +478,12 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCall(PetscOptionsReal("-motion_amplitude", "prescribed motion: amplitude (m)", NULL, fs->motion_amplitude, &fs->motion_amplitude, NULL));
   PetscCall(PetscOptionsReal("-motion_period", "prescribed motion: period (s)", NULL, fs->motion_period, &fs->motion_period, NULL));
   {
-    PetscInt n = 3;
-    PetscCall(PetscOptionsRealArray("-wall_velocity", "velocity added to the mesh velocity on the wall nodes: ux,uy,uz (m/s)", NULL, fs->wall_velocity, &n, &set));
+    PetscInt  n = 4; /* room for a fourth value, so that one is an error */
+    PetscReal w[4];
+    for (PetscInt d = 0; d < 3; d++) w[d] = fs->wall_velocity[d];
+    PetscCall(PetscOptionsRealArray("-wall_velocity", "velocity added to the mesh velocity on the wall nodes: ux,uy,uz (m/s)", NULL, w, &n, &set));
+    if (set && n == 3)
+      for (PetscInt d = 0; d < 3; d++) fs->wall_velocity[d] = w[d];
     PetscCheck(!set || n == 3, fs->comm, PETSC_ERR_USER_INPUT, "fluid_wall_velocity in %s: three components ux,uy,uz (m/s), got %" PetscInt_FMT, cf, n);
   }
   PetscOptionsEnd();
@@ -492,7 +496,8 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscCheck(in->radius >= 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_radius = %g in %s: must be positive", (double)in->radius, cf);
   PetscCheck(in->profile != FLUID_INLET_WOMERSLEY || wave_set || samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = womersley in %s needs fluid: {inlet: {waveform_file: FILE}} (or samples_file: FILE)", cf);
   PetscCheck(in->profile != FLUID_INLET_TRACTION || !samples_set, fs->comm, PETSC_ERR_USER_INPUT, "fluid_inlet_type = traction in %s: samples_file is a flow's, the traction inlet takes pressure and pressure_duration", cf);
-  PetscCheck(noutlets <= FLUID_MAX_OUTLETS, fs->comm, PETSC_ERR_USER_INPUT, "fluid_outlets in %s: at most %d outlets", cf, FLUID_MAX_OUTLETS);
+  PetscCheck(noutlets <= FLUID_MAX_OUTLETS, fs->comm, PETSC_ERR_USER_INPUT, "fluid_outlets in %s: at most %d outlets, %s", cf, FLUID_MAX_OUTLETS,
+             noutlets > FLUID_MAX_OUTLETS ? "more given" : "");
   PetscCall(FsiResolvePath(mesh, fs->mesh_file, sizeof fs->mesh_file));
   if (wave_set) {
     char path[PETSC_MAX_PATH_LEN];
@@ -1380,7 +1385,7 @@ static void FluidMotionDisplacement(FluidSolver fs, PetscInt v, PetscReal t, Pet
   PetscReal        r, s;
   d[0] = d[1] = d[2] = 0;
   if (fs->motion == FLUID_MOTION_INTERIOR) { /* interior nodes move smoothly and arbitrarily; boundary nodes stay */
-    if (fs->bc[v] != FLUID_BC_NONE || fs->on_outlet[v]) return;
+    if (fs->bc[v] != FLUID_BC_NONE || fs->on_outlet[v] || fs->on_inlet[v]) return; /* a traction inlet's nodes have no Dirichlet bc */
     for (PetscInt k = 0; k < 3; k++) d[k] = A * PetscSinReal(2 * PETSC_PI * t / T + 1.7 * k) * PetscSinReal(4321.0 * x[(k + 1) % 3] / (fs->inlet.radius) + 13.0 * x[(k + 2) % 3] / fs->inlet.radius + k);
   } else if (fs->motion == FLUID_MOTION_RADIAL) { /* the wall moves radially by A sin(2 pi t/T) sin(pi s/L); every node scales with r/R */
     PetscReal e[3], amp;
@@ -1535,10 +1540,42 @@ PetscErrorCode FluidSolverSolveStep(FluidSolver fs)
     if (out->model != FLUID_OUTLET_TRACTION) PetscCall(FsiWindkesselStep(&out->wk, &out->state_n, 0, fs->dt, NULL, &out->dpdq, NULL));
   }
   PetscCall(FluidInitialGuess(fs));
-  PetscCall(SNESSolve(fs->snes, NULL, fs->U));
-  PetscCall(SNESGetConvergedReason(fs->snes, &reason));
-  PetscCall(SNESGetIterationNumber(fs->snes, &its));
-  PetscCall(SNESGetLinearSolveIterations(fs->snes, &lits));
+  {
+    /* Newton's full steps (line search basic: the coupled cases', whose later block-iteration solves start
+       at round-off, where a backtracking search has nothing to decrease) can leave a slab whose guess lies
+       outside their reach: the seed-size ICA's first elastic slab after a one-cycle start-up, at the end of
+       that cycle's diastole, went 9.3e-8 -> 1.3e-6 -> ... -> 1.2e-2 (DIVERGED_DTOL), also with GMRES to
+       1e-10. Such a solve runs again from the same guess with the backtracking line search (the rigid
+       scene's default), which takes it there in 3 steps (9.3e-8 -> 8.5e-8 at lambda 0.1 -> 7.0e-8 -> 1.9e-8). */
+    SNESLineSearch ls;
+    const char    *lstype;
+    PetscBool      basic;
+    PetscInt       its0 = 0, lits0 = 0;
+    PetscCall(SNESGetLineSearch(fs->snes, &ls));
+    PetscCall(SNESLineSearchGetType(ls, &lstype));
+    PetscCall(PetscStrcmp(lstype, SNESLINESEARCHBASIC, &basic));
+    if (basic) {
+      if (!fs->Uretry) PetscCall(VecDuplicate(fs->U, &fs->Uretry));
+      PetscCall(VecCopy(fs->U, fs->Uretry));
+    }
+    PetscCall(SNESSolve(fs->snes, NULL, fs->U));
+    PetscCall(SNESGetConvergedReason(fs->snes, &reason));
+    if (reason < 0 && basic && reason != SNES_DIVERGED_FUNCTION_DOMAIN) {
+      PetscCall(SNESGetIterationNumber(fs->snes, &its0));
+      PetscCall(SNESGetLinearSolveIterations(fs->snes, &lits0));
+      PetscCall(PetscPrintf(fs->comm, "fsi-fluid: note: Newton's full steps diverged at step %" PetscInt_FMT " (t = %g s, %s after %" PetscInt_FMT " iterations): the slab is solved again from the same guess with a backtracking line search\n", fs->step, (double)(fs->start_time + fs->t), SNESConvergedReasons[reason], its0));
+      PetscCall(VecCopy(fs->Uretry, fs->U));
+      PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHBT));
+      PetscCall(SNESSolve(fs->snes, NULL, fs->U));
+      PetscCall(SNESGetConvergedReason(fs->snes, &reason));
+      PetscCall(SNESLineSearchSetType(ls, SNESLINESEARCHBASIC));
+      fs->retries++;
+    }
+    PetscCall(SNESGetIterationNumber(fs->snes, &its));
+    PetscCall(SNESGetLinearSolveIterations(fs->snes, &lits));
+    its += its0;
+    lits += lits0;
+  }
   PetscCall(SNESGetFunctionNorm(fs->snes, &fnorm));
   PetscCheck(reason > 0, fs->comm, PETSC_ERR_NOT_CONVERGED, "Newton on the space-time slab did not converge at step %" PetscInt_FMT " (t = %g s): %s after %" PetscInt_FMT " iterations, residual %g (options -fluid_snes_*, -fluid_ksp_*)", fs->step, (double)(fs->start_time + fs->t), SNESConvergedReasons[reason], its, (double)fnorm);
   PetscCheck(!PetscIsInfOrNanReal(fnorm), fs->comm, PETSC_ERR_FP, "NaN in the fluid residual at step %" PetscInt_FMT, fs->step);
@@ -1628,6 +1665,7 @@ PetscErrorCode FluidSolverDestroy(FluidSolver *pfs)
   PetscCall(VecDestroy(&fs->Floc));
   PetscCall(VecDestroy(&fs->Uprev));
   PetscCall(VecDestroy(&fs->Uguess));
+  PetscCall(VecDestroy(&fs->Uretry));
   PetscCall(VecDestroy(&fs->Uhist[0]));
   PetscCall(VecDestroy(&fs->Uhist[1]));
   PetscCall(VecDestroy(&fs->inlet.c));

@@ -296,8 +296,12 @@ def other_case(out):
         with open(os.path.join(other, wall, "fluid.csv")) as f:
             rows[wall] = list(csv.DictReader(f))
         ps = [float(x[k]) / 133.322387415 for x in rows[wall] for k in ("outlet_1_pressure", "outlet_2_pressure")]
-        check(len(rows[wall]) == 3 and abs(r[wall]["pressure_min_mmhg"] - min(ps)) < 0.05 and abs(r[wall]["pressure_max_mmhg"] - max(ps)) < 0.05,
-              f"{wall}: 3 steps; the report's outlet pressure range {r[wall]['pressure_min_mmhg']:.1f} .. {r[wall]['pressure_max_mmhg']:.1f} mmHg spans both outlets")
+        # the report reads the same CSV: its range agrees to round-off of the CSV's 10-digit values (1e-6 mmHg
+        # against pressures of 1e2), so that a report that read one outlet only would not pass on the two
+        # outlets' closeness (their R and C are the same; only the branches' flows tell them apart)
+        check(len(rows[wall]) == 3 and abs(r[wall]["pressure_min_mmhg"] - min(ps)) < 1e-6 and abs(r[wall]["pressure_max_mmhg"] - max(ps)) < 1e-6,
+              f"{wall}: 3 steps; the report's outlet pressure range {r[wall]['pressure_min_mmhg']:.7f} .. {r[wall]['pressure_max_mmhg']:.7f} mmHg spans both outlets "
+              f"({min(ps):.7f} .. {max(ps):.7f})")
     md = open(os.path.join(other, "report", "report.md")).read()
     met = re.findall(r"^\| (.*) \| (yes|\*\*no\*\*) \|$", md.split("## Checks", 1)[-1], re.M)
     check(len(met) == 5 and all(m == "yes" for _, m in met), f"its checks are all met ({len(met)} rows)")

@@ -307,6 +307,9 @@ def window():
     fake_run(late, tl, [3.0 if abs(x - 1.2) < 1e-9 else 2.0 if abs(x - 0.96) < 1e-9 else 1.0 for x in tl])
     got = peak([late], 0.951)
     check(abs(got - 1.2) < 1e-12, f"a run from 0.95 s to 1.90 s: cycle 2, peak systole {got:g} s")
+    ws, we, desc = fsireport.window([fsireport.Run(late, "rigid")], 0.951)
+    check(abs(ws - 0.951) < 1e-12 and abs(we - 1.902) < 1e-12 and "cycle 2" in desc,
+          f"and its window is cycle 2, (0.951, 1.902] s, not the whole run from 0.95 s: {desc}")
     short = os.path.join(d, "short")
     fake_run(short, tl[:55], [3.0 if abs(x - 1.2) < 1e-9 else 2.0 if abs(x - 0.96) < 1e-9 else 1.0 for x in tl[:55]])
     runs = [fsireport.Run(short, "rigid")]
@@ -346,6 +349,20 @@ def window():
     json.dump({"status": "failed", "reason": "fsi-solid: diverged"}, open(os.path.join(e, "summary.json"), "w"))
     p, _, _ = report("--elastic", e)
     refused(p, "no steps", "a run that failed before its first step (no fluid.csv)")
+    # files of a run cut short: one line each, not a traceback, and no row read as NaNs
+    g = os.path.join(d, "g")
+    fake_run(g, t, q)
+    with open(os.path.join(g, "fluid.csv"), "a") as f:
+        f.write("25,2.6,1.0,13333")  # the last row as a run stopped while writing it leaves it
+    p, _, _ = report("--elastic", g)
+    refused(p, "row 27 has 4 of 9 columns", "a fluid.csv whose last row is cut short")
+    fake_run(g, t, q)
+    open(os.path.join(g, "summary.json"), "w").write('{"status": "o')
+    p, _, _ = report("--elastic", g)
+    refused(p, "is no valid JSON", "a summary.json cut short")
+    fake_run(g, t[:1], q[:1])
+    p, _, _ = report("--elastic", g)
+    refused(p, "one step only", "a run of one step (no time step to read)")
 
 
 # A synthetic pair of runs on a bent tube (no solver): what the fluid, the mesh motion and fsioutput.c write,

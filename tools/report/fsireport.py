@@ -68,7 +68,14 @@ def read_csv(path):
         rows = list(csv.DictReader(f))
     if not rows:
         return {}
-    return {k: np.array([float(r[k]) if r.get(k) not in ("", None) else np.nan for r in rows]) for k in rows[0]}
+    for i, r in enumerate(rows):  # a row cut short (a run stopped while writing it) is not read as NaNs
+        if None in r.values() or None in r:
+            raise ReportError(f"{path}: row {i + 2} has {len([v for v in r.values() if v is not None])} of {len(rows[0])} "
+                              "columns (the run stopped while writing it?)")
+    try:
+        return {k: np.array([float(r[k]) if r[k] != "" else np.nan for r in rows]) for k in rows[0]}
+    except ValueError as e:
+        raise ReportError(f"{path}: {e}")
 
 
 def read_xdmf(path):
@@ -316,14 +323,20 @@ class Run:
         if not os.path.exists(path):
             raise ReportError(f"{label} run: no summary.json in {folder} (run the case first)")
         with open(path) as f:
-            self.summary = json.load(f)
+            try:
+                self.summary = json.load(f)
+            except ValueError as e:
+                raise ReportError(f"{label} run: {path} is no valid JSON ({e}): the run stopped while writing it?")
         self.fluid = read_csv(os.path.join(folder, "fluid.csv"))
         if not self.fluid or not len(self.fluid.get("time", [])):
             raise ReportError(f"{label} run: no steps in {folder}/fluid.csv (status {self.summary.get('status')}"
                               f"{', ' + self.summary['reason'] if self.summary.get('reason') else ''})")
         self.coupling = read_csv(os.path.join(folder, "coupling.csv"))
         self.t = self.fluid["time"]
-        self.dt = float(self.t[1] - self.t[0]) if len(self.t) > 1 else float(self.t[0])
+        if len(self.t) < 2:
+            raise ReportError(f"{label} run: one step only in {folder}/fluid.csv: a report needs two at least "
+                              "(the time step is read from the first two times)")
+        self.dt = float(self.t[1] - self.t[0])
         self.grids, self.mesh_path = [], None
         xdmf = os.path.join(folder, "fluid.xdmf")
         if os.path.exists(xdmf):
@@ -868,6 +881,9 @@ def main():
         report(a)
     except ReportError as e:
         sys.exit(f"error: fsireport: {e}")
+    except (OSError, KeyError, ValueError) as e:  # a file of a run cut short or of another version: one line, no traceback
+        what = f"a column or key {e} is missing" if isinstance(e, KeyError) else str(e)
+        sys.exit(f"error: fsireport: cannot read the runs ({type(e).__name__}: {what}); are they finished runs of this version?")
 
 
 if __name__ == "__main__":
