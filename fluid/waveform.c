@@ -241,23 +241,23 @@ static int WaveformParseFile(const char *path, PetscInt nmodes_requested, PetscR
 
   if (nmodes_requested == PETSC_DETERMINE || nmodes_requested == PETSC_DEFAULT) nmodes_requested = nfile;
   if (nmodes_requested < 0)
-    return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: number of modes %" PetscInt_FMT " must be >= 0",
+    return WaveformFail(st, PETSC_ERR_USER_INPUT, "waveform file %s: number of modes %" PetscInt_FMT " (key fluid_inlet_modes) must be >= 0",
                         path, nmodes_requested);
   if (nmodes_requested > nfile)
     return WaveformFail(st, PETSC_ERR_USER_INPUT,
-                        "waveform file %s has %" PetscInt_FMT " modes, %" PetscInt_FMT " requested", path, nfile,
+                        "waveform file %s has %" PetscInt_FMT " modes, %" PetscInt_FMT " requested (key fluid_inlet_modes)", path, nfile,
                         nmodes_requested);
   if (nmodes_requested > FSI_WAVEFORM_MAX_MODES)
     return WaveformFail(st, PETSC_ERR_USER_INPUT,
                         "waveform file %s: %" PetscInt_FMT
-                        " modes requested, at most %d supported (FSI_WAVEFORM_MAX_MODES)",
+                        " modes requested (key fluid_inlet_modes), at most %d supported (FSI_WAVEFORM_MAX_MODES)",
                         path, nmodes_requested, FSI_WAVEFORM_MAX_MODES);
   w->nmodes = nmodes_requested;
   for (PetscInt k = w->nmodes + 1; k <= FSI_WAVEFORM_MAX_MODES; k++) w->a[k] = w->b[k] = 0;
 
   if (period_override < 0 || PetscIsInfOrNanReal(period_override))
     return WaveformFail(st, PETSC_ERR_USER_INPUT,
-                        "waveform file %s: the period given, %g, must be positive (or 0 to read it from the file)",
+                        "waveform file %s: the period given (key fluid_inlet_period), %g, must be positive (or 0 to read it from the file)",
                         path, (double)period_override);
   if (period_override > 0)
     w->period = period_override;
@@ -595,7 +595,7 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
   } while (0)
   if (n < 2) SAMPLES_FAIL(PETSC_ERR_FILE_UNEXPECTED, "waveform samples %s: %s 't Q', at least 2 needed", path, n ? "only one sample" : "no samples");
   if (period_override < 0 || PetscIsInfOrNanReal(period_override))
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: the period given, %g, must be positive (or 0 to read it from the file)", path,
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: the period given (key fluid_inlet_period), %g, must be positive (or 0 to read it from the file)", path,
                  (double)period_override);
   /* samples carry their own times: a period given where the file declares another would cut or pad the cycle */
   if (period_override > 0 && have_period && PetscAbsReal(period_override - file_period) > 1e-9 * file_period)
@@ -622,10 +622,10 @@ static int WaveformParseSamples(const char *path, PetscInt nmodes_requested, Pet
   kmax = PetscMin(PetscMax(kmax, 0), FSI_WAVEFORM_MAX_MODES);
   if (nmodes_requested == PETSC_DETERMINE || nmodes_requested == PETSC_DEFAULT) nmodes_requested = kmax;
   if (nmodes_requested < 0)
-    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: number of modes %" PetscInt_FMT " must be >= 0", path, nmodes_requested);
+    SAMPLES_FAIL(PETSC_ERR_USER_INPUT, "waveform samples %s: number of modes %" PetscInt_FMT " (key fluid_inlet_modes) must be >= 0", path, nmodes_requested);
   if (nmodes_requested > kmax)
     SAMPLES_FAIL(PETSC_ERR_USER_INPUT,
-                 "waveform samples %s: %" PetscInt_FMT " modes requested, the spacing of the %" PetscInt_FMT " samples supports at most %" PetscInt_FMT
+                 "waveform samples %s: %" PetscInt_FMT " modes requested (key fluid_inlet_modes), the spacing of the %" PetscInt_FMT " samples supports at most %" PetscInt_FMT
                  " (K modes need every gap between samples under T / (2 K): the largest is %.6g s, after t = %.6g s; at most %d modes are supported)",
                  path, nmodes_requested, nd, kmax, gap, tgap, FSI_WAVEFORM_MAX_MODES);
   K = nmodes_requested;
