@@ -386,6 +386,11 @@ PetscErrorCode FluidSolverReadState(FluidSolver fs, const char path[], PetscBool
       for (PetscInt c = 0; c < 4; c++)
         if (PetscIsInfOrNanReal(buf[4 * i + c])) PetscCall(PetscSNPrintf(what, sizeof what, "node %" PetscInt_FMT " holds a value that is not a number", i));
     }
+    /* the rest of the state too: a NaN there would show only as Newton's NaN at the first slab */
+    for (PetscInt i = 4 * ng; !what[0] && i < nbuf - 2; i++)
+      if (PetscIsInfOrNanReal(buf[i])) PetscCall(PetscSNPrintf(what, sizeof what, "entry %" PetscInt_FMT " after the nodal values (the outlets' Windkessel state) is not a number", i - 4 * ng));
+    for (PetscInt i = 0; !what[0] && i < nh; i++)
+      if (PetscIsInfOrNanReal(hbuf[i])) PetscCall(PetscSNPrintf(what, sizeof what, "the predictor's history (dataset predictor) holds a value that is not a number at %" PetscInt_FMT, i));
     buf[nbuf - 2] = origin;
     buf[nbuf - 1] = time;
     PetscCall(PetscFree2(vel, p));

@@ -107,11 +107,22 @@ def main():
     load0 = load()
     state = os.path.join(work, f"startup-{tag}", "fluid-state.h5")
     done = os.path.join(work, f"startup-{tag}", "summary.json")
-    if a.reuse_startup and os.path.exists(state) and os.path.exists(done) and json.load(open(done)).get("steps") == a.startup:
-        print(f"start-up: reusing {state} ({a.startup} steps)", flush=True)
+    opts_file = os.path.join(work, f"startup-{tag}", "bench-options.json")  # the options the start-up ran with
+    startup_opts = ["-fluid_mesh", fluid, "-fluid_output_interval", "0", *a.options]
+
+    def reusable():
+        try:
+            s = json.load(open(done))
+            return s.get("status") == "ok" and s.get("steps") == a.startup and os.path.exists(state) and json.load(open(opts_file)) == startup_opts
+        except (OSError, ValueError):
+            return False
+    if a.reuse_startup and reusable():
+        print(f"start-up: reusing {state} ({a.startup} steps, the same options)", flush=True)
     else:
-        fsirun(a.bin, "rigid.yaml", os.path.join(work, f"startup-{tag}"), a.startup, a.dt,
-               ["-fluid_mesh", fluid, "-fluid_output_interval", "0", *a.options])
+        if a.reuse_startup and os.path.exists(done):
+            print("start-up: the one in the work folder is not reusable (not finished ok, other steps or options): it runs again", flush=True)
+        fsirun(a.bin, "rigid.yaml", os.path.join(work, f"startup-{tag}"), a.startup, a.dt, startup_opts)
+        json.dump(startup_opts, open(opts_file, "w"))
     s, wall = fsirun(a.bin, "elastic.yaml", os.path.join(work, f"elastic-{tag}"), a.steps, a.dt,
                      ["-fluid_mesh", fluid, "-solid_mesh", solid, "-fluid_initial", "file", "-fluid_initial_file", state,
                       "-time_start", f"{a.startup * a.dt:.12g}", "-fluid_output_interval", "0",
@@ -121,11 +132,14 @@ def main():
 
 def figures(s, dt, title, load0, work=None, tag=None):
     """The benchmark's figures of a finished elastic run's summary.json."""
+    if "coupling_iterations_mean" not in s or not s.get("steps"):
+        fail("the run's summary.json has no coupling figures or no steps: the benchmark reads a finished elastic run (status "
+             f"{s.get('status')})")
     steps = s["steps"]
     per_step = s["wall_seconds"] / steps
     cycle_steps = round(PERIOD / dt)
     print(f"\nICA elastic benchmark, {datetime.date.today()}, {cpu_name()}, {os.cpu_count()} cores, load {load0} -> {load()}")
-    print(f"{title}: {s.get('fluid_nodes', '?'):.0f} fluid nodes, {s.get('fluid_ranks', 1):.0f} fluid rank(s); dt {dt} s; {steps} elastic steps")
+    print(f"{title}: {s.get('fluid_nodes', float('nan')):.0f} fluid nodes, {s.get('fluid_ranks', 1):.0f} fluid rank(s); dt {dt} s; {steps} elastic steps")
     print(f"coupling iterations per step: mean {s['coupling_iterations_mean']:.2f}, max {s['coupling_iterations_max']:.0f}")
     print(f"wall time per step {per_step:.1f} s  ->  one cycle ({cycle_steps} steps) {per_step * cycle_steps / 60:.1f} min "
           f"(target: 15 min at dt = 0.01 s)")
