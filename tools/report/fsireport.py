@@ -415,10 +415,21 @@ class WallDisplacement:
             if grids:
                 m = Mesh(mesh_path)
                 tol = 1e-9 * fluid_mesh.size
-                index = {tuple(np.round(xx / tol).astype(np.int64)): k for k, xx in enumerate(m.x)}
+                # cells of size tol; a point is looked for in its cell and the 26 around it, so that two copies of
+                # one point equal to round-off match also when they fall on either side of a cell's face
+                index = {}
+                for k, xx in enumerate(m.x):
+                    index.setdefault(tuple(np.floor(xx / tol).astype(np.int64)), []).append(k)
+                around = [(i, j, l) for i in (-1, 0, 1) for j in (-1, 0, 1) for l in (-1, 0, 1)]
                 rows = np.full(len(fluid_mesh.x), -1)
                 for v in np.flatnonzero(wall_node):
-                    rows[v] = index.get(tuple(np.round(fluid_mesh.x[v] / tol).astype(np.int64)), -1)
+                    x = fluid_mesh.x[v]
+                    c = np.floor(x / tol).astype(np.int64)
+                    for o in around:
+                        hit = [k for k in index.get((c[0] + o[0], c[1] + o[1], c[2] + o[2]), ()) if np.linalg.norm(m.x[k] - x) <= tol]
+                        if hit:
+                            rows[v] = hit[0]
+                            break
                 bad = np.flatnonzero(wall_node & (rows < 0))
                 if len(bad):
                     raise ReportError(f"{run.label} run: {len(bad)} fluid wall nodes are not nodes of the solid mesh "
