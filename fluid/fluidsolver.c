@@ -489,6 +489,9 @@ PetscErrorCode FluidSolverSetFromOptions(FluidSolver fs)
   PetscOptionsEnd();
   PetscCheck(fs->verify != FLUID_VERIFY_UNIFORM || fs->wall_velocity[0] != 0 || fs->wall_velocity[1] != 0 || fs->wall_velocity[2] != 0, fs->comm, PETSC_ERR_USER_INPUT,
              "fluid_verify = uniform in %s needs the uniform velocity as fluid_wall_velocity (ux,uy,uz, m/s)", cf);
+  /* at set-up, not at the first accepted slab (fluidpost.c checks it again there) */
+  PetscCheck(fs->verify != FLUID_VERIFY_PIPE || in->profile == FLUID_INLET_PARABOLIC || in->profile == FLUID_INLET_WOMERSLEY, fs->comm, PETSC_ERR_USER_INPUT,
+             "fluid_verify = pipe in %s needs fluid_inlet_type parabolic or womersley (the analytic pipe flows), not %s", cf, FluidInletProfiles[in->profile]);
   PetscCheck(fs->initial != FLUID_INITIAL_FILE || fs->initial_file[0], fs->comm, PETSC_ERR_USER_INPUT, "fluid_initial = file in %s needs fluid: {initial_file: FILE} (the fluid-state.h5 of an earlier run on this mesh)", cf);
   PetscCheck(fs->rho > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_density = %g in %s: must be positive", (double)fs->rho, cf);
   PetscCheck(fs->mu > 0, fs->comm, PETSC_ERR_USER_INPUT, "fluid_viscosity = %g in %s: must be positive (dynamic viscosity, Pa s)", (double)fs->mu, cf);

@@ -253,6 +253,8 @@ def bad_input():
         (("-fluid_inlet_samples_file", case("womersley", "nothere.csv")), "nothere.csv"),
         (("-fluid_inlet_typo", "1"), "fluid_inlet_typo"),
         (("-fluid_outlet_model", "rcr"), "outlet"),
+        # at set-up, before a slab is solved
+        (("-fluid_verify", "pipe", "-fluid_inlet_type", "plug"), "fluid_verify = pipe on the command line needs fluid_inlet_type parabolic or womersley"),
     ]
     for opts, word in cases:
         r = fsirun(wk, "-fluid_mesh", mesh, *opts, timeout=60)
