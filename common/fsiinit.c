@@ -325,15 +325,19 @@ static void FsiAtExit(void)
   }
 }
 
+PetscBool FsiIsCaseFileName(const char a[])
+{
+  size_t len = strlen(a);
+  return a[0] != '-' && ((len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"))) ? PETSC_TRUE : PETSC_FALSE;
+}
+
 static PetscErrorCode FsiFindCaseFile(int argc, char **argv)
 {
   PetscFunctionBeginUser;
   fsi.have_case = PETSC_FALSE;
   for (int i = 1; i < argc; i++) {
-    const char *a  = argv[i];
-    size_t len     = strlen(a);
-    PetscBool yaml = (len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"));
-    if ((i == 1 && a[0] != '-') || (a[0] != '-' && yaml)) {
+    const char *a = argv[i];
+    if ((i == 1 && a[0] != '-') || FsiIsCaseFileName(a)) {
       snprintf(fsi.casefile, sizeof fsi.casefile, "%s", a);
       fsi.have_case = PETSC_TRUE;
       break;
@@ -689,11 +693,17 @@ static void FsiKeyConsider(const char name[], const char head[], const char tail
   }
 }
 
+/* how many edits a misspelling of name may have: one in 5 letters, 2 at most */
+static int FsiKeyLimit(const char name[])
+{
+  return PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
+}
+
 static void FsiKeySuggestion(const char prefix[], const char name[], char out[], size_t len)
 {
   size_t plen  = strlen(prefix);
   int    best  = 9;
-  int    limit = PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
+  int    limit = FsiKeyLimit(name);
   int    own   = !strcmp(fsi.name, "fsi-fluid") || !strcmp(fsi.name, "fsi-solid") || !strcmp(fsi.name, "fsi-meshmotion") ||
             !strcmp(fsi.name, "coupler"); /* the components FsiKnownKeys was made from; another in a role (tube1d-solid, yours) has keys of its own */
 
@@ -731,7 +741,7 @@ const char *FsiMissingKeyHint(const char key[])
 
 void FsiKeyNearest(const char name[], const char *const cands[], char out[], size_t len)
 {
-  int best = 9, limit = PetscMin(2, PetscMax(1, (int)strlen(name) / 5));
+  int best = 9, limit = FsiKeyLimit(name);
 
   out[0] = 0;
   for (int i = 0; cands[i]; i++) FsiKeyConsider(name, "", cands[i], &best, out, len);

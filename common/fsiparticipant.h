@@ -131,6 +131,8 @@ PetscErrorCode FsiCheckOptionsLeft(const char prefix[]);
 /* The key of cands (NULL-terminated) nearest to name, within FsiCheckOptionsLeft's edit distance
    (1 or 2, by the name's length), into out; "" when none is that near. */
 void FsiKeyNearest(const char name[], const char *const cands[], char out[], size_t len);
+/* Whether a command-line word names a case file (no leading '-', ending in .yaml or .yml). */
+PetscBool FsiIsCaseFileName(const char a[]);
 /* For a message that a required key is missing: "; KEY2 is given in CASE: a misspelling of KEY?" when
    an unused option is within 2 edits of key (mseh for mesh), else "". A static buffer. */
 const char *FsiMissingKeyHint(const char key[]);

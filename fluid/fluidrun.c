@@ -49,7 +49,7 @@ static PetscErrorCode FluidMotionReceive(FluidSolver fs, FluidMotionLink *l, con
 #define FLUID_MAX_PROBES FLUID_STATE_MAX_PROBES
 typedef struct {
   PetscInt   n, nsteps, cap;
-  PetscReal  s[FLUID_MAX_PROBES], width;
+  PetscReal  s[FLUID_MAX_PROBES + 1], width; /* one more: a probe too many is read, to be refused */
   PetscReal *hist; /* nsteps x (1 + n): time, then the probes */
 } FluidProbes;
 
@@ -267,12 +267,10 @@ PetscErrorCode FluidRun(void)
   probes.width = 1e-3;
   {
     PetscBool set;
-    PetscReal s[FLUID_MAX_PROBES + 1];
-    PetscCall(PetscOptionsGetRealArray(NULL, "fluid_", "-wall_probes", s, &probes.n, &set));
+    PetscCall(PetscOptionsGetRealArray(NULL, "fluid_", "-wall_probes", probes.s, &probes.n, &set));
     if (!set) probes.n = 0;
     PetscCheck(probes.n <= FLUID_MAX_PROBES, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "fluid_wall_probes %s: at most %d stations, more given",
                FsiOptionOrigin("fluid_wall_probes"), FLUID_MAX_PROBES);
-    for (PetscInt k = 0; k < probes.n; k++) probes.s[k] = s[k];
   }
   PetscCall(PetscOptionsGetReal(NULL, "fluid_", "-probe_width", &probes.width, NULL));
   fs->nprobes = probes.n; /* in the state file: a continued run must keep them (its probe history is carried) */

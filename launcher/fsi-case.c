@@ -126,7 +126,6 @@ static void MeshHint(const char *file, char hint[], size_t len)
   fclose(f);
 }
 
-/* Every file a case names must exist before anything starts. */
 /* Whether a component the scene starts reads the file key: the keys of a component it does not start
    are not checked (a rigid scene ignores solid: and cpl:, so that one case file serves both scenes);
    the mesh motion reads the fluid's mesh. */
@@ -139,6 +138,7 @@ static PetscBool FileKeyRead(const char *name, const PetscBool need[])
   return PETSC_TRUE;
 }
 
+/* Every file a case names, for a component the scene starts, must exist before anything starts. */
 static PetscErrorCode CheckFiles(const PetscBool need[])
 {
   PetscInt n;
@@ -230,17 +230,30 @@ static PetscErrorCode CheckOutputFolder(const char out[])
 }
 
 /* The keys the launcher owns: scene, output, time_dt, time_steps, time_start, launch_<role>_exe|ranks,
-   and the keys every component reads: continue_from, checkpoint_interval (common/fsistate.h). */
+   and the keys every component reads: continue_from, checkpoint_interval (common/fsistate.h); NULL-ended,
+   made once. */
+static const char *const *AllLauncherKeys(void)
+{
+  static char        launch[2 * FSI_NUM_ROLES][64];
+  static const char *all[sizeof LauncherKeys / sizeof LauncherKeys[0] + 2 * FSI_NUM_ROLES];
+  if (!all[0]) {
+    int n = 0;
+    for (int i = 0; LauncherKeys[i]; i++) all[n++] = LauncherKeys[i];
+    for (int r = 0; r < FSI_NUM_ROLES; r++) {
+      snprintf(launch[2 * r], sizeof launch[0], "launch_%s_exe", FsiRoleNames[r]);
+      snprintf(launch[2 * r + 1], sizeof launch[0], "launch_%s_ranks", FsiRoleNames[r]);
+      all[n++] = launch[2 * r];
+      all[n++] = launch[2 * r + 1];
+    }
+    all[n] = NULL;
+  }
+  return all;
+}
+
 static PetscBool IsLauncherKey(const char *key)
 {
-  for (int i = 0; LauncherKeys[i]; i++)
-    if (!strcmp(key, LauncherKeys[i])) return PETSC_TRUE;
-  for (int r = 0; r < FSI_NUM_ROLES; r++) {
-    char a[64], b[64];
-    snprintf(a, sizeof a, "launch_%s_exe", FsiRoleNames[r]);
-    snprintf(b, sizeof b, "launch_%s_ranks", FsiRoleNames[r]);
-    if (!strcmp(key, a) || !strcmp(key, b)) return PETSC_TRUE;
-  }
+  for (const char *const *k = AllLauncherKeys(); *k; k++)
+    if (!strcmp(key, *k)) return PETSC_TRUE;
   return PETSC_FALSE;
 }
 
@@ -258,17 +271,8 @@ static PetscErrorCode CheckTopLevelKeys(void)
       ok = !strncmp(names[i], owned[j], strlen(owned[j])) ? PETSC_TRUE : PETSC_FALSE;
     if (!ok) {
       /* the nearest top-level key (-timesteps, -time_step), or the hint for -key=value */
-      char cands[32][64], near[64], hint[160] = "";
-      const char *list[34];
-      int nc = 0;
-      for (int k = 0; LauncherKeys[k] && nc < 24; k++) snprintf(cands[nc++], sizeof cands[0], "%s", LauncherKeys[k]);
-      for (int r = 0; r < FSI_NUM_ROLES && nc < 30; r++) {
-        snprintf(cands[nc++], sizeof cands[0], "launch_%s_exe", FsiRoleNames[r]);
-        snprintf(cands[nc++], sizeof cands[0], "launch_%s_ranks", FsiRoleNames[r]);
-      }
-      for (int k = 0; k < nc; k++) list[k] = cands[k];
-      list[nc] = NULL;
-      FsiKeyNearest(names[i], list, near, sizeof near);
+      char near[64], hint[160] = "";
+      FsiKeyNearest(names[i], AllLauncherKeys(), near, sizeof near);
       if (strchr(names[i], '='))
         snprintf(hint, sizeof hint, "; a value follows its key after a space: -%.*s VALUE", (int)(strchr(names[i], '=') - names[i]), names[i]);
       else if (near[0])
@@ -302,8 +306,6 @@ static PetscErrorCode CheckStrayArguments(int argc, char **argv)
   PetscFunctionBeginUser;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
-    size_t len    = strlen(a);
-    PetscBool yaml = (len > 5 && !strcmp(a + len - 5, ".yaml")) || (len > 4 && !strcmp(a + len - 4, ".yml"));
     if (!seen_case && !strcmp(a, FsiCaseFile())) {
       seen_case = PETSC_TRUE;
       after_key = PETSC_FALSE;
@@ -317,7 +319,7 @@ static PetscErrorCode CheckStrayArguments(int argc, char **argv)
       after_key = PETSC_FALSE;
       continue;
     }
-    PetscCheck(!yaml, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
+    PetscCheck(!FsiIsCaseFileName(a), PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
                "a second case file %s on the command line (after %s): fsirun runs one case; give options as -key value", a,
                i > 1 ? argv[i - 1] : FsiCaseFile());
     PetscCheck(PETSC_FALSE, PETSC_COMM_SELF, PETSC_ERR_USER_INPUT,
